@@ -1,0 +1,106 @@
+/*
+ * config.h — every capacity of the exploration core, in one place.
+ *
+ * Each capacity is a compile-time constant with a description and its limits, in the manner of
+ * NASA cFS' *_internal_cfg.h. A project (or a test) overrides any of them by defining it before
+ * this header is read, most simply with a config file named by EXPLORE_CONFIG_FILE:
+ *
+ *     cc -DEXPLORE_CONFIG_FILE='"test_config.h"' ...
+ *
+ * config_verify.h checks every limit at compile time. Running out of a capacity at run time is
+ * a status (EXPLORE_ERR_FULL), never a write past the end of an array.
+ */
+#ifndef EXPLORE_CONFIG_H
+#define EXPLORE_CONFIG_H
+
+#ifdef EXPLORE_CONFIG_FILE
+#include EXPLORE_CONFIG_FILE
+#endif
+
+/**
+ * \brief Landmarks the core can remember.
+ * \par Description: one local map, one landmark record and one row of the relational map each.
+ *      Landmark ids arriving from vision are mapped onto these slots; an id seen when all slots are
+ *      taken is counted and ignored.
+ * \par Limits: 2 to 255 (a slot index fits in a uint8_t).
+ */
+#ifndef EXPLORE_MAX_LANDMARKS
+#define EXPLORE_MAX_LANDMARKS 32
+#endif
+
+/**
+ * \brief Largest landmark id vision may report.
+ * \par Description: ids above this are bad input: counted and the observation dropped.
+ * \par Limits: 1 to 65535.
+ */
+#ifndef EXPLORE_MAX_LANDMARK_ID
+#define EXPLORE_MAX_LANDMARK_ID 65535
+#endif
+
+/**
+ * \brief Landmark observations in one sensor frame.
+ * \par Description: the recognition system's output for one frame; more is bad input.
+ * \par Limits: 1 to 64, and not more than EXPLORE_MAX_LANDMARKS.
+ */
+#ifndef EXPLORE_MAX_OBSERVATIONS
+#define EXPLORE_MAX_OBSERVATIONS 16
+#endif
+
+/**
+ * \brief Beams of the range ring (sonar / IR) in one sensor frame.
+ * \par Description: beams are evenly spaced around the robot, beam 0 along its heading.
+ * \par Limits: 4 to 64.
+ */
+#ifndef EXPLORE_MAX_RANGE_BEAMS
+#define EXPLORE_MAX_RANGE_BEAMS 32
+#endif
+
+/**
+ * \brief Rings of a landmark's polar grid.
+ * \par Description: ring spacing grows with range, since vision error grows with the square
+ *      of the distance (paper §4); see polar_grid.h.
+ * \par Limits: 4 to 64.
+ */
+#ifndef EXPLORE_GRID_RINGS
+#define EXPLORE_GRID_RINGS 24
+#endif
+
+/**
+ * \brief Sectors of a landmark's polar grid.
+ * \par Description: equal angular sectors about the landmark; sector index wraps around.
+ * \par Limits: 8 to 256, a power of two (sector lookup is a shift of the bearing).
+ */
+#ifndef EXPLORE_GRID_SECTORS
+#define EXPLORE_GRID_SECTORS 64
+#endif
+
+/**
+ * \brief Places (connected free-and-visible regions) kept per landmark.
+ * \par Description: smaller regions beyond this count are dropped and counted.
+ * \par Limits: 1 to 32.
+ */
+#ifndef EXPLORE_MAX_PLACES_PER_LANDMARK
+#define EXPLORE_MAX_PLACES_PER_LANDMARK 4
+#endif
+
+/**
+ * \brief Edges of the place graph.
+ * \par Description: a directed edge between two places of different landmarks that overlap.
+ * \par Limits: 1 to 4096.
+ */
+#ifndef EXPLORE_MAX_EDGES
+#define EXPLORE_MAX_EDGES 256
+#endif
+
+/**
+ * \brief Landmark pairs in the relational map.
+ * \par Description: one interval transform per pair of landmarks ever seen together.
+ * \par Limits: 1 to EXPLORE_MAX_LANDMARKS * (EXPLORE_MAX_LANDMARKS - 1) / 2.
+ */
+#ifndef EXPLORE_MAX_RELATIONS
+#define EXPLORE_MAX_RELATIONS 128
+#endif
+
+#include "explore/config_verify.h"
+
+#endif /* EXPLORE_CONFIG_H */

@@ -1,0 +1,43 @@
+/*
+ * config_verify.h — compile-time checks of the limits stated in config.h.
+ * Included by config.h only; a broken configuration does not build.
+ */
+#ifndef EXPLORE_CONFIG_VERIFY_H
+#define EXPLORE_CONFIG_VERIFY_H
+
+#if EXPLORE_MAX_LANDMARKS < 2 || EXPLORE_MAX_LANDMARKS > 255
+#error "EXPLORE_MAX_LANDMARKS must be within 2..255"
+#endif
+#if EXPLORE_MAX_LANDMARK_ID < 1 || EXPLORE_MAX_LANDMARK_ID > 65535
+#error "EXPLORE_MAX_LANDMARK_ID must be within 1..65535"
+#endif
+#if EXPLORE_MAX_OBSERVATIONS < 1 || EXPLORE_MAX_OBSERVATIONS > 64
+#error "EXPLORE_MAX_OBSERVATIONS must be within 1..64"
+#endif
+#if EXPLORE_MAX_OBSERVATIONS > EXPLORE_MAX_LANDMARKS
+#error "EXPLORE_MAX_OBSERVATIONS must not exceed EXPLORE_MAX_LANDMARKS"
+#endif
+#if EXPLORE_MAX_RANGE_BEAMS < 4 || EXPLORE_MAX_RANGE_BEAMS > 64
+#error "EXPLORE_MAX_RANGE_BEAMS must be within 4..64"
+#endif
+#if EXPLORE_GRID_RINGS < 4 || EXPLORE_GRID_RINGS > 64
+#error "EXPLORE_GRID_RINGS must be within 4..64"
+#endif
+#if EXPLORE_GRID_SECTORS < 8 || EXPLORE_GRID_SECTORS > 256
+#error "EXPLORE_GRID_SECTORS must be within 8..256"
+#endif
+#if (EXPLORE_GRID_SECTORS & (EXPLORE_GRID_SECTORS - 1)) != 0
+#error "EXPLORE_GRID_SECTORS must be a power of two"
+#endif
+#if EXPLORE_MAX_PLACES_PER_LANDMARK < 1 || EXPLORE_MAX_PLACES_PER_LANDMARK > 32
+#error "EXPLORE_MAX_PLACES_PER_LANDMARK must be within 1..32"
+#endif
+#if EXPLORE_MAX_EDGES < 1 || EXPLORE_MAX_EDGES > 4096
+#error "EXPLORE_MAX_EDGES must be within 1..4096"
+#endif
+#if EXPLORE_MAX_RELATIONS < 1 || \
+    EXPLORE_MAX_RELATIONS > (EXPLORE_MAX_LANDMARKS * (EXPLORE_MAX_LANDMARKS - 1) / 2)
+#error "EXPLORE_MAX_RELATIONS must be within 1..MAX_LANDMARKS*(MAX_LANDMARKS-1)/2"
+#endif
+
+#endif /* EXPLORE_CONFIG_VERIFY_H */

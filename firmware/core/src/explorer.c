@@ -1,0 +1,93 @@
+/*
+ * explorer.c — the core's entry point (DESIGN §1, §4).
+ *
+ * For now the explorer checks every frame and answers it with a safe stop; the exploration
+ * state machine of the paper's §3 builds on this entry point. The checks here are the core's
+ * own line of defence: the platform layer validates the wire format, but the core never trusts
+ * a frame it did not check itself.
+ */
+#include <string.h>
+
+#include "explore/explorer.h"
+
+explorer_def_t explorer_default_def(void)
+{
+    explorer_def_t def;
+    memset(&def, 0, sizeof def);
+    def.mode = EXPLORER_MODE_EXPLORE;
+    def.search_target = 0;
+    return def;
+}
+
+explore_status_t explorer_init(explorer_t *ex, const explorer_def_t *def)
+{
+    if (ex == NULL || def == NULL) {
+        return EXPLORE_ERR_ARG;
+    }
+    if (def->mode != EXPLORER_MODE_EXPLORE && def->mode != EXPLORER_MODE_SEARCH &&
+        def->mode != EXPLORER_MODE_HOLD) {
+        return EXPLORE_ERR_ARG;
+    }
+    if (def->search_target > EXPLORE_MAX_LANDMARK_ID) {
+        return EXPLORE_ERR_ARG;
+    }
+    memset(ex, 0, sizeof *ex);
+    ex->def = *def;
+    ex->state = EXPLORER_STATE_IDLE;
+    return EXPLORE_OK;
+}
+
+/* Check a frame's shape: counts within capacity, time not running backwards. Per-element
+ * problems (one bad observation or beam) drop that element only; they are counted. */
+static bool frame_is_sane(const explorer_t *ex, const sensor_frame_t *f)
+{
+    if (f->range_count > EXPLORE_MAX_RANGE_BEAMS || f->obs_count > EXPLORE_MAX_OBSERVATIONS) {
+        return false;
+    }
+    if (ex->have_frame && f->seq <= ex->last_seq) {
+        return false; /* repeated or out of order */
+    }
+    return true;
+}
+
+static void count_bad_elements(explorer_t *ex, const sensor_frame_t *f)
+{
+    for (uint8_t i = 0; i < f->obs_count; ++i) {
+        const landmark_obs_t *o = &f->obs[i];
+        if (o->id > EXPLORE_MAX_LANDMARK_ID || o->range_mm < 0 || o->range_bound_mm < 0) {
+            ex->counters.obs_rejected++;
+        }
+    }
+    for (uint8_t i = 0; i < f->range_count; ++i) {
+        if (f->range_mm[i] > f->range_max_mm) {
+            ex->counters.beams_rejected++;
+        }
+    }
+}
+
+explore_status_t explorer_step(explorer_t *ex, const sensor_frame_t *frame, motion_cmd_t *out)
+{
+    if (ex == NULL || frame == NULL || out == NULL) {
+        return EXPLORE_ERR_ARG;
+    }
+    out->seq = frame->seq;
+    out->v_mm_s = 0;
+    out->omega_bam_s = 0;
+    if (!frame_is_sane(ex, frame)) {
+        ex->counters.frames_rejected++;
+        out->state = (uint8_t)ex->state;
+        return EXPLORE_ERR_BAD_INPUT;
+    }
+    ex->counters.frames++;
+    ex->last_seq = frame->seq;
+    ex->have_frame = 1;
+    count_bad_elements(ex, frame);
+    ex->state = EXPLORER_STATE_STOPPED;
+    out->state = (uint8_t)ex->state;
+    return EXPLORE_OK;
+}
+
+const explorer_counters_t *explorer_counters(const explorer_t *ex)
+{
+    return &ex->counters;
+}

@@ -1,0 +1,1 @@
+# firmware/platform/cortex_m — placeholder.

@@ -1,0 +1,1 @@
+# lcm_types/ — placeholder until the schema lands.

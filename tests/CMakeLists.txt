@@ -1,0 +1,3 @@
+# Tests: cmocka executables per core module, integration tests over real LCM.
+add_subdirectory(core)
+add_subdirectory(integration)
