@@ -1,3 +1,4 @@
 # Tests: cmocka executables per core module, integration tests over real LCM.
 add_subdirectory(core)
+add_subdirectory(host)
 add_subdirectory(integration)

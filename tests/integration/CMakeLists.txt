@@ -1,1 +1,22 @@
-# tests/integration — placeholder.
+# tests/integration — real processes over real LCM, in a private network namespace (DESIGN §5).
+#
+# integration_lockstep: explore-firmware and the Python frame source (explore_tools.framesource)
+# as two processes over udpm://239.255.76.67:7667?ttl=0 inside `unshare -n`; 2000 frames and
+# 6 malformed packets; every seq answered with a stop, every bad packet counted by reason.
+# Needs root (or CAP_SYS_ADMIN) for the namespace: without it the test FAILS, it never falls
+# back to the host network.
+
+add_test(NAME integration_lockstep
+  COMMAND ${EXPLORE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lockstep_test.py
+          --firmware $<TARGET_FILE:explore-firmware>
+          --types-python ${EXPLORE_LCMTYPES_PYTHON_DIR}
+          --tools ${CMAKE_SOURCE_DIR}/tools
+          --frames 2000 --bad-packets 6)
+set_tests_properties(integration_lockstep PROPERTIES TIMEOUT 180 LABELS integration)
+
+# The command line: --help works, a bad option is a usage error (exit 2).
+add_test(NAME integration_firmware_help COMMAND explore-firmware --help)
+set_tests_properties(integration_firmware_help PROPERTIES
+  PASS_REGULAR_EXPRESSION "--exit-after-idle" LABELS integration)
+add_test(NAME integration_firmware_bad_option COMMAND explore-firmware --no-such-option)
+set_tests_properties(integration_firmware_bad_option PROPERTIES WILL_FAIL TRUE LABELS integration)

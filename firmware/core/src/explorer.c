@@ -10,6 +10,13 @@
 
 #include "explore/explorer.h"
 
+/* A landmark id within the configured range. Taken as uint32_t so that the check stays
+ * meaningful (and warning-free) whatever EXPLORE_MAX_LANDMARK_ID is. */
+static bool landmark_id_ok(uint32_t id)
+{
+    return id <= (uint32_t)EXPLORE_MAX_LANDMARK_ID;
+}
+
 explorer_def_t explorer_default_def(void)
 {
     explorer_def_t def;
@@ -28,7 +35,7 @@ explore_status_t explorer_init(explorer_t *ex, const explorer_def_t *def)
         def->mode != EXPLORER_MODE_HOLD) {
         return EXPLORE_ERR_ARG;
     }
-    if (def->search_target > EXPLORE_MAX_LANDMARK_ID) {
+    if (!landmark_id_ok(def->search_target)) {
         return EXPLORE_ERR_ARG;
     }
     memset(ex, 0, sizeof *ex);
@@ -54,7 +61,7 @@ static void count_bad_elements(explorer_t *ex, const sensor_frame_t *f)
 {
     for (uint8_t i = 0; i < f->obs_count; ++i) {
         const landmark_obs_t *o = &f->obs[i];
-        if (o->id > EXPLORE_MAX_LANDMARK_ID || o->range_mm < 0 || o->range_bound_mm < 0) {
+        if (!landmark_id_ok(o->id) || o->range_mm < 0 || o->range_bound_mm < 0) {
             ex->counters.obs_rejected++;
         }
     }

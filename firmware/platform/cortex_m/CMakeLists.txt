@@ -20,7 +20,7 @@ if(EXPLORE_BUILD_TESTS)
   find_program(EXPLORE_HOST_CC NAMES cc gcc REQUIRED)
 
   # The same digest code built for the host, with the host compiler, to compare bit for bit.
-  set(_digest_host ${CMAKE_CURRENT_BINARY_DIR}/interval_digest_host)
+  set(_digest_host ${CMAKE_CURRENT_BINARY_DIR}/host_interval_digest)
   set(_digest_srcs ${_core_srcs}/status.c ${_core_srcs}/trig.c ${_core_srcs}/interval.c
       ${_tests_core}/interval_digest.c ${_tests_core}/digest_main.c)
   add_custom_command(OUTPUT ${_digest_host}
@@ -28,7 +28,7 @@ if(EXPLORE_BUILD_TESTS)
             -I${_tests_core} ${_digest_srcs} -o ${_digest_host}
     DEPENDS ${_digest_srcs}
     COMMENT "Building the host interval digest (host compiler)" VERBATIM)
-  add_custom_target(interval_digest_host ALL DEPENDS ${_digest_host})
+  add_custom_target(explore_host_digest ALL DEPENDS ${_digest_host})
 
   add_test(NAME ${EXPLORE_CPU}_selftest_qemu
     COMMAND ${CMAKE_COMMAND}

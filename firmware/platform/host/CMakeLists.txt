@@ -1,1 +1,16 @@
-# firmware/platform/host — placeholder.
+# firmware/platform/host — the core as an LCM process on a host (DESIGN §1).
+#
+#   explore_host_codec  frame_codec.c: wire (LCM C bindings) ⇄ core structs, pure; also used by
+#                       the cmocka test tests/host/test_frame_codec.c
+#   explore-firmware    main.c + lcm_bridge.c: joins LCM, steps the core, publishes commands
+#                       and explorer_status_t
+
+add_library(explore_host_codec STATIC frame_codec.c)
+target_include_directories(explore_host_codec PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(explore_host_codec
+  PUBLIC explore_core explore_lcmtypes_c m
+  PRIVATE explore_warnings)
+
+add_executable(explore-firmware main.c lcm_bridge.c)
+# The wheel's shared liblcm (lcm-static would need a GLib2::glib target).
+target_link_libraries(explore-firmware PRIVATE explore_host_codec explore_core lcm explore_warnings)

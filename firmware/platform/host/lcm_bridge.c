@@ -1,0 +1,247 @@
+/*
+ * lcm_bridge.c — the host platform layer: LCM packets in, core steps, LCM commands out
+ * (DESIGN §1, §5; STYLE §1, §6).
+ *
+ * Lockstep contract: every packet on the sensor channel whose seq can be read is answered with
+ * exactly one motion_cmd_t carrying that seq — the core's command when the frame was good, a
+ * stop otherwise — so the simulator never waits for a frame the firmware refused. A packet
+ * whose seq cannot be read (not a sensor_frame_t at all) is counted and dropped.
+ *
+ * Memory: the bridge is one caller-owned struct; decoding uses the fixed-size generated
+ * struct on the stack (sensor_frame_t has no variable-length arrays), encoding a buffer inside
+ * the bridge. Nothing is allocated per packet.
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include "lcm_bridge.h"
+
+#include <inttypes.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "explore_explorer_status_t.h"
+
+/* Telemetry capacity: the status message carries the whole landmark list. */
+typedef char lcm_bridge_check_landmarks[(EXPLORE_MAX_LANDMARKS <=
+                                         EXPLORE_EXPLORER_STATUS_T_MAX_LANDMARKS) ? 1 : -1];
+
+/* Encoded sizes are bounded (fixed arrays only): 47 bytes for a command, < 1 KiB for a status. */
+#define TX_BUFFER_BYTES 4096
+static uint8_t tx_buffer[TX_BUFFER_BYTES];
+
+/* Packets waiting in LCM's queue for us before it drops them; lockstep keeps one in flight,
+ * this covers bursts of a free-running simulator. */
+#define SENSOR_QUEUE_CAPACITY 256
+
+lcm_bridge_def_t lcm_bridge_default_def(void)
+{
+    lcm_bridge_def_t def;
+    memset(&def, 0, sizeof def);
+    def.lcm_url = NULL;
+    def.sensor_channel = LCM_BRIDGE_SENSOR_CHANNEL;
+    def.cmd_channel = LCM_BRIDGE_CMD_CHANNEL;
+    def.status_channel = LCM_BRIDGE_STATUS_CHANNEL;
+    def.status_every_frames = 10;
+    def.reject_log_limit = 20;
+    def.explorer = explorer_default_def();
+    return def;
+}
+
+static int64_t saturate_i64(uint64_t v)
+{
+    return v > (uint64_t)INT64_MAX ? INT64_MAX : (int64_t)v;
+}
+
+static int32_t saturate_i32(uint64_t v)
+{
+    return v > (uint64_t)INT32_MAX ? INT32_MAX : (int32_t)v;
+}
+
+static void publish_cmd(lcm_bridge_t *b, explore_motion_cmd_t *cmd)
+{
+    cmd->packets_rejected = saturate_i32(b->stats.rejected);
+    int n = explore_motion_cmd_t_encode(tx_buffer, 0, TX_BUFFER_BYTES, cmd);
+    EXPLORE_ASSERT(n > 0); /* a fixed 47-byte message always fits */
+    if (lcm_publish(b->lcm, b->def.cmd_channel, tx_buffer, (unsigned int)n) != 0) {
+        b->stats.publish_errors++;
+        return;
+    }
+    b->stats.commands++;
+}
+
+static void reject(lcm_bridge_t *b, frame_codec_result_t reason, bool seq_readable, int64_t seq,
+                   int64_t utime, uint32_t size)
+{
+    b->stats.rejected++;
+    b->stats.rejected_by_reason[reason]++;
+    if (b->stats.rejected <= b->def.reject_log_limit) {
+        if (seq_readable) {
+            fprintf(stderr, "explore-firmware: refused packet on %s: %s (seq %" PRId64
+                            ", %" PRIu32 " bytes); answered with a stop\n",
+                    b->def.sensor_channel, frame_codec_result_name(reason), seq, size);
+        } else {
+            fprintf(stderr, "explore-firmware: refused packet on %s: %s (%" PRIu32
+                            " bytes, seq unreadable); dropped\n",
+                    b->def.sensor_channel, frame_codec_result_name(reason), size);
+        }
+        if (b->stats.rejected == b->def.reject_log_limit) {
+            fprintf(stderr, "explore-firmware: further refused packets are only counted\n");
+        }
+    }
+    if (seq_readable) {
+        explore_motion_cmd_t cmd;
+        frame_codec_stop_cmd(seq, utime, b->state, reason, &cmd);
+        publish_cmd(b, &cmd);
+    }
+}
+
+static void on_sensor_packet(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    lcm_bridge_t *b = (lcm_bridge_t *)user;
+    (void)channel;
+    b->stats.packets++;
+
+    explore_sensor_frame_t wire;
+    if (explore_sensor_frame_t_decode(rbuf->data, 0, (int)rbuf->data_size, &wire) < 0) {
+        int64_t seq = -1;
+        int64_t utime = 0;
+        bool readable = frame_codec_peek_seq(rbuf->data, rbuf->data_size, &seq, &utime);
+        reject(b, FRAME_CODEC_DECODE, readable, seq, utime, rbuf->data_size);
+        return;
+    }
+
+    sensor_frame_t frame;
+    frame_codec_result_t r = frame_codec_to_core(&wire, &frame);
+    explore_sensor_frame_t_decode_cleanup(&wire); /* fixed arrays: frees nothing */
+    if (r != FRAME_CODEC_OK) {
+        reject(b, r, true, wire.seq, wire.utime, rbuf->data_size);
+        return;
+    }
+
+    motion_cmd_t out;
+    explore_status_t st = explorer_step(&b->explorer, &frame, &out);
+    EXPLORE_ASSERT(st == EXPLORE_OK || st == EXPLORE_ERR_BAD_INPUT);
+    b->state = out.state;
+
+    explore_motion_cmd_t cmd;
+    frame_codec_cmd_to_wire(&out, frame.utime, &cmd);
+    if (st == EXPLORE_OK) {
+        b->stats.frames++;
+        b->last_seq = (int64_t)frame.seq;
+        b->last_utime = frame.utime;
+        b->frames_since_status++;
+    } else {
+        b->stats.core_rejected++;
+        cmd.frame_status = EXPLORE_MOTION_CMD_T_FRAME_REJECTED_CORE;
+    }
+    publish_cmd(b, &cmd);
+
+    if (b->def.status_every_frames != 0 && b->frames_since_status >= b->def.status_every_frames) {
+        (void)lcm_bridge_publish_status(b);
+    }
+}
+
+int lcm_bridge_init(lcm_bridge_t *b, const lcm_bridge_def_t *def)
+{
+    memset(b, 0, sizeof *b);
+    b->def = *def;
+    b->last_seq = -1;
+    b->state = (uint8_t)EXPLORER_STATE_IDLE;
+    if (explorer_init(&b->explorer, &def->explorer) != EXPLORE_OK) {
+        fprintf(stderr, "explore-firmware: bad explorer settings (mode %d, search target %u)\n",
+                (int)def->explorer.mode, (unsigned)def->explorer.search_target);
+        return -1;
+    }
+    b->lcm = lcm_create(def->lcm_url);
+    if (b->lcm == NULL) {
+        fprintf(stderr, "explore-firmware: cannot join LCM at '%s' (for udpm on loopback: "
+                        "ip route add 224.0.0.0/4 dev lo)\n",
+                def->lcm_url != NULL ? def->lcm_url : "(LCM default)");
+        return -1;
+    }
+    b->sub = lcm_subscribe(b->lcm, def->sensor_channel, on_sensor_packet, b);
+    if (b->sub == NULL) {
+        fprintf(stderr, "explore-firmware: cannot subscribe to %s\n", def->sensor_channel);
+        lcm_bridge_close(b);
+        return -1;
+    }
+    (void)lcm_subscription_set_queue_capacity(b->sub, SENSOR_QUEUE_CAPACITY);
+    return 0;
+}
+
+int lcm_bridge_handle(lcm_bridge_t *b, int timeout_ms)
+{
+    return lcm_handle_timeout(b->lcm, timeout_ms);
+}
+
+int lcm_bridge_publish_status(lcm_bridge_t *b)
+{
+    explore_explorer_status_t s;
+    memset(&s, 0, sizeof s);
+    s.utime = b->last_utime;
+    s.seq = b->last_seq;
+    s.state = (int8_t)b->state;
+    s.mode = (int8_t)b->def.explorer.mode;
+    s.search_target = b->def.explorer.mode == EXPLORER_MODE_SEARCH
+                          ? (int32_t)b->def.explorer.search_target
+                          : -1;
+    s.search_result = EXPLORE_EXPLORER_STATUS_T_SEARCH_NONE;
+
+    s.packets = saturate_i64(b->stats.packets);
+    s.commands = saturate_i64(b->stats.commands);
+    s.packets_rejected = saturate_i64(b->stats.rejected);
+    for (int i = 0; i < FRAME_CODEC_RESULT_COUNT; ++i) {
+        s.packets_rejected_by_reason[i] = saturate_i64(b->stats.rejected_by_reason[i]);
+    }
+
+    const explorer_counters_t *c = explorer_counters(&b->explorer);
+    s.frames = (int64_t)c->frames;
+    s.frames_rejected = (int64_t)c->frames_rejected;
+    s.obs_rejected = (int64_t)c->obs_rejected;
+    s.beams_rejected = (int64_t)c->beams_rejected;
+    /* Not counted by the core yet (relational map and pools land with their modules). */
+    s.inconsistencies = 0;
+    s.pool_full = 0;
+    /* The core does not expose its landmark list yet. */
+    s.landmark_count = 0;
+
+    b->frames_since_status = 0;
+    int n = explore_explorer_status_t_encode(tx_buffer, 0, TX_BUFFER_BYTES, &s);
+    EXPLORE_ASSERT(n > 0);
+    if (lcm_publish(b->lcm, b->def.status_channel, tx_buffer, (unsigned int)n) != 0) {
+        b->stats.publish_errors++;
+        return -1;
+    }
+    return 0;
+}
+
+void lcm_bridge_format_stats(const lcm_bridge_t *b, char *buf, size_t size)
+{
+    const lcm_bridge_stats_t *st = &b->stats;
+    int used = snprintf(buf, size,
+                        "packets=%" PRIu64 " frames=%" PRIu64 " commands=%" PRIu64
+                        " rejected=%" PRIu64 " core_rejected=%" PRIu64 " publish_errors=%" PRIu64,
+                        st->packets, st->frames, st->commands, st->rejected, st->core_rejected,
+                        st->publish_errors);
+    for (int i = 1; i < FRAME_CODEC_RESULT_COUNT && used >= 0 && (size_t)used < size; ++i) {
+        int n = snprintf(buf + used, size - (size_t)used, " rejected_%s=%" PRIu64,
+                         frame_codec_result_name((frame_codec_result_t)i),
+                         st->rejected_by_reason[i]);
+        if (n < 0) {
+            break;
+        }
+        used += n;
+    }
+}
+
+void lcm_bridge_close(lcm_bridge_t *b)
+{
+    if (b->lcm != NULL) {
+        if (b->sub != NULL) {
+            (void)lcm_unsubscribe(b->lcm, b->sub);
+            b->sub = NULL;
+        }
+        lcm_destroy(b->lcm);
+        b->lcm = NULL;
+    }
+}

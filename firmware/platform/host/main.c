@@ -1,0 +1,289 @@
+/*
+ * main.c — explore-firmware: the exploration core as an LCM process on a host (DESIGN §1).
+ *
+ * Parses the command line, runs the bridge until a signal, --max-frames or --exit-after-idle,
+ * publishes explorer_status_t once a second of wall time (and every few frames, see
+ * lcm_bridge.c) and prints one summary line at exit. Supplies the core's assertion hook.
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include <errno.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "explore/status.h"
+#include "lcm_bridge.h"
+
+/* Time between status messages while no frame arrives, s. */
+#define STATUS_PERIOD_S 1.0
+/* Longest single wait for a packet, so signals and deadlines are noticed promptly, ms. */
+#define POLL_MS 100
+
+static volatile sig_atomic_t stop_signal = 0;
+
+static lcm_bridge_t bridge;
+
+void explore_assert_fail(const char *file, int line, const char *expr)
+{
+    fprintf(stderr, "explore-firmware: assertion failed: %s (%s:%d)\n", expr, file, line);
+    fflush(stderr);
+    abort();
+}
+
+static void on_signal(int sig)
+{
+    stop_signal = sig;
+}
+
+static double monotonic_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static void usage(FILE *out)
+{
+    fputs(
+        "Usage: explore-firmware [OPTIONS]\n"
+        "\n"
+        "Run the exploration core (Taylor & Kriegman 1993) as an LCM process: answer every\n"
+        "explore.sensor_frame_t with an explore.motion_cmd_t for the same seq, publish\n"
+        "explore.explorer_status_t telemetry. Bad packets are counted and, when their seq is\n"
+        "readable, answered with a stop; they are never fatal.\n"
+        "\n"
+        "Options:\n"
+        "  --lcm-url URL           LCM provider (default: LCM's own default, $LCM_DEFAULT_URL or\n"
+        "                          udpm://239.255.76.67:7667?ttl=0)\n"
+        "  --sensor-channel NAME   sensor frames in        (default " LCM_BRIDGE_SENSOR_CHANNEL ")\n"
+        "  --cmd-channel NAME      motion commands out     (default " LCM_BRIDGE_CMD_CHANNEL ")\n"
+        "  --status-channel NAME   explorer status out     (default " LCM_BRIDGE_STATUS_CHANNEL ")\n"
+        "  --mode MODE             explore | search | hold (default explore)\n"
+        "  --search ID             search for landmark ID (implies --mode search)\n"
+        "  --status-every N        publish status every N frames stepped (default 10; 0: only once\n"
+        "                          a second and at exit)\n"
+        "  --max-frames N          exit after answering N frames (default 0: no limit)\n"
+        "  --exit-after-idle S     exit when no packet arrived for S seconds (default 0: never)\n"
+        "  --quiet                 no start-up line, no reports of refused packets (the exit line\n"
+        "                          is still printed)\n"
+        "  -h, --help              this text\n"
+        "\n"
+        "At exit (SIGINT, SIGTERM, --max-frames, --exit-after-idle) one line goes to stdout:\n"
+        "  explore-firmware: exit reason=R packets=N frames=N commands=N rejected=N ...\n"
+        "Exit status: 0 on a clean end, 1 if LCM fails, 2 on bad usage.\n",
+        out);
+}
+
+/* Parse a whole non-negative decimal number no larger than `max`. */
+static int parse_count(const char *text, unsigned long long max, unsigned long long *out)
+{
+    if (text == NULL || *text == '\0' || *text == '-') {
+        return -1;
+    }
+    char *end = NULL;
+    errno = 0;
+    unsigned long long v = strtoull(text, &end, 10);
+    if (errno != 0 || end == NULL || *end != '\0' || v > max) {
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+static int parse_seconds(const char *text, double *out)
+{
+    if (text == NULL || *text == '\0') {
+        return -1;
+    }
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(text, &end);
+    if (errno != 0 || end == NULL || *end != '\0' || !(v >= 0.0) || v > 1e9) {
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+typedef struct options {
+    lcm_bridge_def_t bridge;
+    unsigned long long max_frames;
+    double exit_after_idle_s;
+    int quiet;
+    int mode_given;
+    int search_given;
+} options_t;
+
+/* Take the value of option `name` from "--name VALUE" or "--name=VALUE". */
+static const char *option_value(int argc, char **argv, int *i, const char *name)
+{
+    const char *arg = argv[*i];
+    size_t len = strlen(name);
+    if (strncmp(arg, name, len) != 0) {
+        return NULL;
+    }
+    if (arg[len] == '=') {
+        return arg + len + 1;
+    }
+    if (arg[len] == '\0') {
+        if (*i + 1 >= argc) {
+            fprintf(stderr, "explore-firmware: %s needs a value (see --help)\n", name);
+            exit(2);
+        }
+        *i += 1;
+        return argv[*i];
+    }
+    return NULL;
+}
+
+static void bad_value(const char *name, const char *value)
+{
+    fprintf(stderr, "explore-firmware: bad value '%s' for %s (see --help)\n", value, name);
+    exit(2);
+}
+
+static options_t parse_options(int argc, char **argv)
+{
+    options_t o;
+    memset(&o, 0, sizeof o);
+    o.bridge = lcm_bridge_default_def();
+    for (int i = 1; i < argc; ++i) {
+        const char *v;
+        unsigned long long n;
+        if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
+            usage(stdout);
+            exit(0);
+        } else if (strcmp(argv[i], "--quiet") == 0) {
+            o.quiet = 1;
+        } else if ((v = option_value(argc, argv, &i, "--lcm-url")) != NULL) {
+            o.bridge.lcm_url = v;
+        } else if ((v = option_value(argc, argv, &i, "--sensor-channel")) != NULL) {
+            if (*v == '\0') bad_value("--sensor-channel", v);
+            o.bridge.sensor_channel = v;
+        } else if ((v = option_value(argc, argv, &i, "--cmd-channel")) != NULL) {
+            if (*v == '\0') bad_value("--cmd-channel", v);
+            o.bridge.cmd_channel = v;
+        } else if ((v = option_value(argc, argv, &i, "--status-channel")) != NULL) {
+            if (*v == '\0') bad_value("--status-channel", v);
+            o.bridge.status_channel = v;
+        } else if ((v = option_value(argc, argv, &i, "--mode")) != NULL) {
+            if (strcmp(v, "explore") == 0) {
+                o.bridge.explorer.mode = EXPLORER_MODE_EXPLORE;
+            } else if (strcmp(v, "search") == 0) {
+                o.bridge.explorer.mode = EXPLORER_MODE_SEARCH;
+            } else if (strcmp(v, "hold") == 0) {
+                o.bridge.explorer.mode = EXPLORER_MODE_HOLD;
+            } else {
+                bad_value("--mode", v);
+            }
+            o.mode_given = 1;
+        } else if ((v = option_value(argc, argv, &i, "--search")) != NULL) {
+            if (parse_count(v, EXPLORE_MAX_LANDMARK_ID, &n) != 0) bad_value("--search", v);
+            o.bridge.explorer.search_target = (uint16_t)n;
+            o.search_given = 1;
+        } else if ((v = option_value(argc, argv, &i, "--status-every")) != NULL) {
+            if (parse_count(v, UINT32_MAX, &n) != 0) bad_value("--status-every", v);
+            o.bridge.status_every_frames = (uint32_t)n;
+        } else if ((v = option_value(argc, argv, &i, "--max-frames")) != NULL) {
+            if (parse_count(v, UINT64_MAX, &n) != 0) bad_value("--max-frames", v);
+            o.max_frames = n;
+        } else if ((v = option_value(argc, argv, &i, "--exit-after-idle")) != NULL) {
+            if (parse_seconds(v, &o.exit_after_idle_s) != 0) bad_value("--exit-after-idle", v);
+        } else {
+            fprintf(stderr, "explore-firmware: unknown argument '%s' (see --help)\n", argv[i]);
+            exit(2);
+        }
+    }
+    if (o.search_given) {
+        if (o.mode_given && o.bridge.explorer.mode != EXPLORER_MODE_SEARCH) {
+            fprintf(stderr, "explore-firmware: --search needs --mode search (or no --mode)\n");
+            exit(2);
+        }
+        o.bridge.explorer.mode = EXPLORER_MODE_SEARCH;
+    } else if (o.bridge.explorer.mode == EXPLORER_MODE_SEARCH) {
+        fprintf(stderr, "explore-firmware: --mode search needs --search ID\n");
+        exit(2);
+    }
+    if (o.quiet) {
+        o.bridge.reject_log_limit = 0;
+    }
+    return o;
+}
+
+static const char *mode_name(explorer_mode_t mode)
+{
+    switch (mode) {
+    case EXPLORER_MODE_EXPLORE: return "explore";
+    case EXPLORER_MODE_SEARCH: return "search";
+    case EXPLORER_MODE_HOLD: return "hold";
+    }
+    return "unknown";
+}
+
+int main(int argc, char **argv)
+{
+    setvbuf(stdout, NULL, _IOLBF, 0);
+    options_t opt = parse_options(argc, argv);
+
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = 0; /* no SA_RESTART: a signal ends the current wait */
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+
+    if (lcm_bridge_init(&bridge, &opt.bridge) != 0) {
+        return 1;
+    }
+    if (!opt.quiet) {
+        printf("explore-firmware: ready url=%s sensor=%s cmd=%s status=%s mode=%s\n",
+               opt.bridge.lcm_url != NULL ? opt.bridge.lcm_url : "(default)",
+               opt.bridge.sensor_channel, opt.bridge.cmd_channel, opt.bridge.status_channel,
+               mode_name(opt.bridge.explorer.mode));
+    }
+    (void)lcm_bridge_publish_status(&bridge);
+
+    const char *reason = "signal";
+    int exit_code = 0;
+    double now = monotonic_s();
+    double last_packet_s = now;
+    double last_status_s = now;
+    uint64_t seen_packets = 0;
+    while (!stop_signal) {
+        int rc = lcm_bridge_handle(&bridge, POLL_MS);
+        if (rc < 0 && !stop_signal && errno != EINTR) {
+            fprintf(stderr, "explore-firmware: LCM failed while waiting for packets\n");
+            reason = "lcm-error";
+            exit_code = 1;
+            break;
+        }
+        now = monotonic_s();
+        if (bridge.stats.packets != seen_packets) {
+            seen_packets = bridge.stats.packets;
+            last_packet_s = now;
+        }
+        if (now - last_status_s >= STATUS_PERIOD_S) {
+            (void)lcm_bridge_publish_status(&bridge);
+            last_status_s = now;
+        }
+        if (opt.max_frames != 0 && bridge.stats.commands >= opt.max_frames) {
+            reason = "max-frames";
+            break;
+        }
+        if (opt.exit_after_idle_s > 0.0 && now - last_packet_s >= opt.exit_after_idle_s) {
+            reason = "idle";
+            break;
+        }
+    }
+
+    (void)lcm_bridge_publish_status(&bridge);
+    char line[1024];
+    lcm_bridge_format_stats(&bridge, line, sizeof line);
+    printf("explore-firmware: exit reason=%s %s\n", reason, line);
+    lcm_bridge_close(&bridge);
+    return exit_code;
+}
