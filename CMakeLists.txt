@@ -42,6 +42,10 @@ if(EXPLORE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(EXPLORE_BUILD_TESTS)
+  enable_testing()
+endif()
+
 add_subdirectory(firmware/core)
 
 if(CMAKE_CROSSCOMPILING)
@@ -64,7 +68,6 @@ else()
   find_package(Java 11 COMPONENTS Development)
 
   if(EXPLORE_BUILD_TESTS)
-    enable_testing()
     find_package(PkgConfig REQUIRED)
     pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka>=1.1)
   endif()

@@ -15,7 +15,6 @@ add_custom_command(TARGET explore_m_image POST_BUILD
   COMMENT "arm-none-eabi-size of the self-test image (${EXPLORE_CPU}):" VERBATIM)
 
 if(EXPLORE_BUILD_TESTS)
-  enable_testing()
   find_program(EXPLORE_QEMU qemu-system-arm REQUIRED)
   find_program(EXPLORE_HOST_CC NAMES cc gcc REQUIRED)
 

@@ -2,9 +2,10 @@
 # with the host build's, bit for bit.
 #   cmake -DQEMU=... -DMACHINE=... -DCPU=... -DIMAGE=... -DHOST_DIGEST=... -P run_qemu_selftest.cmake
 execute_process(
-  COMMAND timeout 120 ${QEMU} -M ${MACHINE} -cpu ${CPU} -nographic -monitor none -serial none
-          -semihosting-config enable=on,target=native -kernel ${IMAGE}
-  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  COMMAND timeout 120 ${QEMU} -M ${MACHINE} -cpu ${CPU} -display none -monitor none -serial none
+          -chardev stdio,id=semihost -semihosting-config enable=on,target=native,chardev=semihost
+          -kernel ${IMAGE}
+  INPUT_FILE /dev/null RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message("${out}${err}")
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "the self-test image exited with status ${rc} under QEMU (${MACHINE}, ${CPU})")
