@@ -3,11 +3,9 @@ error bounds, well-formed bad packets, and a real run against explore-firmware o
 private network namespace."""
 from __future__ import annotations
 
-import json
 import math
 import os
 import random
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -111,59 +109,3 @@ def test_cli_help():
                          capture_output=True, text=True, check=True).stdout
     for opt in ("--lcm-url", "--frames", "--seed", "--timeout-ms", "--bad-packets"):
         assert opt in out
-
-
-def _can_unshare() -> bool:
-    return (shutil.which("unshare") is not None and shutil.which("ip") is not None and
-            subprocess.run(["unshare", "-n", "true"], capture_output=True).returncode == 0)
-
-
-NETNS_RUN = r"""
-set -eu
-ip link set lo up
-ip route add 224.0.0.0/4 dev lo
-[ "$(ip -o link show | cut -d: -f2 | tr -d ' ')" = lo ] || { echo "not isolated" >&2; exit 9; }
-"$FIRMWARE" --lcm-url "$URL" --max-frames "$MAX_FRAMES" --exit-after-idle 10 >"$WORK/fw.out" 2>"$WORK/fw.err" &
-fw=$!
-for _ in $(seq 200); do grep -q '^explore-firmware: ready' "$WORK/fw.out" && break; sleep 0.05; done
-set +e
-"$PYTHON" -m explore_tools.framesource --lcm-url "$URL" --frames "$FRAMES" --bad-packets "$BAD" \
-  --timeout-ms 1000 --expect-stop --json "$WORK/fs.json"
-fs_rc=$?
-wait $fw
-fw_rc=$?
-echo "rc fs=$fs_rc fw=$fw_rc"
-"""
-
-
-@pytest.mark.skipif(not FIRMWARE.is_file(),
-                    reason=f"explore-firmware not built ({FIRMWARE}); set EXPLORE_FIRMWARE")
-@pytest.mark.skipif(not _can_unshare(),
-                    reason="needs root for a private network namespace (unshare -n)")
-def test_real_run_against_the_firmware(tmp_path):
-    frames_n, bad = 300, 4  # bad: garbage, nan_range, truncated, over_capacity
-    answered_bad = sum(1 for k in fsrc.BAD_KINDS[:bad] if k in fsrc.BAD_KINDS_ANSWERED)
-    env = dict(os.environ, FIRMWARE=str(FIRMWARE), PYTHON=sys.executable, WORK=str(tmp_path),
-               URL="udpm://239.255.76.67:7667?ttl=0", FRAMES=str(frames_n), BAD=str(bad),
-               MAX_FRAMES=str(frames_n + answered_bad),
-               EXPLORE_TYPES_PYTHON=str(lcmtypes.types_dir()),
-               PYTHONPATH=os.pathsep.join(filter(None, [str(REPO / "tools"),
-                                                        os.environ.get("PYTHONPATH")])))
-    env.pop("LCM_DEFAULT_URL", None)
-    res = subprocess.run(["unshare", "-n", "--", "bash", "-c", NETNS_RUN], env=env,
-                         capture_output=True, text=True, timeout=120)
-    fw_out = (tmp_path / "fw.out").read_text() if (tmp_path / "fw.out").exists() else ""
-    info = f"stdout:\n{res.stdout}\nstderr:\n{res.stderr}\nfirmware:\n{fw_out}"
-    assert "rc fs=0 fw=0" in res.stdout, info
-    rep = json.loads((tmp_path / "fs.json").read_text())
-    assert rep["answered"] == frames_n and rep["misses"] == 0 and rep["non_stop"] == 0, info
-    assert rep["bad_answered"] == answered_bad, info
-    exit_line = [ln for ln in fw_out.splitlines() if ln.startswith("explore-firmware: exit")]
-    assert exit_line, info
-    stats = dict(kv.split("=", 1) for kv in exit_line[0].split() if "=" in kv)
-    assert stats["reason"] == "max-frames"
-    assert stats["frames"] == str(frames_n)
-    assert stats["rejected"] == str(bad)
-    assert stats["rejected_decode"] == "2"
-    assert stats["rejected_not_finite"] == "1"
-    assert stats["rejected_obs_count"] == "1"

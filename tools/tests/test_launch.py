@@ -1,0 +1,77 @@
+"""The launcher and the loop report: a real run (lcm-logger, explore-firmware, frame source)
+in a private network namespace, and the pairing of frames with commands on a hand-made log."""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import lcm
+
+from explore_tools import lcmtypes, loopreport
+
+REPO = Path(__file__).resolve().parents[2]
+FIRMWARE = Path(os.environ.get(
+    "EXPLORE_FIRMWARE", REPO / "build" / "host" / "firmware" / "platform" / "host" /
+    "explore-firmware"))
+
+
+def _write_log(path: Path, frames, commands) -> None:
+    """A log with sensor frames and commands at the given (seq, utime) pairs."""
+    log = lcm.EventLog(str(path), "w", overwrite=True)
+    for seq, t in frames:
+        msg = lcmtypes.explore.sensor_frame_t()
+        msg.seq = seq
+        log.write_event(t, loopreport.SENSOR_CHANNEL, msg.encode())
+    for seq, t in commands:
+        msg = lcmtypes.explore.motion_cmd_t()
+        msg.seq = seq
+        log.write_event(t, loopreport.CMD_CHANNEL, msg.encode())
+    log.write_event(10**6, loopreport.CMD_CHANNEL, b"not an LCM message")
+    log.close()
+
+
+def test_loop_report_pairs_frames_and_commands(tmp_path):
+    _write_log(tmp_path / "log.lcm", frames=[(1, 1000), (2, 2000), (3, 3000)],
+               commands=[(1, 1100), (3, 3500)])
+    rep = loopreport.read_loop(tmp_path / "log.lcm")
+    assert rep.frames == 3 and rep.commands == 2
+    assert rep.answered == 2
+    assert rep.unanswered == [2]
+    assert rep.undecodable == 1
+    assert sorted(rep.rtt_us) == [100, 500]
+    assert rep.rtt_us_max == 500.0
+    loopreport.draw(rep, tmp_path / "loop.png")
+    assert (tmp_path / "loop.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_loop_report_cli_fails_on_an_unanswered_frame(tmp_path):
+    _write_log(tmp_path / "log.lcm", frames=[(1, 1000), (2, 2000)], commands=[(1, 1100)])
+    res = subprocess.run([sys.executable, "-m", "explore_tools.loopreport", str(tmp_path)],
+                         capture_output=True, text=True)
+    assert res.returncode == 1
+    assert "1/2 frames answered" in res.stdout
+
+
+def test_launcher_runs_the_loop_end_to_end(tmp_path):
+    assert FIRMWARE.is_file(), f"explore-firmware not built at {FIRMWARE}; set EXPLORE_FIRMWARE"
+    out = tmp_path / "run"
+    env = dict(os.environ, EXPLORE_TYPES_PYTHON=str(lcmtypes.types_dir()))
+    res = subprocess.run(
+        [str(REPO / "tools" / "netns-run"), "--", sys.executable, "-m", "explore_tools.launch",
+         "--firmware", str(FIRMWARE), "--frames", "400", "--bad-packets", "4", "--out", str(out)],
+        env=env, capture_output=True, text=True, timeout=180)
+    info = f"stdout:\n{res.stdout}\nstderr:\n{res.stderr}"
+    assert res.returncode == 0, info
+    assert "every frame answered" in res.stdout, info
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["format"] == "explore-loop/1"
+    assert summary["firmware_exit_status"] == 0
+    # 400 good frames and the 2 bad packets that still decode as frames, all answered
+    assert summary["log"]["frames"] == 402, info
+    assert summary["log"]["unanswered"] == []
+    assert "rejected=4" in summary["firmware_last_line"]
+    assert (out / "log.lcm").stat().st_size > 0
+    assert (out / "loop.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
