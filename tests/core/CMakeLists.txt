@@ -5,8 +5,8 @@ function(explore_core_test name)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 
-explore_core_test(test_interval test_interval.c interval_digest.c)
-explore_core_test(test_trig test_trig.c)
+explore_core_test(test_interval test_interval.c interval_digest.c ref_trig.c)
+explore_core_test(test_trig test_trig.c ref_trig.c)
 explore_core_test(test_explorer test_explorer.c)
 
 # The core's rules, checked on its source text (the Cortex-M builds also check the objects).

@@ -25,6 +25,7 @@
 #include <cmocka.h>
 
 #include "explore/interval.h"
+#include "ref_trig.h"
 #include "explore/trig.h"
 #include "interval_digest.h"
 
@@ -174,46 +175,6 @@ static int64_t pick_int_any(interval_t a)
 
 /* ---- references ------------------------------------------------------------------------- */
 
-static const long double k_pi = 3.141592653589793238462643383279502884L;
-
-static void taylor_sincos(long double x, long double *s, long double *c)
-{
-    long double term_s = x;
-    long double term_c = 1.0L;
-    long double sum_s = 0.0L;
-    long double sum_c = 0.0L;
-    for (int n = 0; n < 14; ++n) {
-        sum_s += term_s;
-        sum_c += term_c;
-        term_s *= -x * x / (long double)((2 * n + 2) * (2 * n + 3));
-        term_c *= -x * x / (long double)((2 * n + 1) * (2 * n + 2));
-    }
-    *s = sum_s;
-    *c = sum_c;
-}
-
-/* sin and cos of the real angle t BAM (65536 = one turn). */
-static void ref_sincos_bam(long double t, long double *s, long double *c)
-{
-    long long q = (long long)(t / 16384.0L);
-    if ((long double)q * 16384.0L > t) {
-        --q;
-    }
-    long double r = t - (long double)q * 16384.0L;
-    long double s0;
-    long double c0;
-    if (r > 8192.0L) {
-        taylor_sincos((16384.0L - r) * k_pi / 32768.0L, &c0, &s0);
-    } else {
-        taylor_sincos(r * k_pi / 32768.0L, &s0, &c0);
-    }
-    switch ((int)(((q % 4) + 4) % 4)) {
-    case 0: *s = s0; *c = c0; break;
-    case 1: *s = c0; *c = -s0; break;
-    case 2: *s = -s0; *c = -c0; break;
-    default: *s = -c0; *c = s0; break;
-    }
-}
 
 static int64_t floor_div(int64_t n, int64_t d) /* d > 0 */
 {
