@@ -1,13 +1,27 @@
 # firmware/core — the exploration core: C99, integer only, no heap, no platform headers.
-add_library(explore_core STATIC
-  src/status.c
-  src/trig.c
-  src/interval.c
-  src/explorer.c)
-target_include_directories(explore_core PUBLIC include PRIVATE src)
-target_link_libraries(explore_core PRIVATE explore_warnings)
-# The core is freestanding code: no builtins that assume a hosted libc beyond <string.h>.
-target_compile_options(explore_core PRIVATE -ffreestanding -Wdouble-promotion -Wfloat-equal)
+#
+# explore_add_core(NAME [CONFIG_FILE file.h]) makes one build of the core; the default one is
+# explore_core, and the tests add one with a small configuration (tests/core/test_config.h) so
+# that "full" is cheap to reach.
+file(GLOB EXPLORE_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
+set(EXPLORE_CORE_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "")
+
+function(explore_add_core name)
+  cmake_parse_arguments(arg "" "CONFIG_FILE" "" ${ARGN})
+  add_library(${name} STATIC ${EXPLORE_CORE_SOURCES})
+  target_include_directories(${name} PUBLIC ${EXPLORE_CORE_DIR}/include PRIVATE ${EXPLORE_CORE_DIR}/src)
+  target_link_libraries(${name} PRIVATE explore_warnings)
+  # Freestanding code: no builtins that assume a hosted libc beyond <string.h>.
+  target_compile_options(${name} PRIVATE -ffreestanding -Wdouble-promotion -Wfloat-equal)
+  if(arg_CONFIG_FILE)
+    get_filename_component(_dir ${arg_CONFIG_FILE} DIRECTORY)
+    get_filename_component(_file ${arg_CONFIG_FILE} NAME)
+    target_include_directories(${name} PUBLIC ${_dir})
+    target_compile_definitions(${name} PUBLIC "EXPLORE_CONFIG_FILE=\"${_file}\"")
+  endif()
+endfunction()
+
+explore_add_core(explore_core)
 
 if(CMAKE_CROSSCOMPILING)
   # Print the core's footprint on every build (text = code + constants, bss = static state).

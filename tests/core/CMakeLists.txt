@@ -1,13 +1,45 @@
 # One cmocka executable per core module (STYLE §10).
+#
+# explore_core_test(NAME [SMALL] sources...) builds NAME from the sources and test_support.c
+# against the default core, or with SMALL against the core built with test_config.h (small
+# capacities, so that every pool is cheap to fill).
+explore_add_core(explore_core_small CONFIG_FILE ${CMAKE_CURRENT_SOURCE_DIR}/test_config.h)
+
 function(explore_core_test name)
-  add_executable(${name} ${ARGN} test_support.c)
-  target_link_libraries(${name} PRIVATE explore_core PkgConfig::CMOCKA explore_warnings)
+  cmake_parse_arguments(arg "SMALL" "" "" ${ARGN})
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS} test_support.c)
+  if(arg_SMALL)
+    target_link_libraries(${name} PRIVATE explore_core_small)
+  else()
+    target_link_libraries(${name} PRIVATE explore_core)
+  endif()
+  target_link_libraries(${name} PRIVATE PkgConfig::CMOCKA explore_warnings)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
+
+# A test whose source is not there yet is left out (modules land one by one).
+macro(explore_core_test_if_present name first_source)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${first_source})
+    explore_core_test(${name} ${first_source} ${ARGN})
+  endif()
+endmacro()
 
 explore_core_test(test_interval test_interval.c interval_digest.c ref_trig.c)
 explore_core_test(test_trig test_trig.c ref_trig.c)
 explore_core_test(test_explorer test_explorer.c)
+explore_core_test_if_present(test_geom test_geom.c ref_trig.c)
+explore_core_test_if_present(test_polar_grid test_polar_grid.c)
+explore_core_test_if_present(test_places test_places.c)
+explore_core_test_if_present(test_places_small test_places_small.c SMALL)
+explore_core_test_if_present(test_relmap test_relmap.c)
+explore_core_test_if_present(test_relmap_small test_relmap_small.c SMALL)
+explore_core_test_if_present(test_graph_plan test_graph_plan.c)
+explore_core_test_if_present(test_graph_plan_small test_graph_plan_small.c SMALL)
+explore_core_test_if_present(test_place_graph test_place_graph.c)
+explore_core_test_if_present(test_place_graph_small test_place_graph_small.c SMALL)
+explore_core_test_if_present(test_grid_plan test_grid_plan.c)
+explore_core_test_if_present(test_maps test_maps.c)
+explore_core_test_if_present(test_maps_small test_maps_small.c SMALL)
 
 # The core's rules, checked on its source text (the Cortex-M builds also check the objects).
 add_test(NAME core_rules

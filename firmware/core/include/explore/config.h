@@ -62,7 +62,7 @@
  * \par Limits: 4 to 64.
  */
 #ifndef EXPLORE_GRID_RINGS
-#define EXPLORE_GRID_RINGS 24
+#define EXPLORE_GRID_RINGS 16
 #endif
 
 /**
@@ -84,12 +84,22 @@
 #endif
 
 /**
+ * \brief Places kept over all landmarks (the place pool).
+ * \par Description: each place holds a bitset of its landmark's cells (EXPLORE_GRID_CELLS / 8
+ *      bytes); a place that finds the pool full is dropped and counted.
+ * \par Limits: 1 to 255, and not more than EXPLORE_MAX_LANDMARKS * EXPLORE_MAX_PLACES_PER_LANDMARK.
+ */
+#ifndef EXPLORE_MAX_PLACES
+#define EXPLORE_MAX_PLACES 64
+#endif
+
+/**
  * \brief Edges of the place graph.
  * \par Description: a directed edge between two places of different landmarks that overlap.
- * \par Limits: 1 to 4096.
+ * \par Limits: 1 to 4096. Each edge holds a bitset of its source landmark's cells.
  */
 #ifndef EXPLORE_MAX_EDGES
-#define EXPLORE_MAX_EDGES 256
+#define EXPLORE_MAX_EDGES 160
 #endif
 
 /**
@@ -100,6 +110,27 @@
 #ifndef EXPLORE_MAX_RELATIONS
 #define EXPLORE_MAX_RELATIONS 128
 #endif
+
+/**
+ * \brief Steps of one global plan (places along a place-graph path).
+ * \par Description: a longer shortest path is reported as EXPLORE_ERR_FULL.
+ * \par Limits: 2 to 255.
+ */
+#ifndef EXPLORE_MAX_PLAN_STEPS
+#define EXPLORE_MAX_PLAN_STEPS 32
+#endif
+
+/**
+ * \brief Waypoints of one local plan (cell centres through one landmark's grid).
+ * \par Description: a longer path is reported as EXPLORE_ERR_FULL.
+ * \par Limits: 2 to 1024.
+ */
+#ifndef EXPLORE_MAX_WAYPOINTS
+#define EXPLORE_MAX_WAYPOINTS 96
+#endif
+
+/// Cells of one polar grid (derived, not configurable).
+#define EXPLORE_GRID_CELLS (EXPLORE_GRID_RINGS * EXPLORE_GRID_SECTORS)
 
 #include "explore/config_verify.h"
 
