@@ -3,12 +3,12 @@
 # explore_add_core(NAME [CONFIG_FILE file.h]) makes one build of the core; the default one is
 # explore_core, and the tests add one with a small configuration (tests/core/test_config.h) so
 # that "full" is cheap to reach.
-file(GLOB EXPLORE_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
 set(EXPLORE_CORE_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "")
 
 function(explore_add_core name)
   cmake_parse_arguments(arg "" "CONFIG_FILE" "" ${ARGN})
-  add_library(${name} STATIC ${EXPLORE_CORE_SOURCES})
+  file(GLOB sources CONFIGURE_DEPENDS ${EXPLORE_CORE_DIR}/src/*.c)
+  add_library(${name} STATIC ${sources})
   target_include_directories(${name} PUBLIC ${EXPLORE_CORE_DIR}/include PRIVATE ${EXPLORE_CORE_DIR}/src)
   target_link_libraries(${name} PRIVATE explore_warnings)
   # Freestanding code: no builtins that assume a hosted libc beyond <string.h>.
