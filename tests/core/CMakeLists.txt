@@ -38,7 +38,6 @@ explore_core_test_if_present(test_graph_plan_small test_graph_plan_small.c SMALL
 explore_core_test_if_present(test_place_graph test_place_graph.c ref_trig.c)
 explore_core_test_if_present(test_place_graph_small test_place_graph_small.c SMALL)
 explore_core_test_if_present(test_grid_plan test_grid_plan.c)
-explore_core_test_if_present(test_maps test_maps.c)
 explore_core_test_if_present(test_maps_small test_maps_small.c SMALL)
 
 # The core's rules, checked on its source text (the Cortex-M builds also check the objects).

@@ -10,6 +10,9 @@
 
 #include "explore/explorer.h"
 
+/* The whole state of an explorer must fit the controller's budget (config.h). */
+typedef char explorer_fits_state_budget[(sizeof(explorer_t) <= EXPLORE_STATE_BUDGET_BYTES) ? 1 : -1];
+
 /* A landmark id within the configured range. Taken as uint32_t so that the check stays
  * meaningful (and warning-free) whatever EXPLORE_MAX_LANDMARK_ID is. */
 static bool landmark_id_ok(uint32_t id)
@@ -23,6 +26,7 @@ explorer_def_t explorer_default_def(void)
     memset(&def, 0, sizeof def);
     def.mode = EXPLORER_MODE_EXPLORE;
     def.search_target = 0;
+    def.maps = maps_default_def();
     return def;
 }
 
@@ -41,7 +45,7 @@ explore_status_t explorer_init(explorer_t *ex, const explorer_def_t *def)
     memset(ex, 0, sizeof *ex);
     ex->def = *def;
     ex->state = EXPLORER_STATE_IDLE;
-    return EXPLORE_OK;
+    return maps_init(&ex->maps, &def->maps);
 }
 
 /* Check a frame's shape: counts within capacity, time not running backwards. Per-element

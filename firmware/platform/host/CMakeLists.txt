@@ -14,3 +14,8 @@ target_link_libraries(explore_host_codec
 add_executable(explore-firmware main.c lcm_bridge.c)
 # The wheel's shared liblcm (lcm-static would need a GLib2::glib target).
 target_link_libraries(explore-firmware PRIVATE explore_host_codec explore_core lcm explore_warnings)
+
+#   explore-sizes       prints sizeof(explorer_t) part by part; run after every build
+add_executable(explore-sizes sizes.c)
+target_link_libraries(explore-sizes PRIVATE explore_core explore_warnings)
+add_custom_command(TARGET explore-sizes POST_BUILD COMMAND explore-sizes VERBATIM)

@@ -129,6 +129,16 @@
 #define EXPLORE_MAX_WAYPOINTS 96
 #endif
 
+/**
+ * \brief Largest size of one explorer_t, bytes.
+ * \par Description: the RAM a Labmate-class controller gives the exploration core; a
+ *      configuration whose explorer_t is larger does not compile (explorer.c).
+ * \par Limits: any; the default capacities need about 110 KiB.
+ */
+#ifndef EXPLORE_STATE_BUDGET_BYTES
+#define EXPLORE_STATE_BUDGET_BYTES 131072
+#endif
+
 /// Cells of one polar grid (derived, not configurable).
 #define EXPLORE_GRID_CELLS (EXPLORE_GRID_RINGS * EXPLORE_GRID_SECTORS)
 

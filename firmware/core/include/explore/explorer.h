@@ -15,6 +15,7 @@
 #include <stdint.h>
 
 #include "explore/frame.h"
+#include "explore/maps.h"
 #include "explore/status.h"
 
 /// Exploration mode.
@@ -28,6 +29,7 @@ typedef enum explorer_mode {
 typedef struct explorer_def {
     explorer_mode_t mode;        ///< what to do
     uint16_t search_target;      ///< landmark id searched for in EXPLORER_MODE_SEARCH
+    maps_def_t maps;             ///< layout of the local maps
 } explorer_def_t;
 
 /// Counters of everything the core rejected or ran out of; never reset by explorer_step.
@@ -45,6 +47,7 @@ typedef struct explorer {
     explorer_counters_t counters;
     uint32_t last_seq;
     uint8_t have_frame;
+    explore_maps_t maps;         ///< the world model: landmarks, local maps, places, relations
 } explorer_t;
 
 /// Defaults: explore mode, no search target.

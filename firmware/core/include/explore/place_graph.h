@@ -1,0 +1,135 @@
+/*
+ * place_graph.h — the directed graph of places (Taylor & Kriegman 1993, §4.2; DESIGN §4.6).
+ *
+ * "If the robot determines that a place in the local map of landmark 1 overlaps a place in the
+ * local map of landmark 2, it records the cells in the local map of landmark 1 that lie in the
+ * intersection of the two places and creates a connection between the two places."
+ *
+ * The overlap test, made sound with the interval relation. For place p of landmark i and place q
+ * of landmark j, with j←i the pose of i's frame in j's frame (relmap_find), a cell c of p is in
+ * the intersection region when its WHOLE uncertain footprint falls inside q:
+ *     F(c) = ipose_transform(j←i, polar_cell_box(c))        (a box in j's frame, mm)
+ *     c ∈ region(p→q)  ⇔  F(c) lies inside j's grid (its farthest point short of the outer
+ *                          radius) and every cell of polar_box_cells(F(c)) belongs to q.
+ * So a robot anywhere in a region cell is, whatever the true relation inside its interval box,
+ * inside q — the hand-over the global plan relies on is certain, not merely likely. A footprint
+ * that spans more than PLACE_GRAPH_MAX_FOOTPRINT_CELLS cells is taken as not inside q (counted):
+ * this bounds the work of one test and only ever removes edges, never adds a false one.
+ * The edge p→q exists when its region is not empty; q→p is tested on its own (the regions lie in
+ * different grids).
+ *
+ * Edge cost (mm), used by the global planner (graph_plan):
+ *     cost = |centroid(p) - centroid(region)|                  (walk within p to the hand-over)
+ *          + (w(tx) + w(ty)) / 2 of j←i                         (how uncertain the hand-over is)
+ *          + PLACE_GRAPH_HANDOVER_MM                            (a charge per change of landmark)
+ * so plans prefer short walks, well-known relations and few changes of the landmark watched.
+ *
+ * Work: one overlap test p→q visits every cell of p once (at most EXPLORE_GRID_CELLS) and at most
+ * PLACE_GRAPH_MAX_FOOTPRINT_CELLS cells of q per cell of p. Edges live in a fixed pool of
+ * EXPLORE_MAX_EDGES; each refers to its places by handle, so an edge whose place was recomputed
+ * is detected (EXPLORE_ERR_STALE) and removed by place_graph_prune.
+ */
+#ifndef EXPLORE_PLACE_GRAPH_H
+#define EXPLORE_PLACE_GRAPH_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "explore/config.h"
+#include "explore/geom.h"
+#include "explore/graph_plan.h"
+#include "explore/interval.h"
+#include "explore/places.h"
+#include "explore/polar_grid.h"
+#include "explore/relmap.h"
+#include "explore/status.h"
+
+/// Largest footprint (cells of q) one cell of p may span and still count as inside q.
+#define PLACE_GRAPH_MAX_FOOTPRINT_CELLS 48u
+
+/// Fixed cost of an edge, for the change of landmark it implies, mm.
+#define PLACE_GRAPH_HANDOVER_MM 300u
+
+/// One directed edge p→q between places of different landmarks.
+typedef struct place_edge {
+    place_handle_t from;         ///< place p (landmark i)
+    place_handle_t to;           ///< place q (landmark j)
+    uint8_t from_landmark;       ///< i, landmark slot of p
+    uint8_t to_landmark;         ///< j, landmark slot of q
+    uint8_t used;                ///< 1 when the pool slot holds an edge
+    uint8_t generation;          ///< changes whenever the slot is reused (stale edge handles)
+    uint16_t region_cells;       ///< cells in region, >= 1 when used
+    uint32_t cost_mm;            ///< planning cost (see the file comment), mm
+    geom_point_t region_centroid;///< mean of the region's cell centres, mm, frame of landmark i
+    uint8_t region[PLACES_CELL_BYTES]; ///< cells of i's grid in the intersection (bit c % 8 of [c / 8])
+} place_edge_t;
+
+/// A reference to one edge that detects its replacement.
+typedef struct place_edge_handle {
+    uint16_t index;              ///< slot in place_graph_t.edge
+    uint8_t generation;          ///< the slot's generation when the handle was taken
+} place_edge_handle_t;
+
+/// Counters of the place graph; never reset but by place_graph_init.
+typedef struct place_graph_counters {
+    uint32_t edges_dropped_full; ///< edges not stored because the pool was full
+    uint32_t footprints_too_wide;///< cells whose footprint spanned too many cells of q
+    uint32_t edges_pruned;       ///< edges removed because a place they joined was replaced
+} place_graph_counters_t;
+
+/// The place graph: the edge pool and the arrays the global planner reads.
+typedef struct place_graph {
+    place_edge_t edge[EXPLORE_MAX_EDGES];          ///< the pool; unused slots have used = 0
+    place_graph_counters_t counters;               ///< what was dropped, and why
+    graph_plan_edge_t plan_edge[EXPLORE_MAX_EDGES];///< scratch: the edges as graph_plan reads them
+    uint16_t plan_edge_slot[EXPLORE_MAX_EDGES];    ///< scratch: pool slot of each plan_edge
+    uint16_t count;                                ///< edges in use
+} place_graph_t;
+
+/// The result of one overlap test.
+typedef struct place_overlap {
+    uint16_t region_cells;       ///< cells of p whose footprint lies inside q
+    uint16_t too_wide;           ///< cells of p whose footprint spanned too many cells
+    geom_point_t region_centroid;///< mean of the region's cell centres, mm, frame of p's landmark
+} place_overlap_t;
+
+/// Empty the graph, zero the counters. EXPLORE_ERR_ARG on NULL.
+explore_status_t place_graph_init(place_graph_t *graph);
+
+/// The overlap test p→q (see the file comment): region[] (PLACES_CELL_BYTES, may be NULL) gets
+/// the cells of p whose footprint under `j_from_i` (pose of p's landmark frame in q's, mm, BAM)
+/// lies inside q, *out the counts and centroid. EXPLORE_ERR_ARG on NULL p, q, geom or out.
+explore_status_t place_graph_overlap(const polar_geometry_t *geom, const place_t *p, const place_t *q,
+                                     const ipose_t *j_from_i, uint8_t *region, place_overlap_t *out);
+
+/// Rebuild the edges between the places of landmarks slot_a and slot_b, both directions, from
+/// their current places and relmap_find's relation: old edges between them are removed first.
+/// EXPLORE_ERR_EMPTY when the landmarks are not related (no edges then); EXPLORE_ERR_FULL when
+/// the pool ran out (the edges that fit are stored, the rest counted); EXPLORE_ERR_ARG on NULL,
+/// equal slots or a slot out of range.
+explore_status_t place_graph_update_pair(place_graph_t *graph, const places_t *places,
+                                         const polar_geometry_t *geom, const relmap_t *relmap,
+                                         uint8_t slot_a, uint8_t slot_b);
+
+/// Remove every edge whose place was released or replaced since the edge was made (counted).
+/// Returns the number of edges removed.
+uint32_t place_graph_prune(place_graph_t *graph, const places_t *places);
+
+/// Remove every edge to or from landmark `slot`'s places. Returns the number removed.
+uint32_t place_graph_remove_landmark(place_graph_t *graph, uint8_t slot);
+
+/// The edge `handle` refers to, into *out. EXPLORE_ERR_STALE when its slot was emptied or reused
+/// since; EXPLORE_ERR_ARG on NULL or an index out of range.
+explore_status_t place_graph_lookup(const place_graph_t *graph, place_edge_handle_t handle,
+                                    const place_edge_t **out);
+
+/// The cheapest chain of places from `start` to `goal` (graph_plan_shortest over the live edges;
+/// nodes are place pool slots), into *path; edge_of_step[k] (may be NULL) gets the handle of the
+/// edge from path->node[k] to path->node[k+1]. Errors as graph_plan_shortest, and
+/// EXPLORE_ERR_STALE when a handle is stale.
+explore_status_t place_graph_plan(place_graph_t *graph, const places_t *places,
+                                  graph_plan_scratch_t *scratch, place_handle_t start,
+                                  place_handle_t goal, graph_plan_path_t *path,
+                                  place_edge_handle_t *edge_of_step);
+
+#endif /* EXPLORE_PLACE_GRAPH_H */

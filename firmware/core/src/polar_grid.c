@@ -1,0 +1,603 @@
+/*
+ * polar_grid.c — the local map of one landmark: polar geometry, cell lookups, and the beam and
+ * visibility updates (Taylor & Kriegman 1993, §4.1 and Figure 4; DESIGN §4.3).
+ *
+ * The paper holds, per cell, "a real number which represents the probability that the cell is
+ * occupied" and "a second number that represents the probability that the landmark is visible
+ * from that cell", after Elfes' inference grids. Here both are saturating int8_t log-odds
+ * (DESIGN §2), and the grid is polar "because it reflects the structure of the visibility region
+ * of the landmark". The contracts, the ring edges and the update rule are in polar_grid.h; the
+ * reasoning is next to the code.
+ *
+ * Why the beam is sampled rather than walked boundary by boundary: an exact walk needs, per
+ * sector crossing, the parameter where the beam meets a ray from the landmark, a division of
+ * 64-bit products (a library call on Cortex-M), and care where a circle and a ray cross at one
+ * point. Sampling at half the local cell size needs only a cell lookup per sample, misses no
+ * cell the beam crosses for more than a step, and never updates a cell the beam does not reach;
+ * the pose boxes the updates weigh against are hundreds of mm wide anyway. Every cell is updated
+ * at most once per beam (a bitset of the cells done), so a beam that leaves a cell and comes back
+ * (a chord across a ring's inner circle) does not count it twice. Two things keep the walk
+ * cheap: a sample's lookup reuses the previous cell while it provably still holds the sample
+ * (walk_cache_t: bit-identical to polar_point_to_cell, one geom_atan2_bam per sector change
+ * instead of per sample), and outside the grid the walk jumps by the distance to the outer
+ * circle (outside_jump), so a robot far from the landmark costs a few dozen samples, not
+ * thousands. (Clipping the beam to the circle analytically would be cheaper still, but its
+ * parameters inherit the Q15 direction's 2^-15 error times the robot's distance: unsound far
+ * away.)
+ *
+ * Portability: every product is formed in int64_t / uint64_t, no negative value is ever shifted
+ * right (interval_shr_floor or the local shr15_floor), and the only divisions are by constant
+ * powers of two, plus one 32-bit division per ring in polar_geometry_init.
+ */
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "explore/config.h"
+#include "explore/geom.h"
+#include "explore/interval.h"
+#include "explore/polar_grid.h"
+#include "explore/status.h"
+#include "explore/trig.h"
+
+#define RINGS ((uint32_t)EXPLORE_GRID_RINGS)
+#define SECTORS ((uint32_t)EXPLORE_GRID_SECTORS)
+#define CELLS ((uint32_t)EXPLORE_GRID_CELLS)
+#define PI_Q16_UP 205888  /* ceil(π·2^16): rounds an arc or an angle term up */
+#define PI_Q16_DOWN 205887 /* floor(π·2^16): rounds an arc down */
+
+/* ---- geometry --------------------------------------------------------------------------- */
+
+polar_geometry_def_t polar_geometry_default_def(void)
+{
+    polar_geometry_def_t d;
+    d.outer_radius_mm = POLAR_DEFAULT_OUTER_RADIUS_MM;
+    d.first_ring_mm = POLAR_DEFAULT_FIRST_RING_MM;
+    return d;
+}
+
+static int32_t min_i32(int32_t a, int32_t b)
+{
+    return a < b ? a : b;
+}
+
+static int32_t max_i32(int32_t a, int32_t b)
+{
+    return a > b ? a : b;
+}
+
+/* Arc of one sector at radius r, rounded down: 2π·r / SECTORS, mm. */
+static int32_t arc_down(int32_t r_mm)
+{
+    uint64_t v = (uint64_t)r_mm * (2u * (uint64_t)PI_Q16_DOWN);
+    return (int32_t)(v / ((uint64_t)SECTORS << 16)); /* a power of two: a shift */
+}
+
+explore_status_t polar_geometry_init(polar_geometry_t *geom, const polar_geometry_def_t *def)
+{
+    if (geom == NULL || def == NULL) {
+        return EXPLORE_ERR_ARG;
+    }
+    const int64_t w1 = def->first_ring_mm;
+    const int64_t outer = def->outer_radius_mm;
+    const int64_t n = (int64_t)RINGS;
+    if (w1 < POLAR_MIN_FIRST_RING_MM || outer > POLAR_MAX_OUTER_RADIUS_MM || outer < w1 * n) {
+        return EXPLORE_ERR_ARG;
+    }
+    /* edge_k = w1·k + b·k·(k-1) with b = (R - w1·N) / (N·(N-1)) >= 0, rounded to nearest (half
+     * up; N·(N-1) is even). Every term is non-negative, so unsigned division rounds as intended,
+     * and it fits 32 bits: (R - w1·N)·k·(k-1) < 2^20·64·63 < 2^32 - 2^11. edge_N = w1·N +
+     * (R - w1·N) = R exactly, and the widths w1 + 2b·k never shrink. */
+    polar_geometry_t g;
+    const uint32_t num = (uint32_t)(outer - w1 * n);
+    const uint32_t den = RINGS * (RINGS - 1u);
+    for (uint32_t k = 0u; k <= RINGS; ++k) {
+        uint32_t kk = k * (k == 0u ? 0u : k - 1u);
+        uint32_t quad = (num * kk + den / 2u) / den;
+        g.edge_mm[k] = (int32_t)((uint32_t)w1 * k + quad);
+    }
+    /* Sampling: fewer than POLAR_BEAM_MAX_SAMPLES samples over a chord (at most 2R + 4). */
+    int32_t floor_step = ((int32_t)(2 * outer) + 8 + (POLAR_BEAM_MAX_SAMPLES - 8) - 1) /
+                         (POLAR_BEAM_MAX_SAMPLES - 8);
+    floor_step = max_i32(floor_step, POLAR_BEAM_MIN_STEP_MM);
+    g.min_step_mm = floor_step;
+    for (uint32_t k = 0u; k < RINGS; ++k) {
+        int32_t lo = g.edge_mm[k];
+        int32_t hi = g.edge_mm[k + 1u];
+        /* Arc at the mid radius (lo + hi) / 2, rounded up: π·(lo + hi) / SECTORS. */
+        uint64_t a = (uint64_t)(lo + hi) * (uint64_t)PI_Q16_UP;
+        uint64_t d = (uint64_t)SECTORS << 16;
+        g.arc_mm[k] = (int32_t)((a + d - 1u) / d);
+        /* Half the smallest size the beam can meet next: this ring's and the inner ring's width
+         * and the arcs at both inner edges (ring 0's inner arc is 0: the floor applies). */
+        int32_t m = min_i32(hi - lo, arc_down(lo));
+        if (k > 0u) {
+            m = min_i32(m, min_i32(lo - g.edge_mm[k - 1u], arc_down(g.edge_mm[k - 1u])));
+        }
+        g.step_mm[k] = max_i32(m / 2, floor_step);
+    }
+    *geom = g;
+    return EXPLORE_OK;
+}
+
+int32_t polar_outer_radius_mm(const polar_geometry_t *geom)
+{
+    EXPLORE_ASSERT(geom != NULL);
+    return geom == NULL ? 0 : geom->edge_mm[RINGS];
+}
+
+int32_t polar_ring_width_mm(const polar_geometry_t *geom, uint32_t ring)
+{
+    if (geom == NULL || ring >= RINGS) {
+        return 0;
+    }
+    return geom->edge_mm[ring + 1u] - geom->edge_mm[ring];
+}
+
+int32_t polar_ring_arc_mm(const polar_geometry_t *geom, uint32_t ring)
+{
+    if (geom == NULL || ring >= RINGS) {
+        return 0;
+    }
+    return geom->arc_mm[ring];
+}
+
+int32_t polar_cell_min_size_mm(const polar_geometry_t *geom, uint32_t ring)
+{
+    return min_i32(polar_ring_width_mm(geom, ring), polar_ring_arc_mm(geom, ring));
+}
+
+/* ---- cells ------------------------------------------------------------------------------ */
+
+/* The ring holding distance² `r2` (mm²): the largest k < RINGS with edge_k² <= r2, or RINGS when
+ * r2 >= outer². Binary search: log2(RINGS) + 1 rounds. */
+static uint32_t ring_of_r2(const polar_geometry_t *geom, uint64_t r2)
+{
+    uint64_t outer = (uint64_t)geom->edge_mm[RINGS];
+    if (r2 >= outer * outer) {
+        return RINGS;
+    }
+    uint32_t lo = 0u;     /* edge_lo² <= r2 holds throughout (edge_0 = 0) */
+    uint32_t hi = RINGS;  /* edge_hi² > r2 holds throughout */
+    for (uint32_t i = 0u; i < 8u && hi - lo > 1u; ++i) { /* RINGS <= 64: 6 rounds suffice */
+        uint32_t mid = (lo + hi) / 2u;
+        uint64_t e = (uint64_t)geom->edge_mm[mid];
+        if (e * e <= r2) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    EXPLORE_ASSERT(hi - lo == 1u);
+    return lo;
+}
+
+/* The ring holding distance `r_mm` >= 0 (RINGS beyond the grid). */
+static uint32_t ring_of_distance(const polar_geometry_t *geom, int32_t r_mm)
+{
+    uint64_t r = r_mm < 0 ? 0u : (uint64_t)r_mm;
+    return ring_of_r2(geom, r * r);
+}
+
+static uint64_t sq(int64_t v)
+{
+    uint64_t m = v < 0 ? 0u - (uint64_t)v : (uint64_t)v;
+    return m * m;
+}
+
+/* Cell of (x, y) (mm, any int64_t), or POLAR_NO_CELL at or beyond the outer radius. A point
+ * with a coordinate beyond the outer radius is out at once; otherwise both magnitudes are below
+ * 2^20, so the squares, the sum and the narrowing to int32_t are exact. */
+static uint16_t cell_of_point(const polar_geometry_t *geom, int64_t x, int64_t y)
+{
+    const int64_t outer = geom->edge_mm[RINGS];
+    if (x <= -outer || x >= outer || y <= -outer || y >= outer) {
+        return POLAR_NO_CELL;
+    }
+    uint32_t ring = ring_of_r2(geom, sq(x) + sq(y));
+    if (ring >= RINGS) {
+        return POLAR_NO_CELL;
+    }
+    return polar_cell_make(ring, polar_sector_of_bearing(geom_atan2_bam((int32_t)y, (int32_t)x)));
+}
+
+/* The lookup of the beam walk: cell_of_point, bit for bit, but cheap while the samples stay in
+ * one cell. The ring is confirmed by two comparisons of the squared distance; the sector by two
+ * cross products with the sector's edge directions from the Q15 table, with a margin that makes
+ * the shortcut agree with geom_atan2_bam: with d = (c, s) within 1 LSB of 32768·(cos a, sin a),
+ * c·y - s·x > 8·(|x| + |y|) gives 32768·|p|·sin(bearing - a) > 7·(|x| + |y|) >= 7·|p|: the
+ * bearing is more than 7/32768 rad = 2.2 BAM past the edge, and geom_atan2_bam (within
+ * GEOM_ATAN2_MAX_ERR_BAM = 1) puts the point in the same sector. Otherwise (near an edge, or a
+ * new sector) it falls back to geom_atan2_bam. */
+typedef struct walk_cache {
+    bool ring_ok;                /* ring and r2_lo / r2_hi are valid */
+    bool sector_ok;              /* sector and the edge directions are valid */
+    uint32_t ring;
+    uint32_t sector;
+    uint64_t r2_lo;              /* edge_ring², mm² */
+    uint64_t r2_hi;              /* edge_(ring+1)², mm² */
+    int32_t d0x, d0y;            /* direction of the sector's first edge, Q15 */
+    int32_t d1x, d1y;            /* direction of its second edge, Q15 */
+} walk_cache_t;
+
+static uint16_t cell_of_point_cached(const polar_geometry_t *geom, walk_cache_t *wc, int64_t x,
+                                     int64_t y)
+{
+    const int64_t outer = geom->edge_mm[RINGS];
+    if (x <= -outer || x >= outer || y <= -outer || y >= outer) {
+        return POLAR_NO_CELL;
+    }
+    uint64_t r2 = sq(x) + sq(y);
+    if (!wc->ring_ok || r2 < wc->r2_lo || r2 >= wc->r2_hi) {
+        uint32_t ring = ring_of_r2(geom, r2);
+        if (ring >= RINGS) {
+            return POLAR_NO_CELL;
+        }
+        wc->ring = ring;
+        wc->r2_lo = sq(geom->edge_mm[ring]);
+        wc->r2_hi = sq(geom->edge_mm[ring + 1u]);
+        wc->ring_ok = true;
+    }
+    int64_t margin = 8 * ((x < 0 ? -x : x) + (y < 0 ? -y : y)); /* |x|, |y| < 2^20 here */
+    bool inside = wc->sector_ok && (int64_t)wc->d0x * y - (int64_t)wc->d0y * x > margin &&
+                  (int64_t)wc->d1y * x - (int64_t)wc->d1x * y > margin;
+    if (!inside) {
+        uint32_t sector = polar_sector_of_bearing(geom_atan2_bam((int32_t)y, (int32_t)x));
+        if (!wc->sector_ok || sector != wc->sector) {
+            int32_t a0 = (int32_t)(sector * (uint32_t)POLAR_SECTOR_BAM);
+            int32_t a1 = a0 + POLAR_SECTOR_BAM;
+            wc->sector = sector;
+            wc->d0x = trig_cos(a0);
+            wc->d0y = trig_sin(a0);
+            wc->d1x = trig_cos(a1);
+            wc->d1y = trig_sin(a1);
+            wc->sector_ok = true;
+        }
+    }
+    return polar_cell_make(wc->ring, wc->sector);
+}
+
+explore_status_t polar_point_to_cell(const polar_geometry_t *geom, geom_point_t p, uint16_t *cell)
+{
+    if (geom == NULL || cell == NULL) {
+        return EXPLORE_ERR_ARG;
+    }
+    uint16_t c = cell_of_point(geom, p.x_mm, p.y_mm);
+    if (c == POLAR_NO_CELL) {
+        return EXPLORE_ERR_EMPTY;
+    }
+    *cell = c;
+    return EXPLORE_OK;
+}
+
+explore_status_t polar_cell_center(const polar_geometry_t *geom, uint16_t cell, geom_point_t *out)
+{
+    if (geom == NULL || out == NULL || cell >= CELLS) {
+        return EXPLORE_ERR_ARG;
+    }
+    uint32_t ring = polar_cell_ring(cell);
+    int64_t sum = (int64_t)geom->edge_mm[ring] + geom->edge_mm[ring + 1u]; /* 2 × mid radius */
+    int32_t bearing = (int32_t)(polar_cell_sector(cell) * (uint32_t)POLAR_SECTOR_BAM) +
+                      POLAR_SECTOR_BAM / 2;
+    /* (sum/2)·cos / 2^15, rounded to nearest: (sum·cos + 2^15) >> 16, floor. */
+    out->x_mm = (int32_t)interval_shr_floor(sum * trig_cos(bearing) + 32768, 16u);
+    out->y_mm = (int32_t)interval_shr_floor(sum * trig_sin(bearing) + 32768, 16u);
+    return EXPLORE_OK;
+}
+
+explore_status_t polar_cell_box(const polar_geometry_t *geom, uint16_t cell, ivec2_t *out)
+{
+    if (geom == NULL || out == NULL || cell >= CELLS) {
+        return EXPLORE_ERR_ARG;
+    }
+    uint32_t ring = polar_cell_ring(cell);
+    int32_t b0 = (int32_t)(polar_cell_sector(cell) * (uint32_t)POLAR_SECTOR_BAM);
+    interval_t r = interval_make(geom->edge_mm[ring], geom->edge_mm[ring + 1u]);
+    interval_t b = interval_make(b0 - GEOM_ATAN2_MAX_ERR_BAM,
+                                 b0 + POLAR_SECTOR_BAM + GEOM_ATAN2_MAX_ERR_BAM);
+    /* x = r·cos b and y = r·sin b with r and b independent: the projections of an annular
+     * sector are exactly the products of these intervals, which ivec2_from_polar rounds outward. */
+    *out = ivec2_from_polar(r, b);
+    return EXPLORE_OK;
+}
+
+explore_status_t polar_box_cells(const polar_geometry_t *geom, ivec2_t box, polar_cell_range_t *out)
+{
+    if (geom == NULL || out == NULL) {
+        return EXPLORE_ERR_ARG;
+    }
+    interval_t range = geom_box_range(box);
+    if (range.lo >= geom->edge_mm[RINGS]) {
+        return EXPLORE_ERR_EMPTY;
+    }
+    polar_cell_range_t r;
+    r.ring_lo = (uint16_t)ring_of_distance(geom, range.lo);
+    uint32_t hi = range.hi >= geom->edge_mm[RINGS] ? RINGS - 1u : ring_of_distance(geom, range.hi);
+    r.ring_hi = (uint16_t)hi;
+    /* geom_box_bearing holds every true bearing; one more GEOM_ATAN2_MAX_ERR_BAM covers the
+     * sector rounding of polar_point_to_cell. */
+    interval_t b = interval_angle_widen(geom_box_bearing(box), GEOM_ATAN2_MAX_ERR_BAM);
+    r.sector_first = 0u;
+    r.sector_count = (uint16_t)SECTORS;
+    if (!interval_angle_is_full(b)) {
+        /* Normalised: lo in [-32768, 32768), hi < lo + 65536; shifted by a turn both are
+         * non-negative and the sector arithmetic is unsigned. */
+        uint32_t first = (uint32_t)(b.lo + 65536) / (uint32_t)POLAR_SECTOR_BAM;
+        uint32_t last = (uint32_t)(b.hi + 65536) / (uint32_t)POLAR_SECTOR_BAM;
+        uint32_t count = last - first + 1u;
+        if (count < SECTORS) {
+            r.sector_first = (uint16_t)(first % SECTORS);
+            r.sector_count = (uint16_t)count;
+        }
+    }
+    *out = r;
+    return EXPLORE_OK;
+}
+
+bool polar_cell_range_contains(const polar_cell_range_t *range, uint16_t cell)
+{
+    if (range == NULL || cell >= CELLS) {
+        return false;
+    }
+    uint32_t ring = polar_cell_ring(cell);
+    uint32_t off = (polar_cell_sector(cell) + SECTORS - range->sector_first) % SECTORS;
+    return ring >= range->ring_lo && ring <= range->ring_hi && off < range->sector_count;
+}
+
+/* ---- the grid --------------------------------------------------------------------------- */
+
+explore_status_t polar_grid_init(polar_grid_t *grid)
+{
+    if (grid == NULL) {
+        return EXPLORE_ERR_ARG;
+    }
+    memset(grid, 0, sizeof *grid);
+    return EXPLORE_OK;
+}
+
+bool polar_grid_is_free(const polar_grid_t *grid, uint16_t cell)
+{
+    return grid != NULL && cell < CELLS && grid->occ[cell] <= POLAR_FREE_MAX;
+}
+
+bool polar_grid_is_occupied(const polar_grid_t *grid, uint16_t cell)
+{
+    return grid != NULL && cell < CELLS && grid->occ[cell] >= POLAR_OCCUPIED_MIN;
+}
+
+bool polar_grid_is_visible(const polar_grid_t *grid, uint16_t cell)
+{
+    return grid != NULL && cell < CELLS && grid->vis[cell] >= POLAR_VISIBLE_MIN;
+}
+
+bool polar_grid_is_not_visible(const polar_grid_t *grid, uint16_t cell)
+{
+    return grid != NULL && cell < CELLS && grid->vis[cell] <= POLAR_NOT_VISIBLE_MAX;
+}
+
+static void add_saturating(int8_t *v, int32_t inc)
+{
+    int32_t s = (int32_t)*v + inc;
+    if (s > POLAR_LOGODDS_MAX) {
+        s = POLAR_LOGODDS_MAX;
+    }
+    if (s < POLAR_LOGODDS_MIN) {
+        s = POLAR_LOGODDS_MIN;
+    }
+    *v = (int8_t)s;
+}
+
+/* What the pose box allows at one cell, and the counts. */
+typedef struct rule {
+    uint64_t u0_mm;               /* ceil(max(w(x), w(y)) / 2) */
+    uint64_t w_theta_bam;         /* w(theta), <= 65536 */
+} rule_t;
+
+/* Apply `inc` to *v as the update rule allows for a cell of ring `ring` at beam distance d. */
+static void apply_rule(const polar_geometry_t *geom, const rule_t *rule, uint32_t ring,
+                       int64_t d_mm, int8_t *v, int32_t inc, polar_update_result_t *res)
+{
+    uint64_t d = d_mm < 0 ? 0u : (uint64_t)d_mm;
+    /* d < 2^32 and w(theta) <= 2^16, so q < 2^48. From q = 2^40 on, the angle term exceeds
+     * 2^40·205888 / 2^32 > 2^25 mm, more than any cell (the outer radius is at most 2^20): such
+     * a cell is skipped whatever the exact value, and the product below stays under 2^58. */
+    uint64_t q = d * rule->w_theta_bam;
+    uint64_t ang = (q >= (UINT64_C(1) << 40))
+                       ? (UINT64_C(1) << 40)
+                       : (q * (uint64_t)PI_Q16_UP + ((UINT64_C(1) << 32) - 1u)) >> 32;
+    uint64_t u = rule->u0_mm + ang;
+    uint64_t m = (uint64_t)polar_cell_min_size_mm(geom, ring);
+    if (2u * u <= m) {
+        add_saturating(v, inc);
+        ++res->full;
+    } else if (u <= m) {
+        add_saturating(v, inc / 2); /* C99 division truncates towards zero */
+        ++res->half;
+    } else {
+        ++res->skipped;
+    }
+}
+
+/* Checks shared by the two updates; fills the rule and the box midpoint. */
+static explore_status_t pose_prepare(const ipose_t *pose, rule_t *rule, int32_t *ox, int32_t *oy,
+                                     int32_t *heading)
+{
+    if (pose == NULL) {
+        return EXPLORE_ERR_ARG;
+    }
+    const interval_t px = pose->x;
+    const interval_t py = pose->y;
+    if (!interval_is_valid(px) || !interval_is_valid(py) || !interval_is_valid(pose->theta) ||
+        px.lo < -INTERVAL_SAFE_MM || px.hi > INTERVAL_SAFE_MM || py.lo < -INTERVAL_SAFE_MM ||
+        py.hi > INTERVAL_SAFE_MM) {
+        return EXPLORE_ERR_ARG;
+    }
+    interval_t th = interval_angle_normalize(pose->theta);
+    uint32_t wx = interval_width(px);
+    uint32_t wy = interval_width(py);
+    uint32_t w = wx > wy ? wx : wy;
+    rule->u0_mm = ((uint64_t)w + 1u) / 2u;
+    rule->w_theta_bam = interval_width(th);
+    *ox = interval_mid(px);
+    *oy = interval_mid(py);
+    *heading = interval_mid(th);
+    return EXPLORE_OK;
+}
+
+static int64_t shr15_floor(int64_t v)
+{
+    /* floor(v / 2^15) without shifting a negative value (interval_shr_floor, inlined here:
+     * the walk calls it twice per sample). |v| < 2^48. */
+    return v >= 0 ? (int64_t)((uint64_t)v >> 15) : -(int64_t)(((0u - (uint64_t)v) + 32767u) >> 15);
+}
+
+/* The beam point at parameter t (mm), in int64_t (an end point far off the grid does not fit
+ * int32_t): o + t·u / 2^15, rounded to nearest. |t| < 2^32 and |u| <= 2^15 keep it exact. */
+static void beam_point(int32_t ox, int32_t oy, int32_t ux, int32_t uy, int64_t t, int64_t *x,
+                       int64_t *y)
+{
+    *x = ox + shr15_floor(t * ux + 16384);
+    *y = oy + shr15_floor(t * uy + 16384);
+}
+
+static bool bit_get(const uint8_t *bits, uint32_t i)
+{
+    return (bits[i >> 3] & (uint8_t)(1u << (i & 7u))) != 0u;
+}
+
+static void bit_set(uint8_t *bits, uint32_t i)
+{
+    bits[i >> 3] = (uint8_t)(bits[i >> 3] | (1u << (i & 7u)));
+}
+
+/* How far the walk may jump from sample (x, y), which lies at or beyond the outer radius R,
+ * without passing a sample inside the grid: with r = floor|p| and d = r - R, every point within d
+ * of p is outside; a jump of j moves the sample by at most j·(1 + 2^-14) + 1.5 mm (the Q15
+ * direction's length error and the rounding of both samples), which (d - 2)·(1 - 2^-13) keeps
+ * below d. At least min_step_mm. |x|, |y| < 2^31.4 here (|o| <= 2^29, t <= 2^31), so the sum of
+ * squares fits a uint64_t. */
+static int64_t outside_jump(const polar_geometry_t *geom, int64_t x, int64_t y)
+{
+    int64_t d = (int64_t)geom_isqrt64(sq(x) + sq(y)) - geom->edge_mm[RINGS];
+    if (d < 2) {
+        return geom->min_step_mm;
+    }
+    int64_t j = d - 2 - (int64_t)((uint64_t)d >> 13);
+    return j > geom->min_step_mm ? j : geom->min_step_mm;
+}
+
+/* Free one crossed cell (once per beam, never the hit cell). */
+static void free_cell(polar_grid_t *grid, const polar_geometry_t *geom, const rule_t *rule,
+                      uint8_t *done, uint16_t cell, uint16_t end_cell, int64_t d_mm,
+                      polar_update_result_t *res)
+{
+    if (cell == end_cell || bit_get(done, cell)) {
+        return;
+    }
+    bit_set(done, cell);
+    apply_rule(geom, rule, polar_cell_ring(cell), d_mm, &grid->occ[cell], POLAR_OCC_MISS, res);
+}
+
+explore_status_t polar_grid_update_beam(polar_grid_t *grid, const polar_geometry_t *geom,
+                                        const ipose_t *robot_in_landmark, int32_t beam_angle_bam,
+                                        int32_t range_mm, bool hit, polar_update_result_t *out)
+{
+    polar_update_result_t res = {0u, 0u, 0u, 0u};
+    if (grid == NULL || geom == NULL || range_mm < 0) {
+        return EXPLORE_ERR_ARG;
+    }
+    rule_t rule;
+    int32_t ox;
+    int32_t oy;
+    int32_t heading;
+    explore_status_t st = pose_prepare(robot_in_landmark, &rule, &ox, &oy, &heading);
+    if (st != EXPLORE_OK) {
+        return st;
+    }
+    const uint32_t dir = ((uint32_t)heading + (uint32_t)beam_angle_bam) & 0xFFFFu; /* mod 2^32 */
+    const int32_t phi = trig_wrap_bam((int32_t)dir);
+    const int32_t ux = trig_cos(phi);
+    const int32_t uy = trig_sin(phi);
+
+    uint16_t end_cell = POLAR_NO_CELL;
+    if (hit) {
+        int64_t ex;
+        int64_t ey;
+        beam_point(ox, oy, ux, uy, range_mm, &ex, &ey);
+        end_cell = cell_of_point(geom, ex, ey);
+    }
+
+    /* Runs of samples in one cell; a run ends at the first sample past it, whose distance is the
+     * run's d. Inside the grid the step is the ring's; outside, the walk jumps ahead by what
+     * surely stays outside (outside_jump), so a beam from afar costs a few samples. */
+    uint8_t done[(EXPLORE_GRID_CELLS + 7) / 8];
+    memset(done, 0, sizeof done);
+    walk_cache_t wc;
+    memset(&wc, 0, sizeof wc);
+    uint16_t cur = POLAR_NO_CELL;
+    int64_t t = 0;
+    uint32_t n = 0u;
+    while (n < (uint32_t)POLAR_BEAM_MAX_SAMPLES) {
+        ++n;
+        bool last = t >= (int64_t)range_mm;
+        if (last) {
+            t = range_mm;
+        }
+        int64_t x;
+        int64_t y;
+        beam_point(ox, oy, ux, uy, t, &x, &y);
+        uint16_t c = cell_of_point_cached(geom, &wc, x, y);
+        if (c != cur) {
+            if (cur != POLAR_NO_CELL) {
+                free_cell(grid, geom, &rule, done, cur, end_cell, t, &res);
+            }
+            cur = c;
+        }
+        if (last) {
+            break;
+        }
+        t += (c != POLAR_NO_CELL) ? geom->step_mm[polar_cell_ring(c)] : outside_jump(geom, x, y);
+    }
+    if (cur != POLAR_NO_CELL) {
+        /* Only when the sample budget ran out inside the grid (polar_grid.h: never in practice). */
+        free_cell(grid, geom, &rule, done, cur, end_cell, t, &res);
+    }
+    res.samples = (uint16_t)n;
+    if (end_cell != POLAR_NO_CELL) {
+        apply_rule(geom, &rule, polar_cell_ring(end_cell), range_mm, &grid->occ[end_cell],
+                   POLAR_OCC_HIT, &res);
+    }
+    if (out != NULL) {
+        *out = res;
+    }
+    return EXPLORE_OK;
+}
+
+explore_status_t polar_grid_mark_visibility(polar_grid_t *grid, const polar_geometry_t *geom,
+                                            const ipose_t *robot_in_landmark, bool recognised,
+                                            polar_update_result_t *out)
+{
+    polar_update_result_t res = {0u, 0u, 0u, 0u};
+    if (grid == NULL || geom == NULL) {
+        return EXPLORE_ERR_ARG;
+    }
+    rule_t rule;
+    int32_t ox;
+    int32_t oy;
+    int32_t heading;
+    explore_status_t st = pose_prepare(robot_in_landmark, &rule, &ox, &oy, &heading);
+    if (st != EXPLORE_OK) {
+        return st;
+    }
+    uint16_t cell = cell_of_point(geom, ox, oy); /* the box midpoint */
+    if (cell == POLAR_NO_CELL) {
+        return EXPLORE_ERR_EMPTY;
+    }
+    apply_rule(geom, &rule, polar_cell_ring(cell), 0, &grid->vis[cell],
+               recognised ? POLAR_VIS_SEEN : POLAR_VIS_UNSEEN, &res);
+    if (out != NULL) {
+        *out = res;
+    }
+    return EXPLORE_OK;
+}
