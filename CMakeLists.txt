@@ -7,6 +7,8 @@
 #                       (explore_lcmtypes_jar → build/<preset>/lcm_types/explore_types.jar)
 #   explore-firmware    firmware/platform/host: the core as an LCM process
 #   explore_m_image     firmware/platform/cortex_m: the core's self-test image for QEMU (cross builds)
+#   explore-sizes       prints sizeof(explorer_t) part by part after every host build
+#   hostsim             the Box2D simulator (host only); its library hostsim_lib
 #   test_*              cmocka tests under tests/, registered with CTest
 #
 # Options (all EXPLORE_*)
@@ -74,6 +76,7 @@ else()
 
   add_subdirectory(lcm_types)
   add_subdirectory(firmware/platform/host)
+  add_subdirectory(hostsim)
   if(EXPLORE_BUILD_TESTS)
     add_subdirectory(tests)
   endif()

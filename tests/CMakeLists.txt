@@ -2,3 +2,6 @@
 add_subdirectory(core)
 add_subdirectory(host)
 add_subdirectory(integration)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/hostsim/CMakeLists.txt)
+  add_subdirectory(hostsim)
+endif()

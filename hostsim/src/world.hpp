@@ -1,0 +1,95 @@
+// world.hpp — the simulated world: obstacles, landmarks, robot and sensor settings, loaded from
+// an explore-world/1 JSON file (DESIGN §3, §6). Units here are SI: metres, radians, seconds
+// (the file gives angles in degrees; the loader converts).
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace hostsim {
+
+struct Vec2 {
+    double x = 0.0;  ///< m
+    double y = 0.0;  ///< m
+};
+
+/// Opaque obstacles block motion, range beams and vision; transparent ones block motion and
+/// range beams only (paper §2).
+enum class ObstacleKind { Opaque, Transparent };
+
+/// One simple closed contour: a polygon (counter-clockwise after loading) or a circle.
+struct Obstacle {
+    std::string id;
+    ObstacleKind kind = ObstacleKind::Opaque;
+    bool is_circle = false;
+    std::vector<Vec2> polygon;   ///< vertices, m, counter-clockwise, no repeat of the first (polygons)
+    Vec2 center;                 ///< m (circles)
+    double radius_m = 0.0;       ///< m (circles)
+    bool encloses_start = false; ///< the robot starts inside it: the room's outer wall, followed from inside
+};
+
+/// A recognisable landmark on an obstacle's boundary (paper §2). Its frame: origin at the
+/// landmark, x axis along its facing.
+struct Landmark {
+    int id = 0;
+    std::string obstacle;        ///< id of the obstacle that holds it
+    Vec2 position;               ///< m, on the obstacle's boundary
+    double facing_rad = 0.0;     ///< direction it faces (out of the obstacle), rad
+};
+
+struct RobotSpec {
+    Vec2 start;                  ///< m
+    double start_theta_rad = 0.0;
+    double radius_m = 0.2;
+    double max_speed_m_s = 0.5;       ///< |v| is clamped to this
+    double max_turn_rad_s = 1.5;      ///< |omega| is clamped to this
+};
+
+struct SensorSpec {
+    double vision_range_m = 6.0;
+    double vision_half_angle_rad = 80.0 * 3.14159265358979323846 / 180.0; ///< about the landmark's facing
+    int range_count = 16;             ///< beams of the ring, evenly spaced, beam 0 ahead; 4..32
+    double range_max_m = 3.0;         ///< a beam that hits nothing reads this
+    double control_rate_hz = 10.0;    ///< frames per simulated second
+};
+
+/// Noise model (DESIGN §3). Every error is drawn uniformly within its bound, so bounds hold.
+struct NoiseSpec {
+    double k_r_per_m = 0.01;                                ///< |e_r| <= k_r·r²
+    double k_a_rad_per_m = 2.0 * 3.14159265358979323846 / 180.0; ///< |e_bearing|, |e_heading| <= k_a·r
+    double range_noise_m = 0.01;      ///< |e| of a range beam
+    double odom_trans_frac = 0.02;    ///< |e| of an odometry translation increment, fraction of it
+    double odom_rot_frac = 0.02;      ///< |e| of an odometry rotation increment, fraction of it
+    double odom_rot_per_m_rad = 0.01; ///< extra |e| of the rotation increment per metre travelled
+    double control_v_frac = 0.05;     ///< |e| of the applied forward speed, fraction of the command
+    double control_omega_frac = 0.05; ///< |e| of the applied turn rate, fraction of the command
+};
+
+struct World {
+    std::string name;
+    std::string file;            ///< path it was loaded from ("" when parsed from text)
+    RobotSpec robot;
+    std::vector<Obstacle> obstacles;
+    std::vector<Landmark> landmarks;
+    SensorSpec sensors;
+    NoiseSpec noise;
+
+    /// Index of obstacle `id` in `obstacles`, or -1.
+    int obstacle_index(const std::string &id) const;
+};
+
+/// A world file that breaks the format. what() is one line: "FILE: ELEMENT: PROBLEM".
+class WorldError : public std::runtime_error {
+public:
+    explicit WorldError(const std::string &msg) : std::runtime_error(msg) {}
+};
+
+/// Load and validate the world in `path`; throws WorldError.
+World load_world(const std::string &path);
+
+/// Parse and validate a world from JSON text; `source` names it in errors; throws WorldError.
+World parse_world(const std::string &json_text, const std::string &source);
+
+}  // namespace hostsim
