@@ -2,7 +2,8 @@
 set(_tests_core ${CMAKE_SOURCE_DIR}/tests/core)
 set(_core_srcs ${CMAKE_SOURCE_DIR}/firmware/core/src)
 
-add_executable(explore_m_image startup.c semihost.c selftest.c ${_tests_core}/interval_digest.c)
+add_executable(explore_m_image startup.c semihost.c selftest.c ${_tests_core}/interval_digest.c
+  ${_tests_core}/scene.c)
 set_target_properties(explore_m_image PROPERTIES SUFFIX ".elf")
 target_include_directories(explore_m_image PRIVATE . ${_tests_core})
 target_link_libraries(explore_m_image PRIVATE explore_core explore_warnings)
@@ -20,8 +21,9 @@ if(EXPLORE_BUILD_TESTS)
 
   # The same digest code built for the host, with the host compiler, to compare bit for bit.
   set(_digest_host ${CMAKE_CURRENT_BINARY_DIR}/host_interval_digest)
-  set(_digest_srcs ${_core_srcs}/status.c ${_core_srcs}/trig.c ${_core_srcs}/interval.c
-      ${_tests_core}/interval_digest.c ${_tests_core}/digest_main.c)
+  file(GLOB _core_c CONFIGURE_DEPENDS ${_core_srcs}/*.c)
+  set(_digest_srcs ${_core_c} ${_tests_core}/interval_digest.c ${_tests_core}/scene.c
+      ${_tests_core}/digest_main.c)
   add_custom_command(OUTPUT ${_digest_host}
     COMMAND ${EXPLORE_HOST_CC} -std=c99 -O2 -I${CMAKE_SOURCE_DIR}/firmware/core/include
             -I${_tests_core} ${_digest_srcs} -o ${_digest_host}

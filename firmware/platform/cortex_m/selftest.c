@@ -7,6 +7,7 @@
  *   explorer_t: <bytes> bytes
  *   explorer: <n> frames answered
  *   interval_digest seed=<s> cases=<n> digest=<hex>
+ *   scene_digest digest=<hex>
  * and exits 0, or non-zero with a FAIL line.
  */
 #include <stdint.h>
@@ -15,6 +16,7 @@
 #include "explore/explorer.h"
 #include "digest_params.h"
 #include "interval_digest.h"
+#include "scene.h"
 #include "semihost.h"
 
 #define SELFTEST_FRAMES 200u
@@ -75,6 +77,15 @@ int main(void)
     semihost_write_u32(INTERVAL_DIGEST_CASES);
     semihost_write(" digest=");
     semihost_write_hex(interval_digest(INTERVAL_DIGEST_SEED, INTERVAL_DIGEST_CASES));
+    semihost_write("\n");
+    /* The maps: grids, places, relation, place graph and both planners on the scene. */
+    explorer_def_t def = explorer_default_def();
+    if (explorer_init(&explorer, &def) != EXPLORE_OK || scene_build(&explorer) != EXPLORE_OK) {
+        semihost_write("FAIL: scene_build\n");
+        return 1;
+    }
+    semihost_write("scene_digest digest=");
+    semihost_write_hex(scene_digest(&explorer));
     semihost_write("\n");
     return 0;
 }
