@@ -134,11 +134,12 @@ static void on_sensor_packet(const lcm_recv_buf_t *rbuf, const char *channel, vo
         b->stats.core_rejected++;
         cmd.frame_status = EXPLORE_MOTION_CMD_T_FRAME_REJECTED_CORE;
     }
-    publish_cmd(b, &cmd);
-
+    /* Telemetry before the command: a lockstep simulator steps on the command, so everything
+     * the core said about frame k has reached it by then (deterministic logs). */
     if (b->def.status_every_frames != 0 && b->frames_since_status >= b->def.status_every_frames) {
         (void)lcm_bridge_publish_status(b);
     }
+    publish_cmd(b, &cmd);
 }
 
 int lcm_bridge_init(lcm_bridge_t *b, const lcm_bridge_def_t *def)

@@ -2,8 +2,10 @@
  * main.c — explore-firmware: the exploration core as an LCM process on a host (DESIGN §1).
  *
  * Parses the command line, runs the bridge until a signal, --max-frames or --exit-after-idle,
- * publishes explorer_status_t once a second of wall time (and every few frames, see
- * lcm_bridge.c) and prints one summary line at exit. Supplies the core's assertion hook.
+ * publishes explorer_status_t every few frames (lcm_bridge.c) and, while no frame arrives, once a
+ * second of wall time, and prints one summary line at exit. While frames arrive, nothing is
+ * published on a clock: a lockstep run's messages depend on its frames alone, so the same run
+ * gives the same log. Supplies the core's assertion hook.
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -266,7 +268,7 @@ int main(int argc, char **argv)
             seen_packets = bridge.stats.packets;
             last_packet_s = now;
         }
-        if (now - last_status_s >= STATUS_PERIOD_S) {
+        if (now - last_packet_s >= STATUS_PERIOD_S && now - last_status_s >= STATUS_PERIOD_S) {
             (void)lcm_bridge_publish_status(&bridge);
             last_status_s = now;
         }
