@@ -1,14 +1,16 @@
-"""Launcher of a run: the firmware host process and a frame source in lockstep over LCM.
+"""Launcher of a run: the exploration core (explore-firmware) and the simulator in lockstep.
 
-Starts, in this order, ``lcm-logger`` (the run's log of every channel), ``explore-firmware``
-(the core on LCM) and the frame source, waits for the source to finish, then stops the
-firmware and the logger, reads the log back and leaves in the run directory:
+The main job (DESIGN §7): starts ``explore-firmware``, waits until it listens, runs ``hostsim``
+on the world until the run ends, stops the firmware, and leaves in the run directory:
 
-    log.lcm          every LCM message of the run (lcm-logplayer, lcm-spy, lcm.EventLog)
+    log.lcm          every LCM message of the run, written by hostsim (simulated time stamps)
+    summary.json     the run's summary (format explore-summary/1)
     firmware.log     the firmware process' output, with its closing statistics line
-    framesource.json what the frame source sent and got back
-    summary.json     the run's summary (format explore-loop/1)
-    loop.png         round-trip time of every frame
+    trajectory.png   the world and the robot's path (explore_tools.plot)
+
+With ``--frame-source N`` it runs the bring-up loop instead: ``lcm-logger``, the firmware and
+the synthetic frame source (explore_tools.framesource) for N frames, leaving log.lcm,
+framesource.json, summary.json (format explore-loop/1) and loop.png (round-trip times).
 
 ``tools/explore`` runs this inside a private network namespace (``tools/netns-run``).
 """
@@ -44,22 +46,129 @@ def _stop(proc: subprocess.Popen, sig: int, what: str, timeout_s: float = 5.0) -
     return proc.returncode
 
 
-def _default_out(seed: int) -> Path:
+DEFAULT_WORLD = REPO / "hostsim" / "worlds" / "fig5_room.json"
+DEFAULT_HOSTSIM = REPO / "build" / "host-release" / "hostsim" / "hostsim"
+
+
+def _default_out(tag: str, seed: int) -> Path:
     stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
-    return REPO / "runs" / f"{stamp}-loop-seed{seed}"
+    return REPO / "runs" / f"{stamp}-{tag}-seed{seed}"
 
 
-def run(firmware: Path, out: Path, frames: int, seed: int, url: str, bad_packets: int) -> int:
+def start_firmware(firmware: Path, url: str, log_path: Path, extra: List[str],
+                   wait_s: float = 10.0) -> subprocess.Popen:
+    """Start explore-firmware with its output into ``log_path``; return once it listens."""
+    log = open(log_path, "w")
+    proc = subprocess.Popen([str(firmware), "--lcm-url", url, *extra], stdout=log,
+                            stderr=subprocess.STDOUT)
+    log.close()
+    deadline = time.monotonic() + wait_s
+    while time.monotonic() < deadline:
+        if proc.poll() is not None:
+            raise RuntimeError(f"explore-firmware exited at start (status {proc.returncode}); "
+                               f"see {log_path}")
+        if "explore-firmware: ready" in log_path.read_text():
+            return proc
+        time.sleep(0.02)
+    _stop(proc, signal.SIGTERM, "explore-firmware")
+    raise RuntimeError(f"explore-firmware did not get ready within {wait_s} s; see {log_path}")
+
+
+def _wait_quiet(path: Path, quiet_s: float = 0.5, limit_s: float = 5.0) -> None:
+    """Wait until the file at ``path`` has not grown for ``quiet_s`` (at most ``limit_s``)."""
+    deadline = time.monotonic() + limit_s
+    size, since = -1, time.monotonic()
+    while time.monotonic() < deadline:
+        now_size = path.stat().st_size if path.exists() else 0
+        if now_size != size:
+            size, since = now_size, time.monotonic()
+        elif time.monotonic() - since >= quiet_s:
+            return
+        time.sleep(0.05)
+
+
+def _last_line(path: Path) -> str:
+    lines = [ln for ln in path.read_text().splitlines() if ln.strip()]
+    return lines[-1] if lines else ""
+
+
+def print_summary(out: Path, summary: dict, picture: Optional[Path]) -> None:
+    """The run's summary as a person reads it."""
+    lms = summary.get("landmarks", [])
+    visited = sum(1 for l in lms if l.get("state") == "visited")
+    correct = sum(1 for l in lms if l.get("classification_correct"))
+    print()
+    print(f"run directory      {out}")
+    print(f"world              {summary.get('world')}  seed {summary.get('seed')}  mode {summary.get('mode')}"
+          + (f" (target {summary['search_target']})" if summary.get("search_target") is not None else ""))
+    print(f"outcome            {summary.get('outcome')}")
+    print(f"landmarks          {len(lms)} in the world, {sum(1 for l in lms if l.get('seen'))} seen, "
+          f"{visited} visited, {correct} classified correctly")
+    for l in lms:
+        extra = f" inside {l['inside_obstacle']}" if l.get("inside_obstacle") else ""
+        why = f" ({l['reason']})" if l.get("reason") else ""
+        print(f"  landmark {l['id']:>3} on {l['obstacle']:<14} {l.get('state', '?'):<11}{extra}{why}")
+    print(f"path               {summary.get('path_length_m', 0):.1f} m, {summary.get('contacts', 0)} contacts")
+    print(f"time               {summary.get('sim_time_s', 0):.1f} s simulated in {summary.get('wall_time_s', 0):.2f} s "
+          f"({summary.get('real_time_factor', 0):.0f}x real time), {summary.get('lockstep_misses', 0)} lockstep misses")
+    if picture is not None:
+        print(f"picture            {picture}")
+
+
+def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, url: str,
+            search: Optional[int], max_sim_time: Optional[float], realtime: bool) -> int:
+    """One exploration run of ``world``; returns 0 when it ended normally."""
+    out.mkdir(parents=True, exist_ok=False)
+    fw_args = ["--mode", "search", "--search", str(search)] if search is not None else ["--mode", "explore"]
+    fw = start_firmware(firmware, url, out / "firmware.log", fw_args)
+    cmd = [str(hostsim), "--world", str(world), "--seed", str(seed), "--out", str(out), "--lcm-url", url]
+    if search is not None:
+        cmd += ["--search", str(search)]
+    if max_sim_time is not None:
+        cmd += ["--max-sim-time", str(max_sim_time)]
+    if realtime:
+        cmd += ["--realtime"]
+    try:
+        sim = subprocess.run(cmd)
+    except KeyboardInterrupt:  # hostsim got the SIGINT too and wrote its summary
+        sim = subprocess.CompletedProcess(cmd, 130)
+    finally:
+        fw_rc = _stop(fw, signal.SIGTERM, "explore-firmware")
+    summary_path = out / "summary.json"
+    if not summary_path.is_file():
+        print(f"explore: hostsim left no summary (exit status {sim.returncode})", file=sys.stderr)
+        return 1
+    summary = json.loads(summary_path.read_text())
+    summary["firmware_exit_status"] = fw_rc
+    summary["firmware_last_line"] = _last_line(out / "firmware.log")
+    summary_path.write_text(json.dumps(summary, indent=2) + "\n")
+    picture = None
+    try:
+        from explore_tools import plot
+        picture = plot.draw_run(out, world)
+    except Exception as e:  # the run stands without its picture
+        print(f"explore: could not draw the trajectory: {e}", file=sys.stderr)
+    print_summary(out, summary, picture)
+    return 0 if sim.returncode == 0 and fw_rc == 0 else 1
+
+
+def run_loop(firmware: Path, out: Path, frames: int, seed: int, url: str, bad_packets: int) -> int:
     """Run one lockstep loop into ``out``; return 0 when every frame was answered."""
     out.mkdir(parents=True, exist_ok=False)
     env = dict(os.environ, LCM_DEFAULT_URL=url)
-    venv_bin = Path(sys.executable).parent
-    logger = subprocess.Popen([str(venv_bin / "lcm-logger"), "--quiet", "--lcm-url", url,
+    # The wheel's real lcm-logger binary: its Python wrapper in the venv's bin does not pass
+    # SIGINT on, so the log would be cut short.
+    import lcm as _lcm
+    logger_bin = Path(_lcm.__file__).resolve().parent.parent / "bin" / "lcm-logger"
+    logger = subprocess.Popen([str(logger_bin), "--quiet", "--lcm-url", url,
                                str(out / "log.lcm")], env=env,
                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    fw_log = open(out / "firmware.log", "w")
-    fw = subprocess.Popen([str(firmware), "--lcm-url", url, "--mode", "hold"], env=env,
-                          stdout=fw_log, stderr=subprocess.STDOUT)
+    # lcm-logger says nothing when it listens: wait for its file, then a little more.
+    deadline = time.monotonic() + 5.0
+    while not (out / "log.lcm").exists() and time.monotonic() < deadline and logger.poll() is None:
+        time.sleep(0.02)
+    time.sleep(0.3)
+    fw = start_firmware(firmware, url, out / "firmware.log", ["--mode", "hold"])
     t0 = time.monotonic()
     try:
         source = subprocess.run(
@@ -70,9 +179,8 @@ def run(firmware: Path, out: Path, frames: int, seed: int, url: str, bad_packets
     finally:
         wall_s = time.monotonic() - t0
         fw_rc = _stop(fw, signal.SIGTERM, "explore-firmware")
-        time.sleep(0.2)  # let the logger write the last messages
+        _wait_quiet(out / "log.lcm")  # let the logger write the last messages
         _stop(logger, signal.SIGINT, "lcm-logger")
-        fw_log.close()
     rep = loopreport.read_loop(out / "log.lcm")
     loopreport.draw(rep, out / "loop.png")
     fw_stats = [ln for ln in (out / "firmware.log").read_text().splitlines() if ln.strip()]
@@ -112,28 +220,51 @@ def run(firmware: Path, out: Path, frames: int, seed: int, url: str, bad_packets
 def main(argv: Optional[List[str]] = None) -> int:
     ap = argparse.ArgumentParser(
         prog="tools/explore",
-        description="Run the exploration core in lockstep with a frame source over LCM and "
-                    "leave log, summary and picture in a run directory.")
+        description="Explore a world: the exploration core (explore-firmware) and the simulator "
+                    "(hostsim) in lockstep over LCM; leaves log, summary and picture in a run "
+                    "directory and prints the summary.")
+    ap.add_argument("--world", type=Path, default=DEFAULT_WORLD,
+                    help=f"world file (default {DEFAULT_WORLD.relative_to(REPO)})")
+    ap.add_argument("--seed", type=int, default=1, help="seed of all noise (default 1)")
+    ap.add_argument("--out", type=Path, help="run directory to create (default: a new one under runs/)")
+    ap.add_argument("--search", type=int, metavar="ID", help="search mode: look for landmark ID")
+    ap.add_argument("--max-sim-time", type=float, metavar="S", help="end the run after S simulated seconds")
+    ap.add_argument("--realtime", action="store_true", help="run at wall-clock speed, for watching live")
+    ap.add_argument("--lcm-url", default=os.environ.get("EXPLORE_LCM_URL", DEFAULT_URL),
+                    help=f"LCM URL (default {DEFAULT_URL})")
     ap.add_argument("--firmware", type=Path,
                     default=REPO / "build/host-release/firmware/platform/host/explore-firmware",
                     help="the explore-firmware binary (default: the host-release build)")
-    ap.add_argument("--out", type=Path, help="run directory to create (default: a new one under runs/)")
-    ap.add_argument("--frames", type=int, default=3000, help="frames to send (default 3000)")
-    ap.add_argument("--seed", type=int, default=1, help="seed of the frame source (default 1)")
+    ap.add_argument("--hostsim", type=Path, default=DEFAULT_HOSTSIM,
+                    help="the hostsim binary (default: the host-release build)")
+    ap.add_argument("--frame-source", type=int, metavar="N",
+                    help="bring-up: N synthetic frames from explore_tools.framesource instead of the simulator")
     ap.add_argument("--bad-packets", type=int, default=4,
-                    help="malformed packets to inject among the frames (default 4)")
-    ap.add_argument("--lcm-url", default=os.environ.get("EXPLORE_LCM_URL", DEFAULT_URL),
-                    help=f"LCM URL (default {DEFAULT_URL})")
+                    help="with --frame-source: malformed packets to inject (default 4)")
     args = ap.parse_args(argv)
-    if args.frames < 1:
-        ap.error("--frames must be at least 1")
     if not args.firmware.is_file():
         ap.error(f"no firmware binary at {args.firmware}; build it with "
                  "'cmake --preset host-release && cmake --build --preset host-release'")
-    out = args.out or _default_out(args.seed)
+    if args.frame_source is not None:
+        if args.frame_source < 1:
+            ap.error("--frame-source must be at least 1")
+        out = args.out or _default_out("loop", args.seed)
+        if out.exists():
+            ap.error(f"run directory {out} exists already; give another --out")
+        return run_loop(args.firmware, out, args.frame_source, args.seed, args.lcm_url, args.bad_packets)
+    if not args.hostsim.is_file():
+        ap.error(f"no hostsim binary at {args.hostsim}; build the host-release preset")
+    if not args.world.is_file():
+        ap.error(f"no world file at {args.world}")
+    out = args.out or _default_out(args.world.stem, args.seed)
     if out.exists():
         ap.error(f"run directory {out} exists already; give another --out")
-    return run(args.firmware, out, args.frames, args.seed, args.lcm_url, args.bad_packets)
+    try:
+        return run_sim(args.firmware, args.hostsim, args.world, out, args.seed, args.lcm_url,
+                       args.search, args.max_sim_time, args.realtime)
+    except RuntimeError as e:
+        print(f"explore: {e}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

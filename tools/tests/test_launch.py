@@ -61,7 +61,7 @@ def test_launcher_runs_the_loop_end_to_end(tmp_path):
     env = dict(os.environ, EXPLORE_TYPES_PYTHON=str(lcmtypes.types_dir()))
     res = subprocess.run(
         [str(REPO / "tools" / "netns-run"), "--", sys.executable, "-m", "explore_tools.launch",
-         "--firmware", str(FIRMWARE), "--frames", "400", "--bad-packets", "4", "--out", str(out)],
+         "--firmware", str(FIRMWARE), "--frame-source", "400", "--bad-packets", "4", "--out", str(out)],
         env=env, capture_output=True, text=True, timeout=180)
     info = f"stdout:\n{res.stdout}\nstderr:\n{res.stderr}"
     assert res.returncode == 0, info
