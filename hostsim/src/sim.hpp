@@ -31,7 +31,10 @@ public:
 
     /// What the robot senses now: vision of every recognised landmark (with bounds), the range
     /// ring, the bumper, and the odometry increment accumulated since the last frame (which is
-    /// then reset). `seq` and `utime` are written into the frame.
+    /// then reset). `seq` and `utime` are written into the frame. Observations are in id order,
+    /// or the MAX_OBSERVATIONS nearest, nearest first, when more are recognised. The bumper is
+    /// pressed while the robot touches an obstacle, and also when a touch began (and ended)
+    /// since the last frame.
     explore::sensor_frame_t sense(int64_t seq);
 
     /// Apply the command (v m/s, omega rad/s) for one control period: clamp to the robot's
@@ -39,18 +42,22 @@ public:
     /// obstacles, and accumulate the true motion into the odometry (with odometry noise).
     void step(double v_m_s, double omega_rad_s);
 
-    /// Ground truth for frame `seq`: pose, velocity, contacts, visible landmark ids.
+    /// Ground truth for frame `seq`: pose, velocity, contacts, visible landmark ids (every
+    /// landmark recognisable from the true pose, in id order: the ids of the frame's
+    /// observations unless more than MAX_OBSERVATIONS are in view). Draws no noise.
     explore::truth_t truth(int64_t seq) const;
 
     const Pose &pose() const;
     double sim_time_s() const;         ///< simulated time since the start
     int64_t utime() const;             ///< sim_time_s in microseconds
-    int contacts() const;              ///< contacts begun with any obstacle so far
+    /// Contacts begun with any obstacle so far: bumper hits, i.e. times the robot went from
+    /// touching no obstacle to touching one (one per hit, however many edges it slides along).
+    int contacts() const;
     double path_length_m() const;      ///< true distance travelled
     double period_s() const;           ///< 1 / control rate
     /// Ids of the landmarks recognisable from the current true pose (no noise).
     std::vector<int> visible_landmarks() const;
-    /// Every landmark seen at least once so far.
+    /// Every landmark seen at least once so far (reported in a sense() frame), ids ascending.
     const std::vector<int> &seen_landmarks() const;
 
 private:

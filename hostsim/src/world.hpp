@@ -33,10 +33,10 @@ struct Obstacle {
 /// A recognisable landmark on an obstacle's boundary (paper §2). Its frame: origin at the
 /// landmark, x axis along its facing.
 struct Landmark {
-    int id = 0;
+    int id = 0;                  ///< 0..65535
     std::string obstacle;        ///< id of the obstacle that holds it
-    Vec2 position;               ///< m, on the obstacle's boundary
-    double facing_rad = 0.0;     ///< direction it faces (out of the obstacle), rad
+    Vec2 position;               ///< m, on the obstacle's boundary (within 2 cm of the contour)
+    double facing_rad = 0.0;     ///< direction it faces (out of the obstacle), rad, (-pi, pi]
 };
 
 struct RobotSpec {
@@ -78,7 +78,14 @@ struct World {
 
     /// Index of obstacle `id` in `obstacles`, or -1.
     int obstacle_index(const std::string &id) const;
+    /// Index of landmark `id` in `landmarks`, or -1.
+    int landmark_index(int id) const;
+    /// Index of the obstacle that encloses the start (the room's outer wall), or -1 (open world).
+    int room_index() const;
 };
+
+/// The format tag a world file must carry.
+inline constexpr const char *kWorldFormat = "explore-world/1";
 
 /// A world file that breaks the format. what() is one line: "FILE: ELEMENT: PROBLEM".
 class WorldError : public std::runtime_error {
@@ -91,5 +98,22 @@ World load_world(const std::string &path);
 
 /// Parse and validate a world from JSON text; `source` names it in errors; throws WorldError.
 World parse_world(const std::string &json_text, const std::string &source);
+
+// Geometry of obstacles, as the loader uses it (m). Helpful to the simulator and the tests.
+
+/// Signed area of a polygon, m²: positive when its vertices run counter-clockwise.
+double polygon_signed_area(const std::vector<Vec2> &polygon);
+
+/// True when `p` lies inside the obstacle's contour (the room wall's inside is the room).
+/// Points on the contour itself may go either way.
+bool obstacle_contains(const Obstacle &obstacle, Vec2 p);
+
+/// Distance from `p` to the obstacle's contour, m; `nearest`, when given, gets the closest
+/// point of the contour.
+double obstacle_boundary_distance(const Obstacle &obstacle, Vec2 p, Vec2 *nearest = nullptr);
+
+/// Smallest distance between the contours of two obstacles, m (0 when they touch or cross;
+/// a contour lying inside the other gives the gap between them too).
+double obstacle_contour_gap(const Obstacle &a, const Obstacle &b);
 
 }  // namespace hostsim

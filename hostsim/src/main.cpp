@@ -1,0 +1,117 @@
+// main.cpp — hostsim: the Box2D host simulator of the landmark explorer (DESIGN §1, §5–§7).
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "run.hpp"
+#include "world.hpp"
+
+namespace {
+
+void usage(FILE *to)
+{
+    std::fputs(
+        "usage: hostsim --world FILE --out DIR [options]\n"
+        "\n"
+        "Simulates a robot with the paper's vision, range ring, bumper and odometry in the world\n"
+        "FILE and feeds the exploration core (explore-firmware) one sensor frame per control\n"
+        "period over LCM, in lockstep: frame k out, command k back, then the physics steps.\n"
+        "Writes DIR/log.lcm (every channel, simulated time stamps) and DIR/summary.json, also\n"
+        "when stopped by SIGINT/SIGTERM or the time limit.\n"
+        "\n"
+        "options:\n"
+        "  --world FILE          explore-world/1 JSON file (required)\n"
+        "  --out DIR             run directory, created if missing (required)\n"
+        "  --seed N              seed of all noise (default 1)\n"
+        "  --max-sim-time S      end the run after S simulated seconds (default 1800)\n"
+        "  --realtime            free-running at wall-clock speed, for watching live\n"
+        "  --lcm-url URL         LCM URL (default: LCM's default, LCM_DEFAULT_URL)\n"
+        "  --timeout-ms N        lockstep: wait this long for a command, then stop the robot\n"
+        "                        for the period and count a miss (default 1000)\n"
+        "  --wait-firmware S     resend the first frame until answered, at most S s (default 10)\n"
+        "  --mode explore|search what the firmware was told to do (for the summary)\n"
+        "  --search ID           the searched landmark id (implies --mode search)\n"
+        "  --quiet               no progress line\n"
+        "  -h, --help            this text\n"
+        "\n"
+        "Exit status: 0 when the run ended (see summary.json's outcome), 1 on a run-time error,\n"
+        "2 on bad usage or a bad world file.\n",
+        to);
+}
+
+[[noreturn]] void bad(const std::string &msg)
+{
+    std::fprintf(stderr, "hostsim: %s (see --help)\n", msg.c_str());
+    std::exit(2);
+}
+
+double parse_double(const char *opt, const char *v, double lo, double hi)
+{
+    char *end = nullptr;
+    const double d = std::strtod(v, &end);
+    if (end == v || *end != '\0' || !(d >= lo && d <= hi)) {
+        bad(std::string(opt) + " needs a number within " + std::to_string(lo) + ".." + std::to_string(hi) +
+            ", not '" + v + "'");
+    }
+    return d;
+}
+
+long long parse_int(const char *opt, const char *v, long long lo, long long hi)
+{
+    char *end = nullptr;
+    const long long n = std::strtoll(v, &end, 10);
+    if (end == v || *end != '\0' || n < lo || n > hi) {
+        bad(std::string(opt) + " needs a whole number within " + std::to_string(lo) + ".." +
+            std::to_string(hi) + ", not '" + v + "'");
+    }
+    return n;
+}
+
+extern "C" void on_signal(int) { hostsim::request_stop(); }
+
+}  // namespace
+
+int main(int argc, char **argv)
+{
+    hostsim::RunOptions opt;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        auto value = [&]() -> const char * {
+            if (i + 1 >= argc) bad(a + " needs a value");
+            return argv[++i];
+        };
+        if (a == "-h" || a == "--help") { usage(stdout); return 0; }
+        else if (a == "--world") opt.world_file = value();
+        else if (a == "--out") opt.out_dir = value();
+        else if (a == "--seed") opt.seed = static_cast<uint64_t>(parse_int("--seed", value(), 0, INT64_MAX));
+        else if (a == "--max-sim-time") opt.max_sim_time_s = parse_double("--max-sim-time", value(), 0.0, 1e7);
+        else if (a == "--realtime") opt.realtime = true;
+        else if (a == "--lcm-url") opt.lcm_url = value();
+        else if (a == "--timeout-ms") opt.timeout_ms = static_cast<int>(parse_int("--timeout-ms", value(), 1, 600000));
+        else if (a == "--wait-firmware") opt.wait_firmware_s = parse_double("--wait-firmware", value(), 0.0, 3600.0);
+        else if (a == "--mode") {
+            opt.mode = value();
+            if (opt.mode != "explore" && opt.mode != "search") bad("--mode is explore or search, not '" + opt.mode + "'");
+        } else if (a == "--search") {
+            opt.search_target = static_cast<int>(parse_int("--search", value(), 0, 65535));
+            opt.mode = "search";
+        } else if (a == "--quiet") opt.progress = false;
+        else bad("unknown option '" + a + "'");
+    }
+    if (opt.world_file.empty()) bad("--world FILE is required");
+    if (opt.out_dir.empty()) bad("--out DIR is required");
+    if (opt.mode == "search" && opt.search_target < 0) bad("--mode search needs --search ID");
+
+    hostsim::World world;
+    try {
+        world = hostsim::load_world(opt.world_file);
+    } catch (const hostsim::WorldError &e) {
+        std::fprintf(stderr, "hostsim: %s\n", e.what());
+        return 2;
+    }
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    return hostsim::run_simulation(world, opt);
+}

@@ -1,0 +1,41 @@
+// run.hpp — one simulated run: the lockstep loop over LCM with the firmware process (DESIGN
+// §5), the recorder of every channel into the run's LCM log, and summary.json (DESIGN §7).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "world.hpp"
+
+namespace hostsim {
+
+struct RunOptions {
+    std::string world_file;
+    uint64_t seed = 1;
+    std::string out_dir;
+    double max_sim_time_s = 1800.0;   ///< the run ends with outcome time_limit here
+    bool realtime = false;            ///< free-running at wall-clock speed instead of lockstep
+    std::string lcm_url;              ///< "" = LCM's default
+    int timeout_ms = 1000;            ///< lockstep: longest wait for the command of a frame
+    double wait_firmware_s = 10.0;    ///< resend frame 1 until answered, at most this long
+    std::string mode = "explore";     ///< explore or search (for the summary)
+    int search_target = -1;           ///< landmark id searched for, -1 = none
+    bool progress = true;             ///< one-line progress on stderr
+    std::string sensor_channel = "EXPLORE_SENSOR";
+    std::string cmd_channel = "EXPLORE_CMD";
+    std::string status_channel = "EXPLORE_STATUS";
+    std::string truth_channel = "EXPLORE_TRUTH";
+    /// Channels of the core's other telemetry, logged as they come.
+    std::string telemetry_regex = "EXPLORE_(MAP|GRAPH|RELATIONS).*";
+};
+
+/// Run `world` with `opt`; writes log.lcm and summary.json into opt.out_dir. Returns the
+/// process exit status: 0 when the run ended normally (whatever its outcome), 1 on an error
+/// (LCM unusable, the firmware never answered, files not writable).
+int run_simulation(const World &world, const RunOptions &opt);
+
+/// Ask a running simulation to end (from a signal handler): it stops after the current
+/// frame, writes its summary with outcome "aborted" and returns.
+void request_stop();
+
+}  // namespace hostsim

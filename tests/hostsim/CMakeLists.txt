@@ -1,0 +1,25 @@
+# tests/hostsim — cmocka tests of the simulator library (hostsim/src): world loading, sensors,
+# noise bounds.
+#
+# hostsim_test(NAME sources...) builds NAME from the sources, linked with hostsim_lib and cmocka,
+# and registers it with CTest. Every such test is told where the world suite is through the
+# definition EXPLORE_WORLDS_DIR (a string: the absolute path of hostsim/worlds).
+if(NOT TARGET hostsim_lib)
+  return()  # no simulator sources yet
+endif()
+
+set(EXPLORE_WORLDS_DIR ${CMAKE_SOURCE_DIR}/hostsim/worlds)
+
+function(hostsim_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE hostsim_lib PkgConfig::CMOCKA explore_warnings)
+  target_compile_definitions(${name} PRIVATE EXPLORE_WORLDS_DIR="${EXPLORE_WORLDS_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+endfunction()
+
+hostsim_test(test_world test_world.cpp)
+# The validator over the whole suite, by itself, so a broken world file is named in CTest's output
+# (`test_world --validate FILE|DIR...` checks any world the same way).
+add_test(NAME hostsim_worlds_valid COMMAND test_world --validate ${EXPLORE_WORLDS_DIR})
+hostsim_test(test_sensors test_sensors.cpp)
+hostsim_test(test_rng test_rng.cpp)

@@ -1,0 +1,962 @@
+// test_world.cpp — loading and validating explore-world/1 files (hostsim/src/world.cpp, DESIGN §6).
+//
+// 1. The world suite: every hostsim/worlds/*.json loads, and is what the suite promises (room wall
+//    around everything, 1 m clearances, landmarks on boundaries that can be seen from free space
+//    the robot can reach, the Figure 3 chain, the search target).
+// 2. Every kind of bad file is refused with one line "FILE: ELEMENT: PROBLEM".
+// 3. What loading does to good files: orientation, defaults and overrides, degrees to radians.
+//
+// Run with `--validate PATH...` (files or folders) it is a validator instead: it loads each world
+// and prints "ok" or the error, failing if any world is refused.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "world.hpp"
+
+// cmocka last: it defines macros (fail, ...) that clash with the standard library's members.
+// cmocka 1.1 declares its functions without extern "C" guards.
+#include <cstdarg>
+#include <cstddef>
+#include <csetjmp>
+#include <cstdint>
+extern "C" {
+#include <cmocka.h>
+}
+
+#ifndef EXPLORE_WORLDS_DIR
+#error "EXPLORE_WORLDS_DIR must name hostsim/worlds (tests/hostsim/CMakeLists.txt sets it)"
+#endif
+
+namespace fs = std::filesystem;
+using hostsim::Landmark;
+using hostsim::Obstacle;
+using hostsim::Vec2;
+using hostsim::World;
+using hostsim::WorldError;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+
+// ---------------------------------------------------------------------------------------------
+// Helpers.
+
+void expect_near(double got, double want, double tol, const char *what) {
+    if (!(std::fabs(got - want) <= tol)) {
+        fail_msg("%s: got %.9g, want %.9g (tolerance %g)", what, got, want, tol);
+    }
+}
+
+std::vector<fs::path> suite_files() {
+    std::vector<fs::path> files;
+    for (const auto &entry : fs::directory_iterator(EXPLORE_WORLDS_DIR)) {
+        if (entry.is_regular_file() && entry.path().extension() == ".json") {
+            files.push_back(entry.path());
+        }
+    }
+    std::sort(files.begin(), files.end());
+    return files;
+}
+
+World load_suite(const char *name) {
+    const std::string path = std::string(EXPLORE_WORLDS_DIR) + "/" + name + ".json";
+    try {
+        return hostsim::load_world(path);
+    } catch (const WorldError &e) {
+        fail_msg("%s", e.what());
+    }
+    return World{};
+}
+
+/// A world's JSON from its parts; each test writes the part it breaks.
+std::string doc(const std::string &robot, const std::string &obstacles, const std::string &landmarks,
+                const std::string &extra = "") {
+    return R"({"format": "explore-world/1", "name": "t", )" + extra + R"("robot": )" + robot +
+           R"(, "obstacles": )" + obstacles + R"(, "landmarks": )" + landmarks + "}";
+}
+
+const char *const kRobot = R"({"start": [1, 1, 0], "radius": 0.2})";
+const char *const kRoom = R"({"id": "walls", "kind": "opaque", "polygon": [[0,0],[10,0],[10,8],[0,8]]})";
+const char *const kDesk = R"({"id": "desk", "kind": "transparent", "polygon": [[3,2],[5,2],[5,3],[3,3]]})";
+const char *const kPillar = R"({"id": "pillar", "kind": "opaque", "circle": {"center": [8,5], "radius": 0.4}})";
+
+std::string obstacles_with(const std::string &extra) {
+    return std::string("[") + kRoom + ", " + kDesk + ", " + kPillar + (extra.empty() ? "" : ", " + extra) + "]";
+}
+
+const std::string kGoodLandmarks =
+    R"([{"id": 1, "obstacle": "desk", "position": [4, 3], "facing_deg": 90},
+        {"id": 2, "obstacle": "pillar", "position": [8, 5.4], "facing_deg": 90}])";
+
+/// The one-line error parse_world gives for `text`, or "" if it accepts it.
+std::string error_of(const std::string &text) {
+    try {
+        (void)hostsim::parse_world(text, "bad.json");
+    } catch (const WorldError &e) {
+        return e.what();
+    }
+    return "";
+}
+
+/// `text` must be refused with "bad.json: ELEMENT: ..." whose problem contains `problem`.
+void expect_error(const std::string &text, const std::string &element, const std::string &problem) {
+    const std::string msg = error_of(text);
+    if (msg.empty()) {
+        fail_msg("accepted a bad world; wanted \"bad.json: %s: ...%s...\"", element.c_str(), problem.c_str());
+    }
+    const std::string prefix = "bad.json: " + element + ": ";
+    if (msg.rfind(prefix, 0) != 0 || msg.find(problem, prefix.size()) == std::string::npos ||
+        msg.find('\n') != std::string::npos) {
+        fail_msg("got     \"%s\"\nwanted  \"%s...%s...\"", msg.c_str(), prefix.c_str(), problem.c_str());
+    }
+}
+
+World parse_ok(const std::string &text) {
+    try {
+        return hostsim::parse_world(text, "good.json");
+    } catch (const WorldError &e) {
+        fail_msg("refused a good world: %s", e.what());
+    }
+    return World{};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Ground-truth visibility and reachability, computed independently of the simulator, to check
+// the suite: a landmark is recognised within vision range and half-angle of its facing, with no
+// opaque contour in between (DESIGN §3).
+
+double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
+Vec2 sub(Vec2 a, Vec2 b) { return Vec2{a.x - b.x, a.y - b.y}; }
+
+bool segments_cross(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+    const double d1 = cross(sub(b, a), sub(c, a)), d2 = cross(sub(b, a), sub(d, a));
+    const double d3 = cross(sub(d, c), sub(a, c)), d4 = cross(sub(d, c), sub(b, c));
+    return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
+}
+
+double point_segment_distance(Vec2 p, Vec2 a, Vec2 b) {
+    const Vec2 ab = sub(b, a);
+    const double len2 = ab.x * ab.x + ab.y * ab.y;
+    const double t = len2 > 0 ? std::clamp(((p.x - a.x) * ab.x + (p.y - a.y) * ab.y) / len2, 0.0, 1.0) : 0.0;
+    return std::hypot(p.x - (a.x + t * ab.x), p.y - (a.y + t * ab.y));
+}
+
+bool occluded(const World &w, Vec2 from, Vec2 to) {
+    for (const Obstacle &o : w.obstacles) {
+        if (o.kind != hostsim::ObstacleKind::Opaque) {
+            continue;
+        }
+        if (o.is_circle) {
+            if (point_segment_distance(o.center, from, to) < o.radius_m) {
+                return true;
+            }
+            continue;
+        }
+        const size_t n = o.polygon.size();
+        for (size_t i = 0; i < n; ++i) {
+            if (segments_cross(from, to, o.polygon[i], o.polygon[(i + 1) % n])) {
+                return true;
+            }
+        }
+    }
+    return false;
+}
+
+bool sees(const World &w, const Landmark &l, Vec2 p) {
+    const Vec2 d = sub(p, l.position);
+    const double r = std::hypot(d.x, d.y);
+    if (r < 1e-9 || r > w.sensors.vision_range_m) {
+        return false;
+    }
+    const double off = std::remainder(std::atan2(d.y, d.x) - l.facing_rad, 2 * kPi);
+    if (std::fabs(off) > w.sensors.vision_half_angle_rad) {
+        return false;
+    }
+    // Stop 2 cm short of the landmark: it sits on a contour.
+    const Vec2 end{l.position.x + 0.02 * d.x / r, l.position.y + 0.02 * d.y / r};
+    return !occluded(w, p, end);
+}
+
+/// Free space on a 10 cm grid: cells whose robot disc clears every obstacle, and which of them
+/// the robot can reach from its start.
+struct Reach {
+    double x0 = 0, y0 = 0, step = 0.1;
+    size_t nx = 0, ny = 0;
+    std::vector<char> free, reached;
+
+    bool in(Vec2 p, size_t *ix, size_t *iy) const {
+        const double fx = std::floor((p.x - x0) / step), fy = std::floor((p.y - y0) / step);
+        if (fx < 0 || fy < 0 || fx >= static_cast<double>(nx) || fy >= static_cast<double>(ny)) {
+            return false;
+        }
+        *ix = static_cast<size_t>(fx);
+        *iy = static_cast<size_t>(fy);
+        return true;
+    }
+    Vec2 centre(size_t ix, size_t iy) const {
+        return Vec2{x0 + (static_cast<double>(ix) + 0.5) * step, y0 + (static_cast<double>(iy) + 0.5) * step};
+    }
+};
+
+bool disc_free(const World &w, Vec2 p, double margin) {
+    for (const Obstacle &o : w.obstacles) {
+        const bool inside = hostsim::obstacle_contains(o, p);
+        if (inside != o.encloses_start) {
+            return false;
+        }
+        if (hostsim::obstacle_boundary_distance(o, p) < w.robot.radius_m + margin) {
+            return false;
+        }
+    }
+    return true;
+}
+
+Reach reach(const World &w) {
+    Reach r;
+    const Obstacle &room = w.obstacles[static_cast<size_t>(w.room_index())];
+    double x1 = -1e9, y1 = -1e9;
+    r.x0 = r.y0 = 1e9;
+    for (const Vec2 &v : room.polygon) {
+        r.x0 = std::min(r.x0, v.x);
+        r.y0 = std::min(r.y0, v.y);
+        x1 = std::max(x1, v.x);
+        y1 = std::max(y1, v.y);
+    }
+    r.nx = static_cast<size_t>(std::ceil((x1 - r.x0) / r.step));
+    r.ny = static_cast<size_t>(std::ceil((y1 - r.y0) / r.step));
+    r.free.assign(r.nx * r.ny, 0);
+    r.reached.assign(r.nx * r.ny, 0);
+    for (size_t iy = 0; iy < r.ny; ++iy) {
+        for (size_t ix = 0; ix < r.nx; ++ix) {
+            r.free[iy * r.nx + ix] = disc_free(w, r.centre(ix, iy), 0.02) ? 1 : 0;
+        }
+    }
+    size_t sx = 0, sy = 0;
+    assert_true(r.in(w.robot.start, &sx, &sy));
+    assert_true(r.free[sy * r.nx + sx]);
+    std::deque<size_t> queue{sy * r.nx + sx};
+    r.reached[sy * r.nx + sx] = 1;
+    while (!queue.empty()) {
+        const size_t c = queue.front();
+        queue.pop_front();
+        const size_t ix = c % r.nx, iy = c / r.nx;
+        const size_t next[4] = {ix > 0 ? c - 1 : c, ix + 1 < r.nx ? c + 1 : c, iy > 0 ? c - r.nx : c,
+                                iy + 1 < r.ny ? c + r.nx : c};
+        for (const size_t k : next) {
+            if (r.free[k] && !r.reached[k]) {
+                r.reached[k] = 1;
+                queue.push_back(k);
+            }
+        }
+    }
+    return r;
+}
+
+/// Points a boundary-following robot passes: the contour offset by radius + 15 cm into free space.
+std::vector<Vec2> offset_contour(const World &w, const Obstacle &o) {
+    const double off = w.robot.radius_m + 0.15;
+    const double side = o.encloses_start ? -1.0 : 1.0;
+    std::vector<Vec2> pts;
+    if (o.is_circle) {
+        const double rr = o.radius_m + off;
+        const int n = static_cast<int>(std::ceil(2 * kPi * rr / 0.1));
+        for (int i = 0; i < n; ++i) {
+            const double a = 2 * kPi * i / n;
+            pts.push_back(Vec2{o.center.x + rr * std::cos(a), o.center.y + rr * std::sin(a)});
+        }
+        return pts;
+    }
+    const size_t n = o.polygon.size();
+    for (size_t i = 0; i < n; ++i) {
+        const Vec2 a = o.polygon[i], b = o.polygon[(i + 1) % n];
+        const double len = std::hypot(b.x - a.x, b.y - a.y);
+        const Vec2 normal{side * (b.y - a.y) / len, -side * (b.x - a.x) / len};  // outward (CCW)
+        for (double t = 0; t <= len; t += 0.1) {
+            pts.push_back(Vec2{a.x + (b.x - a.x) * t / len + off * normal.x,
+                               a.y + (b.y - a.y) * t / len + off * normal.y});
+        }
+    }
+    return pts;
+}
+
+// ---------------------------------------------------------------------------------------------
+// 1. The suite.
+
+void test_every_suite_world_loads(void **) {
+    const std::vector<fs::path> files = suite_files();
+    assert_true(files.size() >= 6);
+    for (const fs::path &f : files) {
+        try {
+            const World w = hostsim::load_world(f.string());
+            assert_string_equal(w.file.c_str(), f.string().c_str());
+            // The name in the file is the file's stem, so runs and files are easy to match.
+            assert_string_equal(w.name.c_str(), f.stem().string().c_str());
+        } catch (const WorldError &e) {
+            fail_msg("%s", e.what());
+        }
+    }
+    for (const char *name : {"fig5_room", "fig3_corridor", "office", "concave", "cluttered", "search"}) {
+        assert_true(fs::exists(std::string(EXPLORE_WORLDS_DIR) + "/" + name + ".json"));
+    }
+}
+
+/// What every suite world promises (hostsim/worlds/README.md).
+void check_suite_world(const World &w) {
+    print_message("checking %s\n", w.name.c_str());
+    const int room_i = w.room_index();
+    assert_true(room_i >= 0);
+    const size_t room = static_cast<size_t>(room_i);
+    assert_true(w.landmarks.size() <= 32);  // EXPLORE_MAX_LANDMARKS
+    // 1 m between any two contours, the room wall included, so a 0.2 m robot passes anywhere.
+    for (size_t i = 0; i < w.obstacles.size(); ++i) {
+        for (size_t k = i + 1; k < w.obstacles.size(); ++k) {
+            const double gap = hostsim::obstacle_contour_gap(w.obstacles[i], w.obstacles[k]);
+            if (gap < 1.0 - 1e-9) {
+                fail_msg("%s: %s and %s are %.3f m apart (< 1 m)", w.name.c_str(), w.obstacles[i].id.c_str(),
+                         w.obstacles[k].id.c_str(), gap);
+            }
+        }
+    }
+    // Landmarks exactly on their contours (the loader allows 2 cm; the suite is exact).
+    for (const Landmark &l : w.landmarks) {
+        const Obstacle &o = w.obstacles[static_cast<size_t>(w.obstacle_index(l.obstacle))];
+        if (hostsim::obstacle_boundary_distance(o, l.position) > 1e-3) {
+            fail_msg("%s: landmark %d is off its contour", w.name.c_str(), l.id);
+        }
+    }
+    // Every landmark is recognisable from somewhere the robot can reach, and no place sees more
+    // landmarks at once than a sensor frame carries (sensor_frame_t.MAX_OBSERVATIONS = 16).
+    const Reach r = reach(w);
+    std::vector<bool> seen(w.landmarks.size(), false);
+    for (size_t iy = 0; iy < r.ny; ++iy) {
+        for (size_t ix = 0; ix < r.nx; ++ix) {
+            if (!r.reached[iy * r.nx + ix] || (ix + iy) % 2 != 0) {
+                continue;
+            }
+            size_t count = 0;
+            for (size_t k = 0; k < w.landmarks.size(); ++k) {
+                if (sees(w, w.landmarks[k], r.centre(ix, iy))) {
+                    seen[k] = true;
+                    ++count;
+                }
+            }
+            assert_true(count <= 16);
+        }
+    }
+    for (size_t k = 0; k < w.landmarks.size(); ++k) {
+        if (!seen[k]) {
+            fail_msg("%s: landmark %d is seen from nowhere the robot can reach", w.name.c_str(), w.landmarks[k].id);
+        }
+    }
+    // Every obstacle can be circumnavigated: its free offset contour is all reachable.
+    for (const Obstacle &o : w.obstacles) {
+        for (const Vec2 &p : offset_contour(w, o)) {
+            size_t ix = 0, iy = 0;
+            if (!disc_free(w, p, 0.05) || !r.in(p, &ix, &iy)) {
+                continue;
+            }
+            if (!r.reached[iy * r.nx + ix]) {
+                fail_msg("%s: (%.2f, %.2f) beside %s is free but unreachable", w.name.c_str(), p.x, p.y,
+                         o.id.c_str());
+            }
+        }
+    }
+    (void)room;
+}
+
+void test_suite_worlds_keep_their_promises(void **) {
+    for (const fs::path &f : suite_files()) {
+        check_suite_world(load_suite(f.stem().string().c_str()));
+    }
+}
+
+size_t count_kind(const World &w, hostsim::ObstacleKind kind, bool circle) {
+    size_t n = 0;
+    for (const Obstacle &o : w.obstacles) {
+        n += (o.kind == kind && o.is_circle == circle && !o.encloses_start) ? 1u : 0u;
+    }
+    return n;
+}
+
+size_t landmarks_on(const World &w, const std::string &obstacle) {
+    size_t n = 0;
+    for (const Landmark &l : w.landmarks) {
+        n += l.obstacle == obstacle ? 1u : 0u;
+    }
+    return n;
+}
+
+void test_fig5_room(void **) {
+    const World w = load_suite("fig5_room");
+    const Obstacle &room = w.obstacles[static_cast<size_t>(w.room_index())];
+    expect_near(std::fabs(hostsim::polygon_signed_area(room.polygon)), 140.0, 1e-9, "room area, m²");
+    assert_true(w.obstacles.size() - 1 >= 5 && w.obstacles.size() - 1 <= 6);
+    for (const Obstacle &o : w.obstacles) {
+        if (!o.encloses_start) {
+            assert_true(landmarks_on(w, o.id) >= 1 && landmarks_on(w, o.id) <= 3);
+        }
+    }
+    assert_true(landmarks_on(w, room.id) >= 2);
+    // Mixed shapes and kinds.
+    assert_true(count_kind(w, hostsim::ObstacleKind::Opaque, true) + count_kind(w, hostsim::ObstacleKind::Transparent, true) >= 1);
+    assert_true(count_kind(w, hostsim::ObstacleKind::Transparent, false) + count_kind(w, hostsim::ObstacleKind::Transparent, true) >= 1);
+}
+
+void test_fig3_corridor_chain(void **) {
+    const World w = load_suite("fig3_corridor");
+    assert_int_equal(w.landmarks.size(), 15);
+    const Reach r = reach(w);
+    std::vector<const Landmark *> chain;
+    for (int id = 1; id <= 15; ++id) {
+        const int k = w.landmark_index(id);
+        assert_true(k >= 0);
+        chain.push_back(&w.landmarks[static_cast<size_t>(k)]);
+    }
+    // Each landmark is in view together with the next from some reachable place.
+    for (size_t k = 0; k + 1 < chain.size(); ++k) {
+        bool both = false;
+        for (size_t iy = 0; iy < r.ny && !both; ++iy) {
+            for (size_t ix = 0; ix < r.nx && !both; ++ix) {
+                const Vec2 p = r.centre(ix, iy);
+                both = r.reached[iy * r.nx + ix] && sees(w, *chain[k], p) && sees(w, *chain[k + 1], p);
+            }
+        }
+        if (!both) {
+            fail_msg("landmarks %d and %d are never in view together", chain[k]->id, chain[k + 1]->id);
+        }
+    }
+    // 15 is far from 1: no place sees both, by a wide margin.
+    const double d = std::hypot(chain[14]->position.x - chain[0]->position.x,
+                                chain[14]->position.y - chain[0]->position.y);
+    assert_true(d > 4.0 * w.sensors.vision_range_m);
+}
+
+void test_office(void **) {
+    const World w = load_suite("office");
+    size_t transparent_desks = 0, opaque_shelves = 0;
+    for (const Obstacle &o : w.obstacles) {
+        transparent_desks += (o.id.rfind("desk", 0) == 0 && o.kind == hostsim::ObstacleKind::Transparent) ? 1u : 0u;
+        opaque_shelves += (o.id.rfind("shelf", 0) == 0 && o.kind == hostsim::ObstacleKind::Opaque) ? 1u : 0u;
+    }
+    assert_true(transparent_desks >= 3);
+    assert_true(opaque_shelves >= 2);
+}
+
+/// A landmark inside an obstacle's convex hull but outside the obstacle sits on an inner boundary.
+bool inside_hull(const Obstacle &o, Vec2 p) {
+    double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+    for (const Vec2 &v : o.polygon) {
+        x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
+    }
+    return p.x > x0 + 1e-6 && p.x < x1 - 1e-6 && p.y > y0 + 1e-6 && p.y < y1 - 1e-6;  // the shapes are rectilinear
+}
+
+void test_concave(void **) {
+    const World w = load_suite("concave");
+    size_t concave = 0, inner_landmarks = 0;
+    for (const Obstacle &o : w.obstacles) {
+        if (o.is_circle || o.encloses_start) {
+            continue;
+        }
+        const size_t n = o.polygon.size();
+        bool reflex = false;
+        for (size_t i = 0; i < n; ++i) {
+            reflex = reflex || cross(sub(o.polygon[i], o.polygon[(i + n - 1) % n]),
+                                     sub(o.polygon[(i + 1) % n], o.polygon[i])) < 0;
+        }
+        concave += reflex ? 1u : 0u;
+    }
+    for (const Landmark &l : w.landmarks) {
+        const Obstacle &o = w.obstacles[static_cast<size_t>(w.obstacle_index(l.obstacle))];
+        inner_landmarks += (!o.encloses_start && inside_hull(o, l.position)) ? 1u : 0u;
+    }
+    assert_true(concave >= 4);
+    assert_true(inner_landmarks >= 4);
+}
+
+void test_cluttered(void **) {
+    const World w = load_suite("cluttered");
+    assert_true(w.obstacles.size() - 1 >= 20);
+    size_t with_landmarks = 0, transparent = 0, circles = 0;
+    for (const Obstacle &o : w.obstacles) {
+        if (o.encloses_start) {
+            continue;
+        }
+        with_landmarks += landmarks_on(w, o.id) > 0 ? 1u : 0u;
+        transparent += o.kind == hostsim::ObstacleKind::Transparent ? 1u : 0u;
+        circles += o.is_circle ? 1u : 0u;
+    }
+    const size_t n = w.obstacles.size() - 1;
+    assert_true(with_landmarks * 3 >= n && with_landmarks * 3 <= 2 * n);  // about half
+    assert_true(transparent >= 4);
+    assert_true(circles >= 5 && n - circles >= 5);
+    assert_true(w.landmark_index(0) >= 0 && w.landmark_index(65535) >= 0);  // the id extremes
+}
+
+void test_search(void **) {
+    // hostsim/worlds/README.md: search for 42 (present, hidden from the start), or for 99 (absent).
+    const World w = load_suite("search");
+    assert_true(w.landmark_index(42) >= 0);
+    assert_true(w.landmark_index(99) < 0);
+    const Landmark &target = w.landmarks[static_cast<size_t>(w.landmark_index(42))];
+    assert_false(sees(w, target, w.robot.start));
+}
+
+// ---------------------------------------------------------------------------------------------
+// 2. Bad files.
+
+void test_good_base_world_loads(void **) {
+    const World w = parse_ok(doc(kRobot, obstacles_with(""), kGoodLandmarks));
+    assert_int_equal(w.obstacles.size(), 3);
+    assert_int_equal(w.landmarks.size(), 2);
+}
+
+void test_malformed_json(void **) {
+    expect_error("{\n  \"format\": \"explore-world/1\",\n  \"robot\": {\"start\": [1, 1, 0] \"radius\": 0.2}\n}",
+                 "line 3, column 39", "malformed JSON: syntax error while parsing object - unexpected string literal");
+    expect_error("", "line 1, column 1", "malformed JSON");
+    expect_error("{\"format\": \"explore-world/1\", \"name\": \"t\",", "line 1, column 43", "unexpected end of input");
+    expect_error(R"({"format": "explore-world/1", "x": 1e999})", "JSON", "number overflow");
+    expect_error("[1, 2]", "top level", "must be a JSON object, got array");
+}
+
+void test_bad_format_tag(void **) {
+    expect_error(R"({"format": "explore-world/2", "robot": {}})", "format",
+                 "\"explore-world/2\" is not supported (expected \"explore-world/1\")");
+    expect_error(R"({"format": 1})", "format", "1 is not supported");
+    expect_error(R"({"robot": {}, "obstacles": [], "landmarks": []})", "top level",
+                 "missing \"format\" (expected \"explore-world/1\")");
+}
+
+void test_unknown_keys(void **) {
+    expect_error(doc(kRobot, obstacles_with(""), kGoodLandmarks, R"("obstacels": [], )"), "top level",
+                 "unknown key \"obstacels\" (did you mean \"obstacles\"?)");
+    expect_error(doc(R"({"start": [1, 1, 0], "radius": 0.2, "max_sped": 1})", obstacles_with(""), kGoodLandmarks),
+                 "robot", "unknown key \"max_sped\" (did you mean \"max_speed\"?)");
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "box", "kind": "opaque", "colour": "red",
+                                               "polygon": [[6,6],[7,6],[7,7]]})"),
+                     kGoodLandmarks),
+                 "obstacles[3] \"box\"", "unknown key \"colour\"");
+    expect_error(doc(kRobot, obstacles_with(""),
+                     R"([{"id": 1, "obstacle": "desk", "position": [4, 3], "facing": 90}])"),
+                 "landmarks[0] (id 1)", "unknown key \"facing\" (did you mean \"facing_deg\"?)");
+    expect_error(doc(kRobot, obstacles_with(""), kGoodLandmarks, R"("sensors": {"vision_rang": 5}, )"), "sensors",
+                 "unknown key \"vision_rang\" (did you mean \"vision_range\"?)");
+    expect_error(doc(kRobot, obstacles_with(""), kGoodLandmarks, R"("noise": {"k_r": 0.01, "kr": 0.02}, )"),
+                 "noise", "unknown key \"kr\"");
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "c", "kind": "opaque", "circle": {"centre": [6,6], "radius": 1}})"),
+                     kGoodLandmarks),
+                 "obstacles[3] \"c\" circle", "unknown key \"centre\" (did you mean \"center\"?)");
+}
+
+void test_duplicate_json_key(void **) {
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "box", "kind": "opaque", "kind": "transparent",
+                                               "polygon": [[6,6],[7,6],[7,7]]})"),
+                     kGoodLandmarks),
+                 "obstacles[3]", "duplicate key \"kind\"");
+    expect_error(doc(kRobot, obstacles_with(""), kGoodLandmarks, R"("name": "again", )"), "top level",
+                 "duplicate key \"name\"");
+}
+
+void test_missing_and_ill_typed_fields(void **) {
+    expect_error(doc(R"({"start": [1, 1, 0]})", obstacles_with(""), kGoodLandmarks), "robot", "missing \"radius\"");
+    expect_error(doc(R"({"start": [1, 1], "radius": 0.2})", obstacles_with(""), kGoodLandmarks), "robot",
+                 "\"start\" must be [x, y, theta_deg]");
+    expect_error(doc(R"({"start": [1, "one", 0], "radius": 0.2})", obstacles_with(""), kGoodLandmarks), "robot",
+                 "\"start\" y must be a number, got string \"one\"");
+    expect_error(doc(R"({"start": [1, 1, 0], "radius": true})", obstacles_with(""), kGoodLandmarks), "robot",
+                 "\"radius\" must be a number, got boolean");
+    expect_error(R"({"format": "explore-world/1", "robot": {"start": [1, 1, 0], "radius": 0.2}, "landmarks": []})",
+                 "top level", "missing \"obstacles\"");
+    expect_error(doc(kRobot, obstacles_with(R"({"kind": "opaque", "polygon": [[6,6],[7,6],[7,7]]})"), kGoodLandmarks),
+                 "obstacles[3]", "missing \"id\"");
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "box", "kind": "opaque"})"), kGoodLandmarks),
+                 "obstacles[3] \"box\"", "needs a shape");
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "box", "kind": "opaque", "polygon": [[6,6],[7,6],[7,7]],
+                                               "circle": {"center": [6, 6], "radius": 1}})"),
+                     kGoodLandmarks),
+                 "obstacles[3] \"box\"", "has both \"polygon\" and \"circle\"");
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "box", "kind": "opaque", "polygon": [[6,6],[7,6,1],[7,7]]})"),
+                     kGoodLandmarks),
+                 "obstacles[3] \"box\"", "polygon vertex 1 must be [x, y] in metres");
+    expect_error(doc(kRobot, obstacles_with(""), R"([{"id": 1, "obstacle": "desk", "position": [4, 3]}])"),
+                 "landmarks[0] (id 1)", "missing \"facing_deg\"");
+    expect_error(doc(kRobot, obstacles_with(""), R"([{"id": "one", "obstacle": "desk", "position": [4, 3], "facing_deg": 90}])"),
+                 "landmarks[0]", "\"id\" must be an integer in 0..65535, got string");
+    expect_error(doc(kRobot, obstacles_with(""), R"([{"id": 1.5, "obstacle": "desk", "position": [4, 3], "facing_deg": 90}])"),
+                 "landmarks[0]", "\"id\" must be an integer in 0..65535, got number 1.5");
+    expect_error(doc(kRobot, obstacles_with(""), R"([{"id": 70000, "obstacle": "desk", "position": [4, 3], "facing_deg": 90}])"),
+                 "landmarks[0]", "\"id\" must be an integer in 0..65535, got 70000");
+    expect_error(doc(kRobot, obstacles_with(""), R"([{"id": -1, "obstacle": "desk", "position": [4, 3], "facing_deg": 90}])"),
+                 "landmarks[0]", "\"id\" must be an integer in 0..65535, got -1");
+    expect_error(doc(kRobot, obstacles_with(""), R"({"id": 1})"), "landmarks", "must be an array, got object");
+}
+
+void test_unknown_kind(void **) {
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "glass", "kind": "translucent", "polygon": [[6,6],[7,6],[7,7]]})"),
+                     kGoodLandmarks),
+                 "obstacles[3] \"glass\"", "unknown kind \"translucent\"; expected \"opaque\" or \"transparent\"");
+}
+
+void test_too_few_vertices(void **) {
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "desk2", "kind": "opaque", "polygon": [[6,6],[7,6]]})"),
+                     kGoodLandmarks),
+                 "obstacles[3] \"desk2\"", "polygon has 2 vertices, needs at least 3");
+    // A closing repeat of the first vertex does not count.
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "desk2", "kind": "opaque", "polygon": [[6,6],[7,6],[6,6]]})"),
+                     kGoodLandmarks),
+                 "obstacles[3] \"desk2\"", "polygon has 2 vertices, needs at least 3");
+}
+
+void test_degenerate_contours(void **) {
+    // Self-intersecting: a bow tie.
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "tie", "kind": "opaque", "polygon": [[6,5],[7,6],[7,5],[6,6]]})"),
+                     kGoodLandmarks),
+                 "obstacles[3] \"tie\"", "contour is self-intersecting: edge 0 (6, 5)-(7, 6) meets edge 2 (7, 5)-(6, 6)");
+    // A vertex touching a non-adjacent edge is not simple either.
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "pinch", "kind": "opaque",
+                                               "polygon": [[5,5],[7,5],[6,6],[7,7],[5,7],[7,5.0005]]})"),
+                     kGoodLandmarks),
+                 "obstacles[3] \"pinch\"", "contour is self-intersecting");
+    // Folding back along itself: the edge after the spike starts on the edge before it.
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "spike", "kind": "opaque", "polygon": [[5,5],[7,5],[7,6],[7,5.5],[5,6]]})"),
+                     kGoodLandmarks),
+                 "obstacles[3] \"spike\"", "contour is self-intersecting: edge 1 (7, 5)-(7, 6) meets edge 3 (7, 5.5)-(5, 6)");
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "flat", "kind": "opaque", "polygon": [[5,5],[6,5],[7,5]]})"),
+                     kGoodLandmarks),
+                 "obstacles[3] \"flat\"", "contour has zero area");
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "dup", "kind": "opaque", "polygon": [[5,5],[6,5],[6,5],[6,6]]})"),
+                     kGoodLandmarks),
+                 "obstacles[3] \"dup\"", "polygon edge from vertex 1 (6, 5) to vertex 2 (6, 5) is 0 m long");
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "dot", "kind": "opaque", "circle": {"center": [6,6], "radius": 0}})"),
+                     kGoodLandmarks),
+                 "obstacles[3] \"dot\" circle", "\"radius\" must be positive, got 0");
+    expect_error(doc(R"({"start": [1, 1, 0], "radius": -0.2})", obstacles_with(""), kGoodLandmarks), "robot",
+                 "\"radius\" must be positive, got -0.2");
+}
+
+void test_obstacle_layout(void **) {
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "desk", "kind": "opaque", "polygon": [[6,6],[7,6],[7,7]]})"),
+                     kGoodLandmarks),
+                 "obstacles[3] \"desk\"", "duplicate obstacle id (obstacles[1] has it too)");
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "over", "kind": "opaque", "polygon": [[4,2.5],[6,2.5],[6,4]]})"),
+                     kGoodLandmarks),
+                 "obstacles[3] \"over\"", "touches or crosses obstacles[1] \"desk\"");
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "inner", "kind": "opaque", "circle": {"center": [8,5], "radius": 0.1}})"),
+                     kGoodLandmarks),
+                 "obstacles[3] \"inner\"", "lies inside obstacles[2] \"pillar\"");
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "outside", "kind": "opaque", "polygon": [[11,1],[12,1],[12,2]]})"),
+                     kGoodLandmarks),
+                 "obstacles[3] \"outside\"", "lies outside the room wall obstacles[0] \"walls\"");
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "shelf", "kind": "opaque", "polygon": [[9,6],[10,6],[10,7],[9,7]]})"),
+                     kGoodLandmarks),
+                 "obstacles[3] \"shelf\"", "touches or crosses the room wall obstacles[0] \"walls\"");
+}
+
+void test_landmark_checks(void **) {
+    expect_error(doc(kRobot, obstacles_with(""),
+                     R"([{"id": 1, "obstacle": "desk", "position": [4, 3.1], "facing_deg": 90}])"),
+                 "landmarks[0] (id 1)",
+                 "position (4, 3.1) is 0.1 m from the boundary of obstacles[1] \"desk\" (a landmark sits on its "
+                 "obstacle's boundary, within 0.02 m)");
+    // 1.5 cm off is within the tolerance.
+    parse_ok(doc(kRobot, obstacles_with(""), R"([{"id": 1, "obstacle": "desk", "position": [4, 3.015], "facing_deg": 90}])"));
+    expect_error(doc(kRobot, obstacles_with(""),
+                     R"([{"id": 1, "obstacle": "pillar", "position": [8, 5], "facing_deg": 90}])"),
+                 "landmarks[0] (id 1)", "position (8, 5) is 0.4 m from the boundary of obstacles[2] \"pillar\"");
+    expect_error(doc(kRobot, obstacles_with(""),
+                     R"([{"id": 1, "obstacle": "desk", "position": [4, 3], "facing_deg": 90},
+                         {"id": 1, "obstacle": "pillar", "position": [8, 5.4], "facing_deg": 90}])"),
+                 "landmarks[1] (id 1)", "duplicate landmark id 1 (landmarks[0] has it too)");
+    expect_error(doc(kRobot, obstacles_with(""),
+                     R"([{"id": 1, "obstacle": "sofa", "position": [4, 3], "facing_deg": 90}])"),
+                 "landmarks[0] (id 1)", "unknown obstacle \"sofa\"");
+    expect_error(doc(kRobot, obstacles_with(""),
+                     R"([{"id": 1, "obstacle": "desk", "position": [4, 3], "facing_deg": 270}])"),
+                 "landmarks[0] (id 1)",
+                 "facing 270° points into obstacles[1] \"desk\"; a landmark faces out of its obstacle (the "
+                 "boundary's normal there is 90°)");
+    expect_error(doc(kRobot, obstacles_with(""),
+                     R"([{"id": 1, "obstacle": "desk", "position": [4, 3], "facing_deg": 0}])"),
+                 "landmarks[0] (id 1)", "facing 0° points along the boundary of obstacles[1] \"desk\"");
+    expect_error(doc(kRobot, obstacles_with(""),
+                     R"([{"id": 1, "obstacle": "pillar", "position": [8, 4.6], "facing_deg": 45}])"),
+                 "landmarks[0] (id 1)", "facing 45° points into obstacles[2] \"pillar\"");
+    // On the room wall, out means into the room.
+    expect_error(doc(kRobot, obstacles_with(""),
+                     R"([{"id": 1, "obstacle": "walls", "position": [10, 4], "facing_deg": 0}])"),
+                 "landmarks[0] (id 1)",
+                 "facing 0° points out of the room through obstacles[0] \"walls\"; a landmark faces into the room "
+                 "(the boundary's normal there is 180°)");
+    parse_ok(doc(kRobot, obstacles_with(""), R"([{"id": 1, "obstacle": "walls", "position": [10, 4], "facing_deg": 150}])"));
+    // At a convex corner any direction between the two edge normals is out.
+    parse_ok(doc(kRobot, obstacles_with(""), R"([{"id": 1, "obstacle": "desk", "position": [5, 3], "facing_deg": 45}])"));
+}
+
+void test_start_checks(void **) {
+    expect_error(doc(R"({"start": [4, 2.5, 0], "radius": 0.2})", obstacles_with(""), kGoodLandmarks), "robot",
+                 "start (4, 2.5) is inside obstacles[1] \"desk\"");
+    expect_error(doc(R"({"start": [8.1, 5, 0], "radius": 0.2})", obstacles_with(""), kGoodLandmarks), "robot",
+                 "start (8.1, 5) is inside obstacles[2] \"pillar\"");
+    expect_error(doc(R"({"start": [4, 3.1, 0], "radius": 0.2})", obstacles_with(""), kGoodLandmarks), "robot",
+                 "robot disc (radius 0.2 m) at start (4, 3.1) overlaps obstacles[1] \"desk\" (its contour is 0.1 m away)");
+    expect_error(doc(R"({"start": [0.1, 1, 0], "radius": 0.2})", obstacles_with(""), kGoodLandmarks), "robot",
+                 "robot disc (radius 0.2 m) at start (0.1, 1) touches the room wall obstacles[0] \"walls\"");
+    expect_error(doc(R"({"start": [-1, 1, 0], "radius": 0.2})", obstacles_with(""), kGoodLandmarks), "robot",
+                 "start (-1, 1) is outside the room wall obstacles[0] \"walls\"");
+    // A round room: the circle that holds the start is its wall.
+    const World round = parse_ok(doc(kRobot,
+                                     R"([{"id": "tower", "kind": "opaque", "circle": {"center": [2, 2], "radius": 6}},
+                                         {"id": "box", "kind": "opaque", "polygon": [[3,3],[4,3],[4,4],[3,4]]}])",
+                                     R"([{"id": 1, "obstacle": "tower", "position": [8, 2], "facing_deg": 180},
+                                         {"id": 2, "obstacle": "box", "position": [4, 3.5], "facing_deg": 0}])"));
+    assert_int_equal(round.room_index(), 0);
+    expect_error(doc(kRobot, R"([{"id": "tower", "kind": "opaque", "circle": {"center": [2, 2], "radius": 6}}])",
+                     R"([{"id": 1, "obstacle": "tower", "position": [8, 2], "facing_deg": 0}])"),
+                 "landmarks[0] (id 1)", "facing 0° points out of the room through obstacles[0] \"tower\"");
+    // Without a room wall the world is open, and the start need only be clear.
+    const World open = parse_ok(doc(R"({"start": [-1, 1, 0], "radius": 0.2})", std::string("[") + kDesk + ", " + kPillar + "]",
+                                    kGoodLandmarks));
+    assert_int_equal(open.room_index(), -1);
+}
+
+void test_sensor_and_noise_ranges(void **) {
+    const auto with = [](const char *extra) { return doc(kRobot, obstacles_with(""), kGoodLandmarks, extra); };
+    expect_error(with(R"("sensors": {"range_count": 3}, )"), "sensors", "\"range_count\" must be an integer in 4..32, got 3");
+    expect_error(with(R"("sensors": {"range_count": 33}, )"), "sensors", "\"range_count\" must be an integer in 4..32, got 33");
+    expect_error(with(R"("sensors": {"range_count": 8.5}, )"), "sensors", "\"range_count\" must be an integer in 4..32");
+    expect_error(with(R"("sensors": {"vision_half_angle_deg": 0}, )"), "sensors", "\"vision_half_angle_deg\" must be positive");
+    expect_error(with(R"("sensors": {"vision_half_angle_deg": 181}, )"), "sensors",
+                 "\"vision_half_angle_deg\" must be in (0, 180], got 181");
+    expect_error(with(R"("sensors": {"vision_range": -6}, )"), "sensors", "\"vision_range\" must be positive, got -6");
+    expect_error(with(R"("sensors": {"range_max": 0}, )"), "sensors", "\"range_max\" must be positive, got 0");
+    expect_error(with(R"("sensors": {"range_max": 70}, )"), "sensors", "\"range_max\" must be at most 65.535 m");
+    expect_error(with(R"("sensors": {"control_rate_hz": 0}, )"), "sensors", "\"control_rate_hz\" must be positive");
+    expect_error(with(R"("sensors": [], )"), "sensors", "must be an object, got array");
+    expect_error(with(R"("noise": {"k_r": -0.01}, )"), "noise", "\"k_r\" must be >= 0, got -0.01");
+    expect_error(with(R"("noise": {"control_v_frac": 1.0}, )"), "noise", "\"control_v_frac\" must be a fraction in [0, 1), got 1");
+    expect_error(with(R"("noise": {"odom_rot_frac": "small"}, )"), "noise", "\"odom_rot_frac\" must be a number, got string");
+    parse_ok(with(R"("sensors": {"vision_half_angle_deg": 180, "range_count": 32}, "noise": {"k_r": 0}, )"));
+}
+
+void test_load_world_errors_name_the_file(void **) {
+    try {
+        (void)hostsim::load_world("/nonexistent/dir/x.json");
+        fail_msg("loaded a file that does not exist");
+    } catch (const WorldError &e) {
+        assert_string_equal(e.what(), "/nonexistent/dir/x.json: file: cannot open (No such file or directory)");
+    }
+    const fs::path tmp = fs::temp_directory_path() / "explore_test_world_bad.json";
+    {
+        std::FILE *f = std::fopen(tmp.string().c_str(), "w");
+        assert_non_null(f);
+        std::fputs(R"({"format": "explore-world/1", "robot": {"start": [1, 1, 0], "radius": 0.2},
+  "obstacles": [{"id": "desk", "kind": "opaque", "polygon": [[3, 2], [5, 2]]}], "landmarks": []})", f);
+        std::fclose(f);
+    }
+    try {
+        (void)hostsim::load_world(tmp.string());
+        fail_msg("loaded a bad file");
+    } catch (const WorldError &e) {
+        const std::string want = tmp.string() + ": obstacles[0] \"desk\": polygon has 2 vertices, needs at least 3";
+        assert_string_equal(e.what(), want.c_str());
+    }
+    fs::remove(tmp);
+}
+
+// ---------------------------------------------------------------------------------------------
+// 3. What loading does.
+
+void test_polygons_become_counter_clockwise(void **) {
+    // The desk clockwise, the room clockwise: both come out counter-clockwise, same vertices.
+    const World w = parse_ok(doc(kRobot,
+                                 R"([{"id": "walls", "kind": "opaque", "polygon": [[0,0],[0,8],[10,8],[10,0]]},
+                                     {"id": "desk", "kind": "transparent", "polygon": [[3,2],[3,3],[5,3],[5,2],[3,2]]}])",
+                                 R"([{"id": 1, "obstacle": "desk", "position": [4, 3], "facing_deg": 90}])"));
+    for (const Obstacle &o : w.obstacles) {
+        assert_true(hostsim::polygon_signed_area(o.polygon) > 0);
+    }
+    expect_near(hostsim::polygon_signed_area(w.obstacles[0].polygon), 80.0, 1e-12, "room area");
+    const std::vector<Vec2> &desk = w.obstacles[1].polygon;
+    assert_int_equal(desk.size(), 4);  // closing repeat dropped
+    const double want[4][2] = {{5, 2}, {5, 3}, {3, 3}, {3, 2}};
+    for (size_t i = 0; i < 4; ++i) {
+        expect_near(desk[i].x, want[i][0], 0, "desk x");
+        expect_near(desk[i].y, want[i][1], 0, "desk y");
+    }
+    assert_true(w.obstacles[0].encloses_start);
+    assert_false(w.obstacles[1].encloses_start);
+    assert_int_equal(w.room_index(), 0);
+    assert_true(w.obstacles[1].kind == hostsim::ObstacleKind::Transparent);
+    // Already counter-clockwise: untouched.
+    const World w2 = parse_ok(doc(kRobot, obstacles_with(""), kGoodLandmarks));
+    expect_near(w2.obstacles[1].polygon[0].x, 3, 0, "desk x0");
+    expect_near(w2.obstacles[1].polygon[1].x, 5, 0, "desk x1");
+}
+
+void test_defaults_when_absent(void **) {
+    const World w = parse_ok(doc(kRobot, obstacles_with(""), kGoodLandmarks));
+    const hostsim::SensorSpec s;
+    const hostsim::NoiseSpec n;
+    const hostsim::RobotSpec r;
+    expect_near(w.sensors.vision_range_m, s.vision_range_m, 0, "vision range");
+    expect_near(w.sensors.vision_half_angle_rad, s.vision_half_angle_rad, 0, "half angle");
+    assert_int_equal(w.sensors.range_count, s.range_count);
+    expect_near(w.sensors.range_max_m, s.range_max_m, 0, "range max");
+    expect_near(w.sensors.control_rate_hz, s.control_rate_hz, 0, "rate");
+    expect_near(w.noise.k_r_per_m, n.k_r_per_m, 0, "k_r");
+    expect_near(w.noise.k_a_rad_per_m, n.k_a_rad_per_m, 0, "k_a");
+    expect_near(w.noise.control_omega_frac, n.control_omega_frac, 0, "omega frac");
+    expect_near(w.robot.max_speed_m_s, r.max_speed_m_s, 0, "max speed");
+    expect_near(w.robot.max_turn_rad_s, r.max_turn_rad_s, 0, "max turn");
+    assert_string_equal(w.name.c_str(), "t");
+    assert_string_equal(w.file.c_str(), "");
+    // Without "name", the source's stem names the world.
+    const World unnamed = hostsim::parse_world(
+        R"({"format": "explore-world/1", "robot": {"start": [1, 1, 0], "radius": 0.2}, "obstacles": [], "landmarks": []})",
+        "some/dir/my_world.json");
+    assert_string_equal(unnamed.name.c_str(), "my_world");
+}
+
+void test_overrides_and_units(void **) {
+    const World w = parse_ok(doc(
+        R"({"start": [1.5, 2.5, 90], "radius": 0.25, "max_speed": 0.8, "max_turn_deg_s": 60})", obstacles_with(""),
+        R"([{"id": 7, "obstacle": "desk", "position": [4, 3], "facing_deg": 90},
+            {"id": 65535, "obstacle": "pillar", "position": [8, 4.6], "facing_deg": -90},
+            {"id": 0, "obstacle": "pillar", "position": [7.6, 5], "facing_deg": 540}])",
+        R"("sensors": {"vision_range": 5, "vision_half_angle_deg": 45, "range_count": 24, "range_max": 4.5,
+                       "control_rate_hz": 20},
+           "noise": {"k_r": 0.02, "k_a_deg": 3, "range_noise": 0.03, "odom_trans_frac": 0.04,
+                     "odom_rot_frac": 0.05, "odom_rot_per_m_deg": 1.5, "control_v_frac": 0.1,
+                     "control_omega_frac": 0.2}, )"));
+    expect_near(w.robot.start.x, 1.5, 0, "start x");
+    expect_near(w.robot.start.y, 2.5, 0, "start y");
+    expect_near(w.robot.start_theta_rad, kPi / 2, 1e-12, "start theta, rad");
+    expect_near(w.robot.radius_m, 0.25, 0, "radius");
+    expect_near(w.robot.max_speed_m_s, 0.8, 0, "max speed");
+    expect_near(w.robot.max_turn_rad_s, 60 * kDeg, 1e-12, "max turn, rad/s");
+    expect_near(w.sensors.vision_range_m, 5, 0, "vision range");
+    expect_near(w.sensors.vision_half_angle_rad, 45 * kDeg, 1e-12, "half angle, rad");
+    assert_int_equal(w.sensors.range_count, 24);
+    expect_near(w.sensors.range_max_m, 4.5, 0, "range max");
+    expect_near(w.sensors.control_rate_hz, 20, 0, "rate");
+    expect_near(w.noise.k_r_per_m, 0.02, 0, "k_r");
+    expect_near(w.noise.k_a_rad_per_m, 3 * kDeg, 1e-12, "k_a, rad/m");
+    expect_near(w.noise.range_noise_m, 0.03, 0, "range noise");
+    expect_near(w.noise.odom_trans_frac, 0.04, 0, "odom trans");
+    expect_near(w.noise.odom_rot_frac, 0.05, 0, "odom rot");
+    expect_near(w.noise.odom_rot_per_m_rad, 1.5 * kDeg, 1e-12, "odom rot per m, rad/m");
+    expect_near(w.noise.control_v_frac, 0.1, 0, "control v");
+    expect_near(w.noise.control_omega_frac, 0.2, 0, "control omega");
+    // Facings in radians, wrapped to (-pi, pi].
+    expect_near(w.landmarks[0].facing_rad, kPi / 2, 1e-12, "facing 90°");
+    expect_near(w.landmarks[1].facing_rad, -kPi / 2, 1e-12, "facing -90°");
+    expect_near(w.landmarks[2].facing_rad, kPi, 1e-12, "facing 540°");
+    assert_int_equal(w.landmarks[1].id, 65535);
+    assert_int_equal(w.landmarks[2].id, 0);
+    assert_string_equal(w.landmarks[1].obstacle.c_str(), "pillar");
+    assert_int_equal(w.landmark_index(65535), 1);
+    assert_int_equal(w.obstacle_index("pillar"), 2);
+    assert_int_equal(w.obstacle_index("sofa"), -1);
+    const Obstacle &pillar = w.obstacles[2];
+    assert_true(pillar.is_circle);
+    expect_near(pillar.center.x, 8, 0, "pillar x");
+    expect_near(pillar.radius_m, 0.4, 0, "pillar r");
+}
+
+void test_geometry_helpers(void **) {
+    Obstacle c;
+    c.is_circle = true;
+    c.center = Vec2{1, 1};
+    c.radius_m = 1;
+    Vec2 q;
+    expect_near(hostsim::obstacle_boundary_distance(c, Vec2{4, 1}, &q), 2, 1e-12, "circle distance");
+    expect_near(q.x, 2, 1e-12, "nearest x");
+    assert_true(hostsim::obstacle_contains(c, Vec2{1.5, 1}));
+    Obstacle p;
+    p.polygon = {{3, 0}, {5, 0}, {5, 2}, {3, 2}};
+    expect_near(hostsim::obstacle_contour_gap(c, p), 1, 1e-12, "circle-box gap");
+    Obstacle big;
+    big.polygon = {{-10, -10}, {10, -10}, {10, 10}, {-10, 10}};
+    expect_near(hostsim::obstacle_contour_gap(big, p), 5, 1e-12, "box inside room gap");
+    Obstacle c2 = c;
+    c2.center = Vec2{1.2, 1};
+    c2.radius_m = 0.5;
+    expect_near(hostsim::obstacle_contour_gap(c, c2), 0.3, 1e-12, "nested circles gap");
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+static int validate(int argc, char **argv) {
+    int refused = 0, loaded = 0;
+    for (int i = 2; i < argc; ++i) {
+        std::vector<fs::path> files;
+        if (fs::is_directory(argv[i])) {
+            for (const auto &entry : fs::directory_iterator(argv[i])) {
+                if (entry.path().extension() == ".json") {
+                    files.push_back(entry.path());
+                }
+            }
+            std::sort(files.begin(), files.end());
+        } else {
+            files.emplace_back(argv[i]);
+        }
+        for (const fs::path &f : files) {
+            try {
+                const World w = hostsim::load_world(f.string());
+                std::printf("ok  %s: \"%s\", %zu obstacles, %zu landmarks\n", f.string().c_str(), w.name.c_str(),
+                            w.obstacles.size(), w.landmarks.size());
+                ++loaded;
+            } catch (const WorldError &e) {
+                std::printf("BAD %s\n", e.what());
+                ++refused;
+            }
+        }
+    }
+    std::printf("%d world(s) loaded, %d refused\n", loaded, refused);
+    return (refused == 0 && loaded > 0) ? 0 : 1;
+}
+
+int main(int argc, char **argv) {
+    if (argc >= 2 && std::strcmp(argv[1], "--validate") == 0) {
+        return validate(argc, argv);
+    }
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_every_suite_world_loads),
+        cmocka_unit_test(test_suite_worlds_keep_their_promises),
+        cmocka_unit_test(test_fig5_room),
+        cmocka_unit_test(test_fig3_corridor_chain),
+        cmocka_unit_test(test_office),
+        cmocka_unit_test(test_concave),
+        cmocka_unit_test(test_cluttered),
+        cmocka_unit_test(test_search),
+        cmocka_unit_test(test_good_base_world_loads),
+        cmocka_unit_test(test_malformed_json),
+        cmocka_unit_test(test_bad_format_tag),
+        cmocka_unit_test(test_unknown_keys),
+        cmocka_unit_test(test_duplicate_json_key),
+        cmocka_unit_test(test_missing_and_ill_typed_fields),
+        cmocka_unit_test(test_unknown_kind),
+        cmocka_unit_test(test_too_few_vertices),
+        cmocka_unit_test(test_degenerate_contours),
+        cmocka_unit_test(test_obstacle_layout),
+        cmocka_unit_test(test_landmark_checks),
+        cmocka_unit_test(test_start_checks),
+        cmocka_unit_test(test_sensor_and_noise_ranges),
+        cmocka_unit_test(test_load_world_errors_name_the_file),
+        cmocka_unit_test(test_polygons_become_counter_clockwise),
+        cmocka_unit_test(test_defaults_when_absent),
+        cmocka_unit_test(test_overrides_and_units),
+        cmocka_unit_test(test_geometry_helpers),
+    };
+    return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
