@@ -5,7 +5,10 @@
 #include <cstring>
 #include <string>
 
+#include <chrono>
+
 #include "run.hpp"
+#include "sim.hpp"
 #include "world.hpp"
 
 namespace {
@@ -34,6 +37,8 @@ void usage(FILE *to)
         "  --mode explore|search what the firmware was told to do (for the summary)\n"
         "  --search ID           the searched landmark id (implies --mode search)\n"
         "  --quiet               no progress line\n"
+        "  --bench-physics N     no LCM: time N periods of physics and sensing under a scripted\n"
+        "                        drive (back off and turn on bumps) and print periods per second\n"
         "  -h, --help            this text\n"
         "\n"
         "Exit status: 0 when the run ended (see summary.json's outcome), 1 on a run-time error,\n"
@@ -71,11 +76,35 @@ long long parse_int(const char *opt, const char *v, long long lo, long long hi)
 
 extern "C" void on_signal(int) { hostsim::request_stop(); }
 
+/// Physics and sensing alone, no LCM: N periods of a scripted drive, timed.
+int bench_physics(const hostsim::World &world, uint64_t seed, long long periods)
+{
+    hostsim::Simulator sim(world, seed);
+    const auto t0 = std::chrono::steady_clock::now();
+    long long turning = 0;
+    size_t observations = 0;
+    for (long long k = 1; k <= periods; ++k) {
+        const explore::sensor_frame_t f = sim.sense(k);
+        const explore::truth_t t = sim.truth(k);
+        observations += static_cast<size_t>(f.obs_count) + static_cast<size_t>(t.visible_count > 0);
+        if (f.bumper || (f.range_count > 0 && f.range_m[0] < 0.4)) turning = 15;
+        sim.step(turning > 0 ? -0.1 : 0.4, turning > 0 ? 1.0 : 0.1);
+        if (turning > 0) --turning;
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("bench-physics world=%s periods=%lld wall_s=%.3f periods_per_s=%.0f "
+                "real_time_factor=%.0f path_m=%.1f contacts=%d observations=%zu\n",
+                world.name.c_str(), periods, wall, static_cast<double>(periods) / wall,
+                sim.sim_time_s() / wall, sim.path_length_m(), sim.contacts(), observations);
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char **argv)
 {
     hostsim::RunOptions opt;
+    long long bench_periods = 0;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto value = [&]() -> const char * {
@@ -98,10 +127,11 @@ int main(int argc, char **argv)
             opt.search_target = static_cast<int>(parse_int("--search", value(), 0, 65535));
             opt.mode = "search";
         } else if (a == "--quiet") opt.progress = false;
+        else if (a == "--bench-physics") bench_periods = parse_int("--bench-physics", value(), 1, 100000000);
         else bad("unknown option '" + a + "'");
     }
     if (opt.world_file.empty()) bad("--world FILE is required");
-    if (opt.out_dir.empty()) bad("--out DIR is required");
+    if (opt.out_dir.empty() && bench_periods == 0) bad("--out DIR is required");
     if (opt.mode == "search" && opt.search_target < 0) bad("--mode search needs --search ID");
 
     hostsim::World world;
@@ -110,6 +140,9 @@ int main(int argc, char **argv)
     } catch (const hostsim::WorldError &e) {
         std::fprintf(stderr, "hostsim: %s\n", e.what());
         return 2;
+    }
+    if (bench_periods > 0) {
+        return bench_physics(world, opt.seed, bench_periods);
     }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);

@@ -20,3 +20,16 @@ set_tests_properties(integration_firmware_help PROPERTIES
   PASS_REGULAR_EXPRESSION "--exit-after-idle" LABELS integration)
 add_test(NAME integration_firmware_bad_option COMMAND explore-firmware --no-such-option)
 set_tests_properties(integration_firmware_bad_option PROPERTIES WILL_FAIL TRUE LABELS integration)
+
+# hostsim and explore-firmware over real LCM in a private namespace (tools/netns-run): lockstep,
+# determinism of the whole run's log, SIGINT, a missing firmware, a bad world.
+foreach(case lockstep determinism sigint no_firmware bad_world)
+  add_test(NAME integration_hostsim_${case}
+    COMMAND ${CMAKE_SOURCE_DIR}/tools/netns-run -- ${EXPLORE_PYTHON}
+            ${CMAKE_CURRENT_SOURCE_DIR}/hostsim_test.py ${case}
+            --hostsim $<TARGET_FILE:hostsim> --firmware $<TARGET_FILE:explore-firmware>
+            --worlds ${CMAKE_SOURCE_DIR}/hostsim/worlds --types-python ${EXPLORE_LCMTYPES_PYTHON_DIR})
+  set_tests_properties(integration_hostsim_${case} PROPERTIES TIMEOUT 180 LABELS integration)
+endforeach()
+add_test(NAME integration_hostsim_help COMMAND hostsim --help)
+set_tests_properties(integration_hostsim_help PROPERTIES PASS_REGULAR_EXPRESSION "--max-sim-time" LABELS integration)

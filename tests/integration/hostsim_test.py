@@ -1,0 +1,183 @@
+#!/usr/bin/env python3
+"""Integration tests of the simulator: the real hostsim and the real explore-firmware over
+real LCM multicast, inside a private network namespace (run through tools/netns-run).
+
+    hostsim_test.py CASE --hostsim BIN --firmware BIN --worlds DIR --types-python DIR
+
+Cases:
+  lockstep     60 s of the Figure 5 world: every frame 1..600 logged once and answered, no
+               miss, summary.json complete
+  determinism  the same seed twice gives byte-identical logs; another seed does not
+  sigint       a real-time run stopped by SIGINT still writes summary.json (outcome aborted)
+  no_firmware  without a firmware process hostsim gives up after --wait-firmware, exit 1,
+               and still leaves a summary (outcome aborted)
+  bad_world    a broken world file: exit 2 and one line naming the file, element and problem
+"""
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import List, NoReturn, Optional
+
+URL = "udpm://239.255.76.67:7667?ttl=0"
+
+
+def fail(msg: str) -> NoReturn:
+    print(f"hostsim_test: FAIL: {msg}", file=sys.stderr, flush=True)
+    sys.exit(1)
+
+
+def check(cond: bool, msg: str) -> None:
+    if not cond:
+        fail(msg)
+
+
+class Firmware:
+    """explore-firmware in the background, ready when constructed."""
+
+    def __init__(self, binary: Path, work: Path) -> None:
+        self.log = work / "firmware.out"
+        out = open(self.log, "w")
+        self.proc = subprocess.Popen([str(binary), "--lcm-url", URL], stdout=out, stderr=subprocess.STDOUT)
+        out.close()
+        deadline = time.monotonic() + 10
+        while "explore-firmware: ready" not in self.log.read_text():
+            if self.proc.poll() is not None or time.monotonic() > deadline:
+                fail(f"explore-firmware did not start: {self.log.read_text()}")
+            time.sleep(0.02)
+
+    def stop(self) -> int:
+        self.proc.send_signal(signal.SIGTERM)
+        return self.proc.wait(timeout=10)
+
+
+def hostsim(args: argparse.Namespace, world: str, out: Path, *extra: str,
+            timeout: float = 120) -> subprocess.CompletedProcess:
+    cmd = [str(args.hostsim), "--world", str(args.worlds / world), "--out", str(out),
+           "--lcm-url", URL, "--quiet", *extra]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+
+
+def read_log(args: argparse.Namespace, log: Path):
+    sys.path.insert(0, str(args.types_python))
+    import lcm
+    import explore
+    frames: List[int] = []
+    cmds: List[int] = []
+    for ev in lcm.EventLog(str(log), "r"):
+        if ev.channel == "EXPLORE_SENSOR":
+            frames.append(explore.sensor_frame_t.decode(ev.data).seq)
+        elif ev.channel == "EXPLORE_CMD":
+            cmds.append(explore.motion_cmd_t.decode(ev.data).seq)
+    return frames, cmds
+
+
+def case_lockstep(args: argparse.Namespace, work: Path) -> None:
+    fw = Firmware(args.firmware, work)
+    res = hostsim(args, "fig5_room.json", work / "run", "--max-sim-time", "60")
+    check(fw.stop() == 0, "explore-firmware did not exit cleanly")
+    check(res.returncode == 0, f"hostsim exit {res.returncode}: {res.stderr}")
+    s = json.loads((work / "run" / "summary.json").read_text())
+    for key in ("format", "world", "seed", "mode", "search_target", "outcome", "landmarks",
+                "path_length_m", "sim_time_s", "wall_time_s", "real_time_factor", "contacts",
+                "lockstep_misses", "relation_containment"):
+        check(key in s, f"summary.json lacks {key}")
+    check(s["format"] == "explore-summary/1", "summary format")
+    check(s["outcome"] == "time_limit", f"outcome {s['outcome']}")
+    check(abs(s["sim_time_s"] - 60.0) < 1e-6, f"sim time {s['sim_time_s']}")
+    check(s["lockstep_misses"] == 0, f"{s['lockstep_misses']} lockstep misses")
+    check(len(s["landmarks"]) == 14, "every landmark of the world is in the summary")
+    frames, cmds = read_log(args, work / "run" / "log.lcm")
+    check(frames == list(range(1, 601)), f"frames logged: {len(frames)}, first {frames[:3]}, last {frames[-3:]}")
+    check(sorted(set(cmds)) == list(range(1, 601)), f"commands logged for {len(set(cmds))} of 600 frames")
+    print(f"lockstep: 600 frames, 600 answered, 0 misses, {s['real_time_factor']}x real time")
+
+
+def case_determinism(args: argparse.Namespace, work: Path) -> None:
+    digests = []
+    for k, seed in enumerate(("7", "7", "8")):
+        fw = Firmware(args.firmware, work)
+        res = hostsim(args, "cluttered.json", work / f"run{k}", "--seed", seed, "--max-sim-time", "30")
+        check(fw.stop() == 0, "explore-firmware did not exit cleanly")
+        check(res.returncode == 0, f"hostsim exit {res.returncode}: {res.stderr}")
+        digests.append(hashlib.sha256((work / f"run{k}" / "log.lcm").read_bytes()).hexdigest())
+    check(digests[0] == digests[1], f"the same seed gave different logs: {digests[0]} {digests[1]}")
+    check(digests[0] != digests[2], "another seed gave the same log")
+    print(f"determinism: seed 7 twice -> {digests[0][:16]}, seed 8 -> {digests[2][:16]}")
+
+
+def case_sigint(args: argparse.Namespace, work: Path) -> None:
+    fw = Firmware(args.firmware, work)
+    cmd = [str(args.hostsim), "--world", str(args.worlds / "fig5_room.json"), "--out",
+           str(work / "run"), "--lcm-url", URL, "--quiet", "--realtime"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(2.0)
+    proc.send_signal(signal.SIGINT)
+    rc = proc.wait(timeout=20)
+    fw.stop()
+    check(rc == 0, f"hostsim exit {rc} after SIGINT: {proc.stderr.read() if proc.stderr else ''}")
+    s = json.loads((work / "run" / "summary.json").read_text())
+    check(s["outcome"] == "aborted", f"outcome {s['outcome']}")
+    check(0.5 < s["sim_time_s"] < 10.0, f"real-time run simulated {s['sim_time_s']} s in about 2 s")
+    frames, _ = read_log(args, work / "run" / "log.lcm")
+    check(len(frames) >= 5, "the log holds the frames sent before the signal")
+    print(f"sigint: stopped after {s['sim_time_s']} s simulated, summary written, {len(frames)} frames logged")
+
+
+def case_no_firmware(args: argparse.Namespace, work: Path) -> None:
+    res = hostsim(args, "fig5_room.json", work / "run", "--wait-firmware", "1")
+    check(res.returncode == 1, f"exit {res.returncode}, wanted 1")
+    check("no answer from the firmware" in res.stderr, f"stderr: {res.stderr}")
+    s = json.loads((work / "run" / "summary.json").read_text())
+    check(s["outcome"] == "aborted", f"outcome {s['outcome']}")
+    print("no_firmware: exit 1, summary outcome aborted")
+
+
+def case_bad_world(args: argparse.Namespace, work: Path) -> None:
+    bad = work / "bad.json"
+    bad.write_text(json.dumps({"format": "explore-world/1", "name": "bad",
+                               "robot": {"start": [1, 1, 0], "radius": 0.2},
+                               "obstacles": [{"id": "walls", "kind": "opaque",
+                                              "polygon": [[0, 0], [5, 0], [5, 5], [0, 5]]},
+                                             {"id": "desk", "kind": "wooden",
+                                              "polygon": [[2, 2], [3, 2], [3, 3]]}],
+                               "landmarks": []}))
+    res = subprocess.run([str(args.hostsim), "--world", str(bad), "--out", str(work / "run")],
+                         capture_output=True, text=True, timeout=30)
+    check(res.returncode == 2, f"exit {res.returncode}, wanted 2")
+    line = res.stderr.strip()
+    check(len(line.splitlines()) == 1, f"one line wanted: {line!r}")
+    check(str(bad) in line and "desk" in line and "wooden" in line, f"message {line!r}")
+    check(not (work / "run").exists(), "a refused world must not start a run")
+    print(f"bad_world: {line}")
+
+
+CASES = {"lockstep": case_lockstep, "determinism": case_determinism, "sigint": case_sigint,
+         "no_firmware": case_no_firmware, "bad_world": case_bad_world}
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("case", choices=sorted(CASES))
+    ap.add_argument("--hostsim", type=Path, required=True)
+    ap.add_argument("--firmware", type=Path, required=True)
+    ap.add_argument("--worlds", type=Path, required=True)
+    ap.add_argument("--types-python", type=Path, required=True)
+    args = ap.parse_args(argv)
+    if args.case != "bad_world" and os.environ.get("EXPLORE_IN_NETNS") != "1":
+        fail("run me through tools/netns-run (a private network namespace)")
+    with tempfile.TemporaryDirectory(prefix="hostsim-test-") as tmp:
+        CASES[args.case](args, Path(tmp))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
