@@ -249,6 +249,27 @@ void write_summary(const std::string &path, const World &w, const RunOptions &op
     std::filesystem::rename(path + ".tmp", path);  // never a half-written summary
 }
 
+/// Landmarks the core reports as visited.
+size_t visited_count(const Inbox &in)
+{
+    size_t n = 0;
+    if (in.have_status) {
+        for (int k = 0; k < in.status.landmark_count && k < explore::explorer_status_t::MAX_LANDMARKS; ++k) {
+            n += in.status.landmarks[static_cast<size_t>(k)].state == explore::landmark_report_t::STATE_VISITED;
+        }
+    }
+    return n;
+}
+
+void print_progress(const Simulator &sim, const World &world, const Inbox &in, double wall,
+                    uint64_t misses, const char *end)
+{
+    std::fprintf(stderr, "\rhostsim: sim %7.1f s  %6.0fx real time  landmarks seen %zu/%zu visited %zu  "
+                         "misses %llu   %s", sim.sim_time_s(), wall > 0 ? sim.sim_time_s() / wall : 0.0,
+                 sim.seen_landmarks().size(), world.landmarks.size(), visited_count(in),
+                 static_cast<unsigned long long>(misses), end);
+}
+
 std::string outcome_of(const Inbox &in, const RunOptions &opt)
 {
     if (!in.have_status) return "complete";
@@ -375,18 +396,12 @@ int run_simulation(const World &world, const RunOptions &opt)
         }
         if (opt.progress && seconds_since(last_progress) >= 0.25) {
             last_progress = Clock::now();
-            const double wall = seconds_since(t0);
-            std::fprintf(stderr, "\rhostsim: sim %7.1f s  %6.0fx real time  seen %zu/%zu landmarks  "
-                                 "misses %llu   ", sim.sim_time_s(), wall > 0 ? sim.sim_time_s() / wall : 0.0,
-                         sim.seen_landmarks().size(), world.landmarks.size(),
-                         static_cast<unsigned long long>(misses));
+            print_progress(sim, world, in, seconds_since(t0), misses, "");
         }
     }
     const double wall = seconds_since(t0);
     if (opt.progress) {
-        std::fprintf(stderr, "\rhostsim: sim %7.1f s  %6.0fx real time  seen %zu/%zu landmarks  "
-                             "misses %llu   \n", sim.sim_time_s(), wall > 0 ? sim.sim_time_s() / wall : 0.0,
-                     sim.seen_landmarks().size(), world.landmarks.size(), static_cast<unsigned long long>(misses));
+        print_progress(sim, world, in, wall, misses, "\n");
     }
     if (rec.errors() != 0) {
         std::fprintf(stderr, "hostsim: %llu log events could not be written\n",
