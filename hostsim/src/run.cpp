@@ -82,7 +82,20 @@ struct Inbox {
     uint64_t stale_cmds = 0;
     uint64_t undecodable = 0;
 
-    void on_cmd(const lcm::ReceiveBuffer *rb, const std::string &channel)
+    static void cmd_cb(const lcm_recv_buf_t *rb, const char *channel, void *user)
+    {
+        static_cast<Inbox *>(user)->on_cmd(rb, channel);
+    }
+    static void status_cb(const lcm_recv_buf_t *rb, const char *channel, void *user)
+    {
+        static_cast<Inbox *>(user)->on_status(rb, channel);
+    }
+    static void telemetry_cb(const lcm_recv_buf_t *rb, const char *channel, void *user)
+    {
+        static_cast<Inbox *>(user)->on_telemetry(rb, channel);
+    }
+
+    void on_cmd(const lcm_recv_buf_t *rb, const std::string &channel)
     {
         rec->write(*now_utime, channel, rb->data, static_cast<int32_t>(rb->data_size));
         explore::motion_cmd_t c;
@@ -98,7 +111,7 @@ struct Inbox {
             stale_cmds++;  // an answer that came too late for its frame
         }
     }
-    void on_status(const lcm::ReceiveBuffer *rb, const std::string &channel)
+    void on_status(const lcm_recv_buf_t *rb, const std::string &channel)
     {
         rec->write(*now_utime, channel, rb->data, static_cast<int32_t>(rb->data_size));
         if (status.decode(rb->data, 0, static_cast<int>(rb->data_size)) < 0) {
@@ -108,7 +121,7 @@ struct Inbox {
         }
         have_status = true;
     }
-    void on_telemetry(const lcm::ReceiveBuffer *rb, const std::string &channel)
+    void on_telemetry(const lcm_recv_buf_t *rb, const std::string &channel)
     {
         rec->write(*now_utime, channel, rb->data, static_cast<int32_t>(rb->data_size));
         if (channel.find("RELATIONS") != std::string::npos) {
@@ -311,9 +324,12 @@ int run_simulation(const World &world, const RunOptions &opt)
     Inbox in;
     in.rec = &rec;
     in.now_utime = &now_utime;
-    lcm.subscribe(opt.cmd_channel, &Inbox::on_cmd, &in);
-    lcm.subscribe(opt.status_channel, &Inbox::on_status, &in);
-    lcm.subscribe(opt.telemetry_regex, &Inbox::on_telemetry, &in);
+    // Subscribed through the C API with plain trampolines (the C++ wrapper's member-function
+    // subscriptions trip UBSan's vptr check on a type in an anonymous namespace).
+    lcm_t *lc = lcm.getUnderlyingLCM();
+    lcm_subscribe(lc, opt.cmd_channel.c_str(), &Inbox::cmd_cb, &in);
+    lcm_subscribe(lc, opt.status_channel.c_str(), &Inbox::status_cb, &in);
+    lcm_subscribe(lc, opt.telemetry_regex.c_str(), &Inbox::telemetry_cb, &in);
 
     const auto t0 = Clock::now();
     auto last_progress = t0;
