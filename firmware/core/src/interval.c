@@ -18,6 +18,7 @@
 #include <stdint.h>
 
 #include "explore/interval.h"
+#include "explore/geom.h"
 #include "explore/trig.h"
 
 #define INF ((int64_t)INTERVAL_INF)
@@ -504,25 +505,11 @@ static uint64_t abs_max(interval_t a)
     return l > h ? l : h;
 }
 
-/* ceil(sqrt(n)), n < 2^64; digit-by-digit (32 rounds of shifts and subtractions, no division). */
+/* ceil(sqrt(n)), n < 2^64, from geom_isqrt64 (digit by digit, no division). */
 static uint64_t sqrt_ceil(uint64_t n)
 {
-    uint64_t rem = n;
-    uint64_t root = 0u;
-    uint64_t bit = UINT64_C(1) << 62;
-    while (bit > rem) {
-        bit >>= 2;
-    }
-    while (bit != 0u) {
-        if (rem >= root + bit) {
-            rem -= root + bit;
-            root = (root >> 1) + bit;
-        } else {
-            root >>= 1;
-        }
-        bit >>= 2;
-    }
-    return (rem != 0u) ? root + 1u : root; /* rem = n - floor_root², so exact iff rem == 0 */
+    const uint64_t root = geom_isqrt64(n);
+    return root * root == n ? root : root + 1u;
 }
 
 /* Clamp x to [-r, r] where the true value is known to satisfy |x| <= r (the disc bound): both
