@@ -42,6 +42,7 @@ static void test_step_answers_every_frame_with_its_sequence(void **state)
     (void)state;
     explorer_t ex;
     explorer_def_t def = explorer_default_def();
+    def.mode = EXPLORER_MODE_HOLD; /* hold: every answer is a stop */
     assert_int_equal(explorer_init(&ex, &def), EXPLORE_OK);
     for (uint32_t k = 1; k <= 100; ++k) {
         sensor_frame_t f = frame_with_seq(k);

@@ -135,7 +135,7 @@ def main() -> int:
 
     work = Path(tempfile.mkdtemp(prefix="explore-lockstep-"))
     fw_err = open(work / "firmware.stderr", "w+")
-    fw = subprocess.Popen([str(args.firmware), "--lcm-url", URL, "--status-every", "100"],
+    fw = subprocess.Popen([str(args.firmware), "--lcm-url", URL, "--mode", "hold", "--status-every", "100"],
                           stdout=subprocess.PIPE, stderr=fw_err, env=env)
     try:
         ready = wait_for_line(fw, r"^explore-firmware: ready ", 10.0)

@@ -16,6 +16,7 @@
 
 #include "explore/frame.h"
 #include "explore/maps.h"
+#include "explore/nav.h"
 #include "explore/status.h"
 
 /// Exploration mode.
@@ -30,7 +31,47 @@ typedef struct explorer_def {
     explorer_mode_t mode;        ///< what to do
     uint16_t search_target;      ///< landmark id searched for in EXPLORER_MODE_SEARCH
     maps_def_t maps;             ///< layout of the local maps
+    int32_t robot_radius_mm;     ///< the robot's radius, mm (default 200)
+    int32_t standoff_mm;         ///< boundary following: clearance kept from the obstacle, mm (default 250)
+    int32_t cruise_mm_s;         ///< travelling speed, mm/s (default 350)
+    uint32_t period_us;          ///< control period, µs (default 100000: 10 Hz)
 } explorer_def_t;
+
+/// A landmark's state in the explorer's list (paper §3), as reported in telemetry.
+typedef enum explorer_landmark_state {
+    EXPLORER_LANDMARK_UNSEEN = 0,     ///< expected but never recognised (a search target)
+    EXPLORER_LANDMARK_SEEN = 1,       ///< recognised, its obstacle not yet circumnavigated
+    EXPLORER_LANDMARK_VISITED = 2,    ///< found inside a circumnavigated obstacle
+    EXPLORER_LANDMARK_UNREACHABLE = 3,///< given up on (see the reason)
+    EXPLORER_LANDMARK_LOST = 4,       ///< no longer recognised where expected
+} explorer_landmark_state_t;
+
+/// Why a landmark is in the state it is (values as landmark_report_t's REASON_*).
+typedef enum explorer_reason {
+    EXPLORER_REASON_NONE = 0,
+    EXPLORER_REASON_NO_PATH = 1,      ///< the robot could not get to its obstacle
+    EXPLORER_REASON_BLOCKED = 2,      ///< boundary following could not close the circuit
+    EXPLORER_REASON_NOT_REACQUIRED = 3,///< not recognised again from where it was expected
+    EXPLORER_REASON_CAPACITY = 4,     ///< a fixed pool of the core ran out
+    EXPLORER_REASON_INCONSISTENT = 5, ///< its relations were inconsistent
+    EXPLORER_REASON_GAVE_UP = 6,      ///< circumnavigated without finding it inside, too often
+} explorer_reason_t;
+
+/// One entry of the landmark list.
+typedef struct explorer_landmark_report {
+    uint16_t id;                 ///< vision id
+    uint8_t state;               ///< explorer_landmark_state_t
+    uint8_t reason;              ///< explorer_reason_t
+    int32_t inside_of;           ///< id of the landmark whose obstacle was circled when this one was found inside, or -1
+    int32_t closest_mm;          ///< closest approach during the last circuit, mm, or -1
+} explorer_landmark_report_t;
+
+/// Search outcome (values as explorer_status_t's SEARCH_*).
+typedef enum explorer_search_result {
+    EXPLORER_SEARCH_NONE = 0,    ///< not searching, or not decided
+    EXPLORER_SEARCH_FOUND = 1,   ///< the target was recognised and confirmed
+    EXPLORER_SEARCH_ABSENT = 2,  ///< everything reachable visited, the target never seen
+} explorer_search_result_t;
 
 /// Counters of everything the core rejected or ran out of; never reset by explorer_step.
 typedef struct explorer_counters {
@@ -40,6 +81,19 @@ typedef struct explorer_counters {
     uint32_t beams_rejected;     ///< range beams dropped (beyond range_max_mm)
 } explorer_counters_t;
 
+/// What the explorer remembers of one landmark slot (paper §3's landmark list).
+typedef struct explorer_landmark {
+    uint8_t state;               ///< explorer_landmark_state_t
+    uint8_t reason;              ///< explorer_reason_t
+    uint8_t attempts;            ///< circuits made for it without finding it inside
+    uint8_t in_view;             ///< recognised in the current frame
+    int32_t inside_of;           ///< id of the landmark whose circuit found it inside, or -1
+    int32_t closest_mm;          ///< closest approach in the current or last circuit, mm, or -1
+    uint8_t closest_inside;      ///< at that closest approach the boundary lay between robot and landmark
+    uint16_t sightings;          ///< frames it was recognised in (saturating)
+    nav_track_t track;           ///< the robot's pose in its frame
+} explorer_landmark_t;
+
 /// The whole state of one explorer. Treat as opaque; read it through the functions below.
 typedef struct explorer {
     explorer_def_t def;
@@ -47,6 +101,23 @@ typedef struct explorer {
     explorer_counters_t counters;
     uint32_t last_seq;
     uint8_t have_frame;
+    uint8_t search_result;       ///< explorer_search_result_t
+    uint8_t target;              ///< slot travelled to / circled for, MAPS_NO_SLOT when none
+    uint8_t bug_following;       ///< travel: following a boundary round an obstacle in the way
+    int32_t bug_hit_dist_mm;     ///< travel: distance to the target where the obstacle was met
+    uint32_t state_frames;       ///< frames spent in the current state
+    uint32_t travel_frames;      ///< frames spent travelling to the current target
+    int32_t circuit_turn_bam;    ///< circuit: heading turned since it began, BAM (signed)
+    int32_t circuit_path_mm;     ///< circuit: distance travelled since it began, mm
+    int32_t circuit_x_mm;        ///< circuit: odometry position relative to its start, mm
+    int32_t circuit_y_mm;
+    int32_t circuit_th_bam;
+    uint32_t circuit_wall_frames; ///< circuit: frames with a boundary beside or ahead of the robot
+    uint8_t anchor;              ///< circuit: the landmark seen at its start (closure in its frame)
+    geom_point_t anchor_start;   ///< circuit: the start, in the anchor's frame, mm
+    uint32_t place_cursor;       ///< round-robin slot for the budgeted map work
+    nav_def_t nav;               ///< motion primitive settings (from def)
+    explorer_landmark_t lm[EXPLORE_MAX_LANDMARKS]; ///< the landmark list, by slot
     explore_maps_t maps;         ///< the world model: landmarks, local maps, places, relations
 } explorer_t;
 
@@ -62,5 +133,18 @@ explore_status_t explorer_step(explorer_t *ex, const sensor_frame_t *frame, moti
 
 /// The counters of `ex`.
 const explorer_counters_t *explorer_counters(const explorer_t *ex);
+
+/// Landmarks in the list (seen, or the search target), 0..EXPLORE_MAX_LANDMARKS.
+uint32_t explorer_landmark_count(const explorer_t *ex);
+
+/// Entry `k` (0 .. explorer_landmark_count - 1) of the landmark list into *out.
+/// EXPLORE_ERR_ARG on NULL or k out of range.
+explore_status_t explorer_landmark(const explorer_t *ex, uint32_t k, explorer_landmark_report_t *out);
+
+/// The search outcome so far.
+explorer_search_result_t explorer_search_result(const explorer_t *ex);
+
+/// The explorer's current state.
+explorer_state_t explorer_state(const explorer_t *ex);
 
 #endif /* EXPLORE_EXPLORER_H */

@@ -1,0 +1,74 @@
+/*
+ * nav.h — the explorer's motion primitives on the range ring and bumper (Taylor & Kriegman
+ * 1993, §2–§3: "circumnavigates this obstacle using sonar and tactile sensors"), and the
+ * robot's pose tracks in landmark frames (§4: positions are only ever known relative to
+ * landmarks; between sightings odometry carries them, with bounds that grow).
+ *
+ * Units: mm, mm/s, BAM, BAM/s. The range ring: beam k of n points at k·65536/n BAM,
+ * counter-clockwise from the heading, ranges measured from the robot's centre.
+ */
+#ifndef EXPLORE_NAV_H
+#define EXPLORE_NAV_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "explore/frame.h"
+#include "explore/interval.h"
+
+/// One BAM/s per rad/s is 65536 / 2π ≈ 10430.
+#define NAV_BAM_PER_RAD 10430
+
+/// Settings of the motion primitives.
+typedef struct nav_def {
+    int32_t follow_mm;           ///< boundary following: wanted range from the robot's centre to the wall, mm
+    int32_t cruise_mm_s;         ///< speed on clear ground, mm/s
+} nav_def_t;
+
+/// A command of the motion primitives.
+typedef struct nav_cmd {
+    int32_t v_mm_s;              ///< forward speed, mm/s
+    int32_t omega_bam_s;         ///< turn rate, counter-clockwise, BAM/s
+} nav_cmd_t;
+
+/// The smallest range of the beams pointing within [from_bam, to_bam] (relative to the heading,
+/// from <= to, either may be negative), mm; range_max_mm when no beam points there.
+int32_t nav_min_range(const sensor_frame_t *f, int32_t from_bam, int32_t to_bam);
+
+/// The range of the beam pointing closest to `angle_bam` (relative to the heading), mm.
+int32_t nav_range_toward(const sensor_frame_t *f, int32_t angle_bam);
+
+/// Follow the boundary keeping it on the robot's right at def->follow_mm: turn left at walls
+/// ahead, curve right round convex corners, back off on a bump.
+nav_cmd_t nav_follow_right(const nav_def_t *def, const sensor_frame_t *f);
+
+/// Head for the point (dx, dy) mm in the robot's frame: turn on the spot when it lies more
+/// than 60° off the heading, slow down near it.
+nav_cmd_t nav_go_to(const nav_def_t *def, int32_t dx_mm, int32_t dy_mm);
+
+/// True when the way ahead is blocked within `clear_mm` (or the bumper is pressed).
+bool nav_blocked_ahead(const sensor_frame_t *f, int32_t clear_mm);
+
+/// The robot's pose in one landmark's frame, with bounds.
+typedef struct nav_track {
+    ipose_t pose;                ///< robot in the landmark frame: x, y mm; theta BAM
+    uint32_t seen_frame;         ///< frame count of the last sighting
+    uint8_t valid;               ///< 1 while the pose is known well enough to act on
+} nav_track_t;
+
+/// Largest position width a track may grow to before it is dropped, mm.
+#define NAV_TRACK_MAX_WIDTH_MM 2500
+
+/// Carry `t` over one odometry increment (dx, dy mm in the robot frame at the period's start,
+/// dtheta BAM) with the odometry bounds of nav.c; drops it when it grew too wide.
+void nav_track_odometry(nav_track_t *t, int32_t dx_mm, int32_t dy_mm, int32_t dtheta_bam);
+
+/// Take a sighting: `meas` (relmap_robot_in_landmark) intersected with the carried pose, or
+/// `meas` alone when they do not meet or the track was not valid.
+void nav_track_sighting(nav_track_t *t, const ipose_t *meas, uint32_t frame);
+
+/// The landmark seen from the robot: distance (mm) and direction in the robot frame (BAM),
+/// from the middle of the track's pose box.
+void nav_track_landmark(const nav_track_t *t, int32_t *dist_mm, int32_t *bearing_bam);
+
+#endif /* EXPLORE_NAV_H */
