@@ -2,3 +2,9 @@
 add_executable(test_frame_codec test_frame_codec.c)
 target_link_libraries(test_frame_codec PRIVATE explore_host_codec PkgConfig::CMOCKA explore_warnings)
 add_test(NAME test_frame_codec COMMAND test_frame_codec)
+
+# The telemetry messages (explorer_status_t, relation_set_t) filled from a real explorer and
+# decoded back with the generated bindings.
+add_executable(test_telemetry test_telemetry.c)
+target_link_libraries(test_telemetry PRIVATE explore_host_telemetry PkgConfig::CMOCKA m explore_warnings)
+add_test(NAME test_telemetry COMMAND test_telemetry)

@@ -2,8 +2,10 @@
 #
 #   explore_host_codec  frame_codec.c: wire (LCM C bindings) ⇄ core structs, pure; also used by
 #                       the cmocka test tests/host/test_frame_codec.c
+#   explore_host_telemetry  telemetry.c: explorer_status_t and relation_set_t filled from an
+#                       explorer, pure; also used by tests/host/test_telemetry.c
 #   explore-firmware    main.c + lcm_bridge.c: joins LCM, steps the core, publishes commands
-#                       and explorer_status_t
+#                       and the telemetry, runs the watchdog
 
 add_library(explore_host_codec STATIC frame_codec.c)
 target_include_directories(explore_host_codec PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
@@ -11,9 +13,16 @@ target_link_libraries(explore_host_codec
   PUBLIC explore_core explore_lcmtypes_c m
   PRIVATE explore_warnings)
 
+add_library(explore_host_telemetry STATIC telemetry.c)
+target_include_directories(explore_host_telemetry PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(explore_host_telemetry
+  PUBLIC explore_host_codec explore_core explore_lcmtypes_c m
+  PRIVATE explore_warnings)
+
 add_executable(explore-firmware main.c lcm_bridge.c)
 # The wheel's shared liblcm (lcm-static would need a GLib2::glib target).
-target_link_libraries(explore-firmware PRIVATE explore_host_codec explore_core lcm explore_warnings)
+target_link_libraries(explore-firmware
+  PRIVATE explore_host_telemetry explore_host_codec explore_core lcm m explore_warnings)
 
 #   explore-sizes       prints sizeof(explorer_t) part by part; run after every build
 add_executable(explore-sizes sizes.c)

@@ -7,9 +7,15 @@
  * stop otherwise — so the simulator never waits for a frame the firmware refused. A packet
  * whose seq cannot be read (not a sensor_frame_t at all) is counted and dropped.
  *
+ * Telemetry: explorer_status_t and relation_set_t (filled by telemetry.c) every
+ * status_every_frames frames, always BEFORE the command of the frame that triggered them: a
+ * lockstep simulator steps on the command, so everything the core said about frame k has
+ * reached it by then and its log is the same on every run.
+ *
  * Memory: the bridge is one caller-owned struct; decoding uses the fixed-size generated
- * struct on the stack (sensor_frame_t has no variable-length arrays), encoding a buffer inside
- * the bridge. Nothing is allocated per packet.
+ * struct on the stack (sensor_frame_t has no variable-length arrays), encoding a static buffer;
+ * relation_set_t's variable-length array points into the bridge's own relations[]. Nothing is
+ * allocated per packet.
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -20,13 +26,18 @@
 #include <string.h>
 
 #include "explore_explorer_status_t.h"
+#include "explore_relation_set_t.h"
+#include "telemetry.h"
 
-/* Telemetry capacity: the status message carries the whole landmark list. */
-typedef char lcm_bridge_check_landmarks[(EXPLORE_MAX_LANDMARKS <=
-                                         EXPLORE_EXPLORER_STATUS_T_MAX_LANDMARKS) ? 1 : -1];
-
-/* Encoded sizes are bounded (fixed arrays only): 47 bytes for a command, < 1 KiB for a status. */
-#define TX_BUFFER_BYTES 4096
+/* Encoded sizes are bounded: 47 bytes for a command, < 1 KiB for a status, and for a
+ * relation_set_t 8 (fingerprint) + 8 (utime) + 4 (count) + 64 per relation (2 int32, 6 double,
+ * 2 int32): 8212 bytes at EXPLORE_MAX_RELATIONS = 128. */
+#define TX_BUFFER_BYTES 16384
+#define RELATION_WIRE_BYTES 64
+#define RELATION_SET_HEADER_BYTES 20
+typedef char lcm_bridge_check_tx[(RELATION_SET_HEADER_BYTES +
+                                  RELATION_WIRE_BYTES * EXPLORE_MAX_RELATIONS <= TX_BUFFER_BYTES)
+                                     ? 1 : -1];
 static uint8_t tx_buffer[TX_BUFFER_BYTES];
 
 /* Packets waiting in LCM's queue for us before it drops them; lockstep keeps one in flight,
@@ -41,15 +52,11 @@ lcm_bridge_def_t lcm_bridge_default_def(void)
     def.sensor_channel = LCM_BRIDGE_SENSOR_CHANNEL;
     def.cmd_channel = LCM_BRIDGE_CMD_CHANNEL;
     def.status_channel = LCM_BRIDGE_STATUS_CHANNEL;
+    def.relations_channel = LCM_BRIDGE_RELATIONS_CHANNEL;
     def.status_every_frames = 10;
     def.reject_log_limit = 20;
     def.explorer = explorer_default_def();
     return def;
-}
-
-static int64_t saturate_i64(uint64_t v)
-{
-    return v > (uint64_t)INT64_MAX ? INT64_MAX : (int64_t)v;
 }
 
 static int32_t saturate_i32(uint64_t v)
@@ -57,16 +64,30 @@ static int32_t saturate_i32(uint64_t v)
     return v > (uint64_t)INT32_MAX ? INT32_MAX : (int32_t)v;
 }
 
-static void publish_cmd(lcm_bridge_t *b, explore_motion_cmd_t *cmd)
+/* Encode and send a command; 0 when sent, -1 (counted) when LCM refused it. */
+static int send_cmd(lcm_bridge_t *b, explore_motion_cmd_t *cmd)
 {
     cmd->packets_rejected = saturate_i32(b->stats.rejected);
     int n = explore_motion_cmd_t_encode(tx_buffer, 0, TX_BUFFER_BYTES, cmd);
     EXPLORE_ASSERT(n > 0); /* a fixed 47-byte message always fits */
     if (lcm_publish(b->lcm, b->def.cmd_channel, tx_buffer, (unsigned int)n) != 0) {
         b->stats.publish_errors++;
-        return;
+        return -1;
     }
-    b->stats.commands++;
+    return 0;
+}
+
+/* The answer to a packet. */
+static void publish_cmd(lcm_bridge_t *b, explore_motion_cmd_t *cmd)
+{
+    if (send_cmd(b, cmd) == 0) {
+        b->stats.commands++;
+    }
+}
+
+static uint8_t current_state(const lcm_bridge_t *b)
+{
+    return (uint8_t)explorer_state(&b->explorer);
 }
 
 static void reject(lcm_bridge_t *b, frame_codec_result_t reason, bool seq_readable, int64_t seq,
@@ -90,7 +111,7 @@ static void reject(lcm_bridge_t *b, frame_codec_result_t reason, bool seq_readab
     }
     if (seq_readable) {
         explore_motion_cmd_t cmd;
-        frame_codec_stop_cmd(seq, utime, b->state, reason, &cmd);
+        frame_codec_stop_cmd(seq, utime, current_state(b), reason, &cmd);
         publish_cmd(b, &cmd);
     }
 }
@@ -119,9 +140,9 @@ static void on_sensor_packet(const lcm_recv_buf_t *rbuf, const char *channel, vo
     }
 
     motion_cmd_t out;
+    const explorer_state_t before = explorer_state(&b->explorer);
     explore_status_t st = explorer_step(&b->explorer, &frame, &out);
     EXPLORE_ASSERT(st == EXPLORE_OK || st == EXPLORE_ERR_BAD_INPUT);
-    b->state = out.state;
 
     explore_motion_cmd_t cmd;
     frame_codec_cmd_to_wire(&out, frame.utime, &cmd);
@@ -136,8 +157,11 @@ static void on_sensor_packet(const lcm_recv_buf_t *rbuf, const char *channel, vo
     }
     /* Telemetry before the command: a lockstep simulator steps on the command, so everything
      * the core said about frame k has reached it by then (deterministic logs). */
-    if (b->def.status_every_frames != 0 && b->frames_since_status >= b->def.status_every_frames) {
-        (void)lcm_bridge_publish_status(b);
+    /* Also on every change of the explorer's state, so the last word before DONE (the final
+     * landmark report) always goes out with the command that ends the run. */
+    if ((b->def.status_every_frames != 0 && b->frames_since_status >= b->def.status_every_frames) ||
+        explorer_state(&b->explorer) != before) {
+        (void)lcm_bridge_publish_telemetry(b);
     }
     publish_cmd(b, &cmd);
 }
@@ -147,11 +171,14 @@ int lcm_bridge_init(lcm_bridge_t *b, const lcm_bridge_def_t *def)
     memset(b, 0, sizeof *b);
     b->def = *def;
     b->last_seq = -1;
-    b->state = (uint8_t)EXPLORER_STATE_IDLE;
     if (explorer_init(&b->explorer, &def->explorer) != EXPLORE_OK) {
-        fprintf(stderr, "explore-firmware: bad explorer settings (mode %d, search target %u)\n",
-                (int)def->explorer.mode, (unsigned)def->explorer.search_target);
-        return -1;
+        fprintf(stderr, "explore-firmware: the core refused its settings (mode %d, search "
+                        "target %u, robot radius %" PRId32 " mm, standoff %" PRId32
+                        " mm, cruise %" PRId32 " mm/s, period %" PRIu32 " us)\n",
+                (int)def->explorer.mode, (unsigned)def->explorer.search_target,
+                def->explorer.robot_radius_mm, def->explorer.standoff_mm,
+                def->explorer.cruise_mm_s, def->explorer.period_us);
+        return -2;
     }
     b->lcm = lcm_create(def->lcm_url);
     if (b->lcm == NULL) {
@@ -175,44 +202,72 @@ int lcm_bridge_handle(lcm_bridge_t *b, int timeout_ms)
     return lcm_handle_timeout(b->lcm, timeout_ms);
 }
 
-int lcm_bridge_publish_status(lcm_bridge_t *b)
+static int publish_status(lcm_bridge_t *b)
 {
+    telemetry_host_t host;
+    memset(&host, 0, sizeof host);
+    host.utime = b->last_utime;
+    host.seq = b->last_seq;
+    host.mode = b->def.explorer.mode;
+    host.search_target = b->def.explorer.mode == EXPLORER_MODE_SEARCH
+                             ? (int32_t)b->def.explorer.search_target
+                             : -1;
+    host.packets = b->stats.packets;
+    host.commands = b->stats.commands;
+    host.rejected = b->stats.rejected;
+    memcpy(host.rejected_by_reason, b->stats.rejected_by_reason, sizeof host.rejected_by_reason);
+
     explore_explorer_status_t s;
-    memset(&s, 0, sizeof s);
-    s.utime = b->last_utime;
-    s.seq = b->last_seq;
-    s.state = (int8_t)b->state;
-    s.mode = (int8_t)b->def.explorer.mode;
-    s.search_target = b->def.explorer.mode == EXPLORER_MODE_SEARCH
-                          ? (int32_t)b->def.explorer.search_target
-                          : -1;
-    s.search_result = EXPLORE_EXPLORER_STATUS_T_SEARCH_NONE;
-
-    s.packets = saturate_i64(b->stats.packets);
-    s.commands = saturate_i64(b->stats.commands);
-    s.packets_rejected = saturate_i64(b->stats.rejected);
-    for (int i = 0; i < FRAME_CODEC_RESULT_COUNT; ++i) {
-        s.packets_rejected_by_reason[i] = saturate_i64(b->stats.rejected_by_reason[i]);
-    }
-
-    const explorer_counters_t *c = explorer_counters(&b->explorer);
-    s.frames = (int64_t)c->frames;
-    s.frames_rejected = (int64_t)c->frames_rejected;
-    s.obs_rejected = (int64_t)c->obs_rejected;
-    s.beams_rejected = (int64_t)c->beams_rejected;
-    /* Not counted by the core yet (relational map and pools land with their modules). */
-    s.inconsistencies = 0;
-    s.pool_full = 0;
-    /* The core does not expose its landmark list yet. */
-    s.landmark_count = 0;
-
-    b->frames_since_status = 0;
+    telemetry_fill_status(&b->explorer, &host, &s);
     int n = explore_explorer_status_t_encode(tx_buffer, 0, TX_BUFFER_BYTES, &s);
-    EXPLORE_ASSERT(n > 0);
+    EXPLORE_ASSERT(n > 0); /* fixed arrays only: < 1 KiB */
     if (lcm_publish(b->lcm, b->def.status_channel, tx_buffer, (unsigned int)n) != 0) {
         b->stats.publish_errors++;
         return -1;
     }
+    return 0;
+}
+
+static int publish_relations(lcm_bridge_t *b)
+{
+    explore_relation_set_t rs;
+    telemetry_fill_relations(&b->explorer, b->last_utime, b->relations, EXPLORE_MAX_RELATIONS,
+                             &rs);
+    int n = explore_relation_set_t_encode(tx_buffer, 0, TX_BUFFER_BYTES, &rs);
+    EXPLORE_ASSERT(n > 0); /* at most EXPLORE_MAX_RELATIONS entries: fits (checked above) */
+    if (lcm_publish(b->lcm, b->def.relations_channel, tx_buffer, (unsigned int)n) != 0) {
+        b->stats.publish_errors++;
+        return -1;
+    }
+    return 0;
+}
+
+int lcm_bridge_publish_telemetry(lcm_bridge_t *b)
+{
+    b->frames_since_status = 0;
+    int rs = publish_status(b);
+    int rr = publish_relations(b);
+    return (rs == 0 && rr == 0) ? 0 : -1;
+}
+
+int lcm_bridge_publish_watchdog_stop(lcm_bridge_t *b)
+{
+    if (b->last_seq < 0) {
+        return -1; /* no frame stepped: the robot was never told to move */
+    }
+    explore_motion_cmd_t cmd;
+    memset(&cmd, 0, sizeof cmd);
+    cmd.seq = b->last_seq;
+    cmd.utime = b->last_utime;
+    cmd.v_m_s = 0.0;
+    cmd.omega_rad_s = 0.0;
+    cmd.state = (int8_t)current_state(b);
+    cmd.frame_status = EXPLORE_MOTION_CMD_T_FRAME_OK;
+    cmd.reject_reason = EXPLORE_EXPLORER_STATUS_T_REJECT_NONE;
+    if (send_cmd(b, &cmd) != 0) {
+        return -1;
+    }
+    b->stats.watchdog_stops++;
     return 0;
 }
 
@@ -221,9 +276,10 @@ void lcm_bridge_format_stats(const lcm_bridge_t *b, char *buf, size_t size)
     const lcm_bridge_stats_t *st = &b->stats;
     int used = snprintf(buf, size,
                         "packets=%" PRIu64 " frames=%" PRIu64 " commands=%" PRIu64
-                        " rejected=%" PRIu64 " core_rejected=%" PRIu64 " publish_errors=%" PRIu64,
-                        st->packets, st->frames, st->commands, st->rejected, st->core_rejected,
-                        st->publish_errors);
+                        " watchdog=%" PRIu64 " rejected=%" PRIu64 " core_rejected=%" PRIu64
+                        " publish_errors=%" PRIu64,
+                        st->packets, st->frames, st->commands, st->watchdog_stops, st->rejected,
+                        st->core_rejected, st->publish_errors);
     for (int i = 1; i < FRAME_CODEC_RESULT_COUNT && used >= 0 && (size_t)used < size; ++i) {
         int n = snprintf(buf + used, size - (size_t)used, " rejected_%s=%" PRIu64,
                          frame_codec_result_name((frame_codec_result_t)i),

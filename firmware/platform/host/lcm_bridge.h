@@ -5,6 +5,9 @@
  * decoded, converted by frame_codec, stepped through explorer_step() and answered on the
  * command channel with the same seq. A packet that cannot be decoded or converted is counted
  * by reason and, when its seq is readable, answered with a stop: bad data is never fatal.
+ * Telemetry (explorer_status_t and relation_set_t, filled by telemetry.c) goes out every few
+ * frames, before that frame's command. The caller's watchdog sends a stop when frames cease
+ * (lcm_bridge_publish_watchdog_stop).
  *
  *     lcm_bridge_def_t def = lcm_bridge_default_def();
  *     static lcm_bridge_t b;
@@ -22,12 +25,14 @@
 #include <lcm/lcm.h>
 
 #include "explore/explorer.h"
+#include "explore_relation_t.h"
 #include "frame_codec.h"
 
 /// Default channel names (DESIGN §5).
 #define LCM_BRIDGE_SENSOR_CHANNEL "EXPLORE_SENSOR"
 #define LCM_BRIDGE_CMD_CHANNEL "EXPLORE_CMD"
 #define LCM_BRIDGE_STATUS_CHANNEL "EXPLORE_STATUS"
+#define LCM_BRIDGE_RELATIONS_CHANNEL "EXPLORE_RELATIONS"
 
 /// Settings of a bridge; start from lcm_bridge_default_def().
 typedef struct lcm_bridge_def {
@@ -35,7 +40,8 @@ typedef struct lcm_bridge_def {
     const char *sensor_channel;  ///< frames in
     const char *cmd_channel;     ///< commands out
     const char *status_channel;  ///< explorer_status_t out
-    uint32_t status_every_frames;///< publish status after this many frames; 0 = never by count
+    const char *relations_channel; ///< relation_set_t out (with every status)
+    uint32_t status_every_frames;///< publish telemetry after this many frames; 0 = never by count
     uint32_t reject_log_limit;   ///< rejected packets reported on stderr before going quiet
     explorer_def_t explorer;     ///< what the explorer does
 } lcm_bridge_def_t;
@@ -45,8 +51,9 @@ typedef struct lcm_bridge_stats {
     uint64_t packets;            ///< packets received on the sensor channel
     uint64_t frames;             ///< frames the core stepped (explorer_step returned EXPLORE_OK)
     uint64_t core_rejected;      ///< frames the core refused (EXPLORE_ERR_BAD_INPUT)
-    uint64_t commands;           ///< commands published
-    uint64_t publish_errors;     ///< lcm_publish failures (commands or status)
+    uint64_t commands;           ///< commands published in answer to packets (watchdog stops not included)
+    uint64_t watchdog_stops;     ///< stops published by lcm_bridge_publish_watchdog_stop
+    uint64_t publish_errors;     ///< lcm_publish failures (commands or telemetry)
     uint64_t rejected;           ///< packets refused at the bridge (all reasons)
     uint64_t rejected_by_reason[FRAME_CODEC_RESULT_COUNT]; ///< by frame_codec_result_t
 } lcm_bridge_stats_t;
@@ -60,27 +67,35 @@ typedef struct lcm_bridge {
     lcm_bridge_stats_t stats;
     int64_t last_seq;            ///< seq of the last frame stepped, -1 before any
     int64_t last_utime;          ///< utime of the last frame stepped, µs
-    uint8_t state;               ///< explorer state after the last step
     uint32_t frames_since_status;
+    explore_relation_t relations[EXPLORE_MAX_RELATIONS]; ///< relation_set_t's array, filled per publish
 } lcm_bridge_t;
 
-/// Defaults: LCM's default URL, the DESIGN's channel names, status every 10 frames (1 s at the
-/// default 10 Hz), 20 reject reports, explorer_default_def().
+/// Defaults: LCM's default URL, the DESIGN's channel names (relations on EXPLORE_RELATIONS),
+/// telemetry every 10 frames (1 s at the default 10 Hz), 20 reject reports, explorer_default_def().
 lcm_bridge_def_t lcm_bridge_default_def(void);
 
-/// Join LCM, subscribe to the sensor channel and initialise the explorer. 0 on success;
-/// -1 (with a message on stderr) if LCM or the explorer could not be set up.
+/// Initialise the explorer, join LCM and subscribe to the sensor channel. 0 on success;
+/// -2 (with a message on stderr) if explorer_init refused def->explorer; -1 (with a message)
+/// if LCM could not be set up.
 int lcm_bridge_init(lcm_bridge_t *b, const lcm_bridge_def_t *def);
 
 /// Wait up to `timeout_ms` for one packet and handle it. >0 if one was handled, 0 on timeout,
 /// <0 on an LCM error (including an interrupted wait: the caller checks its stop flag).
 int lcm_bridge_handle(lcm_bridge_t *b, int timeout_ms);
 
-/// Publish an explorer_status_t now. 0 on success, -1 if it could not be sent (counted).
-int lcm_bridge_publish_status(lcm_bridge_t *b);
+/// Publish the telemetry now: explorer_status_t on the status channel, then relation_set_t on
+/// the relations channel. 0 on success, -1 if either could not be sent (counted).
+int lcm_bridge_publish_telemetry(lcm_bridge_t *b);
 
-/// The one-line summary printed at exit: "packets=... frames=... commands=... rejected=...
-/// rejected_decode=... ..." (every reason, also zero ones, so scripts can parse it).
+/// The watchdog's stop: one motion_cmd_t with v = ω = 0 for the last frame stepped (its seq and
+/// utime), the explorer's state, frame_status FRAME_OK. Counted in stats.watchdog_stops, not in
+/// stats.commands. 0 on success, -1 if nothing was sent (no frame stepped yet, or LCM failed:
+/// counted in publish_errors).
+int lcm_bridge_publish_watchdog_stop(lcm_bridge_t *b);
+
+/// The one-line summary printed at exit: "packets=... frames=... commands=... watchdog=...
+/// rejected=... rejected_decode=... ..." (every reason, also zero ones, so scripts can parse it).
 void lcm_bridge_format_stats(const lcm_bridge_t *b, char *buf, size_t size);
 
 /// Leave LCM. Safe on a bridge whose init failed.

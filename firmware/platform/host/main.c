@@ -2,15 +2,24 @@
  * main.c — explore-firmware: the exploration core as an LCM process on a host (DESIGN §1).
  *
  * Parses the command line, runs the bridge until a signal, --max-frames or --exit-after-idle,
- * publishes explorer_status_t every few frames (lcm_bridge.c) and, while no frame arrives, once a
- * second of wall time, and prints one summary line at exit. While frames arrive, nothing is
- * published on a clock: a lockstep run's messages depend on its frames alone, so the same run
- * gives the same log. Supplies the core's assertion hook.
+ * publishes telemetry (explorer_status_t and relation_set_t) every few frames (lcm_bridge.c)
+ * and, while no frame arrives, once a second of wall time, and prints one summary line at exit.
+ * While frames arrive, nothing is published on a clock: a lockstep run's messages depend on its
+ * frames alone, so the same run gives the same log. Supplies the core's assertion hook.
+ *
+ * Watchdog (STYLE §6: the robot stops safely when its inputs fail): once a frame has been
+ * answered, the robot moves on that answer until the next one. If no packet is answered for
+ * --watchdog-ms, one stop goes out (lcm_bridge_publish_watchdog_stop) and a line says so; the
+ * watchdog re-arms with the next answer. It stays far above a lockstep run's gaps (0.1 to
+ * 100 ms), so a lockstep log never holds a watchdog stop.
  */
 #define _POSIX_C_SOURCE 200809L
 
 #include <errno.h>
+#include <inttypes.h>
+#include <math.h>
 #include <signal.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,6 +32,20 @@
 #define STATUS_PERIOD_S 1.0
 /* Longest single wait for a packet, so signals and deadlines are noticed promptly, ms. */
 #define POLL_MS 100
+/* Watchdog default and limits, ms; 0 switches it off. */
+#define WATCHDOG_DEFAULT_MS 500
+#define WATCHDOG_MAX_MS 600000
+/* Explorer settings accepted on the command line: the ranges explorer_init accepts. */
+#define ROBOT_RADIUS_MIN_MM 50
+#define ROBOT_RADIUS_MAX_MM 2000
+#define STANDOFF_MIN_MM 50
+#define STANDOFF_MAX_MM 2000
+#define CRUISE_MIN_MM_S 50
+#define CRUISE_MAX_MM_S 3000
+
+/* Two-level stringification, for limits in the --help text. */
+#define STR_(x) #x
+#define STR(x) STR_(x)
 
 static volatile sig_atomic_t stop_signal = 0;
 
@@ -49,13 +72,15 @@ static double monotonic_s(void)
 
 static void usage(FILE *out)
 {
-    fputs(
+    const explorer_def_t d = explorer_default_def();
+    fprintf(out,
         "Usage: explore-firmware [OPTIONS]\n"
         "\n"
         "Run the exploration core (Taylor & Kriegman 1993) as an LCM process: answer every\n"
         "explore.sensor_frame_t with an explore.motion_cmd_t for the same seq, publish\n"
-        "explore.explorer_status_t telemetry. Bad packets are counted and, when their seq is\n"
-        "readable, answered with a stop; they are never fatal.\n"
+        "explore.explorer_status_t and explore.relation_set_t telemetry. Bad packets are counted\n"
+        "and, when their seq is readable, answered with a stop; they are never fatal. When frames\n"
+        "stop coming, a watchdog stops the robot.\n"
         "\n"
         "Options:\n"
         "  --lcm-url URL           LCM provider (default: LCM's own default, $LCM_DEFAULT_URL or\n"
@@ -63,20 +88,38 @@ static void usage(FILE *out)
         "  --sensor-channel NAME   sensor frames in        (default " LCM_BRIDGE_SENSOR_CHANNEL ")\n"
         "  --cmd-channel NAME      motion commands out     (default " LCM_BRIDGE_CMD_CHANNEL ")\n"
         "  --status-channel NAME   explorer status out     (default " LCM_BRIDGE_STATUS_CHANNEL ")\n"
+        "  --relations-channel NAME\n"
+        "                          relational map out, explore.relation_set_t, with every status\n"
+        "                          (default " LCM_BRIDGE_RELATIONS_CHANNEL ")\n"
         "  --mode MODE             explore | search | hold (default explore)\n"
         "  --search ID             search for landmark ID (implies --mode search)\n"
-        "  --status-every N        publish status every N frames stepped (default 10; 0: only once\n"
-        "                          a second and at exit)\n"
+        "  --robot-radius-mm MM    the robot's radius, " STR(ROBOT_RADIUS_MIN_MM) ".."
+        STR(ROBOT_RADIUS_MAX_MM) " mm (default %" PRId32 ")\n"
+        "  --standoff-mm MM        clearance kept from an obstacle's boundary, "
+        STR(STANDOFF_MIN_MM) ".." STR(STANDOFF_MAX_MM) " mm\n"
+        "                          (default %" PRId32 ")\n"
+        "  --cruise-mm-s MM_S      travelling speed, " STR(CRUISE_MIN_MM_S) ".." STR(CRUISE_MAX_MM_S)
+        " mm/s (default %" PRId32 ")\n"
+        "  --status-every N        publish status and relations every N frames stepped, before\n"
+        "                          that frame's command (default 10; 0: only once a second while\n"
+        "                          no frame arrives, and at exit)\n"
+        "  --watchdog-ms MS        after a frame, if none is answered for MS ms publish one stop\n"
+        "                          (v = 0, omega = 0, seq of the last frame) and print\n"
+        "                          'explore-firmware: watchdog: ...'; re-armed by the next frame\n"
+        "                          (default " STR(WATCHDOG_DEFAULT_MS) ", 0: off, at most "
+        STR(WATCHDOG_MAX_MS) ")\n"
         "  --max-frames N          exit after answering N frames (default 0: no limit)\n"
         "  --exit-after-idle S     exit when no packet arrived for S seconds (default 0: never)\n"
-        "  --quiet                 no start-up line, no reports of refused packets (the exit line\n"
-        "                          is still printed)\n"
+        "  --quiet                 no start-up line, no reports of refused packets (the exit and\n"
+        "                          watchdog lines are still printed)\n"
         "  -h, --help              this text\n"
         "\n"
         "At exit (SIGINT, SIGTERM, --max-frames, --exit-after-idle) one line goes to stdout:\n"
-        "  explore-firmware: exit reason=R packets=N frames=N commands=N rejected=N ...\n"
-        "Exit status: 0 on a clean end, 1 if LCM fails, 2 on bad usage.\n",
-        out);
+        "  explore-firmware: exit reason=R packets=N frames=N commands=N watchdog=N rejected=N ...\n"
+        "(commands: answers to packets; watchdog: stops sent by the watchdog).\n"
+        "Exit status: 0 on a clean end, 1 if LCM fails, 2 on bad usage (also a setting the core\n"
+        "refuses).\n",
+        d.robot_radius_mm, d.standoff_mm, d.cruise_mm_s);
 }
 
 /* Parse a whole non-negative decimal number no larger than `max`. */
@@ -110,9 +153,31 @@ static int parse_seconds(const char *text, double *out)
     return 0;
 }
 
+/* Parse a whole decimal number within [min, max] for option `name`, or exit 2 naming the
+ * range and the unit. */
+static int32_t parse_setting(const char *name, const char *text, long min, long max,
+                             const char *unit)
+{
+    char *end = NULL;
+    errno = 0;
+    long v = (text != NULL && *text != '\0') ? strtol(text, &end, 10) : 0;
+    if (text == NULL || *text == '\0' || errno != 0 || end == NULL || *end != '\0') {
+        fprintf(stderr, "explore-firmware: bad value '%s' for %s: want a whole number of %s "
+                        "(see --help)\n", text != NULL ? text : "", name, unit);
+        exit(2);
+    }
+    if (v < min || v > max) {
+        fprintf(stderr, "explore-firmware: %s %ld is out of range: want %ld..%ld %s\n", name, v,
+                min, max, unit);
+        exit(2);
+    }
+    return (int32_t)v;
+}
+
 typedef struct options {
     lcm_bridge_def_t bridge;
     unsigned long long max_frames;
+    uint32_t watchdog_ms;
     double exit_after_idle_s;
     int quiet;
     int mode_given;
@@ -152,6 +217,7 @@ static options_t parse_options(int argc, char **argv)
     options_t o;
     memset(&o, 0, sizeof o);
     o.bridge = lcm_bridge_default_def();
+    o.watchdog_ms = WATCHDOG_DEFAULT_MS;
     for (int i = 1; i < argc; ++i) {
         const char *v;
         unsigned long long n;
@@ -171,6 +237,20 @@ static options_t parse_options(int argc, char **argv)
         } else if ((v = option_value(argc, argv, &i, "--status-channel")) != NULL) {
             if (*v == '\0') bad_value("--status-channel", v);
             o.bridge.status_channel = v;
+        } else if ((v = option_value(argc, argv, &i, "--relations-channel")) != NULL) {
+            if (*v == '\0') bad_value("--relations-channel", v);
+            o.bridge.relations_channel = v;
+        } else if ((v = option_value(argc, argv, &i, "--robot-radius-mm")) != NULL) {
+            o.bridge.explorer.robot_radius_mm = parse_setting(
+                "--robot-radius-mm", v, ROBOT_RADIUS_MIN_MM, ROBOT_RADIUS_MAX_MM, "mm");
+        } else if ((v = option_value(argc, argv, &i, "--standoff-mm")) != NULL) {
+            o.bridge.explorer.standoff_mm =
+                parse_setting("--standoff-mm", v, STANDOFF_MIN_MM, STANDOFF_MAX_MM, "mm");
+        } else if ((v = option_value(argc, argv, &i, "--cruise-mm-s")) != NULL) {
+            o.bridge.explorer.cruise_mm_s =
+                parse_setting("--cruise-mm-s", v, CRUISE_MIN_MM_S, CRUISE_MAX_MM_S, "mm/s");
+        } else if ((v = option_value(argc, argv, &i, "--watchdog-ms")) != NULL) {
+            o.watchdog_ms = (uint32_t)parse_setting("--watchdog-ms", v, 0, WATCHDOG_MAX_MS, "ms");
         } else if ((v = option_value(argc, argv, &i, "--mode")) != NULL) {
             if (strcmp(v, "explore") == 0) {
                 o.bridge.explorer.mode = EXPLORER_MODE_EXPLORE;
@@ -238,25 +318,39 @@ int main(int argc, char **argv)
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
 
-    if (lcm_bridge_init(&bridge, &opt.bridge) != 0) {
-        return 1;
+    int init = lcm_bridge_init(&bridge, &opt.bridge);
+    if (init != 0) {
+        return init == -2 ? 2 : 1; /* -2: the core refused the settings (a usage error) */
     }
     if (!opt.quiet) {
-        printf("explore-firmware: ready url=%s sensor=%s cmd=%s status=%s mode=%s\n",
+        printf("explore-firmware: ready url=%s sensor=%s cmd=%s status=%s relations=%s mode=%s "
+               "watchdog_ms=%" PRIu32 "\n",
                opt.bridge.lcm_url != NULL ? opt.bridge.lcm_url : "(default)",
                opt.bridge.sensor_channel, opt.bridge.cmd_channel, opt.bridge.status_channel,
-               mode_name(opt.bridge.explorer.mode));
+               opt.bridge.relations_channel, mode_name(opt.bridge.explorer.mode),
+               opt.watchdog_ms);
     }
-    (void)lcm_bridge_publish_status(&bridge);
+    (void)lcm_bridge_publish_telemetry(&bridge);
 
     const char *reason = "signal";
     int exit_code = 0;
+    const double watchdog_s = (double)opt.watchdog_ms / 1000.0;
     double now = monotonic_s();
     double last_packet_s = now;
     double last_status_s = now;
+    double last_answer_s = now;
     uint64_t seen_packets = 0;
+    uint64_t seen_commands = 0;
+    bool watchdog_armed = false;
     while (!stop_signal) {
-        int rc = lcm_bridge_handle(&bridge, POLL_MS);
+        /* Wait no longer than the watchdog's deadline, so it fires on time (not up to a whole
+         * POLL_MS late). */
+        int wait_ms = POLL_MS;
+        if (watchdog_armed) {
+            double left_ms = ceil((last_answer_s + watchdog_s - monotonic_s()) * 1000.0);
+            wait_ms = left_ms <= 0.0 ? 0 : (left_ms < (double)POLL_MS ? (int)left_ms : POLL_MS);
+        }
+        int rc = lcm_bridge_handle(&bridge, wait_ms);
         if (rc < 0 && !stop_signal && errno != EINTR) {
             fprintf(stderr, "explore-firmware: LCM failed while waiting for packets\n");
             reason = "lcm-error";
@@ -268,8 +362,26 @@ int main(int argc, char **argv)
             seen_packets = bridge.stats.packets;
             last_packet_s = now;
         }
+        if (bridge.stats.commands != seen_commands) {
+            /* A packet was answered: the robot acts on a fresh command. Armed once a frame has
+             * been stepped (before that the robot was never told to move). */
+            seen_commands = bridge.stats.commands;
+            last_answer_s = now;
+            watchdog_armed = opt.watchdog_ms != 0 && bridge.stats.frames > 0;
+        }
+        if (watchdog_armed && now - last_answer_s >= watchdog_s) {
+            watchdog_armed = false; /* one stop per silence; the next answer re-arms */
+            if (lcm_bridge_publish_watchdog_stop(&bridge) == 0) {
+                printf("explore-firmware: watchdog: no frame for %" PRIu32 " ms, robot stopped\n",
+                       opt.watchdog_ms);
+            } else {
+                fprintf(stderr, "explore-firmware: watchdog: no frame for %" PRIu32
+                                " ms, and the stop could not be sent\n",
+                        opt.watchdog_ms);
+            }
+        }
         if (now - last_packet_s >= STATUS_PERIOD_S && now - last_status_s >= STATUS_PERIOD_S) {
-            (void)lcm_bridge_publish_status(&bridge);
+            (void)lcm_bridge_publish_telemetry(&bridge);
             last_status_s = now;
         }
         if (opt.max_frames != 0 && bridge.stats.commands >= opt.max_frames) {
@@ -282,7 +394,7 @@ int main(int argc, char **argv)
         }
     }
 
-    (void)lcm_bridge_publish_status(&bridge);
+    (void)lcm_bridge_publish_telemetry(&bridge);
     char line[1024];
     lcm_bridge_format_stats(&bridge, line, sizeof line);
     printf("explore-firmware: exit reason=%s %s\n", reason, line);

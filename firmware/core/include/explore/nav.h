@@ -57,7 +57,7 @@ typedef struct nav_track {
 } nav_track_t;
 
 /// Largest position width a track may grow to before it is dropped, mm.
-#define NAV_TRACK_MAX_WIDTH_MM 2500
+#define NAV_TRACK_MAX_WIDTH_MM 6000
 
 /// Carry `t` over one odometry increment (dx, dy mm in the robot frame at the period's start,
 /// dtheta BAM) with the odometry bounds of nav.c; drops it when it grew too wide.

@@ -1,0 +1,397 @@
+/*
+ * test_telemetry.c — the firmware's telemetry (firmware/platform/host/telemetry.c): a real
+ * explorer is fed frames in which the robot sees two landmarks; the explorer_status_t and
+ * relation_set_t filled from it are encoded and decoded back with the generated LCM C bindings
+ * and checked: ids, counts, states, counters, and that the relation's box — rounded outward to
+ * metres and radians — holds the true transform between the landmarks' frames. Also: the
+ * outward rounding of mm → m and BAM → rad over whole ranges, and what pool_full sums.
+ */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+#include "explore/explorer.h"
+#include "explore/interval.h"
+#include "explore_explorer_status_t.h"
+#include "explore_relation_set_t.h"
+#include "telemetry.h"
+
+#define PI 3.14159265358979323846
+#define BAM_PER_RAD (32768.0 / PI)
+
+void explore_assert_fail(const char *file, int line, const char *expr)
+{
+    mock_assert(0, expr, file, line);
+}
+
+/* ---- the scene: two landmarks and a robot that moves a little, world frame, mm and rad */
+
+typedef struct pose2 {
+    double x_mm, y_mm, theta_rad;
+} pose2_t;
+
+typedef struct landmark {
+    uint16_t id;
+    pose2_t pose; /* position and facing of the landmark's frame in the world */
+} landmark_t;
+
+/* Landmark 42 is seen first in every frame, so it takes slot 0: the relation must be
+ * reported as 42←7 (slot_lo←slot_hi), not ordered by id. */
+static const landmark_t LANDMARKS[2] = {
+    {42, {2000.0, 500.0, 100.0 * PI / 180.0}},
+    {7, {-500.0, 1800.0, -150.0 * PI / 180.0}},
+};
+
+#define FRAMES 3
+static const pose2_t ROBOT[FRAMES] = {
+    {300.0, -200.0, 20.0 * PI / 180.0},
+    {330.0, -190.0, 24.0 * PI / 180.0},
+    {360.0, -175.0, 27.0 * PI / 180.0},
+};
+
+#define RANGE_BOUND_MM 20      /* covers the 0.5 mm rounding with a wide margin */
+#define ANGLE_BOUND_BAM 182    /* 1° */
+
+static double wrap_rad(double a)
+{
+    return remainder(a, 2.0 * PI);
+}
+
+static int32_t rad_to_bam(double a)
+{
+    long b = lround(wrap_rad(a) * BAM_PER_RAD);
+    return b >= 32768 ? (int32_t)(b - 65536) : (int32_t)b;
+}
+
+/* What vision reports of landmark `l` with the robot at `r`: the robot in the landmark frame. */
+static landmark_obs_t observe(const landmark_t *l, const pose2_t *r)
+{
+    const double dx = r->x_mm - l->pose.x_mm, dy = r->y_mm - l->pose.y_mm;
+    const double c = cos(l->pose.theta_rad), s = sin(l->pose.theta_rad);
+    const double px = c * dx + s * dy, py = -s * dx + c * dy;
+    landmark_obs_t o;
+    memset(&o, 0, sizeof o);
+    o.id = l->id;
+    o.range_mm = (int32_t)lround(hypot(px, py));
+    o.range_bound_mm = RANGE_BOUND_MM;
+    o.bearing_bam = (int16_t)rad_to_bam(atan2(py, px));
+    o.bearing_bound_bam = ANGLE_BOUND_BAM;
+    o.heading_bam = (int16_t)rad_to_bam(r->theta_rad - l->pose.theta_rad);
+    o.heading_bound_bam = ANGLE_BOUND_BAM;
+    return o;
+}
+
+static sensor_frame_t scene_frame(int k)
+{
+    sensor_frame_t f;
+    memset(&f, 0, sizeof f);
+    f.seq = (uint32_t)(k + 1);
+    f.utime = (int64_t)(k + 1) * 100000;
+    if (k > 0) {
+        const pose2_t *a = &ROBOT[k - 1], *b = &ROBOT[k];
+        const double c = cos(a->theta_rad), s = sin(a->theta_rad);
+        const double dx = b->x_mm - a->x_mm, dy = b->y_mm - a->y_mm;
+        f.odom_dx_mm = (int32_t)lround(c * dx + s * dy);
+        f.odom_dy_mm = (int32_t)lround(-s * dx + c * dy);
+        f.odom_dtheta_bam = (int16_t)rad_to_bam(b->theta_rad - a->theta_rad);
+    }
+    f.range_count = 16;
+    f.range_max_mm = 5000;
+    for (int i = 0; i < 16; ++i) {
+        f.range_mm[i] = 5000; /* open space all round */
+    }
+    f.obs_count = 2;
+    f.obs[0] = observe(&LANDMARKS[0], &ROBOT[k]);
+    f.obs[1] = observe(&LANDMARKS[1], &ROBOT[k]);
+    return f;
+}
+
+/* The true pose of landmark `to`'s frame in landmark `from`'s frame: p_from = R(θ)·p_to + t. */
+static pose2_t true_relation(const landmark_t *from, const landmark_t *to)
+{
+    const double dx = to->pose.x_mm - from->pose.x_mm, dy = to->pose.y_mm - from->pose.y_mm;
+    const double c = cos(from->pose.theta_rad), s = sin(from->pose.theta_rad);
+    pose2_t p = {c * dx + s * dy, -s * dx + c * dy, wrap_rad(to->pose.theta_rad - from->pose.theta_rad)};
+    return p;
+}
+
+static const landmark_t *landmark_by_id(int32_t id)
+{
+    for (int i = 0; i < 2; ++i) {
+        if (LANDMARKS[i].id == id) {
+            return &LANDMARKS[i];
+        }
+    }
+    return NULL;
+}
+
+/* theta (rad) lies in the angle interval [lo, hi] read on the circle. */
+static int angle_in(double theta, double lo, double hi)
+{
+    double d = fmod(theta - lo, 2.0 * PI);
+    if (d < 0.0) {
+        d += 2.0 * PI;
+    }
+    return d <= hi - lo;
+}
+
+static explorer_t ex; /* large: static, as the firmware has it */
+
+static void run_scene(explorer_mode_t mode, uint16_t search_target)
+{
+    explorer_def_t def = explorer_default_def();
+    def.mode = mode;
+    def.search_target = search_target;
+    assert_int_equal(explorer_init(&ex, &def), EXPLORE_OK);
+    for (int k = 0; k < FRAMES; ++k) {
+        sensor_frame_t f = scene_frame(k);
+        motion_cmd_t cmd;
+        assert_int_equal(explorer_step(&ex, &f, &cmd), EXPLORE_OK);
+        assert_int_equal(cmd.seq, f.seq);
+    }
+}
+
+static telemetry_host_t scene_host(explorer_mode_t mode, int32_t search_target)
+{
+    telemetry_host_t h;
+    memset(&h, 0, sizeof h);
+    h.utime = (int64_t)FRAMES * 100000;
+    h.seq = FRAMES;
+    h.mode = mode;
+    h.search_target = search_target;
+    h.packets = FRAMES + 2;
+    h.commands = FRAMES + 1;
+    h.rejected = 2;
+    h.rejected_by_reason[FRAME_CODEC_DECODE] = 1;
+    h.rejected_by_reason[FRAME_CODEC_OBS_ANGLE] = 1;
+    return h;
+}
+
+/* Encode *in and decode it back into *out, as a subscriber would see it. */
+static void status_round_trip(const explore_explorer_status_t *in, explore_explorer_status_t *out)
+{
+    static uint8_t buf[4096];
+    int size = explore_explorer_status_t_encoded_size(in);
+    assert_true(size > 0 && size <= (int)sizeof buf);
+    assert_int_equal(explore_explorer_status_t_encode(buf, 0, (int)sizeof buf, in), size);
+    assert_int_equal(explore_explorer_status_t_decode(buf, 0, size, out), size);
+}
+
+/* ---- tests */
+
+static void test_status_two_landmarks(void **state)
+{
+    (void)state;
+    run_scene(EXPLORER_MODE_EXPLORE, 0);
+    telemetry_host_t host = scene_host(EXPLORER_MODE_EXPLORE, -1);
+    explore_explorer_status_t filled, s;
+    telemetry_fill_status(&ex, &host, &filled);
+    status_round_trip(&filled, &s);
+
+    assert_int_equal(s.utime, FRAMES * 100000);
+    assert_int_equal(s.seq, FRAMES);
+    assert_int_equal(s.state, (int)explorer_state(&ex));
+    assert_int_equal(s.mode, EXPLORE_EXPLORER_STATUS_T_MODE_EXPLORE);
+    assert_int_equal(s.search_target, -1);
+    assert_int_equal(s.search_result, EXPLORE_EXPLORER_STATUS_T_SEARCH_NONE);
+    assert_int_equal(s.packets, FRAMES + 2);
+    assert_int_equal(s.commands, FRAMES + 1);
+    assert_int_equal(s.packets_rejected, 2);
+    for (int i = 0; i < EXPLORE_EXPLORER_STATUS_T_REJECT_REASONS; ++i) {
+        int want = (i == FRAME_CODEC_DECODE || i == FRAME_CODEC_OBS_ANGLE) ? 1 : 0;
+        assert_int_equal(s.packets_rejected_by_reason[i], want);
+    }
+    assert_int_equal(s.frames, FRAMES);
+    assert_int_equal(s.frames_rejected, 0);
+    assert_int_equal(s.obs_rejected, 0);
+    assert_int_equal(s.beams_rejected, 0);
+    assert_int_equal(s.inconsistencies, 0);
+    assert_int_equal(s.pool_full, 0);
+
+    /* Both landmarks, each once, seen and not yet circumnavigated (no circuit in 3 frames). */
+    assert_int_equal(s.landmark_count, 2);
+    int seen42 = 0, seen7 = 0;
+    for (int k = 0; k < s.landmark_count; ++k) {
+        const explore_landmark_report_t *r = &s.landmarks[k];
+        seen42 += r->id == 42;
+        seen7 += r->id == 7;
+        assert_int_equal(r->state, EXPLORE_LANDMARK_REPORT_T_STATE_SEEN);
+        assert_int_equal(r->reason, EXPLORE_LANDMARK_REPORT_T_REASON_NONE);
+        assert_int_equal(r->inside_obstacle_landmark, -1);
+        assert_true(r->closest_approach_m < 0.0f);
+    }
+    assert_int_equal(seen42, 1);
+    assert_int_equal(seen7, 1);
+    /* Entries beyond the count stay zero. */
+    assert_int_equal(s.landmarks[2].id, 0);
+}
+
+static void test_status_search_target_unseen(void **state)
+{
+    (void)state;
+    run_scene(EXPLORER_MODE_SEARCH, 99);
+    telemetry_host_t host = scene_host(EXPLORER_MODE_SEARCH, 99);
+    explore_explorer_status_t filled, s;
+    telemetry_fill_status(&ex, &host, &filled);
+    status_round_trip(&filled, &s);
+
+    assert_int_equal(s.mode, EXPLORE_EXPLORER_STATUS_T_MODE_SEARCH);
+    assert_int_equal(s.search_target, 99);
+    assert_int_equal(s.search_result, (int)explorer_search_result(&ex));
+    /* The target is listed although never seen. */
+    assert_int_equal(s.landmark_count, (int)explorer_landmark_count(&ex));
+    int found = 0;
+    for (int k = 0; k < s.landmark_count; ++k) {
+        if (s.landmarks[k].id == 99) {
+            found++;
+            assert_int_equal(s.landmarks[k].state, EXPLORE_LANDMARK_REPORT_T_STATE_UNSEEN);
+        }
+    }
+    assert_int_equal(found, 1);
+}
+
+static void test_status_counts_every_full_pool(void **state)
+{
+    (void)state;
+    run_scene(EXPLORER_MODE_EXPLORE, 0);
+    /* The four "pool full" counters of the maps, set to distinct powers of two so that the
+     * sum shows each was added once; and the relational map's inconsistencies. */
+    ex.maps.relmap.counters.full = 1;
+    ex.maps.counters.landmarks_refused = 2;
+    ex.maps.places.dropped_pool_full = 4;
+    ex.maps.graph.counters.edges_dropped_full = 8;
+    ex.maps.relmap.counters.inconsistencies = 3;
+    telemetry_host_t host = scene_host(EXPLORER_MODE_EXPLORE, -1);
+    explore_explorer_status_t s;
+    telemetry_fill_status(&ex, &host, &s);
+    assert_int_equal(s.pool_full, 15);
+    assert_int_equal(s.inconsistencies, 3);
+}
+
+static void test_relations_hold_the_truth(void **state)
+{
+    (void)state;
+    run_scene(EXPLORER_MODE_EXPLORE, 0);
+    static explore_relation_t storage[EXPLORE_MAX_RELATIONS];
+    explore_relation_set_t filled;
+    telemetry_fill_relations(&ex, 300000, storage, EXPLORE_MAX_RELATIONS, &filled);
+    assert_int_equal(filled.count, 1);
+    assert_ptr_equal(filled.relations, storage);
+
+    static uint8_t buf[16384];
+    int size = explore_relation_set_t_encoded_size(&filled);
+    assert_true(size > 0 && size <= (int)sizeof buf);
+    assert_int_equal(explore_relation_set_t_encode(buf, 0, (int)sizeof buf, &filled), size);
+    explore_relation_set_t rs;
+    assert_int_equal(explore_relation_set_t_decode(buf, 0, size, &rs), size);
+
+    assert_int_equal(rs.utime, 300000);
+    assert_int_equal(rs.count, 1);
+    const explore_relation_t *r = &rs.relations[0];
+    assert_int_equal(r->from_id, 42); /* slot 0 */
+    assert_int_equal(r->to_id, 7);    /* slot 1 */
+    assert_int_equal(r->fused_count, FRAMES);
+    assert_int_equal(r->inconsistent_count, 0);
+
+    const pose2_t t = true_relation(landmark_by_id(r->from_id), landmark_by_id(r->to_id));
+    const double tx_m = t.x_mm / 1000.0, ty_m = t.y_mm / 1000.0;
+    assert_true(r->tx_lo_m <= tx_m && tx_m <= r->tx_hi_m);
+    assert_true(r->ty_lo_m <= ty_m && ty_m <= r->ty_hi_m);
+    assert_true(r->theta_lo_rad <= r->theta_hi_rad);
+    assert_true(angle_in(t.theta_rad, r->theta_lo_rad, r->theta_hi_rad));
+    /* ... and says something: a few decimetres and degrees wide, not the whole plane. */
+    assert_true(r->tx_hi_m - r->tx_lo_m < 1.0);
+    assert_true(r->ty_hi_m - r->ty_lo_m < 1.0);
+    assert_true(r->theta_hi_rad - r->theta_lo_rad < 0.2);
+
+    /* The box is exactly the core's, rounded outward. */
+    const relmap_relation_t *core = relmap_relation_at(&ex.maps.relmap, 0);
+    assert_non_null(core);
+    assert_true(r->tx_lo_m * 1000.0 <= (double)core->pose.x.lo + 1e-9);
+    assert_true(r->tx_hi_m * 1000.0 >= (double)core->pose.x.hi - 1e-9);
+    assert_true(fabs(r->tx_lo_m * 1000.0 - (double)core->pose.x.lo) < 1e-6);
+    assert_true(fabs(r->theta_lo_rad - (double)core->pose.theta.lo * PI / 32768.0) < 1e-12);
+    explore_relation_set_t_decode_cleanup(&rs);
+
+    /* Capacity: no room, no relations. */
+    telemetry_fill_relations(&ex, 300000, storage, 0, &filled);
+    assert_int_equal(filled.count, 0);
+}
+
+static void test_relations_empty_map(void **state)
+{
+    (void)state;
+    explorer_def_t def = explorer_default_def();
+    assert_int_equal(explorer_init(&ex, &def), EXPLORE_OK);
+    static explore_relation_t storage[EXPLORE_MAX_RELATIONS];
+    explore_relation_set_t rs;
+    telemetry_fill_relations(&ex, 0, storage, EXPLORE_MAX_RELATIONS, &rs);
+    assert_int_equal(rs.count, 0);
+    assert_int_equal(rs.utime, 0);
+    uint8_t buf[64];
+    assert_int_equal(explore_relation_set_t_encode(buf, 0, (int)sizeof buf, &rs), 20);
+}
+
+static void test_mm_to_m_rounds_outward(void **state)
+{
+    (void)state;
+    for (int32_t mm = -300000; mm <= 300000; ++mm) {
+        const double lo = telemetry_mm_to_m_lo(mm), hi = telemetry_mm_to_m_hi(mm);
+        const double a = (double)mm;
+        /* lo·1000 <= mm <= hi·1000 exactly (fma: one rounding, sign kept) ... */
+        assert_true(fma(lo, 1000.0, -a) <= 0.0);
+        assert_true(fma(hi, 1000.0, -a) >= 0.0);
+        /* ... and tight: the next double out is on the wrong side. */
+        assert_true(fma(nextafter(lo, INFINITY), 1000.0, -a) > 0.0 || lo == hi);
+        assert_true(fma(nextafter(hi, -INFINITY), 1000.0, -a) < 0.0 || lo == hi);
+        if (mm % 125 == 0) {
+            assert_true(lo == hi); /* mm/1000 is a dyadic rational then: exact */
+        }
+    }
+    assert_true(telemetry_mm_to_m_lo(1000) == 1.0 && telemetry_mm_to_m_hi(-2500) == -2.5);
+    assert_true(isinf(telemetry_mm_to_m_lo(-INTERVAL_INF)) && telemetry_mm_to_m_lo(-INTERVAL_INF) < 0);
+    assert_true(isinf(telemetry_mm_to_m_hi(INTERVAL_INF)) && telemetry_mm_to_m_hi(INTERVAL_INF) > 0);
+    assert_true(isfinite(telemetry_mm_to_m_lo(INTERVAL_INF - 1)));
+}
+
+static void test_bam_to_rad_rounds_outward(void **state)
+{
+    (void)state;
+    /* A reference π far more precise than a double (x87 or binary128 long double); the scale
+     * (π_lo is 1.2e-16 below π) leaves a margin of about 4e-17 relative, far above the
+     * reference's own error. */
+    const long double pi_l = 3.14159265358979323846264338327950288L;
+    for (int32_t bam = -32768; bam <= 65536; ++bam) {
+        const double lo = telemetry_bam_to_rad_lo(bam), hi = telemetry_bam_to_rad_hi(bam);
+        const long double exact = (long double)bam * pi_l / 32768.0L;
+        assert_true((long double)lo <= exact);
+        assert_true((long double)hi >= exact);
+        if (bam == 0) {
+            assert_true(lo == 0.0 && hi == 0.0);
+        } else {
+            assert_true(lo < hi);
+            assert_true(hi - lo <= 4.0 * DBL_EPSILON * fabs(hi)); /* a few ulp */
+        }
+    }
+    assert_true(telemetry_bam_to_rad_hi(32768) >= PI && telemetry_bam_to_rad_lo(-32768) <= -PI);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_status_two_landmarks),
+        cmocka_unit_test(test_status_search_target_unseen),
+        cmocka_unit_test(test_status_counts_every_full_pool),
+        cmocka_unit_test(test_relations_hold_the_truth),
+        cmocka_unit_test(test_relations_empty_map),
+        cmocka_unit_test(test_mm_to_m_rounds_outward),
+        cmocka_unit_test(test_bam_to_rad_rounds_outward),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
