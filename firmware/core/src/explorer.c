@@ -19,7 +19,8 @@
  *   4. answer with (v, ω) and the state.
  * Circuit closure is decided in the frame of the landmark seen at the circuit's start (its
  * track, corrected by every sighting), with odometry alone as the fallback when that landmark
- * is out of view; a full turn of heading is required either way.
+ * is out of view; a full turn of heading is required either way, and two full turns close a
+ * circuit whatever the position estimates say.
  */
 #include <string.h>
 
@@ -265,6 +266,8 @@ static void begin_circuit(explorer_t *ex)
     if (ex->anchor != MAPS_NO_SLOT && ex->lm[ex->anchor].track.valid) {
         ex->anchor_start.x_mm = interval_mid(ex->lm[ex->anchor].track.pose.x);
         ex->anchor_start.y_mm = interval_mid(ex->lm[ex->anchor].track.pose.y);
+        ex->anchor_start_width_mm = (int32_t)(interval_width(ex->lm[ex->anchor].track.pose.x) +
+                                              interval_width(ex->lm[ex->anchor].track.pose.y));
     }
     for (uint32_t k = 0; k < ex->maps.landmark_count; ++k) {
         ex->lm[k].closest_mm = -1;
@@ -334,11 +337,18 @@ static bool circuit_closed(const explorer_t *ex)
     if (turn < DEG(330)) {
         return false;
     }
+    if (turn >= DEG(690)) {
+        return true; /* two full turns of heading along a boundary: round it, whatever the estimates say */
+    }
     if (ex->anchor != MAPS_NO_SLOT && ex->lm[ex->anchor].in_view) {
-        /* in the frame of the landmark seen at the start */
-        const int64_t dx = (int64_t)interval_mid(ex->lm[ex->anchor].track.pose.x) - ex->anchor_start.x_mm;
-        const int64_t dy = (int64_t)interval_mid(ex->lm[ex->anchor].track.pose.y) - ex->anchor_start.y_mm;
-        return dx * dx + dy * dy <= (int64_t)CIRCUIT_CLOSE_MM * CIRCUIT_CLOSE_MM;
+        /* in the frame of the landmark seen at the start; the tolerance grows with how well
+         * the two positions are known (half the mean width of each box) */
+        const nav_track_t *t = &ex->lm[ex->anchor].track;
+        const int64_t dx = (int64_t)interval_mid(t->pose.x) - ex->anchor_start.x_mm;
+        const int64_t dy = (int64_t)interval_mid(t->pose.y) - ex->anchor_start.y_mm;
+        const int64_t tol = CIRCUIT_CLOSE_MM + ex->anchor_start_width_mm / 4 +
+                            ((int64_t)interval_width(t->pose.x) + interval_width(t->pose.y)) / 4;
+        return dx * dx + dy * dy <= tol * tol;
     }
     /* fallback: odometry alone */
     const int64_t dx = ex->circuit_x_mm, dy = ex->circuit_y_mm;

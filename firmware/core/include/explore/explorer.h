@@ -115,6 +115,7 @@ typedef struct explorer {
     uint32_t circuit_wall_frames; ///< circuit: frames with a boundary beside or ahead of the robot
     uint8_t anchor;              ///< circuit: the landmark seen at its start (closure in its frame)
     geom_point_t anchor_start;   ///< circuit: the start, in the anchor's frame, mm
+    int32_t anchor_start_width_mm; ///< circuit: w(x) + w(y) of the start's pose box, mm
     uint32_t place_cursor;       ///< round-robin slot for the budgeted map work
     nav_def_t nav;               ///< motion primitive settings (from def)
     explorer_landmark_t lm[EXPLORE_MAX_LANDMARKS]; ///< the landmark list, by slot
