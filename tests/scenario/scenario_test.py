@@ -4,12 +4,14 @@ private network namespace (run through tools/netns-run).
 
     scenario_test.py golden  --world W --seed N [--update]   pin the run by a hash of its commands
     scenario_test.py explore --world W --seed N              the run explores W completely
+    scenario_test.py search  --world W --seed N --search ID --expect found|absent
 
 golden:  the SHA-256 of every EXPLORE_CMD payload of the run, in log order, must equal
          tests/scenario/golden/<world>-seed<N>.sha256 (--update rewrites it after an intended
          change of behaviour). The same world and seed give the same run, bit for bit.
 explore: the run ends with outcome "complete" (not the time limit), with every landmark of the
          world visited and classified inside its own obstacle, and no lockstep miss.
+search:  search mode ends with outcome target_found or target_absent, as expected.
 """
 from __future__ import annotations
 
@@ -36,6 +38,8 @@ def run(args: argparse.Namespace, out: Path) -> dict:
     cmd = [sys.executable, "-m", "explore_tools.launch", "--world", str(args.world), "--seed",
            str(args.seed), "--out", str(out), "--firmware", str(args.firmware), "--hostsim",
            str(args.hostsim), "--max-sim-time", "2400"]
+    if args.search is not None:
+        cmd += ["--search", str(args.search)]
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO / "tools"), os.environ.get("PYTHONPATH", "")]),
                EXPLORE_TYPES_PYTHON=str(args.types_python))
     res = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=600)
@@ -58,7 +62,9 @@ def command_hash(args: argparse.Namespace, log: Path) -> tuple:
 
 def main(argv: Optional[List[str]] = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("case", choices=["golden", "explore"])
+    ap.add_argument("case", choices=["golden", "explore", "search"])
+    ap.add_argument("--search", type=int, help="search: the landmark id to look for")
+    ap.add_argument("--expect", choices=["found", "absent"], help="search: the outcome wanted")
     ap.add_argument("--world", type=Path, required=True)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--firmware", type=Path, required=True)
@@ -84,6 +90,12 @@ def main(argv: Optional[List[str]] = None) -> int:
                 fail(f"the command stream of {args.world.stem} seed {args.seed} changed: {digest} "
                      f"over {n} commands, pinned {want} (after an intended change: --update)")
             print(f"golden: {args.world.stem} seed {args.seed}: {n} commands, sha256 {digest[:16]}... as pinned")
+        elif args.case == "search":
+            want = "target_" + (args.expect or "found")
+            if s["outcome"] != want:
+                fail(f"search for {args.search}: outcome {s['outcome']}, wanted {want}")
+            print(f"search: {args.world.stem} seed {args.seed}, landmark {args.search}: {s['outcome']} "
+                  f"after {s['sim_time_s']} s simulated")
         else:
             wrong = [l["id"] for l in s["landmarks"]
                      if l["state"] != "visited" or not l.get("classification_correct")]

@@ -57,7 +57,7 @@ explorer_def_t explorer_default_def(void)
     def.search_target = 0;
     def.maps = maps_default_def();
     def.robot_radius_mm = 200;
-    def.standoff_mm = 250;
+    def.standoff_mm = 150;
     def.cruise_mm_s = 350;
     def.period_us = 100000u;
     return def;
@@ -297,16 +297,34 @@ static void record_closest(explorer_t *ex, const sensor_frame_t *f)
     }
 }
 
+/* The landmark that names the circled obstacle: the target when it was found inside, else the
+ * inside landmark the robot passed nearest (the one most surely on the boundary followed). */
+static int32_t circuit_reference(const explorer_t *ex)
+{
+    if (ex->target != MAPS_NO_SLOT && ex->lm[ex->target].closest_mm >= 0 && ex->lm[ex->target].closest_inside) {
+        return maps_landmark_id(&ex->maps, ex->target);
+    }
+    int32_t best = -1, best_mm = INT32_MAX;
+    for (uint32_t k = 0; k < ex->maps.landmark_count; ++k) {
+        const explorer_landmark_t *l = &ex->lm[k];
+        if (l->closest_mm >= 0 && l->closest_inside && l->closest_mm < best_mm) {
+            best_mm = l->closest_mm;
+            best = maps_landmark_id(&ex->maps, (uint8_t)k);
+        }
+    }
+    return best;
+}
+
 static void finish_circuit(explorer_t *ex, bool closed)
 {
-    const int32_t anchor_id = ex->anchor != MAPS_NO_SLOT ? maps_landmark_id(&ex->maps, ex->anchor) : -1;
+    const int32_t reference = circuit_reference(ex);
     bool target_inside = false;
     for (uint32_t k = 0; k < ex->maps.landmark_count; ++k) {
         explorer_landmark_t *l = &ex->lm[k];
         if (closed && l->closest_mm >= 0 && l->closest_inside && l->state != EXPLORER_LANDMARK_VISITED) {
             l->state = EXPLORER_LANDMARK_VISITED;
             l->reason = EXPLORER_REASON_NONE;
-            l->inside_of = anchor_id;
+            l->inside_of = reference;
         }
         if (k == ex->target && l->state == EXPLORER_LANDMARK_VISITED) {
             target_inside = true;

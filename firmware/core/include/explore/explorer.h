@@ -32,7 +32,7 @@ typedef struct explorer_def {
     uint16_t search_target;      ///< landmark id searched for in EXPLORER_MODE_SEARCH
     maps_def_t maps;             ///< layout of the local maps
     int32_t robot_radius_mm;     ///< the robot's radius, mm (default 200)
-    int32_t standoff_mm;         ///< boundary following: clearance kept from the obstacle, mm (default 250)
+    int32_t standoff_mm;         ///< boundary following: clearance kept from the obstacle, mm (default 150)
     int32_t cruise_mm_s;         ///< travelling speed, mm/s (default 350)
     uint32_t period_us;          ///< control period, µs (default 100000: 10 Hz)
 } explorer_def_t;
