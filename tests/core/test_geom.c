@@ -17,6 +17,9 @@
 #include <string.h>
 #include <cmocka.h>
 
+#define TEST_RNG_DEFAULT_SEED UINT64_C(0x6E0A1993)
+#include "test_rng.h"
+
 #include "explore/geom.h"
 #include "explore/interval.h"
 #include "explore/trig.h"
@@ -27,36 +30,12 @@
 
 /* ---- generator -------------------------------------------------------------------------- */
 
-static uint64_t g_seed = UINT64_C(0x6E0A1993);
-static uint64_t g_rng;
-
-static uint64_t rnd(void)
-{
-    uint64_t z = (g_rng += UINT64_C(0x9E3779B97F4A7C15));
-    z = (z ^ (z >> 30)) * UINT64_C(0xBF58476D1CE4E5B9);
-    z = (z ^ (z >> 27)) * UINT64_C(0x94D049BB133111EB);
-    return z ^ (z >> 31);
-}
 
 static int64_t rnd_range(int64_t lo, int64_t hi)
 {
     uint64_t span = (uint64_t)hi - (uint64_t)lo + 1u;
     uint64_t off = span == 0u ? rnd() : rnd() % span;
     return (int64_t)((uint64_t)lo + off);
-}
-
-static long double rnd_unit(void)
-{
-    return (long double)(rnd() >> 11) / 9007199254740992.0L;
-}
-
-static void rng_start(const char *name)
-{
-    uint64_t h = UINT64_C(1469598103934665603);
-    for (const char *p = name; *p != '\0'; ++p) {
-        h = (h ^ (uint64_t)(unsigned char)*p) * UINT64_C(1099511628211);
-    }
-    g_rng = g_seed ^ h;
 }
 
 /* ---- references ------------------------------------------------------------------------- */
@@ -455,10 +434,7 @@ static void test_box_bearing_sound_and_tight(void **state)
 
 int main(void)
 {
-    const char *seed = getenv("EXPLORE_TEST_SEED");
-    if (seed != NULL) {
-        g_seed = strtoull(seed, NULL, 0);
-    }
+    rng_seed_from_env();
     printf("test_geom: seed 0x%llx\n", (unsigned long long)g_seed);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_isqrt_exhaustive_small_and_edges),

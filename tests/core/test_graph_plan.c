@@ -16,6 +16,9 @@
 #include <string.h>
 #include <cmocka.h>
 
+#define TEST_RNG_DEFAULT_SEED UINT64_C(0x5EED1993)
+#include "test_rng.h"
+
 #include "explore/graph_plan.h"
 
 #define SMALL_GRAPHS 4000L /* n <= 12 */
@@ -25,30 +28,6 @@
 
 /* ---- generator -------------------------------------------------------------------------- */
 
-static uint64_t g_seed = UINT64_C(0x5EED1993);
-static uint64_t g_rng;
-
-static uint64_t rnd(void)
-{
-    uint64_t z = (g_rng += UINT64_C(0x9E3779B97F4A7C15));
-    z = (z ^ (z >> 30)) * UINT64_C(0xBF58476D1CE4E5B9);
-    z = (z ^ (z >> 27)) * UINT64_C(0x94D049BB133111EB);
-    return z ^ (z >> 31);
-}
-
-static uint32_t rnd_below(uint32_t n)
-{
-    return (uint32_t)(rnd() % n);
-}
-
-static void rng_start(const char *name)
-{
-    uint64_t h = UINT64_C(1469598103934665603);
-    for (const char *p = name; *p != '\0'; ++p) {
-        h = (h ^ (uint64_t)(unsigned char)*p) * UINT64_C(1099511628211);
-    }
-    g_rng = g_seed ^ h;
-}
 
 /* ---- a random graph --------------------------------------------------------------------- */
 
@@ -463,10 +442,7 @@ static void test_bad_arguments(void **state)
 
 int main(void)
 {
-    const char *seed = getenv("EXPLORE_TEST_SEED");
-    if (seed != NULL) {
-        g_seed = strtoull(seed, NULL, 0);
-    }
+    rng_seed_from_env();
     printf("test_graph_plan: seed 0x%llx\n", (unsigned long long)g_seed);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_random_small_graphs_match_floyd_warshall),

@@ -19,6 +19,9 @@
 #include <string.h>
 #include <cmocka.h>
 
+#define TEST_RNG_DEFAULT_SEED UINT64_C(0x5EED1993)
+#include "test_rng.h"
+
 #include "explore/grid_plan.h"
 #include "explore/polar_grid.h"
 
@@ -33,34 +36,10 @@
 
 /* ---- generator -------------------------------------------------------------------------- */
 
-static uint64_t g_seed = UINT64_C(0x5EED1993);
-static uint64_t g_rng;
-
-static uint64_t rnd(void)
-{
-    uint64_t z = (g_rng += UINT64_C(0x9E3779B97F4A7C15));
-    z = (z ^ (z >> 30)) * UINT64_C(0xBF58476D1CE4E5B9);
-    z = (z ^ (z >> 27)) * UINT64_C(0x94D049BB133111EB);
-    return z ^ (z >> 31);
-}
-
-static uint32_t rnd_below(uint32_t n)
-{
-    return (uint32_t)(rnd() % n);
-}
 
 static int32_t rnd_range(int32_t lo, int32_t hi)
 {
     return lo + (int32_t)rnd_below((uint32_t)(hi - lo + 1));
-}
-
-static void rng_start(const char *name)
-{
-    uint64_t h = UINT64_C(1469598103934665603);
-    for (const char *p = name; *p != '\0'; ++p) {
-        h = (h ^ (uint64_t)(unsigned char)*p) * UINT64_C(1099511628211);
-    }
-    g_rng = g_seed ^ h;
 }
 
 /* ---- scenes ----------------------------------------------------------------------------- */
@@ -1066,10 +1045,7 @@ static void test_sizes(void **state)
 
 int main(void)
 {
-    const char *seed = getenv("EXPLORE_TEST_SEED");
-    if (seed != NULL && *seed != '\0') {
-        g_seed = strtoull(seed, NULL, 0);
-    }
+    rng_seed_from_env();
     printf("seed 0x%llx\n", (unsigned long long)g_seed);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_random_grids_match_bellman_ford),

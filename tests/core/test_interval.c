@@ -24,6 +24,9 @@
 #include <string.h>
 #include <cmocka.h>
 
+#define TEST_RNG_DEFAULT_SEED UINT64_C(0x5EED1993)
+#include "test_rng.h"
+
 #include "explore/interval.h"
 #include "ref_trig.h"
 #include "explore/trig.h"
@@ -37,16 +40,6 @@
 
 /* ---- generator -------------------------------------------------------------------------- */
 
-static uint64_t g_seed = UINT64_C(0x5EED1993);
-static uint64_t g_rng;
-
-static uint64_t rnd(void)
-{
-    uint64_t z = (g_rng += UINT64_C(0x9E3779B97F4A7C15));
-    z = (z ^ (z >> 30)) * UINT64_C(0xBF58476D1CE4E5B9);
-    z = (z ^ (z >> 27)) * UINT64_C(0x94D049BB133111EB);
-    return z ^ (z >> 31);
-}
 
 /* Uniform in [lo, hi] (modulo bias is irrelevant here). */
 static int64_t rnd_range(int64_t lo, int64_t hi)
@@ -62,21 +55,7 @@ static bool rnd_one_in(uint64_t n)
 }
 
 /* Uniform in [0, 1). */
-static long double rnd_unit(void)
-{
-    return (long double)(rnd() >> 11) / 9007199254740992.0L;
-}
-
 /* Each property test restarts the generator from the seed and its own name. */
-static void rng_start(const char *name)
-{
-    uint64_t h = UINT64_C(1469598103934665603);
-    for (const char *p = name; *p != '\0'; ++p) {
-        h = (h ^ (uint64_t)(unsigned char)*p) * UINT64_C(1099511628211);
-    }
-    g_rng = g_seed ^ h;
-}
-
 /* Size classes of interval ends and widths, mm. */
 static const int64_t k_mag[] = {0, 16, 1024, 65536, INT64_C(1) << 24, INTERVAL_SAFE_MM, INF - 1};
 #define MAG_SAFE 5 /* up to INTERVAL_SAFE_MM */
@@ -1203,10 +1182,7 @@ static void test_digest_is_deterministic(void **state)
 
 int main(void)
 {
-    const char *seed = getenv("EXPLORE_TEST_SEED");
-    if (seed != NULL && *seed != '\0') {
-        g_seed = strtoull(seed, NULL, 0);
-    }
+    rng_seed_from_env();
     printf("test_interval: seed 0x%llX (set EXPLORE_TEST_SEED to replay another)\n",
            (unsigned long long)g_seed);
     const struct CMUnitTest tests[] = {

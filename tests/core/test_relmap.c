@@ -22,6 +22,9 @@
 #include <string.h>
 #include <cmocka.h>
 
+#define TEST_RNG_DEFAULT_SEED UINT64_C(0x5EED1993)
+#include "test_rng.h"
+
 #include "explore/relmap.h"
 #include "ref_trig.h"
 
@@ -35,28 +38,8 @@
 
 /* ---- generator -------------------------------------------------------------------------- */
 
-static uint64_t g_seed = UINT64_C(0x5EED1993);
-static uint64_t g_rng;
-
-static uint64_t rnd(void)
-{
-    uint64_t z = (g_rng += UINT64_C(0x9E3779B97F4A7C15));
-    z = (z ^ (z >> 30)) * UINT64_C(0xBF58476D1CE4E5B9);
-    z = (z ^ (z >> 27)) * UINT64_C(0x94D049BB133111EB);
-    return z ^ (z >> 31);
-}
-
-static uint32_t rnd_below(uint32_t n)
-{
-    return (uint32_t)(rnd() % n);
-}
 
 /* Uniform in [0, 1). */
-static long double rnd_unit(void)
-{
-    return (long double)(rnd() >> 11) / 9007199254740992.0L;
-}
-
 /* A factor in [-1, 1] for an error within its bound: a quarter of the draws at a bound. */
 static long double rnd_error_factor(void)
 {
@@ -65,15 +48,6 @@ static long double rnd_error_factor(void)
     case 1: return 1.0L;
     default: return 2.0L * rnd_unit() - 1.0L;
     }
-}
-
-static void rng_start(const char *name)
-{
-    uint64_t h = UINT64_C(1469598103934665603);
-    for (const char *p = name; *p != '\0'; ++p) {
-        h = (h ^ (uint64_t)(unsigned char)*p) * UINT64_C(1099511628211);
-    }
-    g_rng = g_seed ^ h;
 }
 
 /* Two distinct random slots. */
@@ -615,10 +589,7 @@ static void test_lookup_order_and_arguments(void **state)
 
 int main(void)
 {
-    const char *seed = getenv("EXPLORE_TEST_SEED");
-    if (seed != NULL) {
-        g_seed = strtoull(seed, NULL, 0);
-    }
+    rng_seed_from_env();
     printf("test_relmap: seed 0x%llx\n", (unsigned long long)g_seed);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fused_relation_holds_truth_and_shrinks),
