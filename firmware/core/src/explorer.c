@@ -9,7 +9,8 @@
  *   2. carry every pose track over the odometry increment, take every sighting, fuse every
  *      pair seen together into the relational map, update one local map with the range ring
  *      and the visibility of every landmark whose pose is known (budgeted: one grid's beams a
- *      step, one landmark's places every PLACES_EVERY frames);
+ *      step, one landmark's places every PLACES_EVERY frames, and half-way between, the
+ *      place-graph edges of one related pair);
  *   3. run the state machine: SELECT the nearest unvisited landmark, TRAVEL to it (heading
  *      for it, following the boundary of anything in the way, bug-style), CIRCUMNAVIGATE its
  *      obstacle with the boundary on the right, keeping every landmark's closest approach, and
@@ -200,11 +201,18 @@ static void perceive(explorer_t *ex, const sensor_frame_t *f)
                                              ex->lm[k].in_view != 0u, &res);
         }
     }
-    /* places of one landmark every PLACES_EVERY frames */
+    /* places of one landmark every PLACES_EVERY frames, and in between the place-graph edges
+     * of one related pair (§4.2), round robin over the relations */
     if (frame % PLACES_EVERY == 0u) {
         const uint8_t k = (uint8_t)(ex->place_cursor % n);
         (void)places_recompute(&m->places, k, &m->grid[k], &m->geom);
         (void)place_graph_prune(&m->graph, &m->places);
+    } else if (frame % PLACES_EVERY == PLACES_EVERY / 2u && relmap_count(&m->relmap) > 0u) {
+        const relmap_relation_t *r = relmap_relation_at(&m->relmap,
+                                                        (uint16_t)(ex->pair_cursor++ % relmap_count(&m->relmap)));
+        if (r != NULL) {
+            (void)place_graph_update_pair(&m->graph, &m->places, &m->geom, &m->relmap, r->slot_lo, r->slot_hi);
+        }
     }
     ex->place_cursor++;
 }

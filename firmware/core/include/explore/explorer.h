@@ -117,6 +117,7 @@ typedef struct explorer {
     geom_point_t anchor_start;   ///< circuit: the start, in the anchor's frame, mm
     int32_t anchor_start_width_mm; ///< circuit: w(x) + w(y) of the start's pose box, mm
     uint32_t place_cursor;       ///< round-robin slot for the budgeted map work
+    uint32_t pair_cursor;        ///< round-robin relation for the place-graph updates
     nav_def_t nav;               ///< motion primitive settings (from def)
     explorer_landmark_t lm[EXPLORE_MAX_LANDMARKS]; ///< the landmark list, by slot
     explore_maps_t maps;         ///< the world model: landmarks, local maps, places, relations
