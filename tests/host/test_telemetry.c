@@ -1,9 +1,11 @@
 /*
  * test_telemetry.c — the firmware's telemetry (firmware/platform/host/telemetry.c): a real
- * explorer is fed frames in which the robot sees two landmarks; the explorer_status_t and
- * relation_set_t filled from it are encoded and decoded back with the generated LCM C bindings
- * and checked: ids, counts, states, counters, and that the relation's box — rounded outward to
- * metres and radians — holds the true transform between the landmarks' frames. Also: the
+ * explorer is fed frames in which the robot sees two landmarks; the explorer_status_t,
+ * relation_set_t, local_map_t and place_graph_t filled from it are encoded and decoded back
+ * with the generated LCM C bindings and checked: ids, counts, states, counters, that the
+ * relation's box — rounded outward to metres and radians — holds the true transform between
+ * the landmarks' frames, that a local map is its grid (geometry, both log-odds layers, places)
+ * and that the place graph's nodes are the used places and its edges join them. Also: the
  * outward rounding of mm → m and BAM → rad over whole ranges, and what pool_full sums.
  */
 #include <stdarg.h>
@@ -18,7 +20,10 @@
 
 #include "explore/explorer.h"
 #include "explore/interval.h"
+#include "explore/places.h"
 #include "explore_explorer_status_t.h"
+#include "explore_local_map_t.h"
+#include "explore_place_graph_t.h"
 #include "explore_relation_set_t.h"
 #include "telemetry.h"
 
@@ -87,14 +92,15 @@ static landmark_obs_t observe(const landmark_t *l, const pose2_t *r)
     return o;
 }
 
-static sensor_frame_t scene_frame(int k)
+/* Frame k (seq k + 1) with the robot at `b`, coming from `a` (NULL for the first frame): odometry
+ * of the step, 16 beams into open space, both landmarks observed. */
+static sensor_frame_t frame_at(int k, const pose2_t *a, const pose2_t *b)
 {
     sensor_frame_t f;
     memset(&f, 0, sizeof f);
     f.seq = (uint32_t)(k + 1);
     f.utime = (int64_t)(k + 1) * 100000;
-    if (k > 0) {
-        const pose2_t *a = &ROBOT[k - 1], *b = &ROBOT[k];
+    if (a != NULL) {
         const double c = cos(a->theta_rad), s = sin(a->theta_rad);
         const double dx = b->x_mm - a->x_mm, dy = b->y_mm - a->y_mm;
         f.odom_dx_mm = (int32_t)lround(c * dx + s * dy);
@@ -107,9 +113,14 @@ static sensor_frame_t scene_frame(int k)
         f.range_mm[i] = 5000; /* open space all round */
     }
     f.obs_count = 2;
-    f.obs[0] = observe(&LANDMARKS[0], &ROBOT[k]);
-    f.obs[1] = observe(&LANDMARKS[1], &ROBOT[k]);
+    f.obs[0] = observe(&LANDMARKS[0], b);
+    f.obs[1] = observe(&LANDMARKS[1], b);
     return f;
+}
+
+static sensor_frame_t scene_frame(int k)
+{
+    return frame_at(k, k > 0 ? &ROBOT[k - 1] : NULL, &ROBOT[k]);
 }
 
 /* The true pose of landmark `to`'s frame in landmark `from`'s frame: p_from = R(θ)·p_to + t. */
@@ -338,6 +349,296 @@ static void test_relations_empty_map(void **state)
     assert_int_equal(explore_relation_set_t_encode(buf, 0, (int)sizeof buf, &rs), 20);
 }
 
+/* ---- local maps and the place graph */
+
+/* The robot walks WALK_FRAMES frames of WALK_STEP_MM each, seeing both landmarks all the way:
+ * long enough for the explorer's budgeted map work to compute places of both landmarks
+ * (places_recompute every 25 frames, one landmark at a time). */
+#define WALK_FRAMES 80
+#define WALK_STEP_MM 20.0
+
+static void run_walk(void)
+{
+    explorer_def_t def = explorer_default_def();
+    assert_int_equal(explorer_init(&ex, &def), EXPLORE_OK);
+    pose2_t prev = {0.0, 0.0, 0.0};
+    for (int k = 0; k < WALK_FRAMES; ++k) {
+        const pose2_t cur = {300.0 + 0.8 * WALK_STEP_MM * k, -200.0 + 0.6 * WALK_STEP_MM * k,
+                             20.0 * PI / 180.0 + 0.01 * k};
+        sensor_frame_t f = frame_at(k, k > 0 ? &prev : NULL, &cur);
+        motion_cmd_t cmd;
+        assert_int_equal(explorer_step(&ex, &f, &cmd), EXPLORE_OK);
+        prev = cur;
+    }
+}
+
+/* Wire sizes the bridge's buffer is checked against (lcm_bridge.c), fingerprint included. */
+#define LOCAL_MAP_WIRE_BYTES (35 + 4 * (EXPLORE_GRID_RINGS + 1) + 3 * EXPLORE_GRID_CELLS)
+#define PLACE_GRAPH_HEADER_BYTES 22
+
+static uint8_t wire[16384];
+
+/* Encode *in and decode it back into *out (free with _decode_cleanup); returns the size. */
+static int map_round_trip(const explore_local_map_t *in, explore_local_map_t *out)
+{
+    int size = explore_local_map_t_encoded_size(in);
+    assert_true(size > 0 && size <= (int)sizeof wire);
+    assert_int_equal(explore_local_map_t_encode(wire, 0, (int)sizeof wire, in), size);
+    assert_int_equal(explore_local_map_t_decode(wire, 0, size, out), size);
+    return size;
+}
+
+static int graph_round_trip(const explore_place_graph_t *in, explore_place_graph_t *out)
+{
+    int size = explore_place_graph_t_encoded_size(in);
+    assert_true(size > 0 && size <= (int)sizeof wire);
+    assert_int_equal(explore_place_graph_t_encode(wire, 0, (int)sizeof wire, in), size);
+    assert_int_equal(explore_place_graph_t_decode(wire, 0, size, out), size);
+    return size;
+}
+
+/* The decoded map of `slot` is that slot's grid: geometry, both layers, and the places
+ * numbered in pool order. */
+static void check_map_is_grid(uint8_t slot, const explore_local_map_t *m)
+{
+    const explore_maps_t *maps = &ex.maps;
+    assert_int_equal(m->landmark_id, maps_landmark_id(maps, slot));
+    assert_int_equal(m->rings, EXPLORE_GRID_RINGS);
+    assert_int_equal(m->sectors, EXPLORE_GRID_SECTORS);
+    assert_int_equal(m->ring_edge_count, EXPLORE_GRID_RINGS + 1);
+    for (int k = 0; k <= EXPLORE_GRID_RINGS; ++k) {
+        assert_true(fabs((double)m->ring_edge_m[k] - maps->geom.edge_mm[k] / 1000.0) < 1e-6);
+        if (k > 0) {
+            assert_true(m->ring_edge_m[k] > m->ring_edge_m[k - 1]);
+        }
+    }
+    assert_true(m->ring_edge_m[0] == 0.0f);
+    assert_true(fabs((double)m->ring_edge_m[EXPLORE_GRID_RINGS] -
+                     polar_outer_radius_mm(&maps->geom) / 1000.0) < 1e-6);
+    assert_int_equal(m->cell_count, EXPLORE_GRID_CELLS);
+    assert_true(fabs((double)m->log_odds_scale - log(9.0) / 10.0) < 1e-6);
+    assert_memory_equal(m->occupied, maps->grid[slot].occ, EXPLORE_GRID_CELLS);
+    assert_memory_equal(m->visible, maps->grid[slot].vis, EXPLORE_GRID_CELLS);
+
+    place_handle_t h[EXPLORE_MAX_PLACES_PER_LANDMARK];
+    uint32_t n = 0;
+    assert_int_equal(places_list(&maps->places, slot, h, EXPLORE_MAX_PLACES_PER_LANDMARK, &n),
+                     EXPLORE_OK);
+    assert_int_equal(m->place_count, (int)n);
+    for (uint16_t c = 0; c < EXPLORE_GRID_CELLS; ++c) {
+        const int8_t k = m->place_of_cell[c];
+        assert_true(k >= -1 && k < m->place_count);
+        place_handle_t found;
+        if (k < 0) {
+            assert_int_equal(places_find_cell(&maps->places, slot, c, &found), EXPLORE_ERR_EMPTY);
+        } else {
+            const place_t *p = NULL;
+            assert_int_equal(places_lookup(&maps->places, h[k], &p), EXPLORE_OK);
+            assert_true(place_has_cell(p, c)); /* place k is the k-th in pool order */
+        }
+    }
+}
+
+static void test_local_map_is_the_grid(void **state)
+{
+    (void)state;
+    run_scene(EXPLORER_MODE_EXPLORE, 0);
+    static telemetry_map_storage_t storage;
+    for (uint8_t slot = 0; slot < 2; ++slot) {
+        explore_local_map_t filled, m;
+        assert_int_equal(telemetry_fill_local_map(&ex, slot, 300000, &storage, &filled), EXPLORE_OK);
+        assert_ptr_equal(filled.occupied, storage.occupied);
+        assert_int_equal(map_round_trip(&filled, &m), LOCAL_MAP_WIRE_BYTES);
+        assert_int_equal(m.utime, 300000);
+        assert_int_equal(m.landmark_id, slot == 0 ? 42 : 7); /* slots in order of first sighting */
+        check_map_is_grid(slot, &m);
+        /* The range beams reached the grid: cells crossed are free-ish (misses), and the robot's
+         * cell saw the landmark. */
+        int occupied_known = 0, visible_known = 0;
+        for (int c = 0; c < EXPLORE_GRID_CELLS; ++c) {
+            occupied_known += m.occupied[c] != 0;
+            visible_known += m.visible[c] != 0;
+        }
+        assert_true(occupied_known > 20);
+        assert_true(visible_known >= 1);
+        explore_local_map_t_decode_cleanup(&m);
+    }
+}
+
+static void test_local_map_places(void **state)
+{
+    (void)state;
+    run_walk();
+    static telemetry_map_storage_t storage;
+    int places_seen = 0;
+    for (uint8_t slot = 0; slot < ex.maps.landmark_count; ++slot) {
+        explore_local_map_t filled, m;
+        assert_int_equal(telemetry_fill_local_map(&ex, slot, 0, &storage, &filled), EXPLORE_OK);
+        map_round_trip(&filled, &m);
+        check_map_is_grid(slot, &m);
+        places_seen += m.place_count;
+        explore_local_map_t_decode_cleanup(&m);
+    }
+    assert_int_equal(places_seen, (int)places_used(&ex.maps.places));
+    assert_true(places_seen >= 2); /* the walk is long enough for places of both landmarks */
+}
+
+static void test_local_map_refuses_bad_slots(void **state)
+{
+    (void)state;
+    run_scene(EXPLORER_MODE_EXPLORE, 0);
+    static telemetry_map_storage_t storage;
+    explore_local_map_t m;
+    memset(&m, 0x5A, sizeof m);
+    assert_int_equal(telemetry_fill_local_map(&ex, 2, 0, &storage, &m), EXPLORE_ERR_ARG);
+    assert_int_equal(telemetry_fill_local_map(&ex, MAPS_NO_SLOT, 0, &storage, &m), EXPLORE_ERR_ARG);
+    assert_int_equal(telemetry_fill_local_map(&ex, 0, 0, NULL, &m), EXPLORE_ERR_ARG);
+    assert_int_equal(telemetry_fill_local_map(NULL, 0, 0, &storage, &m), EXPLORE_ERR_ARG);
+    assert_int_equal(m.landmark_id, 0x5A5A5A5A); /* untouched */
+
+    explorer_def_t def = explorer_default_def();
+    assert_int_equal(explorer_init(&ex, &def), EXPLORE_OK);
+    assert_int_equal(telemetry_fill_local_map(&ex, 0, 0, &storage, &m), EXPLORE_ERR_ARG);
+}
+
+/* Node n of `g` is a used place: its landmark's k-th place in pool order, same centroid. */
+static const place_t *node_place(const explore_place_graph_t *g, int n)
+{
+    uint8_t slot = MAPS_NO_SLOT;
+    assert_int_equal(maps_landmark_slot(&ex.maps, (uint32_t)g->node_landmark_id[n], false, &slot),
+                     EXPLORE_OK);
+    place_handle_t h[EXPLORE_MAX_PLACES_PER_LANDMARK];
+    uint32_t count = 0;
+    assert_int_equal(places_list(&ex.maps.places, slot, h, EXPLORE_MAX_PLACES_PER_LANDMARK, &count),
+                     EXPLORE_OK);
+    assert_true(g->node_place[n] >= 0 && (uint32_t)g->node_place[n] < count);
+    const place_t *p = NULL;
+    assert_int_equal(places_lookup(&ex.maps.places, h[g->node_place[n]], &p), EXPLORE_OK);
+    assert_true(fabs((double)g->node_centroid_x_m[n] - p->centroid.x_mm / 1000.0) < 1e-6);
+    assert_true(fabs((double)g->node_centroid_y_m[n] - p->centroid.y_mm / 1000.0) < 1e-6);
+    return p;
+}
+
+static void check_graph(const explore_place_graph_t *g)
+{
+    assert_int_equal(g->node_count, (int)places_used(&ex.maps.places));
+    const place_t *seen[EXPLORE_MAX_PLACES];
+    for (int n = 0; n < g->node_count; ++n) {
+        seen[n] = node_place(g, n);
+        for (int m = 0; m < n; ++m) {
+            assert_ptr_not_equal(seen[m], seen[n]); /* each place once */
+        }
+    }
+    for (int e = 0; e < g->edge_count; ++e) {
+        assert_true(g->edge_from[e] >= 0 && g->edge_from[e] < g->node_count);
+        assert_true(g->edge_to[e] >= 0 && g->edge_to[e] < g->node_count);
+        assert_int_not_equal(g->node_landmark_id[g->edge_from[e]],
+                             g->node_landmark_id[g->edge_to[e]]); /* between landmarks */
+        assert_true(g->edge_cost_m[e] > 0.0f);
+        assert_true(g->edge_region_cells[e] >= 1);
+    }
+    assert_int_equal(g->plan_count, 0);
+}
+
+/* Add an edge to the explorer's graph as place_graph_update_pair would store it. */
+static void add_edge(place_handle_t from, uint8_t from_slot, place_handle_t to, uint8_t to_slot,
+                     uint32_t cost_mm, uint16_t region_cells)
+{
+    place_graph_t *g = &ex.maps.graph;
+    for (uint32_t e = 0; e < EXPLORE_MAX_EDGES; ++e) {
+        if (!g->edge[e].used) {
+            memset(&g->edge[e], 0, sizeof g->edge[e]);
+            g->edge[e].from = from;
+            g->edge[e].to = to;
+            g->edge[e].from_landmark = from_slot;
+            g->edge[e].to_landmark = to_slot;
+            g->edge[e].used = 1;
+            g->edge[e].region_cells = region_cells;
+            g->edge[e].cost_mm = cost_mm;
+            g->count++;
+            return;
+        }
+    }
+    fail_msg("edge pool full");
+}
+
+static void test_place_graph_nodes_and_edges(void **state)
+{
+    (void)state;
+    run_walk();
+    static telemetry_graph_storage_t storage;
+    explore_place_graph_t filled, g;
+    assert_int_equal(telemetry_fill_place_graph(&ex, 8000000, &storage, &filled), EXPLORE_OK);
+    graph_round_trip(&filled, &g);
+    assert_int_equal(g.utime, 8000000);
+    assert_true(g.node_count >= 2);
+    assert_int_equal(g.edge_count, (int)ex.maps.graph.count); /* the core's edges, none stale */
+    check_graph(&g);
+    explore_place_graph_t_decode_cleanup(&g);
+
+    /* Edges between the places of the two landmarks: a fresh one in each direction, and one
+     * whose source place has been replaced since (a stale handle), which is left out. */
+    place_handle_t pa[EXPLORE_MAX_PLACES_PER_LANDMARK], pb[EXPLORE_MAX_PLACES_PER_LANDMARK];
+    uint32_t na = 0, nb = 0;
+    assert_int_equal(places_list(&ex.maps.places, 0, pa, EXPLORE_MAX_PLACES_PER_LANDMARK, &na),
+                     EXPLORE_OK);
+    assert_int_equal(places_list(&ex.maps.places, 1, pb, EXPLORE_MAX_PLACES_PER_LANDMARK, &nb),
+                     EXPLORE_OK);
+    assert_true(na >= 1 && nb >= 1);
+    const place_handle_t a = pa[0], b = pb[0]; /* place 0 of landmark 42, of landmark 7 */
+    const uint16_t before = (uint16_t)ex.maps.graph.count;
+    add_edge(a, 0, b, 1, 1234, 5);
+    add_edge(b, 1, a, 0, 2500, 7);
+    place_handle_t stale = a;
+    stale.generation = (uint8_t)(stale.generation + 1u);
+    add_edge(stale, 0, b, 1, 999, 3);
+
+    assert_int_equal(telemetry_fill_place_graph(&ex, 0, &storage, &filled), EXPLORE_OK);
+    graph_round_trip(&filled, &g);
+    assert_int_equal(g.edge_count, before + 2);
+    check_graph(&g);
+    int forward = 0, backward = 0;
+    for (int e = before; e < g.edge_count; ++e) {
+        const int32_t from_id = g.node_landmark_id[g.edge_from[e]];
+        const int32_t to_id = g.node_landmark_id[g.edge_to[e]];
+        if (from_id == 42 && to_id == 7) {
+            forward++;
+            assert_true(fabs((double)g.edge_cost_m[e] - 1.234) < 1e-6);
+            assert_int_equal(g.edge_region_cells[e], 5);
+            assert_int_equal(g.node_place[g.edge_from[e]], 0);
+            assert_int_equal(g.node_place[g.edge_to[e]], 0);
+        } else if (from_id == 7 && to_id == 42) {
+            backward++;
+            assert_true(fabs((double)g.edge_cost_m[e] - 2.5) < 1e-6);
+            assert_int_equal(g.edge_region_cells[e], 7);
+        }
+    }
+    assert_int_equal(forward, 1);
+    assert_int_equal(backward, 1);
+    explore_place_graph_t_decode_cleanup(&g);
+}
+
+static void test_place_graph_empty(void **state)
+{
+    (void)state;
+    explorer_def_t def = explorer_default_def();
+    assert_int_equal(explorer_init(&ex, &def), EXPLORE_OK);
+    static telemetry_graph_storage_t storage;
+    explore_place_graph_t filled;
+    assert_int_equal(telemetry_fill_place_graph(&ex, 0, &storage, &filled), EXPLORE_OK);
+    assert_int_equal(filled.node_count, 0);
+    assert_int_equal(filled.edge_count, 0);
+    assert_int_equal(filled.plan_count, 0);
+    /* Encoded only: the generated C decoder of an EMPTY int8_t array calls memcpy on the NULL
+     * that lcm_malloc(0) returns, which UBSan (host-asan) rejects; the firmware never decodes. */
+    assert_ptr_equal(filled.node_place, storage.node_place); /* never NULL: memcpy-safe to encode */
+    assert_int_equal(explore_place_graph_t_encoded_size(&filled), PLACE_GRAPH_HEADER_BYTES);
+    assert_int_equal(explore_place_graph_t_encode(wire, 0, (int)sizeof wire, &filled),
+                     PLACE_GRAPH_HEADER_BYTES);
+    assert_int_equal(telemetry_fill_place_graph(&ex, 0, NULL, &filled), EXPLORE_ERR_ARG);
+    assert_int_equal(telemetry_fill_place_graph(NULL, 0, &storage, &filled), EXPLORE_ERR_ARG);
+}
+
 static void test_mm_to_m_rounds_outward(void **state)
 {
     (void)state;
@@ -390,6 +691,11 @@ int main(void)
         cmocka_unit_test(test_status_counts_every_full_pool),
         cmocka_unit_test(test_relations_hold_the_truth),
         cmocka_unit_test(test_relations_empty_map),
+        cmocka_unit_test(test_local_map_is_the_grid),
+        cmocka_unit_test(test_local_map_places),
+        cmocka_unit_test(test_local_map_refuses_bad_slots),
+        cmocka_unit_test(test_place_graph_nodes_and_edges),
+        cmocka_unit_test(test_place_graph_empty),
         cmocka_unit_test(test_mm_to_m_rounds_outward),
         cmocka_unit_test(test_bam_to_rad_rounds_outward),
     };

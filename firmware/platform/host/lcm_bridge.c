@@ -8,14 +8,22 @@
  * whose seq cannot be read (not a sensor_frame_t at all) is counted and dropped.
  *
  * Telemetry: explorer_status_t and relation_set_t (filled by telemetry.c) every
- * status_every_frames frames, always BEFORE the command of the frame that triggered them: a
- * lockstep simulator steps on the command, so everything the core said about frame k has
- * reached it by then and its log is the same on every run.
+ * status_every_frames frames and on every change of state, always BEFORE the command of the
+ * frame that triggered them: a lockstep simulator steps on the command, so everything the core
+ * said about frame k has reached it by then and its log is the same on every run. With every
+ * map_every-th of those publications go one local_map_t and the place_graph_t. One local map a
+ * publication, the landmark slots taken round-robin, keeps the cost per publication at one
+ * grid (~3 KB at 1024 cells) however many landmarks there are: a run with 32 landmarks sends
+ * each map every 32nd time. The schedule (map_every, the round-robin cursor) moves only with
+ * what frames trigger and with maps actually sent — before the first frame no landmark is
+ * known and no map goes out — so the wall-clock publications of start-up and idle do not shift
+ * it, and a lockstep log stays the same on every run.
  *
  * Memory: the bridge is one caller-owned struct; decoding uses the fixed-size generated
  * struct on the stack (sensor_frame_t has no variable-length arrays), encoding a static buffer;
- * relation_set_t's variable-length array points into the bridge's own relations[]. Nothing is
- * allocated per packet.
+ * the variable-length arrays of relation_set_t, local_map_t and place_graph_t point into the
+ * bridge's own storage (relations[], map_storage, graph_storage). Nothing is allocated per
+ * packet.
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -26,18 +34,34 @@
 #include <string.h>
 
 #include "explore_explorer_status_t.h"
+#include "explore_local_map_t.h"
+#include "explore_place_graph_t.h"
 #include "explore_relation_set_t.h"
 #include "telemetry.h"
 
-/* Encoded sizes are bounded: 47 bytes for a command, < 1 KiB for a status, and for a
- * relation_set_t 8 (fingerprint) + 8 (utime) + 4 (count) + 64 per relation (2 int32, 6 double,
- * 2 int32): 8212 bytes at EXPLORE_MAX_RELATIONS = 128. */
+/* Encoded sizes are bounded (8 bytes of fingerprint each):
+ *   motion_cmd_t       47 bytes;
+ *   explorer_status_t  < 1 KiB (fixed arrays);
+ *   relation_set_t     8 + 8 (utime) + 4 (count) + 64 per relation (2 int32, 6 double, 2 int32):
+ *                      8212 bytes at EXPLORE_MAX_RELATIONS = 128;
+ *   local_map_t        8 + 8 (utime) + 4 (id) + 3·2 (rings, sectors, edge count) + 4 per edge
+ *                      + 4 (cell count) + 4 (scale) + 3 per cell + 1 (place count):
+ *                      3175 bytes at 16 rings × 64 sectors;
+ *   place_graph_t      8 + 8 (utime) + 3·2 (counts) + 13 per node (int32, int8, 2 float)
+ *                      + 12 per edge (2 int16, float, int32) + 2 per plan step:
+ *                      2838 bytes at 64 places, 160 edges, 32 plan steps.
+ * A configuration that outgrows the buffer does not compile: grow TX_BUFFER_BYTES then. */
 #define TX_BUFFER_BYTES 16384
 #define RELATION_WIRE_BYTES 64
 #define RELATION_SET_HEADER_BYTES 20
+#define LOCAL_MAP_WIRE_BYTES (35 + 4 * (EXPLORE_GRID_RINGS + 1) + 3 * EXPLORE_GRID_CELLS)
+#define PLACE_GRAPH_WIRE_BYTES \
+    (22 + 13 * EXPLORE_MAX_PLACES + 12 * EXPLORE_MAX_EDGES + 2 * EXPLORE_MAX_PLAN_STEPS)
 typedef char lcm_bridge_check_tx[(RELATION_SET_HEADER_BYTES +
                                   RELATION_WIRE_BYTES * EXPLORE_MAX_RELATIONS <= TX_BUFFER_BYTES)
                                      ? 1 : -1];
+typedef char lcm_bridge_check_tx_map[(LOCAL_MAP_WIRE_BYTES <= TX_BUFFER_BYTES) ? 1 : -1];
+typedef char lcm_bridge_check_tx_graph[(PLACE_GRAPH_WIRE_BYTES <= TX_BUFFER_BYTES) ? 1 : -1];
 static uint8_t tx_buffer[TX_BUFFER_BYTES];
 
 /* Packets waiting in LCM's queue for us before it drops them; lockstep keeps one in flight,
@@ -53,7 +77,10 @@ lcm_bridge_def_t lcm_bridge_default_def(void)
     def.cmd_channel = LCM_BRIDGE_CMD_CHANNEL;
     def.status_channel = LCM_BRIDGE_STATUS_CHANNEL;
     def.relations_channel = LCM_BRIDGE_RELATIONS_CHANNEL;
+    def.map_channel = LCM_BRIDGE_MAP_CHANNEL;
+    def.graph_channel = LCM_BRIDGE_GRAPH_CHANNEL;
     def.status_every_frames = 10;
+    def.map_every = 1;
     def.reject_log_limit = 20;
     def.explorer = explorer_default_def();
     return def;
@@ -84,6 +111,8 @@ static void publish_cmd(lcm_bridge_t *b, explore_motion_cmd_t *cmd)
         b->stats.commands++;
     }
 }
+
+static int publish_telemetry(lcm_bridge_t *b, bool by_frame);
 
 static uint8_t current_state(const lcm_bridge_t *b)
 {
@@ -161,7 +190,7 @@ static void on_sensor_packet(const lcm_recv_buf_t *rbuf, const char *channel, vo
      * landmark report) always goes out with the command that ends the run. */
     if ((b->def.status_every_frames != 0 && b->frames_since_status >= b->def.status_every_frames) ||
         explorer_state(&b->explorer) != before) {
-        (void)lcm_bridge_publish_telemetry(b);
+        (void)publish_telemetry(b, true);
     }
     publish_cmd(b, &cmd);
 }
@@ -242,12 +271,80 @@ static int publish_relations(lcm_bridge_t *b)
     return 0;
 }
 
-int lcm_bridge_publish_telemetry(lcm_bridge_t *b)
+/* The local map of the next slot in round-robin order; 0 also when no landmark is known yet
+ * (nothing to send, the cursor stays). */
+static int publish_local_map(lcm_bridge_t *b)
+{
+    const uint8_t count = b->explorer.maps.landmark_count;
+    if (count == 0u) {
+        return 0;
+    }
+    if (b->map_cursor >= count) {
+        b->map_cursor = 0;
+    }
+    const uint8_t slot = b->map_cursor;
+    b->map_cursor = (uint8_t)(slot + 1u); /* slot < count <= EXPLORE_MAX_LANDMARKS <= 255 */
+    explore_local_map_t m;
+    explore_status_t st =
+        telemetry_fill_local_map(&b->explorer, slot, b->last_utime, &b->map_storage, &m);
+    EXPLORE_ASSERT(st == EXPLORE_OK); /* slot < landmark_count: in use */
+    if (st != EXPLORE_OK) {
+        return -1;
+    }
+    int n = explore_local_map_t_encode(tx_buffer, 0, TX_BUFFER_BYTES, &m);
+    EXPLORE_ASSERT(n > 0); /* LOCAL_MAP_WIRE_BYTES fits (checked above) */
+    if (lcm_publish(b->lcm, b->def.map_channel, tx_buffer, (unsigned int)n) != 0) {
+        b->stats.publish_errors++;
+        return -1;
+    }
+    return 0;
+}
+
+static int publish_place_graph(lcm_bridge_t *b)
+{
+    explore_place_graph_t g;
+    explore_status_t st =
+        telemetry_fill_place_graph(&b->explorer, b->last_utime, &b->graph_storage, &g);
+    EXPLORE_ASSERT(st == EXPLORE_OK);
+    if (st != EXPLORE_OK) {
+        return -1;
+    }
+    int n = explore_place_graph_t_encode(tx_buffer, 0, TX_BUFFER_BYTES, &g);
+    EXPLORE_ASSERT(n > 0); /* PLACE_GRAPH_WIRE_BYTES fits (checked above) */
+    if (lcm_publish(b->lcm, b->def.graph_channel, tx_buffer, (unsigned int)n) != 0) {
+        b->stats.publish_errors++;
+        return -1;
+    }
+    return 0;
+}
+
+/* One telemetry publication. `by_frame`: triggered by a frame (the map_every schedule
+ * applies); otherwise asked for by the caller (everything goes). */
+static int publish_telemetry(lcm_bridge_t *b, bool by_frame)
 {
     b->frames_since_status = 0;
     int rs = publish_status(b);
     int rr = publish_relations(b);
-    return (rs == 0 && rr == 0) ? 0 : -1;
+    bool maps = !by_frame;
+    if (by_frame && b->def.map_every != 0) {
+        b->publications_since_map++;
+        maps = b->publications_since_map >= b->def.map_every;
+    }
+    int rm = 0;
+    int rg = 0;
+    if (maps) {
+        if (by_frame) {
+            b->publications_since_map = 0;
+        }
+        rm = publish_local_map(b);
+        rg = publish_place_graph(b);
+    }
+    return (rs == 0 && rr == 0 && rm == 0 && rg == 0) ? 0 : -1;
+}
+
+int lcm_bridge_publish_telemetry(lcm_bridge_t *b)
+{
+    return publish_telemetry(b, false);
 }
 
 int lcm_bridge_publish_watchdog_stop(lcm_bridge_t *b)

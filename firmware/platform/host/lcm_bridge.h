@@ -5,8 +5,9 @@
  * decoded, converted by frame_codec, stepped through explorer_step() and answered on the
  * command channel with the same seq. A packet that cannot be decoded or converted is counted
  * by reason and, when its seq is readable, answered with a stop: bad data is never fatal.
- * Telemetry (explorer_status_t and relation_set_t, filled by telemetry.c) goes out every few
- * frames, before that frame's command. The caller's watchdog sends a stop when frames cease
+ * Telemetry (explorer_status_t, relation_set_t, place_graph_t and one landmark's local_map_t,
+ * filled by telemetry.c) goes out every few frames and on every change of the explorer's state,
+ * before that frame's command. The caller's watchdog sends a stop when frames cease
  * (lcm_bridge_publish_watchdog_stop).
  *
  *     lcm_bridge_def_t def = lcm_bridge_default_def();
@@ -27,12 +28,15 @@
 #include "explore/explorer.h"
 #include "explore_relation_t.h"
 #include "frame_codec.h"
+#include "telemetry.h"
 
 /// Default channel names (DESIGN §5).
 #define LCM_BRIDGE_SENSOR_CHANNEL "EXPLORE_SENSOR"
 #define LCM_BRIDGE_CMD_CHANNEL "EXPLORE_CMD"
 #define LCM_BRIDGE_STATUS_CHANNEL "EXPLORE_STATUS"
 #define LCM_BRIDGE_RELATIONS_CHANNEL "EXPLORE_RELATIONS"
+#define LCM_BRIDGE_MAP_CHANNEL "EXPLORE_MAP"
+#define LCM_BRIDGE_GRAPH_CHANNEL "EXPLORE_GRAPH"
 
 /// Settings of a bridge; start from lcm_bridge_default_def().
 typedef struct lcm_bridge_def {
@@ -41,7 +45,13 @@ typedef struct lcm_bridge_def {
     const char *cmd_channel;     ///< commands out
     const char *status_channel;  ///< explorer_status_t out
     const char *relations_channel; ///< relation_set_t out (with every status)
+    const char *map_channel;     ///< local_map_t out: one landmark per publication, round-robin
+    const char *graph_channel;   ///< place_graph_t out (with the local map)
     uint32_t status_every_frames;///< publish telemetry after this many frames; 0 = never by count
+    /// The local map and the place graph go with every map_every-th telemetry publication that
+    /// frames trigger (1 = with each; 0 = never by count). Publications the caller asks for
+    /// (lcm_bridge_publish_telemetry: start-up, idle, exit) always carry them.
+    uint32_t map_every;
     uint32_t reject_log_limit;   ///< rejected packets reported on stderr before going quiet
     explorer_def_t explorer;     ///< what the explorer does
 } lcm_bridge_def_t;
@@ -68,11 +78,17 @@ typedef struct lcm_bridge {
     int64_t last_seq;            ///< seq of the last frame stepped, -1 before any
     int64_t last_utime;          ///< utime of the last frame stepped, µs
     uint32_t frames_since_status;
+    uint32_t publications_since_map; ///< frame-triggered publications since the last map and graph
+    uint8_t map_cursor;          ///< landmark slot whose local map goes out next
     explore_relation_t relations[EXPLORE_MAX_RELATIONS]; ///< relation_set_t's array, filled per publish
+    telemetry_map_storage_t map_storage;     ///< local_map_t's arrays, filled per publish
+    telemetry_graph_storage_t graph_storage; ///< place_graph_t's arrays, filled per publish
 } lcm_bridge_t;
 
-/// Defaults: LCM's default URL, the DESIGN's channel names (relations on EXPLORE_RELATIONS),
-/// telemetry every 10 frames (1 s at the default 10 Hz), 20 reject reports, explorer_default_def().
+/// Defaults: LCM's default URL, the DESIGN's channel names (relations on EXPLORE_RELATIONS,
+/// local maps on EXPLORE_MAP, the place graph on EXPLORE_GRAPH), telemetry every 10 frames (1 s
+/// at the default 10 Hz) with the map and graph in each, 20 reject reports,
+/// explorer_default_def().
 lcm_bridge_def_t lcm_bridge_default_def(void);
 
 /// Initialise the explorer, join LCM and subscribe to the sensor channel. 0 on success;
@@ -84,8 +100,10 @@ int lcm_bridge_init(lcm_bridge_t *b, const lcm_bridge_def_t *def);
 /// <0 on an LCM error (including an interrupted wait: the caller checks its stop flag).
 int lcm_bridge_handle(lcm_bridge_t *b, int timeout_ms);
 
-/// Publish the telemetry now: explorer_status_t on the status channel, then relation_set_t on
-/// the relations channel. 0 on success, -1 if either could not be sent (counted).
+/// Publish the telemetry now: explorer_status_t on the status channel, relation_set_t on the
+/// relations channel, then — whatever map_every says — the local map of the next landmark slot
+/// in round-robin order on the map channel (none while no landmark is known) and place_graph_t
+/// on the graph channel. 0 on success, -1 if any could not be sent (counted).
 int lcm_bridge_publish_telemetry(lcm_bridge_t *b);
 
 /// The watchdog's stop: one motion_cmd_t with v = ω = 0 for the last frame stepped (its seq and

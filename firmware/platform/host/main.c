@@ -2,7 +2,8 @@
  * main.c — explore-firmware: the exploration core as an LCM process on a host (DESIGN §1).
  *
  * Parses the command line, runs the bridge until a signal, --max-frames or --exit-after-idle,
- * publishes telemetry (explorer_status_t and relation_set_t) every few frames (lcm_bridge.c)
+ * publishes telemetry (explorer_status_t, relation_set_t, and with every --map-every-th of
+ * those one landmark's local_map_t and the place_graph_t) every few frames (lcm_bridge.c)
  * and, while no frame arrives, once a second of wall time, and prints one summary line at exit.
  * While frames arrive, nothing is published on a clock: a lockstep run's messages depend on its
  * frames alone, so the same run gives the same log. Supplies the core's assertion hook.
@@ -73,14 +74,16 @@ static double monotonic_s(void)
 static void usage(FILE *out)
 {
     const explorer_def_t d = explorer_default_def();
+    const lcm_bridge_def_t b = lcm_bridge_default_def();
     fprintf(out,
         "Usage: explore-firmware [OPTIONS]\n"
         "\n"
         "Run the exploration core (Taylor & Kriegman 1993) as an LCM process: answer every\n"
         "explore.sensor_frame_t with an explore.motion_cmd_t for the same seq, publish\n"
-        "explore.explorer_status_t and explore.relation_set_t telemetry. Bad packets are counted\n"
-        "and, when their seq is readable, answered with a stop; they are never fatal. When frames\n"
-        "stop coming, a watchdog stops the robot.\n"
+        "explore.explorer_status_t, explore.relation_set_t, explore.local_map_t and\n"
+        "explore.place_graph_t telemetry. Bad packets are counted and, when their seq is\n"
+        "readable, answered with a stop; they are never fatal. When frames stop coming, a\n"
+        "watchdog stops the robot.\n"
         "\n"
         "Options:\n"
         "  --lcm-url URL           LCM provider (default: LCM's own default, $LCM_DEFAULT_URL or\n"
@@ -91,6 +94,11 @@ static void usage(FILE *out)
         "  --relations-channel NAME\n"
         "                          relational map out, explore.relation_set_t, with every status\n"
         "                          (default " LCM_BRIDGE_RELATIONS_CHANNEL ")\n"
+        "  --map-channel NAME      local maps out, explore.local_map_t: one landmark's map per\n"
+        "                          publication, the landmarks in turn (default "
+        LCM_BRIDGE_MAP_CHANNEL ")\n"
+        "  --graph-channel NAME    place graph out, explore.place_graph_t, with each local map\n"
+        "                          (default " LCM_BRIDGE_GRAPH_CHANNEL ")\n"
         "  --mode MODE             explore | search | hold (default explore)\n"
         "  --search ID             search for landmark ID (implies --mode search)\n"
         "  --robot-radius-mm MM    the robot's radius, " STR(ROBOT_RADIUS_MIN_MM) ".."
@@ -100,8 +108,12 @@ static void usage(FILE *out)
         "                          (default %" PRId32 ")\n"
         "  --cruise-mm-s MM_S      travelling speed, " STR(CRUISE_MIN_MM_S) ".." STR(CRUISE_MAX_MM_S)
         " mm/s (default %" PRId32 ")\n"
-        "  --status-every N        publish status and relations every N frames stepped, before\n"
-        "                          that frame's command (default 10; 0: only once a second while\n"
+        "  --status-every N        publish status and relations every N frames stepped and on\n"
+        "                          every change of state, before that frame's command (default\n"
+        "                          10; 0: only on changes, once a second while no frame arrives,\n"
+        "                          and at exit)\n"
+        "  --map-every N           send a local map and the place graph with every Nth of those\n"
+        "                          publications (default %" PRIu32 "; 0: only once a second while\n"
         "                          no frame arrives, and at exit)\n"
         "  --watchdog-ms MS        after a frame, if none is answered for MS ms publish one stop\n"
         "                          (v = 0, omega = 0, seq of the last frame) and print\n"
@@ -119,7 +131,7 @@ static void usage(FILE *out)
         "(commands: answers to packets; watchdog: stops sent by the watchdog).\n"
         "Exit status: 0 on a clean end, 1 if LCM fails, 2 on bad usage (also a setting the core\n"
         "refuses).\n",
-        d.robot_radius_mm, d.standoff_mm, d.cruise_mm_s);
+        d.robot_radius_mm, d.standoff_mm, d.cruise_mm_s, b.map_every);
 }
 
 /* Parse a whole non-negative decimal number no larger than `max`. */
@@ -240,6 +252,12 @@ static options_t parse_options(int argc, char **argv)
         } else if ((v = option_value(argc, argv, &i, "--relations-channel")) != NULL) {
             if (*v == '\0') bad_value("--relations-channel", v);
             o.bridge.relations_channel = v;
+        } else if ((v = option_value(argc, argv, &i, "--map-channel")) != NULL) {
+            if (*v == '\0') bad_value("--map-channel", v);
+            o.bridge.map_channel = v;
+        } else if ((v = option_value(argc, argv, &i, "--graph-channel")) != NULL) {
+            if (*v == '\0') bad_value("--graph-channel", v);
+            o.bridge.graph_channel = v;
         } else if ((v = option_value(argc, argv, &i, "--robot-radius-mm")) != NULL) {
             o.bridge.explorer.robot_radius_mm = parse_setting(
                 "--robot-radius-mm", v, ROBOT_RADIUS_MIN_MM, ROBOT_RADIUS_MAX_MM, "mm");
@@ -269,6 +287,9 @@ static options_t parse_options(int argc, char **argv)
         } else if ((v = option_value(argc, argv, &i, "--status-every")) != NULL) {
             if (parse_count(v, UINT32_MAX, &n) != 0) bad_value("--status-every", v);
             o.bridge.status_every_frames = (uint32_t)n;
+        } else if ((v = option_value(argc, argv, &i, "--map-every")) != NULL) {
+            if (parse_count(v, UINT32_MAX, &n) != 0) bad_value("--map-every", v);
+            o.bridge.map_every = (uint32_t)n;
         } else if ((v = option_value(argc, argv, &i, "--max-frames")) != NULL) {
             if (parse_count(v, UINT64_MAX, &n) != 0) bad_value("--max-frames", v);
             o.max_frames = n;
@@ -323,12 +344,12 @@ int main(int argc, char **argv)
         return init == -2 ? 2 : 1; /* -2: the core refused the settings (a usage error) */
     }
     if (!opt.quiet) {
-        printf("explore-firmware: ready url=%s sensor=%s cmd=%s status=%s relations=%s mode=%s "
-               "watchdog_ms=%" PRIu32 "\n",
+        printf("explore-firmware: ready url=%s sensor=%s cmd=%s status=%s relations=%s map=%s "
+               "graph=%s mode=%s watchdog_ms=%" PRIu32 "\n",
                opt.bridge.lcm_url != NULL ? opt.bridge.lcm_url : "(default)",
                opt.bridge.sensor_channel, opt.bridge.cmd_channel, opt.bridge.status_channel,
-               opt.bridge.relations_channel, mode_name(opt.bridge.explorer.mode),
-               opt.watchdog_ms);
+               opt.bridge.relations_channel, opt.bridge.map_channel, opt.bridge.graph_channel,
+               mode_name(opt.bridge.explorer.mode), opt.watchdog_ms);
     }
     (void)lcm_bridge_publish_telemetry(&bridge);
 

@@ -1,6 +1,7 @@
 /*
- * telemetry.c — explorer_status_t and relation_set_t from an explorer (DESIGN §5; paper §3 for
- * the landmark list, §4.2 for the relational map). See telemetry.h for the contract.
+ * telemetry.c — explorer_status_t, relation_set_t, local_map_t and place_graph_t from an
+ * explorer (DESIGN §5; paper §3 for the landmark list, §4.1 for the local maps and places, §4.2
+ * for the relational map and the place graph). See telemetry.h for the contract.
  *
  * Outward rounding of a relation's box. The core's box is exact in integers (mm, BAM) and
  * sound; converting it to doubles must not shrink it, or a consumer checking "does the box hold
@@ -13,6 +14,12 @@
  *     down the same way (fma residual), and the division by 32768 is exact. Upper ends mirror.
  * C99's fma and nextafter are correctly rounded (glibc implements fma exactly in software
  * where the CPU has no fused multiply-add), so the result is the same on every host.
+ *
+ * Local maps and the place graph are pictures for people and tools, not intervals, so their
+ * lengths (ring edges, centroids, costs) are plainly rounded to float metres. Places carry one
+ * numbering in both messages: a landmark's k-th place in pool order is place k of its
+ * local_map_t and node_place k of its place_graph_t node, so a consumer joins them on
+ * (landmark id, place index) without knowing the pool.
  */
 #include "telemetry.h"
 
@@ -21,6 +28,8 @@
 
 #include "explore/interval.h"
 #include "explore/maps.h"
+#include "explore/places.h"
+#include "explore/polar_grid.h"
 #include "explore/relmap.h"
 
 /* Telemetry capacity: the status message carries the whole landmark list. */
@@ -57,6 +66,20 @@ TELEMETRY_CHECK(reason_capacity, EXPLORER_REASON_CAPACITY == EXPLORE_LANDMARK_RE
 TELEMETRY_CHECK(reason_inconsistent,
                 EXPLORER_REASON_INCONSISTENT == EXPLORE_LANDMARK_REPORT_T_REASON_INCONSISTENT);
 TELEMETRY_CHECK(reason_gave_up, EXPLORER_REASON_GAVE_UP == EXPLORE_LANDMARK_REPORT_T_REASON_GAVE_UP);
+
+/* The wire types' integers hold the core's capacities (local_map_t, place_graph_t). */
+TELEMETRY_CHECK(map_rings, EXPLORE_GRID_RINGS + 1 <= INT16_MAX && EXPLORE_GRID_SECTORS <= INT16_MAX);
+TELEMETRY_CHECK(map_places, EXPLORE_MAX_PLACES_PER_LANDMARK <= INT8_MAX); /* place_of_cell, place_count */
+TELEMETRY_CHECK(graph_nodes, EXPLORE_MAX_PLACES <= INT16_MAX);             /* node_count, edge ends */
+TELEMETRY_CHECK(graph_edges, EXPLORE_MAX_EDGES <= INT16_MAX);              /* edge_count */
+TELEMETRY_CHECK(graph_plan, EXPLORE_MAX_PLAN_STEPS <= INT16_MAX);          /* plan_count */
+TELEMETRY_CHECK(graph_place_slots, EXPLORE_MAX_PLACES < 256);              /* place_handle_t.index */
+
+/* One scale for both layers (telemetry_log_odds_scale): it needs their thresholds equal. */
+TELEMETRY_CHECK(thresholds_equal, POLAR_OCCUPIED_MIN == POLAR_VISIBLE_MIN);
+
+/* Marks "no node" in the pool-slot → node table of telemetry_fill_place_graph. */
+#define NO_NODE INT16_C(-1)
 
 static const double MM_PER_M = 1000.0;
 /* M_PI is not C99; this literal rounds to the same double, the one just below π. */
@@ -231,4 +254,156 @@ void telemetry_fill_relations(const explorer_t *ex, int64_t utime, explore_relat
     msg->utime = utime;
     msg->count = (int32_t)used;
     msg->relations = storage;
+}
+
+double telemetry_log_odds_scale(void)
+{
+    return log(9.0) / (double)POLAR_OCCUPIED_MIN;
+}
+
+static float mm_to_m_f(int32_t mm)
+{
+    return (float)((double)mm / MM_PER_M);
+}
+
+explore_status_t telemetry_fill_local_map(const explorer_t *ex, uint8_t slot, int64_t utime,
+                                          telemetry_map_storage_t *storage,
+                                          explore_local_map_t *msg)
+{
+    if (ex == NULL || storage == NULL || msg == NULL) {
+        return EXPLORE_ERR_ARG;
+    }
+    const explore_maps_t *maps = &ex->maps;
+    const int32_t id = maps_landmark_id(maps, slot);
+    if (slot >= maps->landmark_count || id < 0) {
+        return EXPLORE_ERR_ARG;
+    }
+
+    for (uint32_t k = 0; k <= (uint32_t)EXPLORE_GRID_RINGS; ++k) {
+        storage->ring_edge_m[k] = mm_to_m_f(maps->geom.edge_mm[k]);
+    }
+    const polar_grid_t *grid = &maps->grid[slot];
+    memcpy(storage->occupied, grid->occ, sizeof storage->occupied);
+    memcpy(storage->visible, grid->vis, sizeof storage->visible);
+
+    /* Places of this landmark, numbered in pool order; a landmark's places are disjoint (the
+     * connected components of one grid), so each cell is written at most once. */
+    memset(storage->place_of_cell, -1, sizeof storage->place_of_cell);
+    const places_t *places = &maps->places;
+    int8_t place_count = 0;
+    for (uint32_t i = 0; i < (uint32_t)EXPLORE_MAX_PLACES; ++i) {
+        const place_t *p = &places->place[i];
+        if (p->landmark != slot) {
+            continue;
+        }
+        if (place_count >= (int8_t)EXPLORE_MAX_PLACES_PER_LANDMARK) {
+            break; /* more than the cap places_recompute keeps: not at any valid state */
+        }
+        for (uint32_t b = 0; b < (uint32_t)PLACES_CELL_BYTES; ++b) {
+            const uint8_t bits = p->cells[b];
+            if (bits == 0u) {
+                continue;
+            }
+            for (uint32_t bit = 0; bit < 8u; ++bit) {
+                if ((bits >> bit) & 1u) {
+                    storage->place_of_cell[b * 8u + bit] = place_count;
+                }
+            }
+        }
+        place_count++;
+    }
+
+    memset(msg, 0, sizeof *msg);
+    msg->utime = utime;
+    msg->landmark_id = id;
+    msg->rings = (int16_t)EXPLORE_GRID_RINGS;
+    msg->sectors = (int16_t)EXPLORE_GRID_SECTORS;
+    msg->ring_edge_count = (int16_t)(EXPLORE_GRID_RINGS + 1);
+    msg->ring_edge_m = storage->ring_edge_m;
+    msg->cell_count = (int32_t)EXPLORE_GRID_CELLS;
+    msg->log_odds_scale = (float)telemetry_log_odds_scale();
+    msg->occupied = storage->occupied;
+    msg->visible = storage->visible;
+    msg->place_of_cell = storage->place_of_cell;
+    msg->place_count = place_count;
+    return EXPLORE_OK;
+}
+
+explore_status_t telemetry_fill_place_graph(const explorer_t *ex, int64_t utime,
+                                            telemetry_graph_storage_t *storage,
+                                            explore_place_graph_t *msg)
+{
+    if (ex == NULL || storage == NULL || msg == NULL) {
+        return EXPLORE_ERR_ARG;
+    }
+    const explore_maps_t *maps = &ex->maps;
+    const places_t *places = &maps->places;
+
+    /* Nodes: the used places in pool order, each numbered within its landmark in that same
+     * order (so node_place matches local_map_t's place_of_cell). */
+    int16_t node_of_slot[EXPLORE_MAX_PLACES];
+    uint8_t next_place[EXPLORE_MAX_LANDMARKS];
+    memset(next_place, 0, sizeof next_place);
+    int16_t nodes = 0;
+    for (uint32_t i = 0; i < (uint32_t)EXPLORE_MAX_PLACES; ++i) {
+        node_of_slot[i] = NO_NODE;
+        const place_t *p = &places->place[i];
+        if (p->landmark == PLACES_NO_LANDMARK || p->landmark >= (uint8_t)EXPLORE_MAX_LANDMARKS) {
+            continue;
+        }
+        const uint8_t index = next_place[p->landmark]++;
+        const int32_t id = maps_landmark_id(maps, p->landmark);
+        if (id < 0 || index >= (uint8_t)EXPLORE_MAX_PLACES_PER_LANDMARK) {
+            continue; /* a slot without a landmark (nothing to name it by), or beyond the cap
+                       * that places_recompute keeps (telemetry_fill_local_map stops there too) */
+        }
+        storage->node_landmark_id[nodes] = id;
+        storage->node_place[nodes] = (int8_t)index;
+        storage->node_centroid_x_m[nodes] = mm_to_m_f(p->centroid.x_mm);
+        storage->node_centroid_y_m[nodes] = mm_to_m_f(p->centroid.y_mm);
+        node_of_slot[i] = nodes;
+        nodes++;
+    }
+
+    /* Edges: the live ones whose places are still the ones they were made between. */
+    const place_graph_t *graph = &maps->graph;
+    int16_t edges = 0;
+    for (uint32_t e = 0; e < (uint32_t)EXPLORE_MAX_EDGES; ++e) {
+        const place_edge_t *w = &graph->edge[e];
+        if (!w->used) {
+            continue;
+        }
+        const place_t *from = NULL;
+        const place_t *to = NULL;
+        if (places_lookup(places, w->from, &from) != EXPLORE_OK ||
+            places_lookup(places, w->to, &to) != EXPLORE_OK) {
+            continue; /* stale: a place it joined was replaced, place_graph_prune will drop it */
+        }
+        const int16_t a = node_of_slot[w->from.index];
+        const int16_t b = node_of_slot[w->to.index];
+        if (a == NO_NODE || b == NO_NODE) {
+            continue;
+        }
+        storage->edge_from[edges] = a;
+        storage->edge_to[edges] = b;
+        storage->edge_cost_m[edges] = (float)((double)w->cost_mm / MM_PER_M);
+        storage->edge_region_cells[edges] = (int32_t)w->region_cells;
+        edges++;
+    }
+
+    memset(msg, 0, sizeof *msg);
+    msg->utime = utime;
+    msg->node_count = nodes;
+    msg->node_landmark_id = storage->node_landmark_id;
+    msg->node_place = storage->node_place;
+    msg->node_centroid_x_m = storage->node_centroid_x_m;
+    msg->node_centroid_y_m = storage->node_centroid_y_m;
+    msg->edge_count = edges;
+    msg->edge_from = storage->edge_from;
+    msg->edge_to = storage->edge_to;
+    msg->edge_cost_m = storage->edge_cost_m;
+    msg->edge_region_cells = storage->edge_region_cells;
+    msg->plan_count = 0; /* the global plan is not exposed by the explorer yet */
+    msg->plan_nodes = storage->plan_nodes;
+    return EXPLORE_OK;
 }

@@ -1,12 +1,15 @@
 /*
  * telemetry.h — the firmware's telemetry messages filled from an explorer (DESIGN §5):
- * explorer_status_t (state, counters, the landmark list) and relation_set_t (the relational
- * map, paper §4.2).
+ * explorer_status_t (state, counters, the landmark list), relation_set_t (the relational
+ * map, paper §4.2), local_map_t (one landmark's polar grid and its places, §4.1) and
+ * place_graph_t (the places of every landmark and the edges between them, §4.2).
  *
  * Pure functions, no I/O, no allocation: the bridge (lcm_bridge.c) encodes and publishes what
  * they fill, and tests/host/test_telemetry.c decodes it back. Everything is read through the
  * explorer's API (explorer_landmark, explorer_state, ...) and, for the maps, through the
- * accessors of maps.h and relmap.h.
+ * accessors of maps.h, relmap.h and places.h, or by reading the world model's public structs
+ * (grid cells, the place and edge pools). Variable-length arrays point into storage the caller
+ * owns (telemetry_map_storage_t, telemetry_graph_storage_t), sized by the core's capacities.
  *
  * Units: the core's integers (mm, BAM) become SI doubles (m, rad). A relation's box is an
  * interval, so its ends round OUTWARD — lo to the double at or below the exact value, hi to the
@@ -19,7 +22,10 @@
 #include <stdint.h>
 
 #include "explore/explorer.h"
+#include "explore/status.h"
 #include "explore_explorer_status_t.h"
+#include "explore_local_map_t.h"
+#include "explore_place_graph_t.h"
 #include "explore_relation_set_t.h"
 #include "frame_codec.h"
 
@@ -53,6 +59,61 @@ void telemetry_fill_status(const explorer_t *ex, const telemetry_host_t *host,
 /// landmark id, are left out. `utime` is the time stamp of the last frame stepped, µs.
 void telemetry_fill_relations(const explorer_t *ex, int64_t utime, explore_relation_t *storage,
                               uint32_t capacity, explore_relation_set_t *msg);
+
+/// Nominal scale of the grids' log-odds units, natural log-odds per unit (local_map_t's
+/// log_odds_scale). The core's units are not calibrated (polar_grid.h); this one says that the
+/// level at which the core calls a cell occupied, or the landmark visible from it
+/// (POLAR_OCCUPIED_MIN = POLAR_VISIBLE_MIN = 10), is a probability of 0.9: ln(9) / 10. For
+/// display only; the core's decisions use its own thresholds.
+double telemetry_log_odds_scale(void);
+
+/// The arrays of one local_map_t (ring edges, the three per-cell layers), owned by the caller;
+/// a filled message points into it, so it must outlive the encoding.
+typedef struct telemetry_map_storage {
+    float ring_edge_m[EXPLORE_GRID_RINGS + 1]; ///< ring edges, m
+    int8_t occupied[EXPLORE_GRID_CELLS];       ///< occupied log-odds (the core's units)
+    int8_t visible[EXPLORE_GRID_CELLS];        ///< landmark-visible log-odds (the core's units)
+    int8_t place_of_cell[EXPLORE_GRID_CELLS];  ///< the landmark's place holding the cell, or -1
+} telemetry_map_storage_t;
+
+/// The arrays of one place_graph_t, owned by the caller, sized for every place of the pool and
+/// every edge of the graph; a filled message points into it.
+typedef struct telemetry_graph_storage {
+    int32_t node_landmark_id[EXPLORE_MAX_PLACES]; ///< vision id of each node's landmark
+    int8_t node_place[EXPLORE_MAX_PLACES];        ///< place index within its landmark's map
+    float node_centroid_x_m[EXPLORE_MAX_PLACES];  ///< centroid, m, landmark frame
+    float node_centroid_y_m[EXPLORE_MAX_PLACES];  ///< centroid, m, landmark frame
+    int16_t edge_from[EXPLORE_MAX_EDGES];         ///< node index of the edge's source
+    int16_t edge_to[EXPLORE_MAX_EDGES];           ///< node index of the edge's target
+    float edge_cost_m[EXPLORE_MAX_EDGES];         ///< planning cost, m
+    int32_t edge_region_cells[EXPLORE_MAX_EDGES]; ///< cells of the intersection region
+    int16_t plan_nodes[EXPLORE_MAX_PLAN_STEPS];   ///< the plan (always empty for now)
+} telemetry_graph_storage_t;
+
+/// Fill *msg (every field) with the local map of landmark slot `slot` (0 .. landmark_count - 1):
+/// its vision id, EXPLORE_GRID_RINGS × EXPLORE_GRID_SECTORS cells, the ring edges in m, both
+/// log-odds layers as the core holds them with telemetry_log_odds_scale(), and the places.
+/// Places: a landmark's places are numbered 0 .. place_count - 1 in the order of their slots in
+/// the place pool (places_list's order); place_of_cell is that number, or -1 for a cell in no
+/// place — the same numbering as place_graph_t's node_place. The arrays are `storage`'s.
+/// `utime` is the time stamp of the last frame stepped, µs. EXPLORE_ERR_ARG (msg untouched) on
+/// NULL or a slot not in use. Work: one copy of the grid and one pass over the place pool and
+/// over the bitsets of the slot's places.
+explore_status_t telemetry_fill_local_map(const explorer_t *ex, uint8_t slot, int64_t utime,
+                                          telemetry_map_storage_t *storage,
+                                          explore_local_map_t *msg);
+
+/// Fill *msg (every field) with the place graph: one node per used place of the pool, in pool
+/// order (landmark id, place index as in that landmark's local_map_t, centroid in m in the
+/// landmark's frame), and one edge per live edge of the graph in pool order (node indices,
+/// cost mm → m, region cells). An edge whose place was replaced since it was made (a stale
+/// handle, not pruned yet) is left out, and so is a place of a slot without a landmark id with
+/// its edges. The plan is empty (plan_count 0). The arrays are `storage`'s. `utime` is the time
+/// stamp of the last frame stepped, µs. EXPLORE_ERR_ARG (msg untouched) on NULL.
+/// Work: one pass over the place pool and one over the edge pool.
+explore_status_t telemetry_fill_place_graph(const explorer_t *ex, int64_t utime,
+                                            telemetry_graph_storage_t *storage,
+                                            explore_place_graph_t *msg);
 
 /// Lower end of an interval of mm in m: the largest double <= mm / 1000 (exact real value);
 /// -infinity for -INTERVAL_INF.
