@@ -4,7 +4,11 @@
 
 Opaque obstacles are drawn solid, transparent ones hatched; landmarks are crosses with their ids,
 coloured by their final state from summary.json; the true path comes from EXPLORE_TRUTH in the
-run's log.
+run's log, drawn dark and thick while the robot travels between obstacles (commanded state
+TRAVEL or APPROACH in EXPLORE_CMD, matched to the truth by seq) and light while it
+circumnavigates; red dots are where the robot's landmark observations put it (range and bearing
+in the landmark's frame, carried into the world with the landmark's true pose). An SVG of the
+same basename is written beside the PNG.
 """
 from __future__ import annotations
 
@@ -68,31 +72,155 @@ def _inside(poly: List[Tuple[float, float]], x: float, y: float) -> bool:
     return inside
 
 
+STATE_ORDER = ["visited", "seen", "unreachable", "lost", "unseen"]
+
+#: motion_cmd_t states: travelling between obstacles vs following a boundary
+TRAVEL_STATES = (3, 4)
+CIRCUMNAVIGATE_STATE = 5
+
+
+def _events(log: Path, channels) -> List[Tuple[str, bytes]]:
+    return [(ev.channel, ev.data) for ev in lcm.EventLog(str(log), "r") if ev.channel in channels]
+
+
+def true_positions(run_dir: Path) -> Dict[int, Tuple[float, float, float]]:
+    """seq -> (x, y, theta) of the robot's true pose, from EXPLORE_TRUTH."""
+    truth_t = lcmtypes.explore.truth_t
+    out: Dict[int, Tuple[float, float, float]] = {}
+    for _, data in _events(Path(run_dir) / "log.lcm", {"EXPLORE_TRUTH"}):
+        try:
+            t = truth_t.decode(data)
+        except Exception:
+            continue
+        out[int(t.seq)] = (t.x_m, t.y_m, t.theta_rad)
+    return out
+
+
+def believed_positions(run_dir: Path, w: worldmod.World) -> List[Tuple[int, float, float]]:
+    """(seq, x, y) of the robot as its observations put it, one per sensor frame with an
+    observation: the pose (r, bearing) in the observed landmark's frame, carried into the world
+    with that landmark's true pose. With several observations in a frame, the nearest landmark
+    (smallest range, so tightest bounds) is used."""
+    frame_t = lcmtypes.explore.sensor_frame_t
+    out: List[Tuple[int, float, float]] = []
+    for _, data in _events(Path(run_dir) / "log.lcm", {"EXPLORE_SENSOR"}):
+        try:
+            f = frame_t.decode(data)
+        except Exception:
+            continue
+        best = None
+        for o in f.obs[:max(0, min(f.obs_count, len(f.obs)))]:
+            lm = w.landmark(o.id)
+            if lm is None or not math.isfinite(o.range_m) or not math.isfinite(o.bearing_rad):
+                continue
+            if best is None or o.range_m < best[0].range_m:
+                best = (o, lm)
+        if best is None:
+            continue
+        o, lm = best
+        a = lm.facing_rad + o.bearing_rad
+        out.append((int(f.seq), lm.position[0] + o.range_m * math.cos(a),
+                    lm.position[1] + o.range_m * math.sin(a)))
+    return out
+
+
+def commanded_states(run_dir: Path) -> Dict[int, int]:
+    """seq -> the explorer state of the motion command answering that frame (EXPLORE_CMD)."""
+    cmd_t = lcmtypes.explore.motion_cmd_t
+    out: Dict[int, int] = {}
+    for _, data in _events(Path(run_dir) / "log.lcm", {"EXPLORE_CMD"}):
+        try:
+            c = cmd_t.decode(data)
+        except Exception:
+            continue
+        out[int(c.seq)] = int(c.state)
+    return out
+
+
+def _segments(seqs: List[int], pos: Dict[int, Tuple[float, float, float]], states: Dict[int, int]):
+    """Split the true path into runs of one drawing class: 'travel', 'circ' or 'other'."""
+    def cls(seq: int, last: str) -> str:
+        s = states.get(seq)
+        if s is None:
+            return last
+        if s in TRAVEL_STATES:
+            return "travel"
+        if s == CIRCUMNAVIGATE_STATE:
+            return "circ"
+        return "other"
+    runs: List[Tuple[str, List[Tuple[float, float]]]] = []
+    last = "other"
+    for seq in seqs:
+        c = cls(seq, last)
+        p = pos[seq][:2]
+        if runs and runs[-1][0] == c:
+            runs[-1][1].append(p)
+        else:
+            if runs:
+                runs[-1][1].append(p)  # join the runs without a gap
+            runs.append((c, [p]))
+        last = c
+    return runs
+
+
 def draw_run(run_dir: Path, world_file: Optional[Path] = None, png: Optional[Path] = None) -> Path:
-    """Draw the run in ``run_dir`` over its world; returns the PNG written."""
+    """Draw the run in ``run_dir`` over its world like the paper's Figure 5; writes the PNG and
+    an SVG of the same basename, and returns the PNG written."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
 
+    run_dir = Path(run_dir)
     summary = json.loads((run_dir / "summary.json").read_text())
     wf = world_file or Path(summary.get("world_file", ""))
     w = worldmod.load(wf)
     states = {l["id"]: l["state"] for l in summary.get("landmarks", [])}
-    path = true_path(run_dir / "log.lcm")
-    fig, ax = plt.subplots(figsize=(10, 8))
+    pos = true_positions(run_dir)
+    cmds = commanded_states(run_dir)
+    believed = believed_positions(run_dir, w)
+    seqs = sorted(pos)
+    if not seqs:  # a log whose truth lacks seq: fall back to message order
+        path = true_path(run_dir / "log.lcm")
+        pos = {i: p for i, p in enumerate(path)}
+        seqs = list(range(len(path)))
+
+    fig, ax = plt.subplots(figsize=(12, 7.5))
     draw_world(ax, w, states)
-    if path:
-        ax.plot([p[0] for p in path], [p[1] for p in path], color="tab:blue", lw=1.2, label="true path")
-        ax.plot(*path[0][:2], "o", color="tab:blue", label="start")
+    style = {"travel": dict(color="#08306b", lw=2.6, alpha=1.0, zorder=4),
+             "circ": dict(color="#6baed6", lw=1.4, alpha=0.9, zorder=3),
+             "other": dict(color="#9e9ac8", lw=1.0, alpha=0.8, zorder=3)}
+    for c, pts in _segments(seqs, pos, cmds):
+        if len(pts) >= 2:
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], solid_capstyle="round", **style[c])
+    if believed:
+        ax.scatter([b[1] for b in believed], [b[2] for b in believed], s=3, color="tab:red",
+                   alpha=0.5, zorder=5, linewidths=0)
+    if seqs:
+        ax.plot(*pos[seqs[0]][:2], "o", color="k", ms=7, zorder=6)
+        ax.plot(*pos[seqs[-1]][:2], "s", color="k", ms=6, zorder=6)
+
+    handles = [Line2D([], [], label=f"landmark: {s}", marker="x", ls="", color=STATE_COLOURS[s], ms=8, mew=2)
+               for s in STATE_ORDER if s in set(states.values()) or s in ("visited", "seen")]
+    handles += [Line2D([], [], label="true path: travel/approach", **{k: v for k, v in style["travel"].items() if k != "zorder"}),
+                Line2D([], [], label="true path: circumnavigate", **{k: v for k, v in style["circ"].items() if k != "zorder"}),
+                Line2D([], [], label="true path: other states", **{k: v for k, v in style["other"].items() if k != "zorder"}),
+                Line2D([], [], label="believed position (from landmark)", marker="o", ls="", color="tab:red", ms=3),
+                Line2D([], [], label="start", marker="o", ls="", color="k"),
+                Line2D([], [], label="end", marker="s", ls="", color="k")]
+    import matplotlib.patches as mp
+    handles += [mp.Patch(facecolor="0.35", edgecolor="0.2", label="opaque obstacle"),
+                mp.Patch(facecolor="none", edgecolor="0.2", hatch="///", label="transparent obstacle")]
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title(f"{summary.get('world')} seed {summary.get('seed')}: {summary.get('outcome')}, "
                  f"{summary.get('path_length_m', 0):.1f} m in {summary.get('sim_time_s', 0):.0f} s")
-    ax.legend(loc="upper right", fontsize=8)
-    out = png or run_dir / "trajectory.png"
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
+    out = Path(png) if png else run_dir / "trajectory.png"
     fig.tight_layout()
-    fig.savefig(out, dpi=110)
+    fig.savefig(out, dpi=110, bbox_inches="tight")
+    fig.savefig(out.with_suffix(".svg"), bbox_inches="tight")
     plt.close(fig)
     return out
 
@@ -101,7 +229,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("run_dir", type=Path)
     ap.add_argument("--world", type=Path, help="world file (default: the one named in summary.json)")
-    ap.add_argument("--png", type=Path, help="picture to write (default RUN_DIR/trajectory.png)")
+    ap.add_argument("--png", type=Path, help="picture to write (default RUN_DIR/trajectory.png; "
+                    "an .svg of the same basename is written too)")
     args = ap.parse_args(argv)
     for need in ("summary.json", "log.lcm"):
         if not (args.run_dir / need).is_file():

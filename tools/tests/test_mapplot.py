@@ -1,0 +1,57 @@
+"""Local-map (Figure 4) and place-graph pictures of a real recorded run."""
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from explore_tools import mapplot
+
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+def test_maps_and_place_graph_written(recorded_run, tmp_path):
+    out = tmp_path / "pics"
+    assert mapplot.main([str(recorded_run), "--out", str(out)]) == 0
+    maps = sorted(out.glob("map_*.png"))
+    assert maps, "no map picture written"
+    for p in maps + [out / "place_graph.png"]:
+        data = p.read_bytes()
+        assert data[:8] == PNG and len(data) > 10_000, p
+
+
+def test_single_landmark(recorded_run, tmp_path):
+    maps, _, _ = mapplot.read_log(recorded_run)
+    lid = sorted(maps)[0]
+    out = tmp_path / "one"
+    assert mapplot.main([str(recorded_run), "--landmark", str(lid), "--out", str(out)]) == 0
+    assert sorted(p.name for p in out.glob("map_*.png")) == [f"map_{lid}.png"]
+
+
+def test_unknown_landmark_is_an_error(recorded_run, tmp_path, capsys):
+    assert mapplot.main([str(recorded_run), "--landmark", "999", "--out", str(tmp_path)]) == 2
+    assert "999" in capsys.readouterr().err
+
+
+def test_no_log_gives_clear_error_and_exit_2(tmp_path):
+    res = subprocess.run([sys.executable, "-m", "explore_tools.mapplot", str(tmp_path)],
+                         capture_output=True, text=True)
+    assert res.returncode == 2
+    assert "log.lcm is missing" in res.stderr
+
+
+def test_log_without_maps_is_an_error(tmp_path):
+    import lcm
+    log = lcm.EventLog(str(tmp_path / "log.lcm"), "w", overwrite=True)
+    log.write_event(0, "EXPLORE_STATUS", b"")
+    log.close()
+    with pytest.raises(mapplot.MapPlotError, match="no EXPLORE_MAP"):
+        mapplot.draw(tmp_path)
+    assert mapplot.main([str(tmp_path)]) == 2
+
+
+def test_help():
+    res = subprocess.run([sys.executable, "-m", "explore_tools.mapplot", "--help"], capture_output=True, text=True)
+    assert res.returncode == 0 and "--landmark" in res.stdout
