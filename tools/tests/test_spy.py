@@ -1,0 +1,182 @@
+"""explore_tools.spy: lcm-spy, headless under Xvfb in a private network namespace, loads the
+project's types and shows a window while explore messages of several types are on the bus.
+
+Signals checked: lcm-spy's own "Found N LCM types" line (N >= the project's type count, and
+every type's class in the jar), no decode exception printed, and a non-blank screenshot
+(xwd -root → PNG, kept in the test's tmp dir and copied to /tmp/explore-test-spy.png).
+"""
+from __future__ import annotations
+
+import os
+import re
+import select
+import shutil
+import signal
+import subprocess
+import sys
+import time
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from explore_tools import spy
+
+REPO = Path(__file__).resolve().parents[2]
+URL = "udpm://239.255.76.67:7667?ttl=0"
+STABLE_SHOT = Path("/tmp/explore-test-spy.png")
+
+
+def _stop(proc: subprocess.Popen) -> None:
+    if proc.poll() is None:
+        proc.terminate()
+        try:
+            proc.wait(timeout=5)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait(timeout=5)
+
+
+def _start_xvfb(log: Path):
+    """Xvfb on a free display (it picks one itself: -displayfd); returns (proc, ':N')."""
+    r, w = os.pipe()
+    proc = subprocess.Popen(["Xvfb", "-displayfd", str(w), "-screen", "0", "1280x800x24",
+                             "-nolisten", "tcp"], pass_fds=(w,), stdout=open(log, "w"),
+                            stderr=subprocess.STDOUT)
+    os.close(w)
+    try:
+        ready, _, _ = select.select([r], [], [], 15)
+        num = os.read(r, 64).decode().strip() if ready else ""
+    finally:
+        os.close(r)
+    if not num.isdigit():
+        _stop(proc)
+        raise AssertionError(f"Xvfb did not report a display within 15 s; see {log}")
+    return proc, f":{num}"
+
+
+def _wait_for(path: Path, pattern: str, timeout_s: float, proc: subprocess.Popen):
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        m = re.search(pattern, path.read_text(errors="replace"))
+        if m:
+            return m
+        if proc.poll() is not None:
+            break
+        time.sleep(0.1)
+    return None
+
+
+def _publish(seconds: float) -> None:
+    import lcm
+    from explore_tools import lcmtypes as t
+    lc = lcm.LCM(URL)
+    end = time.monotonic() + seconds
+    i = 0
+    while time.monotonic() < end:
+        f = t.sensor_frame_t(); f.seq = i; f.utime = i * 100000; f.range_count = 8
+        f.range_max_m = 5.0; f.range_m = [5.0] * 32; f.obs_count = 1
+        f.obs = [t.landmark_observation_t() for _ in range(16)]; f.obs[0].id = 3
+        f.obs[0].range_m = 1.5
+        lc.publish("EXPLORE_SENSOR", f.encode())
+        c = t.motion_cmd_t(); c.seq = i; c.utime = f.utime; c.v_m_s = 0.3
+        c.state = t.motion_cmd_t.STATE_TRAVEL
+        lc.publish("EXPLORE_CMD", c.encode())
+        tr = t.truth_t(); tr.seq = i; tr.utime = f.utime; tr.x_m = 0.05 * i; tr.y_m = 1.0
+        tr.visible_count = 1; tr.visible_ids = [3]
+        lc.publish("EXPLORE_TRUTH", tr.encode())
+        if i % 5 == 0:
+            s = t.explorer_status_t(); s.utime = f.utime
+            lc.publish("EXPLORE_STATUS", s.encode())
+        i += 1
+        time.sleep(0.1)
+
+
+def _inside(tmp_path: Path, shot: Path) -> None:
+    from PIL import Image
+    import numpy as np
+    from explore_tools import lcmtypes
+
+    for tool in ("Xvfb", "xwd", "java"):
+        assert shutil.which(tool), f"{tool} is not installed (tools/bootstrap)"
+    jar = spy.DEFAULT_JAR
+    assert jar.is_file(), f"{jar} missing: build the host preset"
+    names = set(zipfile.ZipFile(jar).namelist())
+    for tn in lcmtypes.TYPE_NAMES:
+        assert f"explore/{tn}.class" in names, f"{tn} not in {jar}"
+
+    xvfb, display = _start_xvfb(tmp_path / "xvfb.log")
+    spy_log = tmp_path / "spy.log"
+    proc = None
+    try:
+        env = dict(os.environ, DISPLAY=display)
+        env.pop("WAYLAND_DISPLAY", None)
+        proc = subprocess.Popen([sys.executable, "-m", "explore_tools.spy", "--lcm-url", URL],
+                                cwd=REPO / "tools", env=env, stdout=open(spy_log, "w"),
+                                stderr=subprocess.STDOUT, start_new_session=True)
+        m = _wait_for(spy_log, r"Found (\d+) LCM types", 40, proc)
+        assert m, f"lcm-spy did not report its types within 40 s:\n{spy_log.read_text()[-3000:]}"
+        assert int(m.group(1)) >= len(lcmtypes.TYPE_NAMES), m.group(0)
+        assert _wait_for(spy_log, r"Found \d+ plugins", 30, proc), spy_log.read_text()[-3000:]
+        _publish(3.0)
+        time.sleep(1.0)  # a repaint
+        assert proc.poll() is None, f"lcm-spy ended early:\n{spy_log.read_text()[-3000:]}"
+        xwd = tmp_path / "screen.xwd"
+        subprocess.run(["xwd", "-root", "-silent", "-display", display, "-out", str(xwd)],
+                       check=True, timeout=20)
+        w, h = spy.xwd_to_png(xwd, shot)
+        assert (w, h) == (1280, 800)
+    finally:
+        if proc is not None and proc.poll() is None:
+            try:
+                os.killpg(proc.pid, signal.SIGTERM)
+            except ProcessLookupError:
+                pass
+            try:
+                proc.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait(timeout=5)
+        _stop(xvfb)
+
+    log = spy_log.read_text(errors="replace")
+    assert "Spy.messageReceived ex" not in log, log[-3000:]
+    assert "WARNING: Class changed" not in log, log[-3000:]
+    img = np.asarray(Image.open(shot).convert("RGB"))
+    lit = (img.sum(axis=2) > 30).mean()          # the root window of Xvfb is black
+    colours = len(np.unique(img.reshape(-1, 3), axis=0))
+    assert lit > 0.05, f"screenshot nearly blank ({lit:.1%} lit): {shot}"
+    assert colours > 8, f"screenshot has only {colours} colours: {shot}"
+
+
+def test_spy_decodes_explore_types_headless(tmp_path):
+    shot = Path(os.environ.get("EXPLORE_SPY_SHOT", tmp_path / "spy.png"))
+    if os.environ.get("EXPLORE_IN_NETNS") == "1":
+        _inside(tmp_path, shot)
+        return
+    from explore_tools import lcmtypes
+    env = dict(os.environ, EXPLORE_SPY_SHOT=str(shot),
+               **{lcmtypes.ENV_VAR: str(lcmtypes.types_dir())})  # absolute: cwd changes
+    res = subprocess.run(
+        [str(REPO / "tools" / "netns-run"), "--", sys.executable, "-m", "pytest", "-q", "-x",
+         "-p", "no:cacheprovider", "--basetemp", str(tmp_path / "inner"),
+         f"{Path(__file__).resolve()}::test_spy_decodes_explore_types_headless"],
+        cwd=REPO / "tools", env=env, capture_output=True, text=True, timeout=180)
+    assert res.returncode == 0, f"inner test failed:\n{res.stdout[-4000:]}\n{res.stderr[-2000:]}"
+    assert shot.is_file()
+    shutil.copyfile(shot, STABLE_SHOT)
+    print(f"lcm-spy screenshot: {shot} (copy: {STABLE_SHOT})")
+
+
+def test_spy_missing_jar_is_a_clear_error(tmp_path):
+    res = subprocess.run([sys.executable, "-m", "explore_tools.spy", "--jar",
+                          str(tmp_path / "nope.jar")], cwd=REPO / "tools",
+                         capture_output=True, text=True, timeout=30)
+    assert res.returncode == 2
+    assert "cmake --preset host" in res.stderr and "nope.jar" in res.stderr
+
+
+def test_spy_help():
+    res = subprocess.run([sys.executable, "-m", "explore_tools.spy", "--help"],
+                         cwd=REPO / "tools", capture_output=True, text=True, timeout=30)
+    assert res.returncode == 0 and "--lcm-url" in res.stdout and "--jar" in res.stdout
