@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import os
 import re
-import select
 import shutil
 import signal
 import subprocess
@@ -37,22 +36,23 @@ def _stop(proc: subprocess.Popen) -> None:
             proc.wait(timeout=5)
 
 
-def _start_xvfb(log: Path):
-    """Xvfb on a free display (it picks one itself: -displayfd); returns (proc, ':N')."""
-    r, w = os.pipe()
-    proc = subprocess.Popen(["Xvfb", "-displayfd", str(w), "-screen", "0", "1280x800x24",
-                             "-nolisten", "tcp"], pass_fds=(w,), stdout=open(log, "w"),
-                            stderr=subprocess.STDOUT)
-    os.close(w)
-    try:
-        ready, _, _ = select.select([r], [], [], 15)
-        num = os.read(r, 64).decode().strip() if ready else ""
-    finally:
-        os.close(r)
-    if not num.isdigit():
-        _stop(proc)
-        raise AssertionError(f"Xvfb did not report a display within 15 s; see {log}")
-    return proc, f":{num}"
+def _start_xvfb(log: Path, display_number: int):
+    """Xvfb on display :display_number; returns (proc, ':N') once it accepts connections."""
+    import socket
+    proc = subprocess.Popen(["Xvfb", f":{display_number}", "-ac", "-screen", "0", "1280x800x24",
+                             "-nolisten", "tcp"], stdout=open(log, "w"), stderr=subprocess.STDOUT)
+    deadline = time.monotonic() + 15
+    while time.monotonic() < deadline and proc.poll() is None:
+        with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as sk:
+            try:
+                sk.connect(f"/tmp/.X11-unix/X{display_number}")
+                return proc, f":{display_number}"
+            except OSError:
+                pass
+        time.sleep(0.1)
+    _stop(proc)
+    raise AssertionError(f"Xvfb on :{display_number} accepts no connection; see {log}: "
+                         f"{log.read_text()[-1000:]}")
 
 
 def _wait_for(path: Path, pattern: str, timeout_s: float, proc: subprocess.Popen):
@@ -105,16 +105,25 @@ def _inside(tmp_path: Path, shot: Path) -> None:
     for tn in lcmtypes.TYPE_NAMES:
         assert f"explore/{tn}.class" in names, f"{tn} not in {jar}"
 
-    xvfb, display = _start_xvfb(tmp_path / "xvfb.log")
     spy_log = tmp_path / "spy.log"
     proc = None
-    try:
+    # The JVM of lcm-spy now and then fails to open a display that Xvfb has just reported
+    # ready ("Can't connect to X11 window server"), although plain X clients connect: then a
+    # fresh server is started and the spy tried again, at most three times.
+    for attempt in range(3):
+        # a display of its own, away from :0 and from other runs of this test
+        xvfb, display = _start_xvfb(tmp_path / f"xvfb{attempt}.log", 100 + (os.getpid() % 400) + attempt)
         env = dict(os.environ, DISPLAY=display)
         env.pop("WAYLAND_DISPLAY", None)
         proc = subprocess.Popen([sys.executable, "-m", "explore_tools.spy", "--lcm-url", URL],
                                 cwd=REPO / "tools", env=env, stdout=open(spy_log, "w"),
                                 stderr=subprocess.STDOUT, start_new_session=True)
         m = _wait_for(spy_log, r"Found (\d+) LCM types", 40, proc)
+        if m or "Can't connect to X11" not in spy_log.read_text(errors="replace"):
+            break
+        proc.wait(timeout=10)
+        _stop(xvfb)
+    try:
         assert m, f"lcm-spy did not report its types within 40 s:\n{spy_log.read_text()[-3000:]}"
         assert int(m.group(1)) >= len(lcmtypes.TYPE_NAMES), m.group(0)
         assert _wait_for(spy_log, r"Found \d+ plugins", 30, proc), spy_log.read_text()[-3000:]
