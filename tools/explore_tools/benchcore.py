@@ -7,6 +7,11 @@ Instruction counts are repeatable for the same binary and inputs, whatever else 
 is doing (they are not cycles; on a Cortex-M4 a plain integer instruction takes about one).
 
     python -m explore_tools.benchcore [--bench PATH] [--json FILE]
+    python -m explore_tools.benchcore --run [--world FILE] [--sim-time S]
+
+With --run it measures explorer_step in a real run instead: explore-firmware under callgrind
+(collecting inside explorer_step only) in lockstep with hostsim, in a private network
+namespace, and prints the mean instructions per step over the run's frames.
 """
 from __future__ import annotations
 
@@ -52,11 +57,39 @@ def count(bench: Path, op: str, function: str) -> int:
         return int(m.group(1))
 
 
+def per_step(world: Path, sim_time: float) -> Tuple[int, int]:
+    """(instructions inside explorer_step, frames) of a real lockstep run of ``world``."""
+    firmware = REPO / "build" / "host-release" / "firmware" / "platform" / "host" / "explore-firmware"
+    hostsim = REPO / "build" / "host-release" / "hostsim" / "hostsim"
+    url = "udpm://239.255.76.67:7667?ttl=0"
+    with tempfile.TemporaryDirectory() as tmp:
+        script = Path(tmp) / "run.sh"
+        script.write_text(f"""set -e
+valgrind --tool=callgrind --toggle-collect=explorer_step --callgrind-out-file={tmp}/cg.out \\
+  {firmware} --lcm-url '{url}' > {tmp}/fw.log 2> {tmp}/vg.err &
+fw=$!
+for i in $(seq 200); do grep -q ready {tmp}/fw.log 2>/dev/null && break; sleep 0.1; done
+{hostsim} --world {world} --out {tmp}/run --lcm-url '{url}' --max-sim-time {sim_time} --timeout-ms 5000 --quiet
+kill -TERM $fw; wait $fw || true
+""")
+        res = subprocess.run([str(REPO / "tools" / "netns-run"), "--", "bash", str(script)],
+                             capture_output=True, text=True)
+        err = (Path(tmp) / "vg.err").read_text() if (Path(tmp) / "vg.err").exists() else ""
+        m = re.search(r"Collected\s*:\s*(\d+)", err)
+        summary = Path(tmp) / "run" / "summary.json"
+        if res.returncode != 0 or not m or not summary.is_file():
+            raise RuntimeError(f"the measured run failed:\n{res.stdout[-1000:]}\n{res.stderr[-1000:]}\n{err[-1000:]}")
+        return int(m.group(1)), int(json.loads(summary.read_text())["frames"])
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--bench", type=Path, default=DEFAULT_BENCH,
                     help=f"the bench_core binary (default {DEFAULT_BENCH.relative_to(REPO)})")
     ap.add_argument("--json", type=Path, help="also write the counts as JSON here")
+    ap.add_argument("--run", action="store_true", help="measure explorer_step over a real run")
+    ap.add_argument("--world", type=Path, default=REPO / "hostsim" / "worlds" / "fig5_room.json")
+    ap.add_argument("--sim-time", type=float, default=300.0, help="with --run: simulated seconds (default 300)")
     args = ap.parse_args(argv)
     if shutil.which("valgrind") is None:
         print("benchcore: valgrind is not installed (tools/bootstrap installs it)", file=sys.stderr)
@@ -65,6 +98,13 @@ def main(argv: Optional[List[str]] = None) -> int:
         print(f"benchcore: no bench_core at {args.bench}; build the host-release preset",
               file=sys.stderr)
         return 2
+    if args.run:
+        print(f"measuring explorer_step over {args.sim_time:.0f} s of {args.world.name} (slow: callgrind)...",
+              file=sys.stderr)
+        total, frames = per_step(args.world, args.sim_time)
+        print(f"explorer_step in a real run of {args.world.name}: {total:,} instructions over {frames} "
+              f"steps = {total // max(frames, 1):,} per step (mean)")
+        return 0
     results: Dict[str, int] = {}
     print(f"{'operation':<10} {'function':<26} {'instructions':>12}  what")
     for i, (op, fn, what) in enumerate(OPS, 1):
