@@ -290,7 +290,7 @@ static void record_closest(explorer_t *ex, const sensor_frame_t *f)
     for (uint32_t i = 0; i < f->obs_count; ++i) {
         const landmark_obs_t *o = &f->obs[i];
         uint8_t slot;
-        if (!obs_ok(o) || maps_landmark_slot(&ex->maps, o->id, false, &slot) != EXPLORE_OK) {
+        if (!obs_ok(o) || maps_landmark_find(&ex->maps, o->id, &slot) != EXPLORE_OK) {
             continue;
         }
         explorer_landmark_t *l = &ex->lm[slot];
@@ -398,7 +398,7 @@ static bool search_decided(explorer_t *ex)
         return false;
     }
     uint8_t slot;
-    if (maps_landmark_slot(&ex->maps, ex->def.search_target, false, &slot) == EXPLORE_OK &&
+    if (maps_landmark_find(&ex->maps, ex->def.search_target, &slot) == EXPLORE_OK &&
         ex->lm[slot].sightings >= SEARCH_CONFIRM) {
         ex->search_result = EXPLORER_SEARCH_FOUND;
         return true;
@@ -453,9 +453,7 @@ static nav_cmd_t think(explorer_t *ex, const sensor_frame_t *f)
                 begin_circuit(ex);
                 return nav_follow_right(&ex->nav, f);
             }
-            const int32_t c = trig_cos(b), s = trig_sin(b);
-            return nav_go_to(&ex->nav, (int32_t)(((int64_t)c * d) >> TRIG_SHIFT),
-                             (int32_t)(((int64_t)s * d) >> TRIG_SHIFT));
+            return nav_go_toward(&ex->nav, d, b);
         }
         /* wander: straight ahead until blocked, then round whatever it is, until a landmark shows */
         if (ex->maps.landmark_count > 0u) {
@@ -496,8 +494,7 @@ static nav_cmd_t think(explorer_t *ex, const sensor_frame_t *f)
         if (ex->bug_following) {
             return nav_follow_right(&ex->nav, f);
         }
-        const int32_t c = trig_cos(b), s = trig_sin(b);
-        return nav_go_to(&ex->nav, (int32_t)(((int64_t)c * d) >> TRIG_SHIFT), (int32_t)(((int64_t)s * d) >> TRIG_SHIFT));
+        return nav_go_toward(&ex->nav, d, b);
     }
     case EXPLORER_STATE_CIRCUMNAVIGATE:
         integrate_circuit_odometry(ex, f);
@@ -564,7 +561,7 @@ uint32_t explorer_landmark_count(const explorer_t *ex)
     uint32_t n = ex->maps.landmark_count;
     uint8_t slot;
     if (ex->def.mode == EXPLORER_MODE_SEARCH &&
-        maps_landmark_slot((explore_maps_t *)&ex->maps, ex->def.search_target, false, &slot) != EXPLORE_OK &&
+        maps_landmark_find(&ex->maps, ex->def.search_target, &slot) != EXPLORE_OK &&
         n < EXPLORE_MAX_LANDMARKS) {
         n++; /* the search target, never seen */
     }

@@ -37,7 +37,7 @@ explore_status_t maps_init(explore_maps_t *maps, const maps_def_t *def)
     return st == EXPLORE_OK ? EXPLORE_OK : EXPLORE_ERR_ARG;
 }
 
-explore_status_t maps_landmark_slot(explore_maps_t *maps, uint32_t id, bool create, uint8_t *slot)
+explore_status_t maps_landmark_find(const explore_maps_t *maps, uint32_t id, uint8_t *slot)
 {
     if (maps == NULL || slot == NULL || id > (uint32_t)EXPLORE_MAX_LANDMARK_ID) {
         return EXPLORE_ERR_ARG;
@@ -48,8 +48,14 @@ explore_status_t maps_landmark_slot(explore_maps_t *maps, uint32_t id, bool crea
             return EXPLORE_OK;
         }
     }
-    if (!create) {
-        return EXPLORE_ERR_EMPTY;
+    return EXPLORE_ERR_EMPTY;
+}
+
+explore_status_t maps_landmark_slot(explore_maps_t *maps, uint32_t id, bool create, uint8_t *slot)
+{
+    explore_status_t st = maps_landmark_find(maps, id, slot);
+    if (st != EXPLORE_ERR_EMPTY || !create) {
+        return st;
     }
     if (maps->landmark_count >= EXPLORE_MAX_LANDMARKS) {
         maps->counters.landmarks_refused++;

@@ -97,6 +97,13 @@ nav_cmd_t nav_go_to(const nav_def_t *def, int32_t dx_mm, int32_t dy_mm)
     return c;
 }
 
+nav_cmd_t nav_go_toward(const nav_def_t *def, int32_t dist_mm, int32_t bearing_bam)
+{
+    const int64_t c = trig_cos(bearing_bam), s = trig_sin(bearing_bam);
+    return nav_go_to(def, (int32_t)interval_shr_floor(c * dist_mm, TRIG_SHIFT),
+                     (int32_t)interval_shr_floor(s * dist_mm, TRIG_SHIFT));
+}
+
 /* Odometry bounds: 3 % of the translation + 5 mm; 3 % of the rotation + 0.01 rad per metre
  * travelled + 20 BAM. */
 void nav_track_odometry(nav_track_t *t, int32_t dx_mm, int32_t dy_mm, int32_t dtheta_bam)

@@ -68,6 +68,10 @@ explore_status_t maps_init(explore_maps_t *maps, const maps_def_t *def);
 /// for an unknown id. EXPLORE_ERR_ARG on NULL or an id above EXPLORE_MAX_LANDMARK_ID.
 explore_status_t maps_landmark_slot(explore_maps_t *maps, uint32_t id, bool create, uint8_t *slot);
 
+/// The slot of landmark `id` into *slot, without adding it: EXPLORE_ERR_EMPTY for an id not
+/// seen before; EXPLORE_ERR_ARG on NULL or an id above EXPLORE_MAX_LANDMARK_ID.
+explore_status_t maps_landmark_find(const explore_maps_t *maps, uint32_t id, uint8_t *slot);
+
 /// The vision id of slot `slot`, or -1 when the slot is not in use.
 int32_t maps_landmark_id(const explore_maps_t *maps, uint8_t slot);
 

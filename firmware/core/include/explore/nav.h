@@ -46,6 +46,9 @@ nav_cmd_t nav_follow_right(const nav_def_t *def, const sensor_frame_t *f);
 /// than 60° off the heading, slow down near it.
 nav_cmd_t nav_go_to(const nav_def_t *def, int32_t dx_mm, int32_t dy_mm);
 
+/// nav_go_to for the point `dist_mm` away in direction `bearing_bam` (robot frame).
+nav_cmd_t nav_go_toward(const nav_def_t *def, int32_t dist_mm, int32_t bearing_bam);
+
 /// True when the way ahead is blocked within `clear_mm` (or the bumper is pressed).
 bool nav_blocked_ahead(const sensor_frame_t *f, int32_t clear_mm);
 
