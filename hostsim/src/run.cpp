@@ -364,12 +364,11 @@ int run_simulation(const World &world, const RunOptions &opt)
         const explore::truth_t t1 = sim.truth(1);
         publish(opt.truth_channel, t1);
         while (!up && !g_stop && Clock::now() < give_up) {
-            lcm.publish(opt.sensor_channel, &f1);  // resends are not logged; the first one is
             if (frames == 0) {
-                buf.resize(static_cast<size_t>(f1.getEncodedSize()));
-                f1.encode(buf.data(), 0, static_cast<int>(buf.size()));
-                rec.write(now_utime, opt.sensor_channel, buf.data(), static_cast<int32_t>(buf.size()));
+                publish(opt.sensor_channel, f1);  // logged once; the resends are not
                 frames = 1;
+            } else {
+                lcm.publish(opt.sensor_channel, &f1);
             }
             up = await_cmd(1, Clock::now() + std::chrono::milliseconds(200));
         }
