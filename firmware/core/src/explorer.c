@@ -599,3 +599,33 @@ explorer_state_t explorer_state(const explorer_t *ex)
 {
     return ex == NULL ? EXPLORER_STATE_FAULT : ex->state;
 }
+
+const explorer_travel_counters_t *explorer_travel_counters(const explorer_t *ex)
+{
+    return &ex->travel_counters;
+}
+
+explore_status_t explorer_travel(const explorer_t *ex, explorer_travel_report_t *out)
+{
+    if (ex == NULL || out == NULL) {
+        return EXPLORE_ERR_ARG;
+    }
+    memset(out, 0, sizeof *out);
+    const explorer_route_t *r = &ex->route;
+    const bool travelling = ex->state == EXPLORER_STATE_TRAVEL;
+    out->mode = travelling ? r->mode : (uint8_t)EXPLORER_TRAVEL_NONE;
+    out->target_id = ex->target == MAPS_NO_SLOT ? -1 : maps_landmark_id(&ex->maps, ex->target);
+    if (travelling && r->mode == EXPLORER_TRAVEL_PLANNED) {
+        out->stage = r->stage;
+        out->stage_count = r->stage_count;
+        for (uint32_t k = 0; k < r->stage_count; ++k) {
+            out->landmark_id[k] = (uint16_t)maps_landmark_id(&ex->maps, r->landmark[k]);
+        }
+        out->plan_cost_mm = r->cost_mm;
+        if (r->have_path) {
+            out->waypoint = r->waypoint;
+            out->waypoint_count = r->path.count;
+        }
+    }
+    return EXPLORE_OK;
+}

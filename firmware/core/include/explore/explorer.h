@@ -15,6 +15,7 @@
 #include <stdint.h>
 
 #include "explore/frame.h"
+#include "explore/grid_plan.h"
 #include "explore/maps.h"
 #include "explore/nav.h"
 #include "explore/status.h"
@@ -81,6 +82,39 @@ typedef struct explorer_counters {
     uint32_t beams_rejected;     ///< range beams dropped (beyond range_max_mm)
 } explorer_counters_t;
 
+/// How the explorer is travelling to its target (values as explorer_status_t's TRAVEL_*).
+typedef enum explorer_travel_mode {
+    EXPLORER_TRAVEL_NONE = 0,     ///< not travelling
+    EXPLORER_TRAVEL_PLANNED = 1,  ///< along a global place-graph plan, each stage by the local grid planner
+    EXPLORER_TRAVEL_DIRECT = 2,   ///< in sight of the target: straight for it, round anything in the way
+    EXPLORER_TRAVEL_REACTIVE = 3, ///< no plan could be made or kept: heading for the target, bug-style
+} explorer_travel_mode_t;
+
+/// Counters of planning and replanning (paper §4.3); never reset by explorer_step.
+typedef struct explorer_travel_counters {
+    uint32_t selections;         ///< targets selected
+    uint32_t selected_by_graph;  ///< of those, chosen by place-graph path cost
+    uint32_t global_plans;       ///< place-graph plans made (first plans and replans)
+    uint32_t global_replans;     ///< of those, replans: a stage could not be completed
+    uint32_t local_plans;        ///< local grid plans made (first plans and replans)
+    uint32_t local_replans;      ///< of those, replans: an obstacle in the way, or the path left
+    uint32_t stages_done;        ///< plan stages completed (the robot reached the next place)
+    uint32_t reactive_fallbacks; ///< travels that fell back to reactive (no plan possible)
+} explorer_travel_counters_t;
+
+/// The current plan, as reported in telemetry: the sensor plan (which landmark to watch at
+/// each stage, paper §4.3) and where along it the robot is.
+typedef struct explorer_travel_report {
+    uint8_t mode;                ///< explorer_travel_mode_t
+    uint8_t stage;               ///< stage being travelled, 0 .. stage_count - 1
+    uint8_t stage_count;         ///< places in the plan, 0 when there is none
+    uint16_t landmark_id[EXPLORE_MAX_PLAN_STEPS]; ///< landmark watched at each stage
+    uint16_t waypoint;           ///< local path: waypoint being headed for
+    uint16_t waypoint_count;     ///< local path: waypoints, 0 when there is none
+    int32_t target_id;           ///< landmark travelled to, or -1
+    uint32_t plan_cost_mm;       ///< cost of the global plan, mm (0 without one)
+} explorer_travel_report_t;
+
 /// What the explorer remembers of one landmark slot (paper §3's landmark list).
 typedef struct explorer_landmark {
     uint8_t state;               ///< explorer_landmark_state_t
@@ -93,6 +127,23 @@ typedef struct explorer_landmark {
     uint16_t sightings;          ///< frames it was recognised in (saturating)
     nav_track_t track;           ///< the robot's pose in its frame
 } explorer_landmark_t;
+
+/// The travel plan being followed: global stages (places) and the local path of the current one.
+typedef struct explorer_route {
+    uint8_t mode;                ///< explorer_travel_mode_t
+    uint8_t stage;               ///< current stage, index into place/landmark
+    uint8_t stage_count;         ///< places in the plan, 0 = none
+    uint8_t global_tries;        ///< global plans made for the current target
+    uint8_t local_tries;         ///< local plans made for the current stage
+    uint8_t have_path;           ///< 1 while `path` is being followed
+    uint16_t waypoint;           ///< next waypoint of `path`
+    uint32_t stage_frames;       ///< frames spent in the current stage
+    uint32_t cost_mm;            ///< cost of the global plan, mm
+    uint8_t landmark[EXPLORE_MAX_PLAN_STEPS];          ///< slot watched at each stage
+    place_handle_t place[EXPLORE_MAX_PLAN_STEPS];      ///< place of each stage
+    place_edge_handle_t edge[EXPLORE_MAX_PLAN_STEPS];  ///< edge from stage k to k + 1
+    grid_plan_path_t path;       ///< local path through the current stage's grid
+} explorer_route_t;
 
 /// The whole state of one explorer. Treat as opaque; read it through the functions below.
 typedef struct explorer {
@@ -119,6 +170,8 @@ typedef struct explorer {
     uint32_t place_cursor;       ///< round-robin slot for the budgeted map work
     uint32_t pair_cursor;        ///< round-robin relation for the place-graph updates
     nav_def_t nav;               ///< motion primitive settings (from def)
+    explorer_route_t route;      ///< travel: the plan being followed
+    explorer_travel_counters_t travel_counters; ///< planning and replanning, counted
     explorer_landmark_t lm[EXPLORE_MAX_LANDMARKS]; ///< the landmark list, by slot
     explore_maps_t maps;         ///< the world model: landmarks, local maps, places, relations
 } explorer_t;
@@ -148,5 +201,11 @@ explorer_search_result_t explorer_search_result(const explorer_t *ex);
 
 /// The explorer's current state.
 explorer_state_t explorer_state(const explorer_t *ex);
+
+/// The planning and replanning counters of `ex`.
+const explorer_travel_counters_t *explorer_travel_counters(const explorer_t *ex);
+
+/// The current travel plan into *out. EXPLORE_ERR_ARG on NULL.
+explore_status_t explorer_travel(const explorer_t *ex, explorer_travel_report_t *out);
 
 #endif /* EXPLORE_EXPLORER_H */
