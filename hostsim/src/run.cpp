@@ -190,6 +190,21 @@ double relation_containment(const World &w, const Inbox &in)
     return total > 0 ? static_cast<double>(held) / total : -1.0;
 }
 
+/// The planning counters of the last status (explorer_travel_counters_t, paper §4.3).
+nlohmann::json travel_json(const explore::explorer_status_t &st)
+{
+    nlohmann::json t;
+    t["selections"] = st.selections;
+    t["selected_by_graph"] = st.selected_by_graph;
+    t["global_plans"] = st.global_plans;
+    t["global_replans"] = st.global_replans;
+    t["local_plans"] = st.local_plans;
+    t["local_replans"] = st.local_replans;
+    t["stages_done"] = st.stages_done;
+    t["reactive_fallbacks"] = st.reactive_fallbacks;
+    return t;
+}
+
 void write_summary(const std::string &path, const World &w, const RunOptions &opt, const Simulator &sim,
                    const Inbox &in, const std::string &outcome, double wall_s, uint64_t misses,
                    uint64_t frames)
@@ -254,6 +269,7 @@ void write_summary(const std::string &path, const World &w, const RunOptions &op
     s["late_commands"] = in.stale_cmds;
     s["undecodable_messages"] = in.undecodable;
     s["explorer_state"] = in.have_status ? json(static_cast<int>(in.status.state)) : json(nullptr);
+    s["travel"] = in.have_status ? travel_json(in.status) : json(nullptr);
     s["lcm_url"] = opt.lcm_url;
     s["realtime"] = opt.realtime;
     std::ofstream f(path + ".tmp");

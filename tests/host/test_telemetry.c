@@ -6,7 +6,8 @@
  * relation's box — rounded outward to metres and radians — holds the true transform between
  * the landmarks' frames, that a local map is its grid (geometry, both log-odds layers, places)
  * and that the place graph's nodes are the used places and its edges join them. Also: the
- * outward rounding of mm → m and BAM → rad over whole ranges, and what pool_full sums.
+ * outward rounding of mm → m and BAM → rad over whole ranges, what pool_full sums, and the
+ * travel report (mode, target, the sensor plan's landmark ids, waypoint, planning counters).
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -283,6 +284,170 @@ static void test_status_counts_every_full_pool(void **state)
     telemetry_fill_status(&ex, &host, &s);
     assert_int_equal(s.pool_full, 15);
     assert_int_equal(s.inconsistencies, 3);
+}
+
+/* The travel fields of *s are those of a freshly initialised explorer: no travel, no target,
+ * no plan, every planning counter zero. */
+static void check_no_travel(const explore_explorer_status_t *s)
+{
+    assert_int_equal(s->travel_mode, EXPLORE_EXPLORER_STATUS_T_TRAVEL_NONE);
+    assert_int_equal(s->travel_target, -1);
+    assert_int_equal(s->plan_stage, 0);
+    assert_int_equal(s->plan_count, 0);
+    for (int k = 0; k < EXPLORE_EXPLORER_STATUS_T_MAX_PLAN_STEPS; ++k) {
+        assert_int_equal(s->plan_landmarks[k], 0);
+    }
+    assert_int_equal(s->plan_cost_mm, 0);
+    assert_int_equal(s->waypoint, 0);
+    assert_int_equal(s->waypoint_count, 0);
+    assert_int_equal(s->selections, 0);
+    assert_int_equal(s->selected_by_graph, 0);
+    assert_int_equal(s->global_plans, 0);
+    assert_int_equal(s->global_replans, 0);
+    assert_int_equal(s->local_plans, 0);
+    assert_int_equal(s->local_replans, 0);
+    assert_int_equal(s->stages_done, 0);
+    assert_int_equal(s->reactive_fallbacks, 0);
+}
+
+static void test_status_fresh_explorer_has_no_travel(void **state)
+{
+    (void)state;
+    explorer_def_t def = explorer_default_def();
+    assert_int_equal(explorer_init(&ex, &def), EXPLORE_OK);
+    telemetry_host_t host;
+    memset(&host, 0, sizeof host);
+    host.seq = -1;
+    host.mode = EXPLORER_MODE_EXPLORE;
+    host.search_target = -1;
+    explore_explorer_status_t filled, s;
+    telemetry_fill_status(&ex, &host, &filled);
+    status_round_trip(&filled, &s);
+    assert_int_equal(s.seq, -1);
+    assert_int_equal(s.landmark_count, 0);
+    check_no_travel(&s);
+}
+
+/* After the scene, the travel fields are whatever the explorer reports: the same report and
+ * counters through the wire. */
+static void test_status_travel_is_the_explorers(void **state)
+{
+    (void)state;
+    run_scene(EXPLORER_MODE_EXPLORE, 0);
+    telemetry_host_t host = scene_host(EXPLORER_MODE_EXPLORE, -1);
+    explore_explorer_status_t filled, s;
+    telemetry_fill_status(&ex, &host, &filled);
+    status_round_trip(&filled, &s);
+
+    explorer_travel_report_t t;
+    assert_int_equal(explorer_travel(&ex, &t), EXPLORE_OK);
+    assert_int_equal(s.travel_mode, t.mode);
+    assert_int_equal(s.travel_target, t.target_id);
+    assert_int_equal(s.plan_stage, t.stage);
+    assert_int_equal(s.plan_count, t.stage_count);
+    for (int k = 0; k < t.stage_count; ++k) {
+        assert_int_equal(s.plan_landmarks[k], t.landmark_id[k]);
+    }
+    assert_int_equal(s.plan_cost_mm, (int64_t)t.plan_cost_mm);
+    assert_int_equal(s.waypoint, t.waypoint);
+    assert_int_equal(s.waypoint_count, t.waypoint_count);
+    const explorer_travel_counters_t *c = explorer_travel_counters(&ex);
+    assert_int_equal(s.selections, c->selections);
+    assert_int_equal(s.selected_by_graph, c->selected_by_graph);
+    assert_int_equal(s.global_plans, c->global_plans);
+    assert_int_equal(s.global_replans, c->global_replans);
+    assert_int_equal(s.local_plans, c->local_plans);
+    assert_int_equal(s.local_replans, c->local_replans);
+    assert_int_equal(s.stages_done, c->stages_done);
+    assert_int_equal(s.reactive_fallbacks, c->reactive_fallbacks);
+}
+
+/* A planned travel set by hand (explorer_t is a public struct): target landmark 7 (slot 1),
+ * a two-stage sensor plan watching 42 (slot 0) then 7, at stage 1, waypoint 3 of 7; and
+ * distinct planning counters, so that each is seen to land in its own field. */
+static void test_status_planned_travel(void **state)
+{
+    (void)state;
+    run_scene(EXPLORER_MODE_EXPLORE, 0);
+    ex.state = EXPLORER_STATE_TRAVEL;
+    ex.target = 1;
+    ex.route.mode = EXPLORER_TRAVEL_PLANNED;
+    ex.route.stage = 1;
+    ex.route.stage_count = 2;
+    ex.route.landmark[0] = 0;
+    ex.route.landmark[1] = 1;
+    ex.route.cost_mm = 4321;
+    ex.route.have_path = 1;
+    ex.route.waypoint = 3;
+    ex.route.path.count = 7;
+    ex.travel_counters.selections = 11;
+    ex.travel_counters.selected_by_graph = 5;
+    ex.travel_counters.global_plans = 9;
+    ex.travel_counters.global_replans = 2;
+    ex.travel_counters.local_plans = 23;
+    ex.travel_counters.local_replans = 13;
+    ex.travel_counters.stages_done = 17;
+    ex.travel_counters.reactive_fallbacks = 3;
+
+    telemetry_host_t host = scene_host(EXPLORER_MODE_EXPLORE, -1);
+    explore_explorer_status_t filled, s;
+    telemetry_fill_status(&ex, &host, &filled);
+    status_round_trip(&filled, &s);
+    assert_int_equal(s.state, EXPLORER_STATE_TRAVEL);
+    assert_int_equal(s.travel_mode, EXPLORE_EXPLORER_STATUS_T_TRAVEL_PLANNED);
+    assert_int_equal(s.travel_target, 7);
+    assert_int_equal(s.plan_stage, 1);
+    assert_int_equal(s.plan_count, 2);
+    assert_int_equal(s.plan_landmarks[0], 42); /* ids, not slots */
+    assert_int_equal(s.plan_landmarks[1], 7);
+    for (int k = 2; k < EXPLORE_EXPLORER_STATUS_T_MAX_PLAN_STEPS; ++k) {
+        assert_int_equal(s.plan_landmarks[k], 0);
+    }
+    assert_int_equal(s.plan_cost_mm, 4321);
+    assert_int_equal(s.waypoint, 3);
+    assert_int_equal(s.waypoint_count, 7);
+    assert_int_equal(s.selections, 11);
+    assert_int_equal(s.selected_by_graph, 5);
+    assert_int_equal(s.global_plans, 9);
+    assert_int_equal(s.global_replans, 2);
+    assert_int_equal(s.local_plans, 23);
+    assert_int_equal(s.local_replans, 13);
+    assert_int_equal(s.stages_done, 17);
+    assert_int_equal(s.reactive_fallbacks, 3);
+
+    /* A plan cost beyond int32_t saturates; a whole plan of MAX_PLAN_STEPS stages fits. */
+    ex.route.cost_mm = UINT32_MAX;
+    ex.route.stage_count = EXPLORE_MAX_PLAN_STEPS;
+    for (int k = 0; k < EXPLORE_MAX_PLAN_STEPS; ++k) {
+        ex.route.landmark[k] = (uint8_t)(k % 2);
+    }
+    telemetry_fill_status(&ex, &host, &filled);
+    status_round_trip(&filled, &s);
+    assert_int_equal(s.plan_cost_mm, INT32_MAX);
+    assert_int_equal(s.plan_count, EXPLORE_MAX_PLAN_STEPS);
+    for (int k = 0; k < EXPLORE_MAX_PLAN_STEPS; ++k) {
+        assert_int_equal(s.plan_landmarks[k], k % 2 == 0 ? 42 : 7);
+    }
+
+    /* Travelling straight for it: the target, no plan. */
+    ex.route.mode = EXPLORER_TRAVEL_DIRECT;
+    telemetry_fill_status(&ex, &host, &filled);
+    status_round_trip(&filled, &s);
+    assert_int_equal(s.travel_mode, EXPLORE_EXPLORER_STATUS_T_TRAVEL_DIRECT);
+    assert_int_equal(s.travel_target, 7);
+    assert_int_equal(s.plan_count, 0);
+    assert_int_equal(s.plan_landmarks[0], 0);
+    assert_int_equal(s.plan_cost_mm, 0);
+    assert_int_equal(s.waypoint_count, 0);
+
+    /* Out of the travel state: no travel mode, the counters stay. */
+    ex.route.mode = EXPLORER_TRAVEL_PLANNED;
+    ex.state = EXPLORER_STATE_APPROACH;
+    telemetry_fill_status(&ex, &host, &filled);
+    status_round_trip(&filled, &s);
+    assert_int_equal(s.travel_mode, EXPLORE_EXPLORER_STATUS_T_TRAVEL_NONE);
+    assert_int_equal(s.plan_count, 0);
+    assert_int_equal(s.global_plans, 9);
 }
 
 static void test_relations_hold_the_truth(void **state)
@@ -689,6 +854,9 @@ int main(void)
         cmocka_unit_test(test_status_two_landmarks),
         cmocka_unit_test(test_status_search_target_unseen),
         cmocka_unit_test(test_status_counts_every_full_pool),
+        cmocka_unit_test(test_status_fresh_explorer_has_no_travel),
+        cmocka_unit_test(test_status_travel_is_the_explorers),
+        cmocka_unit_test(test_status_planned_travel),
         cmocka_unit_test(test_relations_hold_the_truth),
         cmocka_unit_test(test_relations_empty_map),
         cmocka_unit_test(test_local_map_is_the_grid),

@@ -6,11 +6,11 @@ real LCM multicast, inside a private network namespace (run through tools/netns-
 
 Cases:
   lockstep     60 s of the Figure 5 world: every frame 1..600 logged once and answered, no
-               miss, summary.json complete
+               miss, summary.json complete (with the travel object of planning counters)
   determinism  the same seed twice gives byte-identical logs; another seed does not
   sigint       a real-time run stopped by SIGINT still writes summary.json (outcome aborted)
   no_firmware  without a firmware process hostsim gives up after --wait-firmware, exit 1,
-               and still leaves a summary (outcome aborted)
+               and still leaves a summary (outcome aborted, travel null)
   bad_world    a broken world file: exit 2 and one line naming the file, element and problem
 """
 from __future__ import annotations
@@ -28,6 +28,9 @@ from pathlib import Path
 from typing import List, NoReturn, Optional
 
 URL = "udpm://239.255.76.67:7667?ttl=0"
+#: The planning counters of summary.json's "travel" object (explorer_status_t's).
+TRAVEL_COUNTERS = ("selections", "selected_by_graph", "global_plans", "global_replans",
+                   "local_plans", "local_replans", "stages_done", "reactive_fallbacks")
 
 
 def fail(msg: str) -> NoReturn:
@@ -95,6 +98,15 @@ def case_lockstep(args: argparse.Namespace, work: Path) -> None:
     check(abs(s["sim_time_s"] - 60.0) < 1e-6, f"sim time {s['sim_time_s']}")
     check(s["lockstep_misses"] == 0, f"{s['lockstep_misses']} lockstep misses")
     check(len(s["landmarks"]) == 14, "every landmark of the world is in the summary")
+    travel = s.get("travel")
+    check(isinstance(travel, dict), f"summary.json travel is {travel!r}, wanted an object")
+    check(sorted(travel) == sorted(TRAVEL_COUNTERS), f"travel counters {sorted(travel)}")
+    for key in TRAVEL_COUNTERS:
+        v = travel[key]
+        check(isinstance(v, int) and not isinstance(v, bool) and v >= 0, f"travel.{key} = {v!r}")
+    check(travel["selected_by_graph"] <= travel["selections"], f"travel {travel}")
+    check(travel["global_replans"] <= travel["global_plans"], f"travel {travel}")
+    check(travel["local_replans"] <= travel["local_plans"], f"travel {travel}")
     frames, cmds = read_log(args, work / "run" / "log.lcm")
     check(frames == list(range(1, 601)), f"frames logged: {len(frames)}, first {frames[:3]}, last {frames[-3:]}")
     check(sorted(set(cmds)) == list(range(1, 601)), f"commands logged for {len(set(cmds))} of 600 frames")
@@ -138,7 +150,8 @@ def case_no_firmware(args: argparse.Namespace, work: Path) -> None:
     check("no answer from the firmware" in res.stderr, f"stderr: {res.stderr}")
     s = json.loads((work / "run" / "summary.json").read_text())
     check(s["outcome"] == "aborted", f"outcome {s['outcome']}")
-    print("no_firmware: exit 1, summary outcome aborted")
+    check("travel" in s and s["travel"] is None, f"no status arrived, travel is {s.get('travel')!r}")
+    print("no_firmware: exit 1, summary outcome aborted, travel null")
 
 
 def case_bad_world(args: argparse.Namespace, work: Path) -> None:

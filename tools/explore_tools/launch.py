@@ -92,6 +92,19 @@ def _last_line(path: Path) -> str:
     return lines[-1] if lines else ""
 
 
+def _planning_line(travel: Optional[dict]) -> str:
+    """The planning counters of summary.json's ``travel`` (None: no status arrived) in words."""
+    if not isinstance(travel, dict):
+        return "- (no status from the firmware)"
+    n = lambda k: travel.get(k, "-")
+    g, l = travel.get("global_replans"), travel.get("local_replans")
+    replans = g + l if isinstance(g, int) and isinstance(l, int) else "-"
+    return (f"{n('global_plans')} global plans, {replans} replans ({n('global_replans')} global, "
+            f"{n('local_replans')} local), {n('reactive_fallbacks')} reactive fallbacks; "
+            f"{n('selections')} targets selected ({n('selected_by_graph')} by place-graph cost), "
+            f"{n('stages_done')} plan stages done")
+
+
 def print_summary(out: Path, summary: dict, picture: Optional[Path]) -> None:
     """The run's summary as a person reads it."""
     lms = summary.get("landmarks", [])
@@ -111,6 +124,7 @@ def print_summary(out: Path, summary: dict, picture: Optional[Path]) -> None:
     print(f"path               {summary.get('path_length_m', 0):.1f} m, {summary.get('contacts', 0)} contacts")
     print(f"time               {summary.get('sim_time_s', 0):.1f} s simulated in {summary.get('wall_time_s', 0):.2f} s "
           f"({summary.get('real_time_factor', 0):.0f}x real time), {summary.get('lockstep_misses', 0)} lockstep misses")
+    print(f"planning           {_planning_line(summary.get('travel'))}")
     if picture is not None:
         print(f"picture            {picture}")
 

@@ -5,8 +5,11 @@
 Each argument is a run directory (holding summary.json, format explore-summary/1) or a directory
 that holds run directories at any depth (every summary.json below it is taken). Columns: world,
 seed, mode, outcome, landmarks visited/total, correctly classified/total, path length, simulated
-time, wall time, real-time factor, lockstep misses, contacts, relation containment. The table is
-printed aligned as text; ``--markdown`` and ``--csv`` also write it in those forms.
+time, wall time, real-time factor, lockstep misses, contacts, relation containment, and from the
+planning counters of the summary's ``travel`` object: global (place-graph) plans, replans (global
+and local together) and reactive fallbacks ("-" for a summary without them: an older one, or a
+run in which no status arrived). The table is printed aligned as text; ``--markdown`` and
+``--csv`` also write it in those forms.
 
 A summary that cannot be read (not JSON, another format, fields missing) is named on stderr,
 skipped and counted. Exit status: 0 when every summary found was read, 1 when some were skipped,
@@ -31,10 +34,11 @@ REQUIRED = ("world", "seed", "mode", "outcome", "landmarks", "path_length_m", "s
 CSV_COLUMNS = ("world", "seed", "mode", "outcome", "landmarks_visited", "landmarks_total",
                "classified_correct", "path_length_m", "sim_time_s", "wall_time_s",
                "real_time_factor", "lockstep_misses", "contacts", "relation_containment",
-               "run_dir")
+               "global_plans", "replans", "reactive_fallbacks", "run_dir")
 #: Headers of the text and Markdown tables.
 HEADERS = ("world", "seed", "mode", "outcome", "visited", "classified", "path m", "sim s",
-           "wall s", "rt factor", "misses", "contacts", "containment")
+           "wall s", "rt factor", "misses", "contacts", "containment", "global plans", "replans",
+           "reactive")
 PROGRESS_FROM = 20   #: report progress on stderr when reading at least this many summaries
 
 
@@ -58,6 +62,9 @@ class Row:
     lockstep_misses: int
     contacts: int
     relation_containment: Optional[float]
+    global_plans: Optional[int] = None        #: place-graph plans made (first plans and replans)
+    replans: Optional[int] = None             #: global and local replans together
+    reactive_fallbacks: Optional[int] = None  #: travels that fell back to reactive
     run_dir: str = ""
 
 
@@ -85,6 +92,36 @@ def _num(d: dict, key: str, kind=float, default=None):
     return kind(v)
 
 
+def travel_figures(summary: dict) -> Tuple[Optional[int], Optional[int], Optional[int]]:
+    """(global plans, replans global + local, reactive fallbacks) of a summary's ``travel``
+    object; None for each figure the summary does not give (no ``travel``, or it is null: an
+    older summary, or no status arrived). MalformedSummary when ``travel`` is not an object of
+    integers."""
+    travel = summary.get("travel")
+    if travel is None:
+        return None, None, None
+    if not isinstance(travel, dict):
+        raise MalformedSummary(f"travel is not an object: {travel!r}")
+
+    def count(key: str) -> Optional[int]:
+        v = travel.get(key)
+        if v is None:
+            return None
+        if isinstance(v, bool) or not isinstance(v, int):
+            raise MalformedSummary(f"travel.{key} is not an integer: {v!r}")
+        return v
+
+    g, l = count("global_replans"), count("local_replans")
+    return count("global_plans"), (g + l if g is not None and l is not None else None), \
+        count("reactive_fallbacks")
+
+
+def _sum_known(values: Sequence[Optional[int]]) -> Optional[int]:
+    """The sum of the values that are known; None when none is."""
+    known = [v for v in values if v is not None]
+    return sum(known) if known else None
+
+
 def row_from_summary(summary: dict, run_dir: str = "") -> Row:
     """The row of one summary (already parsed); MalformedSummary when it is not one."""
     if not isinstance(summary, dict):
@@ -101,6 +138,7 @@ def row_from_summary(summary: dict, run_dir: str = "") -> Row:
     sim, wall = _num(summary, "sim_time_s"), _num(summary, "wall_time_s")
     if rtf is None and wall:
         rtf = sim / wall
+    plans, replans, reactive = travel_figures(summary)
     return Row(
         world=str(summary["world"]), seed=summary["seed"], mode=str(summary["mode"]),
         outcome=str(summary["outcome"]),
@@ -112,6 +150,7 @@ def row_from_summary(summary: dict, run_dir: str = "") -> Row:
         lockstep_misses=_num(summary, "lockstep_misses", int, 0),
         contacts=_num(summary, "contacts", int, 0),
         relation_containment=_num(summary, "relation_containment"),
+        global_plans=plans, replans=replans, reactive_fallbacks=reactive,
         run_dir=run_dir)
 
 
@@ -136,7 +175,8 @@ def read_rows(summaries: Sequence[Path], err=sys.stderr) -> Tuple[List[Row], Lis
 
 
 def totals(rows: Sequence[Row]) -> Row:
-    """The totals row: sums, the overall real-time factor, the mean containment."""
+    """The totals row: sums, the overall real-time factor, the mean containment; the planning
+    figures summed over the runs that give them."""
     sim = sum(r.sim_time_s for r in rows)
     wall = sum(r.wall_time_s for r in rows)
     cont = [r.relation_containment for r in rows if r.relation_containment is not None]
@@ -151,11 +191,18 @@ def totals(rows: Sequence[Row]) -> Row:
         real_time_factor=sim / wall if wall > 0 else None,
         lockstep_misses=sum(r.lockstep_misses for r in rows),
         contacts=sum(r.contacts for r in rows),
-        relation_containment=sum(cont) / len(cont) if cont else None)
+        relation_containment=sum(cont) / len(cont) if cont else None,
+        global_plans=_sum_known([r.global_plans for r in rows]),
+        replans=_sum_known([r.replans for r in rows]),
+        reactive_fallbacks=_sum_known([r.reactive_fallbacks for r in rows]))
 
 
 def _fmt(v: Optional[float], spec: str) -> str:
     return "-" if v is None else format(v, spec)
+
+
+def _int(v: Optional[int]) -> str:
+    return "-" if v is None else str(v)
 
 
 def cells(r: Row) -> List[str]:
@@ -165,7 +212,8 @@ def cells(r: Row) -> List[str]:
             f"{r.classified_correct}/{r.landmarks_total}",
             _fmt(r.path_length_m, ".1f"), _fmt(r.sim_time_s, ".1f"), _fmt(r.wall_time_s, ".2f"),
             _fmt(r.real_time_factor, ".0f"), str(r.lockstep_misses), str(r.contacts),
-            _fmt(r.relation_containment, ".3f")]
+            _fmt(r.relation_containment, ".3f"), _int(r.global_plans), _int(r.replans),
+            _int(r.reactive_fallbacks)]
 
 
 _LEFT = {0, 2, 3}  # world, mode, outcome: left-aligned; numbers right-aligned

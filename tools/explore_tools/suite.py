@@ -4,8 +4,10 @@
 
 For each (world, seed) a run directory OUT/<world>-seed<N> holds the run (see launch.py). The
 table gives, per world over its seeds: landmarks visited and correctly classified, runs where
-every landmark was, path length, simulated and wall time, contacts, lockstep misses. Search
-runs use the target named in the world's "search" block when the world file has one.
+every landmark was, path length, simulated and wall time, contacts, lockstep misses, and the
+planning counters summed over the runs that report them (summary.json's ``travel``): global
+(place-graph) plans, replans (global and local) and reactive fallbacks, "-" when no run does.
+Search runs use the target named in the world's "search" block when the world file has one.
 Must run inside a private network namespace (tools/netns-run) or with LCM set up on loopback.
 """
 from __future__ import annotations
@@ -17,7 +19,9 @@ import subprocess
 import sys
 import time
 from pathlib import Path
-from typing import Dict, List, Optional
+from typing import Dict, List, Optional, Tuple
+
+from explore_tools.report import MalformedSummary, travel_figures
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -47,10 +51,25 @@ def run_one(world: Path, seed: int, out: Path, max_sim_time: Optional[float]) ->
     return json.loads(summary_path.read_text())
 
 
+def _travel(summary: dict) -> Tuple[Optional[int], Optional[int], Optional[int]]:
+    """report.travel_figures, with a malformed ``travel`` counted as absent: one bad summary
+    must not cost the table of a whole suite."""
+    try:
+        return travel_figures(summary)
+    except MalformedSummary:
+        return None, None, None
+
+
+def _sum_or_dash(values: List[Optional[int]]) -> str:
+    known = [v for v in values if v is not None]
+    return str(sum(known)) if known else "-"
+
+
 def table(results: Dict[str, List[dict]]) -> str:
     lines = ["| world | runs | landmarks | visited | classified correctly | all correct | "
-             "path m (mean) | sim s (mean) | wall s (mean) | contacts | misses | outcomes |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "path m (mean) | sim s (mean) | wall s (mean) | contacts | misses | global plans | "
+             "replans | reactive fallbacks | outcomes |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for world, runs in results.items():
         ok = [r for r in runs if "error" not in r]
         n_lm = len(ok[0]["landmarks"]) if ok else 0
@@ -59,11 +78,13 @@ def table(results: Dict[str, List[dict]]) -> str:
         allc = sum(1 for c in cor if c == n_lm)
         mean = lambda k: statistics.mean(r[k] for r in ok) if ok else 0.0
         outcomes = ",".join(sorted({r.get("outcome", "error") for r in runs}))
+        travel = [_travel(r) for r in ok]
         lines.append(f"| {world} | {len(runs)} | {n_lm} | {sum(vis)}/{n_lm * len(ok)} | "
                      f"{sum(cor)}/{n_lm * len(ok)} | {allc}/{len(runs)} | {mean('path_length_m'):.1f} | "
                      f"{mean('sim_time_s'):.0f} | {mean('wall_time_s'):.2f} | "
                      f"{sum(r.get('contacts', 0) for r in ok)} | {sum(r.get('lockstep_misses', 0) for r in ok)} | "
-                     f"{outcomes} |")
+                     f"{_sum_or_dash([t[0] for t in travel])} | {_sum_or_dash([t[1] for t in travel])} | "
+                     f"{_sum_or_dash([t[2] for t in travel])} | {outcomes} |")
     return "\n".join(lines)
 
 

@@ -75,3 +75,20 @@ def test_launcher_runs_the_loop_end_to_end(tmp_path):
     assert "rejected=4" in summary["firmware_last_line"]
     assert (out / "log.lcm").stat().st_size > 0
     assert (out / "loop.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_print_summary_planning_line(tmp_path, capsys):
+    from explore_tools import launch
+    travel = {"selections": 6, "selected_by_graph": 4, "global_plans": 5, "global_replans": 2,
+              "local_plans": 14, "local_replans": 7, "stages_done": 9, "reactive_fallbacks": 1}
+    summary = {"world": "w", "seed": 1, "mode": "explore", "outcome": "complete", "landmarks": [],
+               "travel": travel}
+    launch.print_summary(tmp_path, summary, None)
+    line = next(ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("planning"))
+    assert line == ("planning           5 global plans, 9 replans (2 global, 7 local), "
+                    "1 reactive fallbacks; 6 targets selected (4 by place-graph cost), "
+                    "9 plan stages done")
+    older = {k: v for k, v in summary.items() if k != "travel"}
+    for s in (dict(summary, travel=None), older):  # no status arrived; an older summary
+        launch.print_summary(tmp_path, s, None)
+        assert "planning           - (no status from the firmware)" in capsys.readouterr().out

@@ -117,6 +117,7 @@ def test_fixed_arrays_have_their_capacity():
     s = lcmtypes.explorer_status_t()
     assert len(s.landmarks) == s.MAX_LANDMARKS == 32
     assert len(s.packets_rejected_by_reason) == s.REJECT_REASONS == 16
+    assert len(s.plan_landmarks) == s.MAX_PLAN_STEPS == 32
     # Fixed arrays keep their length whatever the count says.
     f.range_count = 3
     f.obs_count = 1
@@ -154,9 +155,10 @@ def test_capacities_match_the_core_config():
     assert lcmtypes.sensor_frame_t.MAX_RANGE_BEAMS == cfg["EXPLORE_MAX_RANGE_BEAMS"]
     assert lcmtypes.sensor_frame_t.MAX_OBSERVATIONS == cfg["EXPLORE_MAX_OBSERVATIONS"]
     assert lcmtypes.explorer_status_t.MAX_LANDMARKS >= cfg["EXPLORE_MAX_LANDMARKS"]
+    assert lcmtypes.explorer_status_t.MAX_PLAN_STEPS == cfg["EXPLORE_MAX_PLAN_STEPS"]
 
 
-def test_state_and_mode_constants_match_the_core():
+def test_state_mode_and_travel_constants_match_the_core():
     states = _c_enum(CORE_INCLUDE / "frame.h", "EXPLORER_STATE_")
     assert states, "no explorer_state_t found in frame.h"
     for name, value in states.items():
@@ -165,6 +167,10 @@ def test_state_and_mode_constants_match_the_core():
     assert modes
     for name, value in modes.items():
         assert getattr(lcmtypes.explorer_status_t, f"MODE_{name}") == value
+    travel = _c_enum(CORE_INCLUDE / "explorer.h", "EXPLORER_TRAVEL_")
+    assert set(travel) == {"NONE", "PLANNED", "DIRECT", "REACTIVE"}
+    for name, value in travel.items():
+        assert getattr(lcmtypes.explorer_status_t, f"TRAVEL_{name}") == value
 
 
 def test_reject_reasons_match_the_codec():

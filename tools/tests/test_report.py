@@ -1,4 +1,5 @@
-"""explore_tools.report over a real recorded run, an empty directory and a malformed summary."""
+"""explore_tools.report over a real recorded run, an empty directory, a malformed summary and
+summaries with and without the planning counters (``travel``)."""
 from __future__ import annotations
 
 import csv
@@ -39,7 +40,11 @@ def test_report_on_recorded_run(recorded_run: Path, tmp_path: Path) -> None:
     assert cells[9] == f"{summary['real_time_factor']:.0f}"
     assert cells[10] == str(summary["lockstep_misses"]) and cells[11] == str(summary["contacts"])
     assert cells[12] == f"{summary['relation_containment']:.3f}"
+    travel = summary["travel"]
+    replans = travel["global_replans"] + travel["local_replans"]
+    assert cells[13:] == [str(travel["global_plans"]), str(replans), str(travel["reactive_fallbacks"])]
     assert any(ln.startswith("total (1 run)") for ln in lines)
+    assert lines[0].split()[-4:] == ["global", "plans", "replans", "reactive"]
 
     mdl = md.read_text().splitlines()
     assert mdl[0].startswith("| world | seed | mode | outcome |")
@@ -57,6 +62,9 @@ def test_report_on_recorded_run(recorded_run: Path, tmp_path: Path) -> None:
     assert float(r["sim_time_s"]) == summary["sim_time_s"]
     assert int(r["contacts"]) == summary["contacts"]
     assert int(r["lockstep_misses"]) == summary["lockstep_misses"]
+    assert int(r["global_plans"]) == travel["global_plans"]
+    assert int(r["replans"]) == replans
+    assert int(r["reactive_fallbacks"]) == travel["reactive_fallbacks"]
 
 
 def test_report_parent_dir_and_malformed(recorded_run: Path, tmp_path: Path) -> None:
@@ -76,3 +84,59 @@ def test_report_empty_dir(tmp_path: Path) -> None:
     res = _run(tmp_path)
     assert res.returncode == 2
     assert "no runs" in res.stderr
+
+
+def _summary(**extra) -> dict:
+    """A small explore-summary/1 by hand: two landmarks, one visited."""
+    s = {"format": report.FORMAT, "world": "w", "seed": 1, "mode": "explore", "outcome": "complete",
+         "landmarks": [{"id": 1, "state": "visited", "classification_correct": True},
+                       {"id": 2, "state": "seen", "classification_correct": False}],
+         "path_length_m": 12.5, "sim_time_s": 100.0, "wall_time_s": 2.0, "real_time_factor": 50.0,
+         "lockstep_misses": 0, "contacts": 1, "relation_containment": 1.0}
+    s.update(extra)
+    return s
+
+
+TRAVEL = {"selections": 6, "selected_by_graph": 4, "global_plans": 5, "global_replans": 2,
+          "local_plans": 14, "local_replans": 7, "stages_done": 9, "reactive_fallbacks": 1}
+
+
+def test_travel_figures() -> None:
+    assert report.travel_figures(_summary(travel=TRAVEL)) == (5, 9, 1)
+    assert report.travel_figures(_summary()) == (None, None, None)            # older summary
+    assert report.travel_figures(_summary(travel=None)) == (None, None, None)  # no status arrived
+    assert report.travel_figures(_summary(travel={"global_plans": 3})) == (3, None, None)
+    for bad in ("many", [1], {"global_plans": 1.5}, {"reactive_fallbacks": True}):
+        try:
+            report.travel_figures(_summary(travel=bad))
+        except report.MalformedSummary:
+            continue
+        raise AssertionError(f"travel {bad!r} accepted")
+
+
+def test_report_with_and_without_travel(tmp_path: Path) -> None:
+    for name, s in (("new", _summary(travel=TRAVEL)), ("old", _summary()),
+                    ("nostatus", _summary(travel=None))):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "summary.json").write_text(json.dumps(s))
+    cs = tmp_path / "t.csv"
+    res = _run(tmp_path / "new", tmp_path / "old", tmp_path / "nostatus", "--csv", cs)
+    assert res.returncode == 0, res.stderr
+    lines = res.stdout.splitlines()
+    rows = [ln.split() for ln in lines if ln.startswith("w ")]
+    assert [r[-3:] for r in rows] == [["5", "9", "1"], ["-", "-", "-"], ["-", "-", "-"]]
+    total = next(ln for ln in lines if ln.startswith("total (3 runs)"))
+    assert total.split()[-3:] == ["5", "9", "1"]  # summed over the runs that give them
+    csv_rows = list(csv.DictReader(io.StringIO(cs.read_text())))
+    assert [(r["global_plans"], r["replans"], r["reactive_fallbacks"]) for r in csv_rows] == [
+        ("5", "9", "1"), ("", "", ""), ("", "", ""), ("5", "9", "1")]
+
+    only_old = report.totals([report.row_from_summary(_summary())])
+    assert report.cells(only_old)[-3:] == ["-", "-", "-"]
+
+
+def test_report_skips_a_malformed_travel(tmp_path: Path) -> None:
+    (tmp_path / "summary.json").write_text(json.dumps(_summary(travel="lots")))
+    res = _run(tmp_path)
+    assert res.returncode == 2
+    assert "travel is not an object" in res.stderr

@@ -38,6 +38,12 @@ typedef char telemetry_check_landmarks[(EXPLORE_MAX_LANDMARKS <=
 typedef char telemetry_check_landmarks_array[
     (sizeof(((explore_explorer_status_t *)0)->landmarks) / sizeof(explore_landmark_report_t) ==
      EXPLORE_EXPLORER_STATUS_T_MAX_LANDMARKS) ? 1 : -1];
+/* ... and the whole sensor plan (explorer_travel_report_t.landmark_id). */
+typedef char telemetry_check_plan_steps[(EXPLORE_MAX_PLAN_STEPS ==
+                                         EXPLORE_EXPLORER_STATUS_T_MAX_PLAN_STEPS) ? 1 : -1];
+typedef char telemetry_check_plan_steps_array[
+    (sizeof(((explore_explorer_status_t *)0)->plan_landmarks) / sizeof(int32_t) ==
+     EXPLORE_EXPLORER_STATUS_T_MAX_PLAN_STEPS) ? 1 : -1];
 typedef char telemetry_check_reasons[
     (FRAME_CODEC_RESULT_COUNT <= EXPLORE_EXPLORER_STATUS_T_REJECT_REASONS &&
      sizeof(((explore_explorer_status_t *)0)->packets_rejected_by_reason) / sizeof(int64_t) ==
@@ -66,6 +72,10 @@ TELEMETRY_CHECK(reason_capacity, EXPLORER_REASON_CAPACITY == EXPLORE_LANDMARK_RE
 TELEMETRY_CHECK(reason_inconsistent,
                 EXPLORER_REASON_INCONSISTENT == EXPLORE_LANDMARK_REPORT_T_REASON_INCONSISTENT);
 TELEMETRY_CHECK(reason_gave_up, EXPLORER_REASON_GAVE_UP == EXPLORE_LANDMARK_REPORT_T_REASON_GAVE_UP);
+TELEMETRY_CHECK(travel_none, EXPLORER_TRAVEL_NONE == EXPLORE_EXPLORER_STATUS_T_TRAVEL_NONE);
+TELEMETRY_CHECK(travel_planned, EXPLORER_TRAVEL_PLANNED == EXPLORE_EXPLORER_STATUS_T_TRAVEL_PLANNED);
+TELEMETRY_CHECK(travel_direct, EXPLORER_TRAVEL_DIRECT == EXPLORE_EXPLORER_STATUS_T_TRAVEL_DIRECT);
+TELEMETRY_CHECK(travel_reactive, EXPLORER_TRAVEL_REACTIVE == EXPLORE_EXPLORER_STATUS_T_TRAVEL_REACTIVE);
 
 /* The wire types' integers hold the core's capacities (local_map_t, place_graph_t). */
 TELEMETRY_CHECK(map_rings, EXPLORE_GRID_RINGS + 1 <= INT16_MAX && EXPLORE_GRID_SECTORS <= INT16_MAX);
@@ -74,6 +84,8 @@ TELEMETRY_CHECK(graph_nodes, EXPLORE_MAX_PLACES <= INT16_MAX);             /* no
 TELEMETRY_CHECK(graph_edges, EXPLORE_MAX_EDGES <= INT16_MAX);              /* edge_count */
 TELEMETRY_CHECK(graph_plan, EXPLORE_MAX_PLAN_STEPS <= INT16_MAX);          /* plan_count */
 TELEMETRY_CHECK(graph_place_slots, EXPLORE_MAX_PLACES < 256);              /* place_handle_t.index */
+TELEMETRY_CHECK(status_plan, EXPLORE_MAX_PLAN_STEPS <= INT8_MAX);         /* plan_stage, plan_count */
+TELEMETRY_CHECK(status_waypoints, EXPLORE_MAX_WAYPOINTS <= INT16_MAX);     /* waypoint, waypoint_count */
 
 /* One scale for both layers (telemetry_log_odds_scale): it needs their thresholds equal. */
 TELEMETRY_CHECK(thresholds_equal, POLAR_OCCUPIED_MIN == POLAR_VISIBLE_MIN);
@@ -218,6 +230,35 @@ void telemetry_fill_status(const explorer_t *ex, const telemetry_host_t *host,
         used++;
     }
     msg->landmark_count = used;
+
+    explorer_travel_report_t t;
+    if (explorer_travel(ex, &t) == EXPLORE_OK) {
+        uint32_t stages = t.stage_count;
+        if (stages > (uint32_t)EXPLORE_EXPLORER_STATUS_T_MAX_PLAN_STEPS) {
+            stages = (uint32_t)EXPLORE_EXPLORER_STATUS_T_MAX_PLAN_STEPS; /* not at these capacities */
+        }
+        msg->travel_mode = (int8_t)t.mode;
+        msg->travel_target = t.target_id;
+        msg->plan_stage = (int8_t)t.stage;
+        msg->plan_count = (int8_t)stages;
+        for (uint32_t k = 0; k < stages; ++k) {
+            msg->plan_landmarks[k] = (int32_t)t.landmark_id[k];
+        }
+        msg->plan_cost_mm = saturate_i32(t.plan_cost_mm);
+        msg->waypoint = (int16_t)t.waypoint;
+        msg->waypoint_count = (int16_t)t.waypoint_count;
+    } else {
+        msg->travel_target = -1; /* not at a valid explorer: report no travel */
+    }
+    const explorer_travel_counters_t *tc = explorer_travel_counters(ex);
+    msg->selections = (int64_t)tc->selections;
+    msg->selected_by_graph = (int64_t)tc->selected_by_graph;
+    msg->global_plans = (int64_t)tc->global_plans;
+    msg->global_replans = (int64_t)tc->global_replans;
+    msg->local_plans = (int64_t)tc->local_plans;
+    msg->local_replans = (int64_t)tc->local_replans;
+    msg->stages_done = (int64_t)tc->stages_done;
+    msg->reactive_fallbacks = (int64_t)tc->reactive_fallbacks;
 }
 
 void telemetry_fill_relations(const explorer_t *ex, int64_t utime, explore_relation_t *storage,

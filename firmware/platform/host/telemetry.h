@@ -1,8 +1,8 @@
 /*
  * telemetry.h — the firmware's telemetry messages filled from an explorer (DESIGN §5):
- * explorer_status_t (state, counters, the landmark list), relation_set_t (the relational
- * map, paper §4.2), local_map_t (one landmark's polar grid and its places, §4.1) and
- * place_graph_t (the places of every landmark and the edges between them, §4.2).
+ * explorer_status_t (state, counters, the landmark list, the travel plan, §4.3), relation_set_t
+ * (the relational map, paper §4.2), local_map_t (one landmark's polar grid and its places, §4.1)
+ * and place_graph_t (the places of every landmark and the edges between them, §4.2).
  *
  * Pure functions, no I/O, no allocation: the bridge (lcm_bridge.c) encodes and publishes what
  * they fill, and tests/host/test_telemetry.c decodes it back. Everything is read through the
@@ -46,7 +46,9 @@ typedef struct telemetry_host {
 /// explorer_state, search result from explorer_search_result, the landmark list from
 /// explorer_landmark (closest approach mm → m, -1 when none), the core's counters, the
 /// relational map's inconsistencies, and in pool_full the sum of every "pool full" counter of
-/// the maps (relations, landmark slots, places, place-graph edges). Counters saturate at the
+/// the maps (relations, landmark slots, places, place-graph edges); the travel plan from
+/// explorer_travel (mode, target id, stage, the landmark id watched at each stage, plan cost,
+/// waypoint) and the planning counters from explorer_travel_counters. Counters saturate at the
 /// wire type's maximum.
 void telemetry_fill_status(const explorer_t *ex, const telemetry_host_t *host,
                            explore_explorer_status_t *msg);

@@ -1,0 +1,51 @@
+"""explore_tools.suite's per-world table over hand-made results: the planning columns (summed
+over the runs that report them, "-" when none does), next to the columns it always had."""
+from __future__ import annotations
+
+from explore_tools import suite
+
+
+def _run(travel=..., visited=1, outcome="complete") -> dict:
+    r = {"outcome": outcome, "path_length_m": 10.0, "sim_time_s": 100.0, "wall_time_s": 1.0,
+         "contacts": 1, "lockstep_misses": 0,
+         "landmarks": [{"id": k, "state": "visited" if k < visited else "seen",
+                        "classification_correct": k < visited} for k in range(2)]}
+    if travel is not ...:
+        r["travel"] = travel
+    return r
+
+
+def _travel(global_plans, global_replans, local_replans, reactive) -> dict:
+    return {"selections": 3, "selected_by_graph": 2, "global_plans": global_plans,
+            "global_replans": global_replans, "local_plans": 10, "local_replans": local_replans,
+            "stages_done": 4, "reactive_fallbacks": reactive}
+
+
+def _cells(line: str):
+    return [c.strip() for c in line.strip("|").split("|")]
+
+
+def test_suite_table_planning_columns() -> None:
+    results = {
+        "room": [_run(_travel(4, 1, 3, 0)), _run(_travel(6, 2, 5, 1), visited=2)],
+        "mixed": [_run(_travel(2, 0, 1, 2)), _run(), _run(None),
+                  {"error": "no summary (exit 1): boom", "wall_time_s": 0.5}],
+        "old": [_run(), _run(None)],
+    }
+    lines = suite.table(results).splitlines()
+    header = _cells(lines[0])
+    assert header[11:14] == ["global plans", "replans", "reactive fallbacks"]
+    assert header[-1] == "outcomes"
+    assert len(_cells(lines[1])) == len(header)
+    rows = {(c := _cells(ln))[0]: c for ln in lines[2:]}
+    assert all(len(c) == len(header) for c in rows.values())
+    assert rows["room"][11:14] == ["10", "11", "1"]   # 4+6; (1+3)+(2+5); 0+1
+    assert rows["room"][3] == "3/4" and rows["room"][9] == "2"
+    assert rows["mixed"][11:14] == ["2", "1", "2"]    # the one run that reports them
+    assert rows["mixed"][1] == "4" and rows["mixed"][-1] == "complete,error"
+    assert rows["old"][11:14] == ["-", "-", "-"]
+
+
+def test_suite_table_tolerates_a_malformed_travel() -> None:
+    lines = suite.table({"w": [_run("lots"), _run(_travel(1, 1, 1, 1))]}).splitlines()
+    assert _cells(lines[2])[11:14] == ["1", "2", "1"]
