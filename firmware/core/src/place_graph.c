@@ -36,16 +36,21 @@ explore_status_t place_graph_init(place_graph_t *graph)
         return EXPLORE_ERR_ARG;
     }
     memset(graph, 0, sizeof *graph);
+    graph->min_inside_pct = 100u;
     return EXPLORE_OK;
 }
 
-/* True when every cell of range `rg` belongs to q. */
-static bool range_inside_place(const polar_cell_range_t *rg, const place_t *q)
+/* True when at least min_pct percent of the cells of range `rg` (span of them) belong to q;
+ * at 100, every one (and the scan stops at the first cell outside q). */
+static bool range_inside_place(const polar_cell_range_t *rg, uint32_t span, const place_t *q,
+                               uint32_t min_pct)
 {
+    const uint32_t may_miss = span - (span * min_pct + 99u) / 100u;
+    uint32_t missed = 0;
     for (uint32_t ring = rg->ring_lo; ring <= rg->ring_hi; ++ring) {
         for (uint32_t k = 0; k < rg->sector_count; ++k) {
             uint32_t sector = (rg->sector_first + k) & (uint32_t)(EXPLORE_GRID_SECTORS - 1);
-            if (!bit_get(q->cells, polar_cell_make(ring, sector))) {
+            if (!bit_get(q->cells, polar_cell_make(ring, sector)) && ++missed > may_miss) {
                 return false;
             }
         }
@@ -56,7 +61,15 @@ static bool range_inside_place(const polar_cell_range_t *rg, const place_t *q)
 explore_status_t place_graph_overlap(const polar_geometry_t *geom, const place_t *p, const place_t *q,
                                      const ipose_t *j_from_i, uint8_t *region, place_overlap_t *out)
 {
-    if (geom == NULL || p == NULL || q == NULL || j_from_i == NULL || out == NULL) {
+    return place_graph_overlap_pct(geom, p, q, j_from_i, 100u, region, out);
+}
+
+explore_status_t place_graph_overlap_pct(const polar_geometry_t *geom, const place_t *p, const place_t *q,
+                                         const ipose_t *j_from_i, uint32_t min_inside_pct,
+                                         uint8_t *region, place_overlap_t *out)
+{
+    if (geom == NULL || p == NULL || q == NULL || j_from_i == NULL || out == NULL ||
+        min_inside_pct < PLACE_GRAPH_MIN_INSIDE_PCT || min_inside_pct > 100u) {
         return EXPLORE_ERR_ARG;
     }
     memset(out, 0, sizeof *out);
@@ -92,7 +105,7 @@ explore_status_t place_graph_overlap(const polar_geometry_t *geom, const place_t
                 out->too_wide++;
                 continue;
             }
-            if (!range_inside_place(&rg, q)) {
+            if (!range_inside_place(&rg, span, q, min_inside_pct)) {
                 continue;
             }
             geom_point_t centre;
@@ -170,7 +183,7 @@ static explore_status_t add_if_overlapping(place_graph_t *graph, const places_t 
     /* Test into the free slot's region directly; without a free slot, test anyway so that a
      * dropped edge is counted only when it would have existed. */
     uint8_t *region = slot < EXPLORE_MAX_EDGES ? graph->edge[slot].region : NULL;
-    explore_status_t st = place_graph_overlap(geom, p, q, j_from_i, region, &ov);
+    explore_status_t st = place_graph_overlap_pct(geom, p, q, j_from_i, graph->min_inside_pct, region, &ov);
     if (st != EXPLORE_OK) {
         return st;
     }
@@ -188,6 +201,7 @@ static explore_status_t add_if_overlapping(place_graph_t *graph, const places_t 
     e->from_landmark = p->landmark;
     e->to_landmark = q->landmark;
     e->used = 1u;
+    e->blocked = 0u;
     e->region_cells = ov.region_cells;
     e->region_centroid = ov.region_centroid;
     const uint64_t cost = edge_cost_mm(p, &ov, j_from_i);
@@ -271,6 +285,26 @@ explore_status_t place_graph_lookup(const place_graph_t *graph, place_edge_handl
     return EXPLORE_OK;
 }
 
+/* The live, unblocked edges as graph_plan reads them, into graph->plan_edge; their count. */
+static uint16_t plan_edges(place_graph_t *graph, const places_t *places)
+{
+    uint16_t n = 0;
+    for (uint32_t k = 0; k < EXPLORE_MAX_EDGES; ++k) {
+        const place_edge_t *e = &graph->edge[k];
+        const place_t *a = NULL;
+        if (e->used == 0u || e->blocked != 0u || places_lookup(places, e->from, &a) != EXPLORE_OK ||
+            places_lookup(places, e->to, &a) != EXPLORE_OK) {
+            continue; /* stale edges are skipped here and removed by place_graph_prune */
+        }
+        graph->plan_edge[n].from = e->from.index;
+        graph->plan_edge[n].to = e->to.index;
+        graph->plan_edge[n].cost = e->cost_mm;
+        graph->plan_edge_slot[n] = (uint16_t)k;
+        n++;
+    }
+    return n;
+}
+
 explore_status_t place_graph_plan(place_graph_t *graph, const places_t *places,
                                   graph_plan_scratch_t *scratch, place_handle_t start,
                                   place_handle_t goal, graph_plan_path_t *path,
@@ -287,24 +321,10 @@ explore_status_t place_graph_plan(place_graph_t *graph, const places_t *places,
     if (st != EXPLORE_OK) {
         return st;
     }
-    uint16_t n = 0;
-    for (uint32_t k = 0; k < EXPLORE_MAX_EDGES; ++k) {
-        const place_edge_t *e = &graph->edge[k];
-        const place_t *a = NULL;
-        if (e->used == 0u || places_lookup(places, e->from, &a) != EXPLORE_OK ||
-            places_lookup(places, e->to, &a) != EXPLORE_OK) {
-            continue; /* stale edges are skipped here and removed by place_graph_prune */
-        }
-        graph->plan_edge[n].from = e->from.index;
-        graph->plan_edge[n].to = e->to.index;
-        graph->plan_edge[n].cost = e->cost_mm;
-        graph->plan_edge_slot[n] = (uint16_t)k;
-        n++;
-    }
     graph_plan_graph_t g;
     memset(&g, 0, sizeof g);
     g.edges = graph->plan_edge;
-    g.edge_count = n;
+    g.edge_count = plan_edges(graph, places);
     g.node_count = EXPLORE_MAX_PLACES;
     st = graph_plan_shortest(scratch, &g, start.index, goal.index, path);
     if (st != EXPLORE_OK || edge_of_step == NULL) {
@@ -315,5 +335,36 @@ explore_status_t place_graph_plan(place_graph_t *graph, const places_t *places,
         edge_of_step[k].index = slot;
         edge_of_step[k].generation = graph->edge[slot].generation;
     }
+    return EXPLORE_OK;
+}
+
+explore_status_t place_graph_costs(place_graph_t *graph, const places_t *places,
+                                   graph_plan_scratch_t *scratch, place_handle_t start, uint64_t *costs)
+{
+    if (graph == NULL || places == NULL || scratch == NULL || costs == NULL) {
+        return EXPLORE_ERR_ARG;
+    }
+    const place_t *p = NULL;
+    explore_status_t st = places_lookup(places, start, &p);
+    if (st != EXPLORE_OK) {
+        return st;
+    }
+    graph_plan_graph_t g;
+    memset(&g, 0, sizeof g);
+    g.edges = graph->plan_edge;
+    g.edge_count = plan_edges(graph, places);
+    g.node_count = EXPLORE_MAX_PLACES;
+    return graph_plan_all_costs(scratch, &g, start.index, costs);
+}
+
+explore_status_t place_graph_block_edge(place_graph_t *graph, place_edge_handle_t handle)
+{
+    const place_edge_t *e = NULL;
+    explore_status_t st = place_graph_lookup(graph, handle, &e);
+    if (st != EXPLORE_OK) {
+        return st;
+    }
+    graph->edge[handle.index].blocked = 1u;
+    graph->counters.edges_blocked++;
     return EXPLORE_OK;
 }

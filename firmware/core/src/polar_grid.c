@@ -601,3 +601,48 @@ explore_status_t polar_grid_mark_visibility(polar_grid_t *grid, const polar_geom
     }
     return EXPLORE_OK;
 }
+
+explore_status_t polar_grid_mark_sightline(polar_grid_t *grid, const polar_geometry_t *geom,
+                                           const ipose_t *robot_in_landmark, polar_update_result_t *out)
+{
+    polar_update_result_t res = {0u, 0u, 0u, 0u};
+    if (grid == NULL || geom == NULL) {
+        return EXPLORE_ERR_ARG;
+    }
+    rule_t rule;
+    int32_t ox;
+    int32_t oy;
+    int32_t heading;
+    explore_status_t st = pose_prepare(robot_in_landmark, &rule, &ox, &oy, &heading);
+    if (st != EXPLORE_OK) {
+        return st;
+    }
+    const uint16_t cell = cell_of_point(geom, ox, oy); /* the box midpoint */
+    if (cell == POLAR_NO_CELL) {
+        return EXPLORE_ERR_EMPTY;
+    }
+    /* the robot's cell decides the weight for the whole line: the sight line's lateral
+     * uncertainty and the sector's arc both shrink in proportion towards the landmark */
+    const uint32_t ring = polar_cell_ring(cell);
+    const uint32_t sector = polar_cell_sector(cell);
+    int8_t probe = 0;
+    polar_update_result_t decided = {0u, 0u, 0u, 0u};
+    apply_rule(geom, &rule, ring, 0, &probe, POLAR_VIS_SEEN, &decided);
+    const int32_t inc = decided.full != 0u ? POLAR_VIS_SEEN : (decided.half != 0u ? POLAR_VIS_SEEN / 2 : 0);
+    for (uint32_t k = 0; k <= ring; ++k) {
+        if (inc == 0) {
+            ++res.skipped;
+            continue;
+        }
+        add_saturating(&grid->vis[polar_cell_make(k, sector)], inc);
+        if (inc == POLAR_VIS_SEEN) {
+            ++res.full;
+        } else {
+            ++res.half;
+        }
+    }
+    if (out != NULL) {
+        *out = res;
+    }
+    return EXPLORE_OK;
+}

@@ -125,6 +125,8 @@ typedef struct explorer_landmark {
     int32_t closest_mm;          ///< closest approach in the current or last circuit, mm, or -1
     uint8_t closest_inside;      ///< at that closest approach the boundary lay between robot and landmark
     uint16_t sightings;          ///< frames it was recognised in (saturating)
+    uint8_t travels;             ///< times selected as the travel target
+    uint16_t travel_frames;      ///< frames spent travelling to it, over all travels (saturating)
     nav_track_t track;           ///< the robot's pose in its frame
 } explorer_landmark_t;
 
@@ -136,6 +138,7 @@ typedef struct explorer_route {
     uint8_t global_tries;        ///< global plans made for the current target
     uint8_t local_tries;         ///< local plans made for the current stage
     uint8_t have_path;           ///< 1 while `path` is being followed
+    uint8_t reach;               ///< the last stage is a local plan through the target's grid to its places
     uint16_t waypoint;           ///< next waypoint of `path`
     uint32_t stage_frames;       ///< frames spent in the current stage
     uint32_t cost_mm;            ///< cost of the global plan, mm
@@ -143,6 +146,7 @@ typedef struct explorer_route {
     place_handle_t place[EXPLORE_MAX_PLAN_STEPS];      ///< place of each stage
     place_edge_handle_t edge[EXPLORE_MAX_PLAN_STEPS];  ///< edge from stage k to k + 1
     grid_plan_path_t path;       ///< local path through the current stage's grid
+    uint8_t goal[GRID_PLAN_CELL_BYTES]; ///< the current stage's goal cells in its grid
 } explorer_route_t;
 
 /// The whole state of one explorer. Treat as opaque; read it through the functions below.
@@ -156,6 +160,7 @@ typedef struct explorer {
     uint8_t target;              ///< slot travelled to / circled for, MAPS_NO_SLOT when none
     uint8_t bug_following;       ///< travel: following a boundary round an obstacle in the way
     int32_t bug_hit_dist_mm;     ///< travel: distance to the target where the obstacle was met
+    int32_t bug_path_mm;         ///< travel: distance followed along the boundary since then, mm
     uint32_t state_frames;       ///< frames spent in the current state
     uint32_t travel_frames;      ///< frames spent travelling to the current target
     int32_t circuit_turn_bam;    ///< circuit: heading turned since it began, BAM (signed)
@@ -169,6 +174,10 @@ typedef struct explorer {
     int32_t anchor_start_width_mm; ///< circuit: w(x) + w(y) of the start's pose box, mm
     uint32_t place_cursor;       ///< round-robin slot for the budgeted map work
     uint32_t pair_cursor;        ///< round-robin relation for the place-graph updates
+    uint8_t grid_dirty[EXPLORE_MAX_LANDMARKS];  ///< the grid changed since its places were computed
+    uint8_t edges_todo[EXPLORE_MAX_LANDMARKS];  ///< its places changed: its pairs' edges are to be rebuilt
+    uint8_t edges_slot;          ///< the landmark whose pairs are being rebuilt, MAPS_NO_SLOT when none
+    uint16_t edges_cursor;       ///< the next relation to look at for edges_slot
     nav_def_t nav;               ///< motion primitive settings (from def)
     explorer_route_t route;      ///< travel: the plan being followed
     explorer_travel_counters_t travel_counters; ///< planning and replanning, counted

@@ -44,6 +44,9 @@
 #include "explore/relmap.h"
 #include "explore/status.h"
 
+/// Smallest min_inside_pct the overlap rule accepts (a majority of the footprint).
+#define PLACE_GRAPH_MIN_INSIDE_PCT 50u
+
 /// Largest footprint (cells of q) one cell of p may span and still count as inside q.
 #define PLACE_GRAPH_MAX_FOOTPRINT_CELLS 48u
 
@@ -58,6 +61,7 @@ typedef struct place_edge {
     uint8_t to_landmark;         ///< j, landmark slot of q
     uint8_t used;                ///< 1 when the pool slot holds an edge
     uint8_t generation;          ///< changes whenever the slot is reused (stale edge handles)
+    uint8_t blocked;             ///< 1 when travel along it failed (place_graph_block_edge); planning skips it
     uint16_t region_cells;       ///< cells in region, >= 1 when used
     uint32_t cost_mm;            ///< planning cost (see the file comment), mm
     geom_point_t region_centroid;///< mean of the region's cell centres, mm, frame of landmark i
@@ -75,6 +79,7 @@ typedef struct place_graph_counters {
     uint32_t edges_dropped_full; ///< edges not stored because the pool was full
     uint32_t footprints_too_wide;///< cells whose footprint spanned too many cells of q
     uint32_t edges_pruned;       ///< edges removed because a place they joined was replaced
+    uint32_t edges_blocked;      ///< edges marked blocked by place_graph_block_edge
 } place_graph_counters_t;
 
 /// The place graph: the edge pool and the arrays the global planner reads.
@@ -84,6 +89,7 @@ typedef struct place_graph {
     graph_plan_edge_t plan_edge[EXPLORE_MAX_EDGES];///< scratch: the edges as graph_plan reads them
     uint16_t plan_edge_slot[EXPLORE_MAX_EDGES];    ///< scratch: pool slot of each plan_edge
     uint16_t count;                                ///< edges in use
+    uint8_t min_inside_pct;                        ///< overlap rule (place_graph_overlap_pct); 100 after init
 } place_graph_t;
 
 /// The result of one overlap test.
@@ -101,6 +107,16 @@ explore_status_t place_graph_init(place_graph_t *graph);
 /// lies inside q, *out the counts and centroid. EXPLORE_ERR_ARG on NULL p, q, geom or out.
 explore_status_t place_graph_overlap(const polar_geometry_t *geom, const place_t *p, const place_t *q,
                                      const ipose_t *j_from_i, uint8_t *region, place_overlap_t *out);
+
+/// The overlap test with a looser rule: a cell of p is in the region when at least
+/// `min_inside_pct` percent (PLACE_GRAPH_MIN_INSIDE_PCT..100) of the cells of its footprint belong
+/// to q. 100 is place_graph_overlap's certain rule; below it the hand-over is likely rather than
+/// certain (the robot in a region cell is in q for most relations inside the interval box), which
+/// the explorer makes up for by replanning when a stage fails. EXPLORE_ERR_ARG also for a
+/// percentage out of range.
+explore_status_t place_graph_overlap_pct(const polar_geometry_t *geom, const place_t *p, const place_t *q,
+                                         const ipose_t *j_from_i, uint32_t min_inside_pct,
+                                         uint8_t *region, place_overlap_t *out);
 
 /// Rebuild the edges between the places of landmarks slot_a and slot_b, both directions, from
 /// their current places and relmap_find's relation: old edges between them are removed first.
@@ -131,5 +147,16 @@ explore_status_t place_graph_plan(place_graph_t *graph, const places_t *places,
                                   graph_plan_scratch_t *scratch, place_handle_t start,
                                   place_handle_t goal, graph_plan_path_t *path,
                                   place_edge_handle_t *edge_of_step);
+
+/// The cheapest cost from `start` to every place (graph_plan_all_costs over the live, unblocked
+/// edges; index = place pool slot) into costs[0 .. EXPLORE_MAX_PLACES - 1], GRAPH_PLAN_UNREACHABLE
+/// where none. EXPLORE_ERR_STALE for a stale start; EXPLORE_ERR_ARG on NULL.
+explore_status_t place_graph_costs(place_graph_t *graph, const places_t *places,
+                                   graph_plan_scratch_t *scratch, place_handle_t start, uint64_t *costs);
+
+/// Mark the edge `handle` refers to as blocked: travel along it failed, so planning skips it until
+/// place_graph_update_pair rebuilds the edges of its pair from new map data (counted).
+/// EXPLORE_ERR_STALE / EXPLORE_ERR_ARG as place_graph_lookup.
+explore_status_t place_graph_block_edge(place_graph_t *graph, place_edge_handle_t handle);
 
 #endif /* EXPLORE_PLACE_GRAPH_H */

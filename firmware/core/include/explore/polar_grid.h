@@ -328,4 +328,16 @@ explore_status_t polar_grid_mark_visibility(polar_grid_t *grid, const polar_geom
                                             const ipose_t *robot_in_landmark, bool recognised,
                                             polar_update_result_t *out);
 
+/// Record a recognition along the whole sight line: every cell of the robot's sector from ring 0
+/// out to the robot's cell gets POLAR_VIS_SEEN (in place of polar_grid_mark_visibility's one cell).
+///   Sound under the sensor model (DESIGN §3): a point between the robot and the landmark sees it
+///   along a part of the same unoccluded line, from the same direction (the half-angle holds) and
+///   nearer (the range limit holds). The weight of every cell is the update rule's for the robot's
+///   cell (d = 0): towards the landmark the sight line's lateral uncertainty and the sector's arc
+///   shrink in the same proportion. Non-recognitions stay with polar_grid_mark_visibility: a miss
+///   says nothing of the cells in between.
+/// `out` (may be NULL) receives the counts (ring + 1 cells). Errors as polar_grid_mark_visibility.
+explore_status_t polar_grid_mark_sightline(polar_grid_t *grid, const polar_geometry_t *geom,
+                                           const ipose_t *robot_in_landmark, polar_update_result_t *out);
+
 #endif /* EXPLORE_POLAR_GRID_H */
