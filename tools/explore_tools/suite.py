@@ -102,6 +102,13 @@ def main(argv: Optional[List[str]] = None) -> int:
         print(f"suite: no worlds in {args.worlds}", file=sys.stderr)
         return 2
     seeds = parse_seeds(args.seeds)
+    taken = [args.out / f"{w.stem}-seed{seed}" for w in worlds for seed in seeds
+             if (args.out / f"{w.stem}-seed{seed}").exists()]
+    if taken:
+        # a run directory left from an earlier suite would be read as this suite's result
+        print(f"suite: {len(taken)} run directories exist already in {args.out} "
+              f"(first {taken[0]}); give another --out", file=sys.stderr)
+        return 2
     results: Dict[str, List[dict]] = {}
     total = len(worlds) * len(seeds)
     done = 0

@@ -49,3 +49,16 @@ def test_suite_table_planning_columns() -> None:
 def test_suite_table_tolerates_a_malformed_travel() -> None:
     lines = suite.table({"w": [_run("lots"), _run(_travel(1, 1, 1, 1))]}).splitlines()
     assert _cells(lines[2])[11:14] == ["1", "2", "1"]
+
+
+def test_suite_refuses_run_directories_left_from_an_earlier_suite(tmp_path, capsys) -> None:
+    # a run directory that exists already would be read back as this suite's result
+    worlds = tmp_path / "worlds"
+    worlds.mkdir()
+    (worlds / "tiny.json").write_text("{}")
+    out = tmp_path / "out"
+    (out / "tiny-seed2").mkdir(parents=True)
+    assert suite.main(["--worlds", str(worlds), "--seeds", "1-2", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "exist already" in err and "tiny-seed2" in err
+    assert not (out / "tiny-seed1").exists() and not (out / "suite.json").exists()

@@ -701,7 +701,11 @@ static void record_closest(explorer_t *ex, const sensor_frame_t *f)
         }
         const int32_t a = obs_landmark_bearing(o);
         const bool on_boundary_side = a <= -DEG(20) && a >= -DEG(160); /* the right: the followed side */
-        const bool beam_meets_it = nav_range_toward(f, a) <= o->range_mm + INSIDE_BEAM_MARGIN_MM;
+        /* the beam towards it ends at the landmark (on the boundary it lies on), and that
+         * boundary is the one followed: near the robot, not another obstacle across a gap */
+        const int32_t beam = nav_range_toward(f, a);
+        const bool beam_meets_it = beam <= o->range_mm + INSIDE_BEAM_MARGIN_MM &&
+                                   beam <= 2 * ex->nav.follow_mm + INSIDE_BEAM_MARGIN_MM;
         l->closest_mm = o->range_mm;
         l->closest_inside = (uint8_t)(on_boundary_side && beam_meets_it);
     }
