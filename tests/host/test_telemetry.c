@@ -518,8 +518,8 @@ static void test_relations_empty_map(void **state)
 
 /* The robot walks WALK_FRAMES frames of WALK_STEP_MM each, seeing both landmarks all the way:
  * long enough for the explorer's budgeted map work to compute places of both landmarks
- * (places_recompute every 25 frames, one landmark at a time). */
-#define WALK_FRAMES 80
+ * (places_recompute every 40 frames, one changed landmark at a time). */
+#define WALK_FRAMES 160
 #define WALK_STEP_MM 20.0
 
 static void run_walk(void)

@@ -261,8 +261,9 @@ static void perceive(explorer_t *ex, const sensor_frame_t *f)
      * whose places changed (their old edges were pruned), else round robin over the relations */
     if (frame % PLACES_EVERY == 0u) {
         for (uint32_t step = 0; step < n; ++step) {
-            const uint8_t k = (uint8_t)((ex->place_cursor + step) % n);
+            const uint8_t k = (uint8_t)((ex->places_next + step) % n);
             if (ex->grid_dirty[k]) {
+                ex->places_next = (uint8_t)((k + 1u) % n); /* round robin over the changed ones */
                 ex->grid_dirty[k] = 0;
                 (void)places_recompute(&m->places, k, &m->grid[k], &m->geom);
                 (void)place_graph_prune(&m->graph, &m->places);

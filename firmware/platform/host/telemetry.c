@@ -444,7 +444,18 @@ explore_status_t telemetry_fill_place_graph(const explorer_t *ex, int64_t utime,
     msg->edge_to = storage->edge_to;
     msg->edge_cost_m = storage->edge_cost_m;
     msg->edge_region_cells = storage->edge_region_cells;
-    msg->plan_count = 0; /* the global plan is not exposed by the explorer yet */
+    /* The global plan being followed, as nodes: its places that are still current. */
+    int16_t plan = 0;
+    const explorer_route_t *r = &ex->route;
+    if (ex->state == EXPLORER_STATE_TRAVEL && r->mode == EXPLORER_TRAVEL_PLANNED && !r->reach) {
+        for (uint32_t k = 0; k <= r->stage_count && k < (uint32_t)EXPLORE_MAX_PLAN_STEPS; ++k) {
+            const place_t *p = NULL;
+            if (places_lookup(places, r->place[k], &p) == EXPLORE_OK && node_of_slot[r->place[k].index] != NO_NODE) {
+                storage->plan_nodes[plan++] = node_of_slot[r->place[k].index];
+            }
+        }
+    }
+    msg->plan_count = plan;
     msg->plan_nodes = storage->plan_nodes;
     return EXPLORE_OK;
 }

@@ -89,7 +89,7 @@ typedef struct telemetry_graph_storage {
     int16_t edge_to[EXPLORE_MAX_EDGES];           ///< node index of the edge's target
     float edge_cost_m[EXPLORE_MAX_EDGES];         ///< planning cost, m
     int32_t edge_region_cells[EXPLORE_MAX_EDGES]; ///< cells of the intersection region
-    int16_t plan_nodes[EXPLORE_MAX_PLAN_STEPS];   ///< the plan (always empty for now)
+    int16_t plan_nodes[EXPLORE_MAX_PLAN_STEPS];   ///< the global plan being followed, as node indices
 } telemetry_graph_storage_t;
 
 /// Fill *msg (every field) with the local map of landmark slot `slot` (0 .. landmark_count - 1):

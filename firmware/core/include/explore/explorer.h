@@ -176,6 +176,7 @@ typedef struct explorer {
     uint32_t pair_cursor;        ///< round-robin relation for the place-graph updates
     uint8_t grid_dirty[EXPLORE_MAX_LANDMARKS];  ///< the grid changed since its places were computed
     uint8_t edges_todo[EXPLORE_MAX_LANDMARKS];  ///< its places changed: its pairs' edges are to be rebuilt
+    uint8_t places_next;         ///< the landmark whose places come next when changed (round robin)
     uint8_t edges_slot;          ///< the landmark whose pairs are being rebuilt, MAPS_NO_SLOT when none
     uint16_t edges_cursor;       ///< the next relation to look at for edges_slot
     nav_def_t nav;               ///< motion primitive settings (from def)
