@@ -34,7 +34,7 @@ typedef char explorer_fits_state_budget[(sizeof(explorer_t) <= EXPLORE_STATE_BUD
 
 #define DEG(d) ((int32_t)((d) * 65536 / 360))
 #define PLACES_EVERY 40u            /* frames between two places_recompute calls */
-#define PAIRS_EVERY 8u              /* frames between two place-graph pair updates */
+#define PAIRS_EVERY 20u             /* frames between two place-graph pair updates */
 #define APPROACH_EXTRA_MM 450       /* start the circuit this far beyond the follow distance */
 #define CIRCUIT_MIN_PATH_MM 1500    /* a circuit is at least this long */
 #define CIRCUIT_CLOSE_MM 700        /* back within this of the start closes it */

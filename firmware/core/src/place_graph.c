@@ -93,6 +93,15 @@ explore_status_t place_graph_overlap_pct(const polar_geometry_t *geom, const pla
                 continue;
             }
             const ivec2_t footprint = ipose_transform(*j_from_i, box);
+            if (min_inside_pct < 100u) {
+                /* the looser rule also wants the footprint's centre in q: a cheap test that
+                 * turns away most cells (those that land nowhere near q) before the full one */
+                const geom_point_t mid = {interval_mid(footprint.x), interval_mid(footprint.y)};
+                uint16_t mc;
+                if (polar_point_to_cell(geom, mid, &mc) != EXPLORE_OK || !bit_get(q->cells, mc)) {
+                    continue;
+                }
+            }
             if (geom_box_range(footprint).hi >= outer_mm) {
                 continue; /* part of the footprint may lie outside q's grid */
             }

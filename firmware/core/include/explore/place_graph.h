@@ -108,9 +108,10 @@ explore_status_t place_graph_init(place_graph_t *graph);
 explore_status_t place_graph_overlap(const polar_geometry_t *geom, const place_t *p, const place_t *q,
                                      const ipose_t *j_from_i, uint8_t *region, place_overlap_t *out);
 
-/// The overlap test with a looser rule: a cell of p is in the region when at least
-/// `min_inside_pct` percent (PLACE_GRAPH_MIN_INSIDE_PCT..100) of the cells of its footprint belong
-/// to q. 100 is place_graph_overlap's certain rule; below it the hand-over is likely rather than
+/// The overlap test with a looser rule: a cell of p is in the region when the cell holding the
+/// centre of its footprint belongs to q and at least `min_inside_pct` percent
+/// (PLACE_GRAPH_MIN_INSIDE_PCT..100) of the cells of its footprint do (at 100 the first condition
+/// follows from the second). 100 is place_graph_overlap's certain rule; below it the hand-over is likely rather than
 /// certain (the robot in a region cell is in q for most relations inside the interval box), which
 /// the explorer makes up for by replanning when a stage fails. EXPLORE_ERR_ARG also for a
 /// percentage out of range.
