@@ -90,6 +90,12 @@ def main(argv: Optional[List[str]] = None) -> int:
                 fail(f"the command stream of {args.world.stem} seed {args.seed} changed: {digest} "
                      f"over {n} commands, pinned {want} (after an intended change: --update)")
             print(f"golden: {args.world.stem} seed {args.seed}: {n} commands, sha256 {digest[:16]}... as pinned")
+            # the pinned run travels through the planners: a place-graph plan, local plans, and
+            # stages completed (the whole stream is pinned; this names what it must contain)
+            t = s.get("travel") or {}
+            for key in ("global_plans", "local_plans", "stages_done", "selected_by_graph"):
+                if not t.get(key, 0) >= 1:
+                    fail(f"the pinned run made no {key.replace('_', ' ')}: travel {t}")
         elif args.case == "search":
             want = "target_" + (args.expect or "found")
             if s["outcome"] != want:
