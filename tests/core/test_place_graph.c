@@ -3,6 +3,9 @@
  * test is sound (every point of a region cell, carried by any relation inside the interval,
  * lands in the other place), complete enough (deep interior cells are found), shrinks as the
  * relation widens; edges both ways with their cost; stale places pruned; Dijkstra over a chain.
+ * The looser overlap rule (place_graph_overlap_pct) on hand-built places whose footprints are
+ * partly in q; costs to every place and blocked edges (place_graph_costs, place_graph_block_edge)
+ * over two and three landmarks.
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -308,6 +311,579 @@ static void test_plan_follows_the_chain_of_places(void **state)
     assert_int_equal(place_graph_plan(&graph, &places, &scratch, ha, hc, &path, steps), EXPLORE_ERR_STALE);
 }
 
+/* ---- the looser overlap rule ------------------------------------------------------------ */
+
+static void place_set_cell(place_t *pl, uint16_t c)
+{
+    if (!place_has_cell(pl, c)) {
+        pl->cells[c / 8u] = (uint8_t)(pl->cells[c / 8u] | (1u << (c % 8u)));
+        pl->cell_count++;
+    }
+}
+
+/* An empty hand-built place of landmark `landmark` (centroid unused by the overlap test). */
+static void place_clear(place_t *pl, uint8_t landmark)
+{
+    memset(pl, 0, sizeof *pl);
+    pl->landmark = landmark;
+}
+
+/* The cells of c's footprint under rel (polar_box_cells(ipose_transform(rel, polar_cell_box(c))),
+ * the definition of place_graph.h) into list; returns how many. The cell holding the footprint's
+ * centre comes first, the others follow in ring-then-sector order, so that every non-empty
+ * prefix of the list holds the centre's cell (the subsets below are then judged by the count
+ * alone, whether or not the rule also asks for the centre's cell). The footprint must lie inside
+ * the grid (its farthest point short of the outer radius). */
+static uint32_t footprint_cells(uint16_t c, const ipose_t *rel, uint16_t *list, uint32_t max)
+{
+    ivec2_t box;
+    assert_int_equal(polar_cell_box(&geom, c, &box), EXPLORE_OK);
+    const ivec2_t f = ipose_transform(*rel, box);
+    assert_true(geom_box_range(f).hi < polar_outer_radius_mm(&geom));
+    polar_cell_range_t rg;
+    assert_int_equal(polar_box_cells(&geom, f, &rg), EXPLORE_OK);
+    const geom_point_t mid = {interval_mid(f.x), interval_mid(f.y)};
+    uint16_t centre_cell;
+    assert_int_equal(polar_point_to_cell(&geom, mid, &centre_cell), EXPLORE_OK);
+    assert_true(polar_cell_range_contains(&rg, centre_cell));
+    assert_true(max >= 1);
+    uint32_t n = 0;
+    list[n++] = centre_cell;
+    for (uint32_t ring = rg.ring_lo; ring <= rg.ring_hi; ++ring) {
+        for (uint32_t k = 0; k < rg.sector_count; ++k) {
+            const uint16_t cell = polar_cell_make(ring, (rg.sector_first + k) % EXPLORE_GRID_SECTORS);
+            if (cell != centre_cell) {
+                assert_true(n < max);
+                list[n++] = cell;
+            }
+        }
+    }
+    return n;
+}
+
+static void assert_same_overlap(const uint8_t *ra, const place_overlap_t *a, const uint8_t *rb,
+                                const place_overlap_t *b)
+{
+    assert_memory_equal(ra, rb, PLACES_CELL_BYTES);
+    assert_int_equal(a->region_cells, b->region_cells);
+    assert_int_equal(a->too_wide, b->too_wide);
+    assert_int_equal(a->region_centroid.x_mm, b->region_centroid.x_mm);
+    assert_int_equal(a->region_centroid.y_mm, b->region_centroid.y_mm);
+}
+
+/* One cell of p whose footprint in q's grid spans n cells; q holds m of them (the centre's cell
+ * and then the next m - 1 cells forwards or backwards in ring-sector order, plus a cell far
+ * outside the footprint, which must not count). With the centre's cell in q, the cell is in the
+ * region exactly when 100·m >= pct·n, for every pct of 50..100; at 100 that is
+ * place_graph_overlap's all-or-nothing rule. Without the centre's cell it is never in. */
+static void test_overlap_pct_counts_the_footprint_cells_in_q(void **state)
+{
+    (void)state;
+    polar_geometry_def_t gd = polar_geometry_default_def();
+    assert_int_equal(polar_geometry_init(&geom, &gd), EXPLORE_OK);
+    /* B at A's (3000, 0) turned by 180°, known to ±60 mm, ±1°: A's cells near (1500, 0) land
+     * near B's (1500, 0), each footprint spanning a few rings and sectors of B's grid. */
+    const ipose_t b_from_a = ipose_invert(b_in_a(60, 180));
+    static place_t p, q;
+    uint16_t cells_p[2];
+    geom_point_t at = {1500, 200};
+    assert_int_equal(polar_point_to_cell(&geom, at, &cells_p[0]), EXPLORE_OK);
+    at.y_mm = -600;
+    assert_int_equal(polar_point_to_cell(&geom, at, &cells_p[1]), EXPLORE_OK);
+    uint16_t fp[2][PLACE_GRAPH_MAX_FOOTPRINT_CELLS];
+    uint32_t n[2];
+    for (int i = 0; i < 2; ++i) {
+        n[i] = footprint_cells(cells_p[i], &b_from_a, fp[i], PLACE_GRAPH_MAX_FOOTPRINT_CELLS);
+        assert_true(n[i] >= 4); /* a footprint worth splitting */
+    }
+    for (uint32_t a = 0; a < n[0]; ++a) { /* the two footprints are disjoint */
+        for (uint32_t b = 0; b < n[1]; ++b) {
+            assert_int_not_equal(fp[0][a], fp[1][b]);
+        }
+    }
+    printf("place_graph_overlap_pct: footprints of %u and %u cells\n", n[0], n[1]);
+    const uint16_t far_cell = polar_cell_make(2, 20); /* in q, far from both footprints */
+    for (uint32_t a = 0; a < n[0]; ++a) {
+        assert_int_not_equal(fp[0][a], far_cell);
+    }
+    geom_point_t centre0;
+    assert_int_equal(polar_cell_center(&geom, cells_p[0], &centre0), EXPLORE_OK);
+
+    /* p = the first cell alone. */
+    place_clear(&p, 0);
+    place_set_cell(&p, cells_p[0]);
+    const uint32_t n0 = n[0];
+    uint32_t checked = 0;
+    for (int from_end = 0; from_end < 2; ++from_end) {
+        for (uint32_t m = 0; m <= n0; ++m) {
+            place_clear(&q, 1);
+            place_set_cell(&q, far_cell);
+            for (uint32_t k = 0; k < m; ++k) {
+                place_set_cell(&q, fp[0][(from_end && k > 0u) ? n0 - k : k]);
+            }
+            uint8_t region_all[PLACES_CELL_BYTES];
+            place_overlap_t ov_all;
+            assert_int_equal(place_graph_overlap(&geom, &p, &q, &b_from_a, region_all, &ov_all), EXPLORE_OK);
+            assert_int_equal(ov_all.region_cells, m == n0 ? 1 : 0);
+            for (uint32_t pct = PLACE_GRAPH_MIN_INSIDE_PCT; pct <= 100u; ++pct) {
+                uint8_t region[PLACES_CELL_BYTES];
+                memset(region, 0xEE, sizeof region);
+                place_overlap_t ov;
+                memset(&ov, 0xEE, sizeof ov);
+                assert_int_equal(place_graph_overlap_pct(&geom, &p, &q, &b_from_a, pct, region, &ov),
+                                 EXPLORE_OK);
+                const bool in = 100u * m >= pct * n0;
+                if (ov.region_cells != (in ? 1 : 0)) {
+                    fail_msg("%u of %u footprint cells in q at %u%%: region_cells %u, expected %u",
+                             m, n0, pct, ov.region_cells, in ? 1u : 0u);
+                }
+                assert_int_equal(ov.too_wide, 0);
+                for (uint32_t c = 0; c < EXPLORE_GRID_CELLS; ++c) {
+                    assert_int_equal(region_has(region, c), in && c == cells_p[0]);
+                }
+                if (in) {
+                    assert_int_equal(ov.region_centroid.x_mm, centre0.x_mm);
+                    assert_int_equal(ov.region_centroid.y_mm, centre0.y_mm);
+                }
+                if (pct == 100u) {
+                    assert_same_overlap(region_all, &ov_all, region, &ov);
+                }
+                /* NULL region: the same counts. */
+                place_overlap_t ov_null;
+                assert_int_equal(place_graph_overlap_pct(&geom, &p, &q, &b_from_a, pct, NULL, &ov_null),
+                                 EXPLORE_OK);
+                assert_int_equal(ov_null.region_cells, ov.region_cells);
+                checked++;
+            }
+            /* The two cases the rule is made of, spelt out. */
+            place_overlap_t ov;
+            assert_int_equal(place_graph_overlap_pct(&geom, &p, &q, &b_from_a, 100, NULL, &ov), EXPLORE_OK);
+            assert_int_equal(ov.region_cells, m == n0 ? 1 : 0); /* all of it, or not in */
+            assert_int_equal(place_graph_overlap_pct(&geom, &p, &q, &b_from_a, 50, NULL, &ov), EXPLORE_OK);
+            assert_int_equal(ov.region_cells, 2u * m >= n0 ? 1 : 0); /* at least half */
+        }
+    }
+    assert_int_equal(checked, 2u * (n0 + 1u) * (101u - PLACE_GRAPH_MIN_INSIDE_PCT));
+    /* Every footprint cell but the centre's in q: n - 1 of n is enough by count for the lower
+     * percentages, but the looser rule also wants the centre's cell in q, and 100 wants all. */
+    place_clear(&q, 1);
+    for (uint32_t k = 1; k < n0; ++k) {
+        place_set_cell(&q, fp[0][k]);
+    }
+    assert_true(100u * (n0 - 1u) >= PLACE_GRAPH_MIN_INSIDE_PCT * n0); /* the count alone would do */
+    for (uint32_t pct = PLACE_GRAPH_MIN_INSIDE_PCT; pct <= 100u; ++pct) {
+        place_overlap_t ov;
+        assert_int_equal(place_graph_overlap_pct(&geom, &p, &q, &b_from_a, pct, NULL, &ov), EXPLORE_OK);
+        assert_int_equal(ov.region_cells, 0);
+    }
+    /* With the centre's cell added back: in at every percentage. */
+    place_set_cell(&q, fp[0][0]);
+    for (uint32_t pct = PLACE_GRAPH_MIN_INSIDE_PCT; pct <= 100u; ++pct) {
+        place_overlap_t ov;
+        assert_int_equal(place_graph_overlap_pct(&geom, &p, &q, &b_from_a, pct, NULL, &ov), EXPLORE_OK);
+        assert_int_equal(ov.region_cells, 1);
+    }
+
+    /* p = both cells; q = all of the first footprint, half (rounded up, the centre's cell among
+     * them) of the second: at 100 the region is the first cell, at 50 both, the centroid their
+     * centres' mean. */
+    place_set_cell(&p, cells_p[1]);
+    place_clear(&q, 1);
+    for (uint32_t k = 0; k < n[0]; ++k) {
+        place_set_cell(&q, fp[0][k]);
+    }
+    const uint32_t half1 = (n[1] + 1u) / 2u;
+    for (uint32_t k = 0; k < half1; ++k) {
+        place_set_cell(&q, fp[1][k]);
+    }
+    geom_point_t centre1;
+    assert_int_equal(polar_cell_center(&geom, cells_p[1], &centre1), EXPLORE_OK);
+    uint8_t region[PLACES_CELL_BYTES];
+    place_overlap_t ov;
+    assert_int_equal(place_graph_overlap_pct(&geom, &p, &q, &b_from_a, 100, region, &ov), EXPLORE_OK);
+    assert_int_equal(ov.region_cells, 1);
+    assert_true(region_has(region, cells_p[0]));
+    assert_false(region_has(region, cells_p[1]));
+    assert_int_equal(ov.region_centroid.x_mm, centre0.x_mm);
+    assert_int_equal(ov.region_centroid.y_mm, centre0.y_mm);
+    assert_int_equal(place_graph_overlap_pct(&geom, &p, &q, &b_from_a, 50, region, &ov), EXPLORE_OK);
+    assert_int_equal(ov.region_cells, 2);
+    assert_true(region_has(region, cells_p[0]));
+    assert_true(region_has(region, cells_p[1]));
+    const int64_t sx = (int64_t)centre0.x_mm + centre1.x_mm;
+    const int64_t sy = (int64_t)centre0.y_mm + centre1.y_mm;
+    const int64_t ex = 2 * (int64_t)ov.region_centroid.x_mm - sx; /* the mean, rounded */
+    const int64_t ey = 2 * (int64_t)ov.region_centroid.y_mm - sy;
+    assert_true(ex >= -1 && ex <= 1);
+    assert_true(ey >= -1 && ey <= 1);
+    /* A percentage between the second cell's share and 100: only the first again. */
+    const uint32_t share1 = (100u * half1) / n[1]; /* floor: at or below the true share */
+    if (share1 + 1u <= 100u && 100u * half1 < (share1 + 1u) * n[1]) {
+        assert_int_equal(place_graph_overlap_pct(&geom, &p, &q, &b_from_a, share1 + 1u, region, &ov),
+                         EXPLORE_OK);
+        assert_int_equal(ov.region_cells, 1);
+        assert_false(region_has(region, cells_p[1]));
+    }
+
+    /* Percentages out of range, and NULLs. */
+    static const uint32_t bad_pct[] = {0, 1, 49, 101, 200, UINT32_MAX};
+    for (size_t i = 0; i < sizeof bad_pct / sizeof bad_pct[0]; ++i) {
+        assert_int_equal(place_graph_overlap_pct(&geom, &p, &q, &b_from_a, bad_pct[i], region, &ov),
+                         EXPLORE_ERR_ARG);
+    }
+    assert_int_equal(PLACE_GRAPH_MIN_INSIDE_PCT, 50);
+    assert_int_equal(place_graph_overlap_pct(NULL, &p, &q, &b_from_a, 75, region, &ov), EXPLORE_ERR_ARG);
+    assert_int_equal(place_graph_overlap_pct(&geom, NULL, &q, &b_from_a, 75, region, &ov), EXPLORE_ERR_ARG);
+    assert_int_equal(place_graph_overlap_pct(&geom, &p, NULL, &b_from_a, 75, region, &ov), EXPLORE_ERR_ARG);
+    assert_int_equal(place_graph_overlap_pct(&geom, &p, &q, &b_from_a, 75, region, NULL), EXPLORE_ERR_ARG);
+}
+
+/* On painted scenes: place_graph_overlap is place_graph_overlap_pct at 100, and a lower
+ * percentage only ever adds cells (a cell with pct1 percent inside has every pct2 < pct1). */
+static void test_overlap_pct_100_is_overlap_and_lower_only_adds(void **state)
+{
+    (void)state;
+    static const int32_t radii[][2] = {{900, 1300}, {1300, 800}, {1000, 1000}};
+    uint32_t grew = 0;
+    for (size_t s = 0; s < sizeof radii / sizeof radii[0]; ++s) {
+        build_two_landmarks_with(radii[s][0], radii[s][1]);
+        place_handle_t ha, hb;
+        const place_t *pa = only_place(0, &ha);
+        const place_t *pb = only_place(1, &hb);
+        for (uint32_t k = 0; k < 4; ++k) {
+            const ipose_t a_from_b = b_in_a(20u + 100u * k, 50u + 250u * k);
+            const ipose_t b_from_a = ipose_invert(a_from_b);
+            for (int dir = 0; dir < 2; ++dir) {
+                const place_t *p = dir == 0 ? pa : pb;
+                const place_t *q = dir == 0 ? pb : pa;
+                const ipose_t *rel = dir == 0 ? &b_from_a : &a_from_b;
+                uint8_t r_all[PLACES_CELL_BYTES], r_pct[PLACES_CELL_BYTES], prev[PLACES_CELL_BYTES];
+                place_overlap_t o_all, o_pct;
+                assert_int_equal(place_graph_overlap(&geom, p, q, rel, r_all, &o_all), EXPLORE_OK);
+                assert_int_equal(place_graph_overlap_pct(&geom, p, q, rel, 100, r_pct, &o_pct), EXPLORE_OK);
+                assert_same_overlap(r_all, &o_all, r_pct, &o_pct);
+                memcpy(prev, r_pct, sizeof prev);
+                uint16_t prev_cells = o_pct.region_cells;
+                for (uint32_t pct = 95; pct >= PLACE_GRAPH_MIN_INSIDE_PCT; pct -= 5u) {
+                    assert_int_equal(place_graph_overlap_pct(&geom, p, q, rel, pct, r_pct, &o_pct), EXPLORE_OK);
+                    assert_true(o_pct.region_cells >= prev_cells);
+                    for (uint32_t b = 0; b < PLACES_CELL_BYTES; ++b) {
+                        assert_int_equal(prev[b] & (uint8_t)~r_pct[b], 0); /* a superset */
+                        assert_int_equal(r_pct[b] & (uint8_t)~p->cells[b], 0); /* within p */
+                    }
+                    memcpy(prev, r_pct, sizeof prev);
+                    prev_cells = o_pct.region_cells;
+                }
+                grew += prev_cells > o_all.region_cells;
+            }
+        }
+    }
+    assert_true(grew > 0); /* the looser rule did find more somewhere */
+}
+
+/* place_graph_init sets the rule to 100; place_graph_update_pair builds its regions with the
+ * graph's rule. */
+static void test_graph_rule_starts_at_100_and_is_used(void **state)
+{
+    (void)state;
+    static place_graph_t fresh;
+    memset(&fresh, 0xA7, sizeof fresh);
+    assert_int_equal(place_graph_init(&fresh), EXPLORE_OK);
+    assert_int_equal(fresh.min_inside_pct, 100);
+    assert_int_equal(fresh.count, 0);
+    assert_int_equal(fresh.counters.edges_blocked, 0);
+    assert_int_equal(place_graph_init(NULL), EXPLORE_ERR_ARG);
+
+    build_two_landmarks();
+    assert_int_equal(relmap_init(&relmap), EXPLORE_OK);
+    relate(0, 1, 1500, 1500);
+    ipose_t b_from_a;
+    assert_int_equal(relmap_find(&relmap, 1, 0, &b_from_a), EXPLORE_OK);
+    place_handle_t ha, hb;
+    const place_t *pa = only_place(0, &ha);
+    const place_t *pb = only_place(1, &hb);
+    static const uint8_t rules[] = {100, 50};
+    uint16_t cells_at[2] = {0, 0};
+    for (size_t i = 0; i < sizeof rules / sizeof rules[0]; ++i) {
+        assert_int_equal(place_graph_init(&graph), EXPLORE_OK);
+        graph.min_inside_pct = rules[i];
+        assert_int_equal(place_graph_update_pair(&graph, &places, &geom, &relmap, 0, 1), EXPLORE_OK);
+        uint8_t region[PLACES_CELL_BYTES];
+        place_overlap_t ov;
+        assert_int_equal(place_graph_overlap_pct(&geom, pa, pb, &b_from_a, rules[i], region, &ov), EXPLORE_OK);
+        bool found = false;
+        for (uint32_t k = 0; k < EXPLORE_MAX_EDGES; ++k) {
+            const place_edge_t *e = &graph.edge[k];
+            if (e->used && e->from_landmark == 0) {
+                assert_false(found);
+                found = true;
+                assert_int_equal(e->region_cells, ov.region_cells);
+                assert_memory_equal(e->region, region, PLACES_CELL_BYTES);
+                cells_at[i] = e->region_cells;
+            }
+        }
+        assert_true(found);
+    }
+    assert_true(cells_at[1] > cells_at[0]); /* the rules differ on this scene */
+}
+
+/* ---- costs and blocked edges ------------------------------------------------------------ */
+
+/* The handle of the live edge from place `from` to place `to` (exactly one). */
+static place_edge_handle_t edge_between(place_handle_t from, place_handle_t to)
+{
+    place_edge_handle_t h = {EXPLORE_MAX_EDGES, 0};
+    for (uint32_t k = 0; k < EXPLORE_MAX_EDGES; ++k) {
+        const place_edge_t *e = &graph.edge[k];
+        if (e->used && e->from.index == from.index && e->from.generation == from.generation &&
+            e->to.index == to.index && e->to.generation == to.generation) {
+            assert_int_equal(h.index, EXPLORE_MAX_EDGES);
+            h.index = (uint16_t)k;
+            h.generation = e->generation;
+        }
+    }
+    assert_int_not_equal(h.index, EXPLORE_MAX_EDGES);
+    return h;
+}
+
+static uint32_t edge_cost(place_edge_handle_t h)
+{
+    const place_edge_t *e = NULL;
+    assert_int_equal(place_graph_lookup(&graph, h, &e), EXPLORE_OK);
+    return e->cost_mm;
+}
+
+/* costs[] from `start`: filled for every slot (a sentinel is overwritten). */
+static void costs_from(place_handle_t start, uint64_t *costs)
+{
+    for (uint32_t i = 0; i < EXPLORE_MAX_PLACES; ++i) {
+        costs[i] = 0x5A5A5A5Au;
+    }
+    assert_int_equal(place_graph_costs(&graph, &places, &scratch, start, costs), EXPLORE_OK);
+}
+
+/* Every place other than those listed is unreachable (the unused pool slots among them). */
+static void assert_only_reached(const uint64_t *costs, const place_handle_t *reached, uint32_t n)
+{
+    for (uint32_t i = 0; i < EXPLORE_MAX_PLACES; ++i) {
+        bool listed = false;
+        for (uint32_t k = 0; k < n; ++k) {
+            listed = listed || reached[k].index == i;
+        }
+        if (listed) {
+            assert_true(costs[i] != GRAPH_PLAN_UNREACHABLE);
+        } else {
+            assert_true(costs[i] == GRAPH_PLAN_UNREACHABLE);
+        }
+    }
+}
+
+/* Two landmarks, one place each, an edge each way: the costs are the edges', the plan's cost the
+ * same; blocking A→B makes B unreachable from A in both, leaves B→A; rebuilding the pair brings
+ * a fresh, unblocked edge back and the old handle goes stale. */
+static void test_costs_and_a_blocked_edge(void **state)
+{
+    (void)state;
+    build_two_landmarks();
+    assert_int_equal(relmap_init(&relmap), EXPLORE_OK);
+    relate(0, 1, 1500, 1500);
+    assert_int_equal(place_graph_update_pair(&graph, &places, &geom, &relmap, 0, 1), EXPLORE_OK);
+    assert_int_equal(graph.count, 2);
+    place_handle_t ha, hb;
+    (void)only_place(0, &ha);
+    (void)only_place(1, &hb);
+    const place_edge_handle_t ab = edge_between(ha, hb);
+    const place_edge_handle_t ba = edge_between(hb, ha);
+    const uint32_t cost_ab = edge_cost(ab);
+    const uint32_t cost_ba = edge_cost(ba);
+
+    uint64_t costs[EXPLORE_MAX_PLACES];
+    const place_handle_t both[2] = {ha, hb};
+    costs_from(ha, costs);
+    assert_true(costs[ha.index] == 0);
+    assert_true(costs[hb.index] == cost_ab);
+    assert_only_reached(costs, both, 2);
+    graph_plan_path_t path;
+    place_edge_handle_t steps[EXPLORE_MAX_PLAN_STEPS];
+    assert_int_equal(place_graph_plan(&graph, &places, &scratch, ha, hb, &path, steps), EXPLORE_OK);
+    assert_true(path.cost == costs[hb.index]);
+    assert_int_equal(path.count, 2);
+    assert_int_equal(steps[0].index, ab.index);
+    assert_int_equal(steps[0].generation, ab.generation);
+    costs_from(hb, costs);
+    assert_true(costs[hb.index] == 0);
+    assert_true(costs[ha.index] == cost_ba);
+
+    /* Block A→B. */
+    assert_int_equal(graph.counters.edges_blocked, 0);
+    assert_int_equal(place_graph_block_edge(&graph, ab), EXPLORE_OK);
+    assert_int_equal(graph.counters.edges_blocked, 1);
+    const place_edge_t *e = NULL;
+    assert_int_equal(place_graph_lookup(&graph, ab, &e), EXPLORE_OK); /* still an edge */
+    assert_int_equal(e->blocked, 1);
+    assert_int_equal(graph.count, 2);
+    assert_int_equal(place_graph_plan(&graph, &places, &scratch, ha, hb, &path, steps), EXPLORE_ERR_EMPTY);
+    costs_from(ha, costs);
+    assert_true(costs[ha.index] == 0);
+    assert_true(costs[hb.index] == GRAPH_PLAN_UNREACHABLE);
+    assert_only_reached(costs, both, 1);
+    /* The other direction is not blocked. */
+    costs_from(hb, costs);
+    assert_true(costs[ha.index] == cost_ba);
+    assert_int_equal(place_graph_plan(&graph, &places, &scratch, hb, ha, &path, steps), EXPLORE_OK);
+    assert_true(path.cost == cost_ba);
+    /* Start == goal is still the one-node path of cost 0. */
+    assert_int_equal(place_graph_plan(&graph, &places, &scratch, ha, ha, &path, steps), EXPLORE_OK);
+    assert_true(path.cost == 0);
+
+    /* Rebuilding the pair: the old handles are stale, the new A→B edge is not blocked. */
+    assert_int_equal(place_graph_update_pair(&graph, &places, &geom, &relmap, 0, 1), EXPLORE_OK);
+    assert_int_equal(graph.count, 2);
+    assert_int_equal(place_graph_lookup(&graph, ab, &e), EXPLORE_ERR_STALE);
+    assert_int_equal(place_graph_lookup(&graph, ba, &e), EXPLORE_ERR_STALE);
+    assert_int_equal(place_graph_block_edge(&graph, ab), EXPLORE_ERR_STALE);
+    assert_int_equal(place_graph_block_edge(&graph, ba), EXPLORE_ERR_STALE);
+    assert_int_equal(graph.counters.edges_blocked, 1); /* never reset but by init; stale not counted */
+    const place_edge_handle_t ab2 = edge_between(ha, hb);
+    assert_int_equal(place_graph_lookup(&graph, ab2, &e), EXPLORE_OK);
+    assert_int_equal(e->blocked, 0);
+    assert_int_equal(e->cost_mm, cost_ab); /* same data, same edge */
+    for (uint32_t k = 0; k < EXPLORE_MAX_EDGES; ++k) {
+        assert_int_equal(graph.edge[k].blocked != 0 && graph.edge[k].used != 0, 0);
+    }
+    costs_from(ha, costs);
+    assert_true(costs[hb.index] == cost_ab);
+    assert_int_equal(place_graph_plan(&graph, &places, &scratch, ha, hb, &path, steps), EXPLORE_OK);
+    assert_true(path.cost == cost_ab);
+    assert_int_equal(steps[0].index, ab2.index);
+    assert_int_equal(steps[0].generation, ab2.generation);
+
+    /* Handles of an empty slot, out of range; NULLs. */
+    place_edge_handle_t empty = {EXPLORE_MAX_EDGES - 1, graph.edge[EXPLORE_MAX_EDGES - 1].generation};
+    assert_int_equal(graph.edge[EXPLORE_MAX_EDGES - 1].used, 0);
+    assert_int_equal(place_graph_block_edge(&graph, empty), EXPLORE_ERR_STALE);
+    place_edge_handle_t out_of_range = {EXPLORE_MAX_EDGES, 0};
+    assert_int_equal(place_graph_block_edge(&graph, out_of_range), EXPLORE_ERR_ARG);
+    assert_int_equal(place_graph_block_edge(NULL, ab2), EXPLORE_ERR_ARG);
+    assert_int_equal(graph.counters.edges_blocked, 1);
+    assert_int_equal(place_graph_costs(NULL, &places, &scratch, ha, costs), EXPLORE_ERR_ARG);
+    assert_int_equal(place_graph_costs(&graph, NULL, &scratch, ha, costs), EXPLORE_ERR_ARG);
+    assert_int_equal(place_graph_costs(&graph, &places, NULL, ha, costs), EXPLORE_ERR_ARG);
+    assert_int_equal(place_graph_costs(&graph, &places, &scratch, ha, NULL), EXPLORE_ERR_ARG);
+    /* A stale start. */
+    assert_int_equal(places_recompute(&places, 0, &grid_a, &geom), EXPLORE_OK);
+    assert_int_equal(place_graph_costs(&graph, &places, &scratch, ha, costs), EXPLORE_ERR_STALE);
+    /* The edges of the replaced place are skipped from the new one (not pruned yet). */
+    place_handle_t ha2;
+    (void)only_place(0, &ha2);
+    costs_from(ha2, costs);
+    assert_true(costs[ha2.index] == 0);
+    assert_only_reached(costs, &ha2, 1);
+}
+
+/* Three landmarks whose places all meet about A's (1500, 0): A→B directly, or A→C→B. Blocking
+ * the cheaper route makes the plan and the costs take the other; blocking both leaves B
+ * unreachable; rebuilding one pair unblocks that pair's edges only. */
+static void test_blocking_the_cheaper_route_takes_the_other(void **state)
+{
+    (void)state;
+    build_two_landmarks();
+    /* C at A's (1500, 3000), its x axis along A's -y: A's (1500, 0) is C's (3000, 0). */
+    assert_int_equal(polar_grid_init(&grid_c), EXPLORE_OK);
+    paint_disc(&grid_c, 3000, 0, 1100);
+    assert_int_equal(places_recompute(&places, 2, &grid_c, &geom), EXPLORE_OK);
+    assert_int_equal(relmap_init(&relmap), EXPLORE_OK);
+    relate(0, 1, 1500, 1500);
+    /* The robot at A's (1500, 0) heading 0: B's (1500, 0) heading 180°, C's (3000, 0) heading 90°. */
+    ipose_t in_a, in_b, in_c;
+    assert_int_equal(relmap_robot_in_landmark(1500, 10, 0, 20, 0, 20, &in_a), EXPLORE_OK);
+    assert_int_equal(relmap_robot_in_landmark(1500, 10, 0, 20, -32768, 20, &in_b), EXPLORE_OK);
+    assert_int_equal(relmap_robot_in_landmark(3000, 10, 0, 20, 16384, 20, &in_c), EXPLORE_OK);
+    assert_int_equal(relmap_observe_pair(&relmap, 0, &in_a, 2, &in_c), EXPLORE_OK);
+    assert_int_equal(relmap_observe_pair(&relmap, 1, &in_b, 2, &in_c), EXPLORE_OK);
+    assert_int_equal(place_graph_update_pair(&graph, &places, &geom, &relmap, 0, 1), EXPLORE_OK);
+    assert_int_equal(place_graph_update_pair(&graph, &places, &geom, &relmap, 0, 2), EXPLORE_OK);
+    assert_int_equal(place_graph_update_pair(&graph, &places, &geom, &relmap, 1, 2), EXPLORE_OK);
+    assert_int_equal(graph.count, 6); /* every pair, both ways */
+    place_handle_t ha, hb, hc;
+    (void)only_place(0, &ha);
+    (void)only_place(1, &hb);
+    (void)only_place(2, &hc);
+    const place_edge_handle_t ab = edge_between(ha, hb);
+    const place_edge_handle_t ac = edge_between(ha, hc);
+    const place_edge_handle_t cb = edge_between(hc, hb);
+    const uint64_t direct = edge_cost(ab);
+    const uint64_t via_c = (uint64_t)edge_cost(ac) + edge_cost(cb);
+    printf("routes A->B: direct %lu mm, via C %lu mm\n", (unsigned long)direct, (unsigned long)via_c);
+    assert_true(direct != via_c);
+    const bool direct_cheaper = direct < via_c;
+    const uint64_t cheap = direct_cheaper ? direct : via_c;
+    const uint64_t dear = direct_cheaper ? via_c : direct;
+
+    uint64_t costs[EXPLORE_MAX_PLACES];
+    const place_handle_t all[3] = {ha, hb, hc};
+    graph_plan_path_t path;
+    place_edge_handle_t steps[EXPLORE_MAX_PLAN_STEPS];
+    costs_from(ha, costs);
+    assert_true(costs[hb.index] == cheap);
+    assert_true(costs[ha.index] == 0);
+    assert_only_reached(costs, all, 3);
+    assert_int_equal(place_graph_plan(&graph, &places, &scratch, ha, hb, &path, steps), EXPLORE_OK);
+    assert_true(path.cost == cheap);
+    assert_int_equal(path.count, direct_cheaper ? 2 : 3);
+    /* costs[] agrees with the plan to every place. */
+    for (uint32_t k = 0; k < 3; ++k) {
+        graph_plan_path_t pk;
+        assert_int_equal(place_graph_plan(&graph, &places, &scratch, ha, all[k], &pk, NULL), EXPLORE_OK);
+        assert_true(pk.cost == costs[all[k].index]);
+    }
+
+    /* Block the first edge of the cheaper route. */
+    const place_edge_handle_t first = direct_cheaper ? ab : ac;
+    assert_int_equal(place_graph_block_edge(&graph, first), EXPLORE_OK);
+    assert_int_equal(graph.counters.edges_blocked, 1);
+    assert_int_equal(place_graph_plan(&graph, &places, &scratch, ha, hb, &path, steps), EXPLORE_OK);
+    assert_true(path.cost == dear);
+    costs_from(ha, costs);
+    assert_true(costs[hb.index] == dear);
+    if (direct_cheaper) {
+        assert_int_equal(path.count, 3);
+        assert_int_equal(path.node[1], hc.index);
+        assert_int_equal(steps[0].index, ac.index);
+        assert_int_equal(steps[1].index, cb.index);
+    } else {
+        assert_int_equal(path.count, 2);
+        assert_int_equal(steps[0].index, ab.index);
+    }
+    for (uint32_t k = 0; k + 1u < path.count; ++k) {
+        assert_int_not_equal(steps[k].index, first.index); /* never the blocked edge */
+    }
+
+    /* Block the other route as well (its edge out of A or into B). */
+    const place_edge_handle_t second = direct_cheaper ? cb : ab;
+    assert_int_equal(place_graph_block_edge(&graph, second), EXPLORE_OK);
+    assert_int_equal(graph.counters.edges_blocked, 2);
+    assert_int_equal(place_graph_plan(&graph, &places, &scratch, ha, hb, &path, steps), EXPLORE_ERR_EMPTY);
+    costs_from(ha, costs);
+    assert_true(costs[hb.index] == GRAPH_PLAN_UNREACHABLE);
+
+    /* Rebuilding the pair of the direct edge (0, 1) unblocks only its edges. */
+    assert_int_equal(place_graph_update_pair(&graph, &places, &geom, &relmap, 0, 1), EXPLORE_OK);
+    const place_edge_handle_t ab2 = edge_between(ha, hb);
+    const place_edge_t *e = NULL;
+    assert_int_equal(place_graph_lookup(&graph, ab, &e), EXPLORE_ERR_STALE);
+    assert_int_equal(place_graph_lookup(&graph, ab2, &e), EXPLORE_OK);
+    assert_int_equal(e->blocked, 0);
+    const place_edge_handle_t still = direct_cheaper ? cb : ac;
+    assert_int_equal(place_graph_lookup(&graph, still, &e), EXPLORE_OK);
+    assert_int_equal(e->blocked, 1); /* the other pair's edge stays blocked */
+    assert_int_equal(place_graph_plan(&graph, &places, &scratch, ha, hb, &path, steps), EXPLORE_OK);
+    assert_true(path.cost == direct);
+    assert_int_equal(path.count, 2);
+    costs_from(ha, costs);
+    assert_true(costs[hb.index] == direct);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -316,6 +892,11 @@ int main(void)
         cmocka_unit_test(test_update_pair_makes_edges_both_ways_with_their_cost),
         cmocka_unit_test(test_recomputed_places_make_edges_stale),
         cmocka_unit_test(test_plan_follows_the_chain_of_places),
+        cmocka_unit_test(test_overlap_pct_counts_the_footprint_cells_in_q),
+        cmocka_unit_test(test_overlap_pct_100_is_overlap_and_lower_only_adds),
+        cmocka_unit_test(test_graph_rule_starts_at_100_and_is_used),
+        cmocka_unit_test(test_costs_and_a_blocked_edge),
+        cmocka_unit_test(test_blocking_the_cheaper_route_takes_the_other),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,6 +1,6 @@
 /*
- * test_polar_grid.c — the local map of one landmark: geometry, lookups, beam and visibility
- * updates, on hand-built scenes at the default configuration (16 rings × 64 sectors, 8 m).
+ * test_polar_grid.c — the local map of one landmark: geometry, lookups, beam, visibility and
+ * sight-line updates, on hand-built scenes at the default configuration (16 rings × 64 sectors, 8 m).
  *
  * The scenes put the robot at exact poses (or pose boxes of chosen widths) and check the exact
  * set of cells each update changes, and by how much, against the rule stated in polar_grid.h.
@@ -795,6 +795,241 @@ static void test_visibility_marking(void **state)
     }
 }
 
+/* ---- sight lines ------------------------------------------------------------------------ */
+
+/* vis change of cell (ring, sector) since g_before. */
+static int vis_delta(uint32_t ring, uint32_t sector)
+{
+    uint16_t c = polar_cell_make(ring, sector);
+    return (int)g_grid.vis[c] - (int)g_before.vis[c];
+}
+
+/* The robot at the centre of cell (ring, sector) with a pose box of full widths wx, wy (mm) and
+ * wt (BAM); its midpoint is the centre exactly. */
+static ipose_t pose_at_cell(uint32_t ring, uint32_t sector, int32_t wx, int32_t wy, int32_t wt)
+{
+    geom_point_t c;
+    assert_int_equal(polar_cell_center(&g_geom, polar_cell_make(ring, sector), &c), EXPLORE_OK);
+    ipose_t pose = pose_box(c.x_mm, c.y_mm, 0, wx, wy, wt);
+    assert_int_equal(cell_of(c), polar_cell_make(ring, sector));
+    return pose;
+}
+
+/* Since g_before: exactly the vis of cells (0..ring, sector) changed, each by `inc`; nothing else
+ * (no other vis, no occ at all). With inc == 0: nothing changed. */
+static void assert_sightline_delta(uint32_t ring, uint32_t sector, int inc)
+{
+    for (uint32_t c = 0; c < EXPLORE_GRID_CELLS; ++c) {
+        assert_int_equal(g_grid.occ[c], g_before.occ[c]);
+        bool on_line = polar_cell_sector((uint16_t)c) == sector && polar_cell_ring((uint16_t)c) <= ring;
+        int want = on_line ? inc : 0;
+        if ((int)g_grid.vis[c] - (int)g_before.vis[c] != want) {
+            fail_msg("cell (%u, %u): vis %d -> %d, expected a change of %d", polar_cell_ring((uint16_t)c),
+                     polar_cell_sector((uint16_t)c), g_before.vis[c], g_grid.vis[c], want);
+        }
+    }
+    uint16_t list[R + 1];
+    assert_int_equal(changed_cells(list, R + 1), inc == 0 ? 0 : (int)ring + 1);
+}
+
+/* An exact (or tight) pose: every cell of the sector from ring 0 to the robot's gets
+ * POLAR_VIS_SEEN, counted as full; rings beyond the robot and other sectors stay as they were. */
+static void test_sightline_tight_box_marks_the_line_in_full(void **state)
+{
+    (void)state;
+    static const uint32_t cases[][2] = {{8, 17}, {0, 40}, {1, 0}, {5, 63}, {12, 32}, {R - 1, 7}};
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        const uint32_t ring = cases[i][0];
+        const uint32_t sector = cases[i][1];
+        assert_int_equal(polar_grid_init(&g_grid), EXPLORE_OK);
+        g_before = g_grid;
+        ipose_t pose = pose_at_cell(ring, sector, 0, 0, 0);
+        polar_update_result_t res;
+        memset(&res, 0xA5, sizeof res);
+        assert_int_equal(polar_grid_mark_sightline(&g_grid, &g_geom, &pose, &res), EXPLORE_OK);
+        assert_int_equal(res.full, ring + 1);
+        assert_int_equal(res.half, 0);
+        assert_int_equal(res.skipped, 0);
+        assert_int_equal(res.samples, 0);
+        assert_sightline_delta(ring, sector, POLAR_VIS_SEEN);
+        for (uint32_t k = 0; k <= ring; ++k) {
+            assert_true(polar_grid_is_visible(&g_grid, polar_cell_make(k, sector)));
+        }
+    }
+    /* Heading plays no part (d = 0): an unknown heading is still a full update. */
+    assert_int_equal(polar_grid_init(&g_grid), EXPLORE_OK);
+    g_before = g_grid;
+    ipose_t pose = pose_at_cell(8, 17, 0, 0, 65536);
+    polar_update_result_t res;
+    assert_int_equal(polar_grid_mark_sightline(&g_grid, &g_geom, &pose, &res), EXPLORE_OK);
+    assert_int_equal(res.full, 9);
+    assert_int_equal(res.half + res.skipped, 0);
+    assert_sightline_delta(8, 17, POLAR_VIS_SEEN);
+    /* It adds to what the cells held (mixed signs, one near the limit), saturating. */
+    g_grid.vis[polar_cell_make(2, 17)] = -20;
+    g_grid.vis[polar_cell_make(5, 17)] = 60;
+    g_grid.vis[polar_cell_make(9, 17)] = 3; /* beyond the robot: untouched */
+    g_grid.occ[polar_cell_make(4, 17)] = -30;
+    g_before = g_grid;
+    assert_int_equal(polar_grid_mark_sightline(&g_grid, &g_geom, &pose, NULL), EXPLORE_OK); /* out may be NULL */
+    assert_int_equal(g_grid.vis[polar_cell_make(2, 17)], -10);
+    assert_int_equal(g_grid.vis[polar_cell_make(5, 17)], POLAR_LOGODDS_MAX);
+    assert_int_equal(g_grid.vis[polar_cell_make(8, 17)], 2 * POLAR_VIS_SEEN);
+    assert_int_equal(g_grid.vis[polar_cell_make(9, 17)], 3);
+    assert_int_equal(g_grid.occ[polar_cell_make(4, 17)], -30);
+    for (uint32_t k = 0; k <= 8; ++k) {
+        if (k != 2 && k != 5) {
+            assert_int_equal(vis_delta(k, 17), POLAR_VIS_SEEN);
+        }
+    }
+}
+
+/* The robot's cell decides the weight of the whole line (ring 8: m = min(483, 314) = 314):
+ *     u = 157 (2u = 314 <= m) full; u = 158 .. 314 half; u = 315 skipped,
+ * for every cell of the line alike, although the inner cells are much smaller than m. */
+static void test_sightline_weight_is_the_robot_cells(void **state)
+{
+    (void)state;
+    assert_int_equal(polar_cell_min_size_mm(&g_geom, 8), 314);
+    static const struct {
+        int32_t wx, wy;          /* full widths of the box, mm */
+        int cls;                 /* 2 full, 1 half, 0 skipped */
+    } cases[] = {
+        {0, 0, 2},     {20, 20, 2},  {314, 100, 2}, {100, 314, 2}, /* u <= 157 */
+        {316, 0, 1},   {0, 316, 1},  {500, 200, 1}, {628, 628, 1}, /* 158 <= u <= 314 */
+        {630, 0, 0},   {0, 630, 0},  {2000, 2000, 0},              /* u >= 315 */
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        assert_int_equal(polar_grid_init(&g_grid), EXPLORE_OK);
+        g_grid.vis[polar_cell_make(3, 17)] = -7; /* an odd starting value somewhere on the line */
+        g_before = g_grid;
+        ipose_t pose = pose_at_cell(8, 17, cases[i].wx, cases[i].wy, 4000);
+        polar_update_result_t res;
+        memset(&res, 0xA5, sizeof res);
+        assert_int_equal(polar_grid_mark_sightline(&g_grid, &g_geom, &pose, &res), EXPLORE_OK);
+        const int cls = cases[i].cls;
+        assert_int_equal(res.full, cls == 2 ? 9 : 0);
+        assert_int_equal(res.half, cls == 1 ? 9 : 0);
+        assert_int_equal(res.skipped, cls == 0 ? 9 : 0);
+        assert_int_equal(res.samples, 0);
+        const int inc = cls == 2 ? POLAR_VIS_SEEN : (cls == 1 ? POLAR_VIS_SEEN / 2 : 0);
+        assert_int_equal(inc, cls == 2 ? 10 : (cls == 1 ? 5 : 0));
+        assert_sightline_delta(8, 17, inc);
+        /* The same box through polar_grid_mark_visibility weighs the robot's cell the same way. */
+        polar_grid_t sight = g_grid;
+        assert_int_equal(polar_grid_init(&g_grid), EXPLORE_OK);
+        g_grid.vis[polar_cell_make(3, 17)] = -7;
+        polar_update_result_t one;
+        assert_int_equal(polar_grid_mark_visibility(&g_grid, &g_geom, &pose, true, &one), EXPLORE_OK);
+        assert_int_equal(one.full * 9, res.full);
+        assert_int_equal(one.half * 9, res.half);
+        assert_int_equal(one.skipped * 9, res.skipped);
+        assert_int_equal(g_grid.vis[polar_cell_make(8, 17)], sight.vis[polar_cell_make(8, 17)]);
+    }
+    /* A box the rule would halve in ring 0 (m = 13, u = 10) is full at the robot's ring 8: the
+     * inner cells get the full increment too, and the counts say so. */
+    assert_int_equal(polar_grid_init(&g_grid), EXPLORE_OK);
+    g_before = g_grid;
+    ipose_t pose = pose_at_cell(8, 17, 20, 20, 0);
+    polar_update_result_t res;
+    assert_int_equal(polar_grid_mark_sightline(&g_grid, &g_geom, &pose, &res), EXPLORE_OK);
+    assert_int_equal(res.full, 9);
+    assert_int_equal(vis_delta(0, 17), POLAR_VIS_SEEN);
+    /* And the other way: a robot in ring 1 (m = 39) with u = 20 gives half to both cells; with
+     * u = 40, nothing at all (2 cells skipped). */
+    assert_int_equal(polar_cell_min_size_mm(&g_geom, 1), 39);
+    g_before = g_grid;
+    pose = pose_at_cell(1, 50, 40, 0, 0);
+    assert_int_equal(polar_grid_mark_sightline(&g_grid, &g_geom, &pose, &res), EXPLORE_OK);
+    assert_int_equal(res.half, 2);
+    assert_int_equal(res.full + res.skipped, 0);
+    assert_sightline_delta(1, 50, POLAR_VIS_SEEN / 2);
+    g_before = g_grid;
+    pose = pose_at_cell(1, 50, 80, 0, 0);
+    assert_int_equal(polar_grid_mark_sightline(&g_grid, &g_geom, &pose, &res), EXPLORE_OK);
+    assert_int_equal(res.skipped, 2);
+    assert_int_equal(res.full + res.half, 0);
+    assert_sightline_delta(1, 50, 0);
+}
+
+/* Many recognitions saturate every cell of the line at POLAR_LOGODDS_MAX, never beyond, from
+ * full and from half updates alike. */
+static void test_sightline_saturates(void **state)
+{
+    (void)state;
+    ipose_t full_pose = pose_at_cell(10, 33, 0, 0, 0);
+    ipose_t half_pose = pose_at_cell(6, 2, 2 * (polar_cell_min_size_mm(&g_geom, 6) / 2 + 1), 0, 0);
+    g_grid.vis[polar_cell_make(4, 33)] = POLAR_LOGODDS_MIN;
+    g_before = g_grid;
+    for (int i = 0; i < 40; ++i) {
+        polar_update_result_t res;
+        assert_int_equal(polar_grid_mark_sightline(&g_grid, &g_geom, &full_pose, &res), EXPLORE_OK);
+        assert_int_equal(res.full, 11); /* saturated cells still count as updated */
+        assert_int_equal(polar_grid_mark_sightline(&g_grid, &g_geom, &half_pose, &res), EXPLORE_OK);
+        assert_int_equal(res.half, 7);
+        for (uint32_t k = 0; k <= 10; ++k) {
+            assert_true(g_grid.vis[polar_cell_make(k, 33)] <= POLAR_LOGODDS_MAX);
+        }
+        if (i == 0) {
+            assert_int_equal(g_grid.vis[polar_cell_make(4, 33)], POLAR_LOGODDS_MIN + POLAR_VIS_SEEN);
+            assert_int_equal(g_grid.vis[polar_cell_make(6, 2)], POLAR_VIS_SEEN / 2);
+        }
+    }
+    for (uint32_t c = 0; c < EXPLORE_GRID_CELLS; ++c) {
+        uint32_t ring = polar_cell_ring((uint16_t)c);
+        uint32_t sector = polar_cell_sector((uint16_t)c);
+        bool line = (sector == 33 && ring <= 10) || (sector == 2 && ring <= 6);
+        assert_int_equal(g_grid.vis[c], line ? POLAR_LOGODDS_MAX : 0);
+        assert_int_equal(g_grid.occ[c], 0);
+    }
+}
+
+/* Beyond the outer radius: EXPLORE_ERR_EMPTY, grid untouched. Bad arguments: EXPLORE_ERR_ARG,
+ * grid untouched. */
+static void test_sightline_errors(void **state)
+{
+    (void)state;
+    g_grid.vis[polar_cell_make(3, 0)] = 12;
+    g_before = g_grid;
+    uint16_t list[8];
+    polar_update_result_t res;
+    static const int32_t far[][2] = {{9000, 0}, {8000, 0}, {0, -8000}, {-6000, 6000}, {100000, -5}};
+    for (size_t i = 0; i < sizeof far / sizeof far[0]; ++i) {
+        ipose_t pose = pose_exact(far[i][0], far[i][1], 0);
+        assert_int_equal(polar_grid_mark_sightline(&g_grid, &g_geom, &pose, &res), EXPLORE_ERR_EMPTY);
+        assert_int_equal(polar_grid_mark_sightline(&g_grid, &g_geom, &pose, NULL), EXPLORE_ERR_EMPTY);
+    }
+    /* The midpoint decides: a box reaching into the grid whose midpoint is outside. */
+    ipose_t pose = pose_box(8500, 0, 0, 2000, 0, 0);
+    assert_int_equal(polar_grid_mark_sightline(&g_grid, &g_geom, &pose, &res), EXPLORE_ERR_EMPTY);
+    assert_int_equal(changed_cells(list, 8), 0);
+    /* Just inside the outer radius: the whole outermost sector line. */
+    pose = pose_exact(7999, 0, 0);
+    assert_int_equal(polar_grid_mark_sightline(&g_grid, &g_geom, &pose, &res), EXPLORE_OK);
+    assert_int_equal(res.full, R);
+    assert_sightline_delta(R - 1, 0, POLAR_VIS_SEEN);
+    g_before = g_grid;
+
+    pose = pose_exact(1000, 0, 0);
+    assert_int_equal(polar_grid_mark_sightline(NULL, &g_geom, &pose, &res), EXPLORE_ERR_ARG);
+    assert_int_equal(polar_grid_mark_sightline(&g_grid, NULL, &pose, &res), EXPLORE_ERR_ARG);
+    assert_int_equal(polar_grid_mark_sightline(&g_grid, &g_geom, NULL, &res), EXPLORE_ERR_ARG);
+    assert_int_equal(polar_grid_mark_sightline(NULL, NULL, NULL, NULL), EXPLORE_ERR_ARG);
+    ipose_t bad = pose;
+    bad.x = iv(-INF, 5);
+    assert_int_equal(polar_grid_mark_sightline(&g_grid, &g_geom, &bad, &res), EXPLORE_ERR_ARG);
+    bad = pose;
+    bad.y = iv(INTERVAL_SAFE_MM, INTERVAL_SAFE_MM + 1);
+    assert_int_equal(polar_grid_mark_sightline(&g_grid, &g_geom, &bad, &res), EXPLORE_ERR_ARG);
+    bad = pose;
+    bad.x = iv(10, 5); /* empty interval */
+    assert_int_equal(polar_grid_mark_sightline(&g_grid, &g_geom, &bad, &res), EXPLORE_ERR_ARG);
+    bad = pose;
+    bad.theta.lo = INT32_MIN;
+    assert_int_equal(polar_grid_mark_sightline(&g_grid, &g_geom, &bad, &res), EXPLORE_ERR_ARG);
+    assert_int_equal(changed_cells(list, 8), 0);
+}
+
 static void test_arguments_are_checked(void **state)
 {
     (void)state;
@@ -977,6 +1212,10 @@ int main(void)
         cmocka_unit_test_setup(test_wide_pose_box_weakens_and_skips, setup),
         cmocka_unit_test_setup(test_heading_box_weakens_with_distance, setup),
         cmocka_unit_test_setup(test_visibility_marking, setup),
+        cmocka_unit_test_setup(test_sightline_tight_box_marks_the_line_in_full, setup),
+        cmocka_unit_test_setup(test_sightline_weight_is_the_robot_cells, setup),
+        cmocka_unit_test_setup(test_sightline_saturates, setup),
+        cmocka_unit_test_setup(test_sightline_errors, setup),
         cmocka_unit_test_setup(test_arguments_are_checked, setup),
         cmocka_unit_test_setup(test_random_beams_against_a_dense_walk, setup),
         cmocka_unit_test_setup(test_random_pose_boxes_keep_the_limits, setup),
