@@ -718,6 +718,8 @@ static void test_costs_and_a_blocked_edge(void **state)
     assert_int_equal(graph.counters.edges_blocked, 0);
     assert_int_equal(place_graph_block_edge(&graph, ab), EXPLORE_OK);
     assert_int_equal(graph.counters.edges_blocked, 1);
+    assert_int_equal(place_graph_block_edge(&graph, ab), EXPLORE_OK); /* again: counted once */
+    assert_int_equal(graph.counters.edges_blocked, 1);
     const place_edge_t *e = NULL;
     assert_int_equal(place_graph_lookup(&graph, ab, &e), EXPLORE_OK); /* still an edge */
     assert_int_equal(e->blocked, 1);

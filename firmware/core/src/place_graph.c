@@ -295,6 +295,17 @@ explore_status_t place_graph_lookup(const place_graph_t *graph, place_edge_handl
 }
 
 /* The live, unblocked edges as graph_plan reads them, into graph->plan_edge; their count. */
+static uint16_t plan_edges(place_graph_t *graph, const places_t *places);
+
+/* The planner's view of the graph, into *g (nodes: the place pool slots). */
+static void plan_graph(place_graph_t *graph, const places_t *places, graph_plan_graph_t *g)
+{
+    memset(g, 0, sizeof *g);
+    g->edges = graph->plan_edge;
+    g->edge_count = plan_edges(graph, places);
+    g->node_count = EXPLORE_MAX_PLACES;
+}
+
 static uint16_t plan_edges(place_graph_t *graph, const places_t *places)
 {
     uint16_t n = 0;
@@ -331,10 +342,7 @@ explore_status_t place_graph_plan(place_graph_t *graph, const places_t *places,
         return st;
     }
     graph_plan_graph_t g;
-    memset(&g, 0, sizeof g);
-    g.edges = graph->plan_edge;
-    g.edge_count = plan_edges(graph, places);
-    g.node_count = EXPLORE_MAX_PLACES;
+    plan_graph(graph, places, &g);
     st = graph_plan_shortest(scratch, &g, start.index, goal.index, path);
     if (st != EXPLORE_OK || edge_of_step == NULL) {
         return st;
@@ -359,10 +367,7 @@ explore_status_t place_graph_costs(place_graph_t *graph, const places_t *places,
         return st;
     }
     graph_plan_graph_t g;
-    memset(&g, 0, sizeof g);
-    g.edges = graph->plan_edge;
-    g.edge_count = plan_edges(graph, places);
-    g.node_count = EXPLORE_MAX_PLACES;
+    plan_graph(graph, places, &g);
     return graph_plan_all_costs(scratch, &g, start.index, costs);
 }
 
@@ -373,7 +378,9 @@ explore_status_t place_graph_block_edge(place_graph_t *graph, place_edge_handle_
     if (st != EXPLORE_OK) {
         return st;
     }
-    graph->edge[handle.index].blocked = 1u;
-    graph->counters.edges_blocked++;
+    if (graph->edge[handle.index].blocked == 0u) {
+        graph->edge[handle.index].blocked = 1u;
+        graph->counters.edges_blocked++;
+    }
     return EXPLORE_OK;
 }

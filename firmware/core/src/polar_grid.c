@@ -574,25 +574,35 @@ explore_status_t polar_grid_update_beam(polar_grid_t *grid, const polar_geometry
     return EXPLORE_OK;
 }
 
+/* The checks and set-up of the visibility updates: the update rule of the pose box and the cell
+ * of its midpoint. EXPLORE_ERR_ARG on NULL or a bad box, EXPLORE_ERR_EMPTY beyond the grid. */
+static explore_status_t robot_cell_prepare(const polar_grid_t *grid, const polar_geometry_t *geom,
+                                           const ipose_t *robot_in_landmark, rule_t *rule, uint16_t *cell)
+{
+    if (grid == NULL || geom == NULL) {
+        return EXPLORE_ERR_ARG;
+    }
+    int32_t ox;
+    int32_t oy;
+    int32_t heading;
+    const explore_status_t st = pose_prepare(robot_in_landmark, rule, &ox, &oy, &heading);
+    if (st != EXPLORE_OK) {
+        return st;
+    }
+    *cell = cell_of_point(geom, ox, oy); /* the box midpoint */
+    return *cell == POLAR_NO_CELL ? EXPLORE_ERR_EMPTY : EXPLORE_OK;
+}
+
 explore_status_t polar_grid_mark_visibility(polar_grid_t *grid, const polar_geometry_t *geom,
                                             const ipose_t *robot_in_landmark, bool recognised,
                                             polar_update_result_t *out)
 {
     polar_update_result_t res = {0u, 0u, 0u, 0u};
-    if (grid == NULL || geom == NULL) {
-        return EXPLORE_ERR_ARG;
-    }
     rule_t rule;
-    int32_t ox;
-    int32_t oy;
-    int32_t heading;
-    explore_status_t st = pose_prepare(robot_in_landmark, &rule, &ox, &oy, &heading);
+    uint16_t cell;
+    const explore_status_t st = robot_cell_prepare(grid, geom, robot_in_landmark, &rule, &cell);
     if (st != EXPLORE_OK) {
         return st;
-    }
-    uint16_t cell = cell_of_point(geom, ox, oy); /* the box midpoint */
-    if (cell == POLAR_NO_CELL) {
-        return EXPLORE_ERR_EMPTY;
     }
     apply_rule(geom, &rule, polar_cell_ring(cell), 0, &grid->vis[cell],
                recognised ? POLAR_VIS_SEEN : POLAR_VIS_UNSEEN, &res);
@@ -606,20 +616,11 @@ explore_status_t polar_grid_mark_sightline(polar_grid_t *grid, const polar_geome
                                            const ipose_t *robot_in_landmark, polar_update_result_t *out)
 {
     polar_update_result_t res = {0u, 0u, 0u, 0u};
-    if (grid == NULL || geom == NULL) {
-        return EXPLORE_ERR_ARG;
-    }
     rule_t rule;
-    int32_t ox;
-    int32_t oy;
-    int32_t heading;
-    explore_status_t st = pose_prepare(robot_in_landmark, &rule, &ox, &oy, &heading);
+    uint16_t cell;
+    const explore_status_t st = robot_cell_prepare(grid, geom, robot_in_landmark, &rule, &cell);
     if (st != EXPLORE_OK) {
         return st;
-    }
-    const uint16_t cell = cell_of_point(geom, ox, oy); /* the box midpoint */
-    if (cell == POLAR_NO_CELL) {
-        return EXPLORE_ERR_EMPTY;
     }
     /* the robot's cell decides the weight for the whole line: the sight line's lateral
      * uncertainty and the sector's arc both shrink in proportion towards the landmark */

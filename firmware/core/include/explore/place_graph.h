@@ -95,7 +95,7 @@ typedef struct place_graph {
 /// The result of one overlap test.
 typedef struct place_overlap {
     uint16_t region_cells;       ///< cells of p whose footprint lies inside q
-    uint16_t too_wide;           ///< cells of p whose footprint spanned too many cells
+    uint16_t too_wide;           ///< cells of p whose footprint spanned too many cells (below 100 %, of those whose footprint centre lies in q)
     geom_point_t region_centroid;///< mean of the region's cell centres, mm, frame of p's landmark
 } place_overlap_t;
 
@@ -156,7 +156,8 @@ explore_status_t place_graph_costs(place_graph_t *graph, const places_t *places,
                                    graph_plan_scratch_t *scratch, place_handle_t start, uint64_t *costs);
 
 /// Mark the edge `handle` refers to as blocked: travel along it failed, so planning skips it until
-/// place_graph_update_pair rebuilds the edges of its pair from new map data (counted).
+/// place_graph_update_pair rebuilds the edges of its pair from new map data (counted once per edge:
+/// blocking a blocked edge changes nothing).
 /// EXPLORE_ERR_STALE / EXPLORE_ERR_ARG as place_graph_lookup.
 explore_status_t place_graph_block_edge(place_graph_t *graph, place_edge_handle_t handle);
 
