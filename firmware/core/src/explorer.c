@@ -178,6 +178,23 @@ static void update_one_pair(explorer_t *ex)
     }
 }
 
+/* Apply the frame's range ring to slot k's grid from the robot's pose there; the grid counts
+ * as changed when any cell was updated. */
+static void map_ring(explorer_t *ex, const sensor_frame_t *f, uint8_t k)
+{
+    explore_maps_t *m = &ex->maps;
+    for (uint32_t b = 0; b < f->range_count; ++b) {
+        const int32_t angle = (int32_t)((b * 65536u) / f->range_count);
+        const int32_t r = f->range_mm[b] > f->range_max_mm ? f->range_max_mm : f->range_mm[b];
+        polar_update_result_t res;
+        (void)polar_grid_update_beam(&m->grid[k], &m->geom, &ex->lm[k].track.pose, angle, r,
+                                     r < f->range_max_mm, &res);
+        if (res.full + res.half > 0u) {
+            ex->grid_dirty[k] = 1;
+        }
+    }
+}
+
 static void perceive(explorer_t *ex, const sensor_frame_t *f)
 {
     explore_maps_t *m = &ex->maps;
@@ -230,16 +247,7 @@ static void perceive(explorer_t *ex, const sensor_frame_t *f)
         if (!ex->lm[k].in_view) {
             continue;
         }
-        for (uint32_t b = 0; b < f->range_count; ++b) {
-            const int32_t angle = (int32_t)((b * 65536u) / f->range_count);
-            const int32_t r = f->range_mm[b] > f->range_max_mm ? f->range_max_mm : f->range_mm[b];
-            polar_update_result_t res;
-            (void)polar_grid_update_beam(&m->grid[k], &m->geom, &ex->lm[k].track.pose, angle, r,
-                                         r < f->range_max_mm, &res);
-            if (res.full + res.half > 0u) {
-                ex->grid_dirty[k] = 1;
-            }
-        }
+        map_ring(ex, f, (uint8_t)k);
         break;
     }
     /* visibility: recognised here, or not recognised where the pose is known (§4.1) */
@@ -358,8 +366,8 @@ static uint64_t place_reach_mm(const place_t *q)
 }
 
 /* Place-graph path costs (§4.3) from every place the robot is in to every landmark still to
- * visit, into cost[slot] (UINT64_MAX where no path is known); with want_plan, the best start and
- * goal place for `target` into *start / *goal (returns false when there is none). */
+ * visit, into cost[slot] (UINT64_MAX where no path is known), and the best start and goal place
+ * for `target` into *start / *goal (false when there is none; MAPS_NO_SLOT asks for costs only). */
 static bool graph_costs(explorer_t *ex, uint64_t *cost, uint8_t target, place_handle_t *start,
                         place_handle_t *goal)
 {
@@ -570,19 +578,6 @@ static nav_cmd_t go_to_point(const explorer_t *ex, uint8_t k, geom_point_t p)
     return nav_go_to(&ex->nav, dx, dy);
 }
 
-/* Apply this frame's range ring to slot k's grid now (before a local replan: the obstacle that
- * blocked the way must be in the grid the planner searches). */
-static void map_ring_now(explorer_t *ex, const sensor_frame_t *f, uint8_t k)
-{
-    explore_maps_t *m = &ex->maps;
-    for (uint32_t b = 0; b < f->range_count; ++b) {
-        const int32_t rr = f->range_mm[b] > f->range_max_mm ? f->range_max_mm : f->range_mm[b];
-        (void)polar_grid_update_beam(&m->grid[k], &m->geom, &ex->lm[k].track.pose,
-                                     (int32_t)((b * 65536u) / f->range_count), rr, rr < f->range_max_mm, NULL);
-    }
-    ex->grid_dirty[k] = 1;
-}
-
 /* One step along the current stage of a PLANNED route: the local plan through the stage's grid
  * to its goal cells, replanned locally when something blocks the way and globally when the stage
  * cannot be completed. Returns false when the route has just left PLANNED (the caller then
@@ -638,7 +633,8 @@ static bool follow_route(explorer_t *ex, const sensor_frame_t *f, nav_cmd_t *out
             if (f->bumper || (clear < ex->def.robot_radius_mm + BLOCKED_GAP_MM && clear < dist)) {
                 r->have_path = 0; /* a new obstacle on the way: replan locally */
                 ex->travel_counters.local_replans++;
-                map_ring_now(ex, f, k);
+                map_ring(ex, f, k); /* the obstacle must be in the grid the planner searches */
+                ex->grid_dirty[k] = 1;
                 *out = nav_follow_right(&ex->nav, f); /* step away from it meanwhile */
                 return true;
             }
