@@ -9,8 +9,9 @@ the types::
     data = frame.encode()
     lcmtypes.explore.sensor_frame_t.decode(data)
 
-The directory is ``$EXPLORE_TYPES_PYTHON`` when set, else ``<repo>/build/host/lcm_types/python``
-(the ``host`` preset's build). Importing this module fails with :class:`LcmTypesNotBuilt`,
+The directory is ``$EXPLORE_TYPES_PYTHON`` when set, else the first of
+``<repo>/build/<preset>/lcm_types/python`` that holds them, for the presets ``host-release``
+(what ``tools/explore`` builds) and ``host`` (what ``tools/test`` builds), in that order. Importing this module fails with :class:`LcmTypesNotBuilt`,
 telling what to build, when the directory holds no generated ``explore`` package.
 """
 from __future__ import annotations
@@ -24,7 +25,10 @@ from typing import Dict, Tuple, Type
 
 ENV_VAR = "EXPLORE_TYPES_PYTHON"
 REPO_ROOT = Path(__file__).resolve().parents[2]
-DEFAULT_TYPES_DIR = REPO_ROOT / "build" / "host" / "lcm_types" / "python"
+#: Where the builds put the generated types, in the order they are looked for.
+DEFAULT_TYPES_DIRS: Tuple[Path, ...] = tuple(REPO_ROOT / "build" / preset / "lcm_types" / "python"
+                                             for preset in ("host-release", "host"))
+DEFAULT_TYPES_DIR = DEFAULT_TYPES_DIRS[0]
 
 #: Every type of lcm_types/explore, one per .lcm file.
 TYPE_NAMES: Tuple[str, ...] = (
@@ -48,19 +52,25 @@ class LcmTypesNotBuilt(ImportError):
 def types_dir() -> Path:
     """The directory that holds the generated ``explore`` package."""
     env = os.environ.get(ENV_VAR)
-    return Path(env).resolve() if env else DEFAULT_TYPES_DIR
+    if env:
+        return Path(env).resolve()
+    for where in DEFAULT_TYPES_DIRS:
+        if (where / "explore" / "__init__.py").is_file():
+            return where
+    return DEFAULT_TYPES_DIR
 
 
 def _load() -> ModuleType:
     where = types_dir()
     if not (where / "explore" / "__init__.py").is_file():
         how = (f"{ENV_VAR} is set to {where}" if os.environ.get(ENV_VAR)
-               else f"looked in {where}; set {ENV_VAR} to use another build")
+               else "looked in " + ", ".join(str(d) for d in DEFAULT_TYPES_DIRS)
+               + f"; set {ENV_VAR} to use another build")
         raise LcmTypesNotBuilt(
             "the generated Python LCM types (package 'explore') are missing "
             f"({how}). Build them first:\n"
-            "    cmake --preset host && cmake --build --preset host\n"
-            "(or: cmake --build build/host --target explore_lcmtypes_py)")
+            "    cmake --preset host-release && cmake --build --preset host-release\n"
+            "(or: cmake --build build/host-release --target explore_lcmtypes_py)")
     path = str(where)
     if path not in sys.path:
         sys.path.insert(0, path)
@@ -96,5 +106,5 @@ REJECT_NAMES: Dict[int, str] = {
     if attr.startswith("REJECT_") and attr != "REJECT_REASONS"
 }
 
-__all__ = ["ENV_VAR", "DEFAULT_TYPES_DIR", "TYPE_NAMES", "ALL_TYPES", "REJECT_NAMES",
+__all__ = ["ENV_VAR", "DEFAULT_TYPES_DIR", "DEFAULT_TYPES_DIRS", "TYPE_NAMES", "ALL_TYPES", "REJECT_NAMES",
            "LcmTypesNotBuilt", "types_dir", "explore", *TYPE_NAMES]
