@@ -27,15 +27,69 @@ typedef enum explorer_mode {
     EXPLORER_MODE_HOLD = 2,      ///< answer every frame with a stop (bring-up, tests)
 } explorer_mode_t;
 
+/// The explorer's behavioural tunables: thresholds, limits and budgets of the §3 loop and the
+/// §4 map upkeep. Each line gives the unit, the default (explorer_default_def) and the range
+/// explorer_init accepts (inclusive; EXPLORE_ERR_ARG outside it). Angles are BAM (65536 = one
+/// turn); "follow" is the boundary-following distance, robot_radius_mm + standoff_mm.
+/// Capacities are not here: they are in config.h.
+typedef struct explorer_tuning {
+    /* perception upkeep (§4.1, §4.2) */
+    int32_t places_every_frames;     ///< frames between two place recomputations, frames (default 40, 1..1000)
+    int32_t pairs_every_frames;      ///< frames between two place-graph pair updates, frames (default 20, 1..1000)
+    int32_t overlap_pct;             ///< place-graph overlap rule: share of a cell's footprint inside the place, % (default 50, 50..100)
+    int32_t start_place_near_mm;     ///< a plan may start from a place whose centre is this near the robot, mm (default 1500, 0..20000)
+    /* target selection (§3) */
+    int32_t unplanned_scale_pct;     ///< selection: straight distance to a landmark the graph does not reach, weighed by this, % (default 150, 100..1000)
+    int32_t unplanned_charge_mm;     ///< selection: added to that weighed distance, mm (default 1000, 0..100000)
+    int32_t travel_max_tries;        ///< travels to one landmark before it is unreachable (no path), count (default 6, 1..255)
+    int32_t travel_max_frames;       ///< frames travelling to one landmark (per travel and over all travels) before it is unreachable, frames (default 3000, 1..60000)
+    /* planned travel (§4.3) */
+    int32_t global_tries_max;        ///< global plans for one target before travelling reactively, count (default 4, 1..255)
+    int32_t local_tries_max;         ///< local plans for one stage before replanning globally, count (default 4, 1..255)
+    int32_t stage_max_frames;        ///< frames for one stage of a plan before replanning globally, frames (default 600, 1..100000)
+    int32_t waypoint_reach_mm;       ///< a waypoint of a local path counts as reached this near, mm (default 300, 1..5000)
+    int32_t blocked_gap_mm;          ///< a local path is blocked when an obstacle is within robot_radius_mm + this, mm (default 100, 0..2000)
+    int32_t blocked_half_angle_bam;  ///< the blocked test looks this far either side of the waypoint's bearing, BAM (default 3640 = 20°, 0..16384)
+    /* direct and reactive travel, bug-style (§3) */
+    int32_t blocked_ahead_extra_mm;  ///< the way ahead is blocked within follow + this, mm (default 150, 0..2000)
+    int32_t bug_leave_margin_mm;     ///< a boundary may be left once the target is this much nearer than where it was met, mm (default 200, 0..5000)
+    int32_t bug_leave_path_mm;       ///< ... or once this much boundary has been followed, mm (default 1500, 0..100000)
+    int32_t bug_clear_ahead_mm;      ///< ... and the beam towards the target reads at least its distance or this, mm (default 1500, 0..20000)
+    int32_t bug_leave_bearing_bam;   ///< ... and the target lies within this of the heading, BAM (default 18204 = 100°, 0..32768)
+    int32_t wander_ahead_mm;         ///< nothing seen yet: head for the point this far straight ahead, mm (default 1000, 100..10000)
+    /* approach and circumnavigation (§3) */
+    int32_t approach_extra_mm;       ///< travel ends and the approach begins this far beyond follow from the landmark, mm (default 450, 0..5000)
+    int32_t approach_max_frames;     ///< frames of approach before selecting again, frames (default 300, 1..100000)
+    int32_t approach_contact_extra_mm; ///< the circuit starts when the landmark is within robot_radius_mm + this, mm (default 100, 0..2000)
+    int32_t circuit_min_path_mm;     ///< a circuit is at least this long, mm (default 1500, 0..100000)
+    int32_t circuit_max_path_mm;     ///< a circuit is given up (unreachable, blocked) after this much travel, mm (default 200000, 1000..1000000)
+    int32_t circuit_close_mm;        ///< back within this of its start closes a circuit (plus the pose boxes' widths / 4), mm (default 700, 1..10000)
+    int32_t circuit_min_turn_bam;    ///< heading turned, either way, before a circuit can close, BAM (default 60074 = 330°, 32768..196608)
+    int32_t circuit_sure_turn_bam;   ///< heading turned that closes a circuit whatever the positions say, BAM (default 125610 = 690°, circuit_min_turn_bam..327680)
+    int32_t circuit_wall_from_bam;   ///< a boundary counts as beside the robot when a beam from here ... BAM (default -24576 = -135°, -32768..circuit_wall_to_bam)
+    int32_t circuit_wall_to_bam;     ///< ... to here (relative to the heading), BAM (default 5461 = 30°, circuit_wall_from_bam..32767)
+    int32_t circuit_wall_range_pct;  ///< ... reads less than this share of follow, % (default 200, 50..1000)
+    int32_t circuit_wall_share_pct;  ///< a circuit closes only with a boundary beside it in at least this share of its frames, % (default 50, 0..100)
+    int32_t circuit_max_attempts;    ///< circuits for a landmark not found inside before it is unreachable (gave up), count (default 2, 1..255)
+    /* the inside test (§3, Figure 2) */
+    int32_t inside_side_min_bam;     ///< boundary side: the landmark lies between -this ... BAM (default 3640 = 20°, 0..inside_side_max_bam - 1)
+    int32_t inside_side_max_bam;     ///< ... and -this from the heading (the right), BAM (default 29127 = 160°, inside_side_min_bam + 1..32768)
+    int32_t inside_beam_margin_mm;   ///< the beam towards the landmark may read this much beyond it, mm (default 300, 0..5000)
+    int32_t inside_beam_follow_pct;  ///< ... and at most this share of follow, plus the margin, %  (default 200, 50..1000)
+    /* search mode */
+    int32_t search_confirm;          ///< sightings that confirm the search target, count (default 3, 1..65535)
+} explorer_tuning_t;
+
 /// Settings of an explorer; start from explorer_default_def().
 typedef struct explorer_def {
     explorer_mode_t mode;        ///< what to do
     uint16_t search_target;      ///< landmark id searched for in EXPLORER_MODE_SEARCH
     maps_def_t maps;             ///< layout of the local maps
-    int32_t robot_radius_mm;     ///< the robot's radius, mm (default 200)
-    int32_t standoff_mm;         ///< boundary following: clearance kept from the obstacle, mm (default 150)
-    int32_t cruise_mm_s;         ///< travelling speed, mm/s (default 350)
-    uint32_t period_us;          ///< control period, µs (default 100000: 10 Hz)
+    int32_t robot_radius_mm;     ///< the robot's radius, mm (default 200, 50..2000)
+    int32_t standoff_mm;         ///< boundary following: clearance kept from the obstacle, mm (default 150, 50..2000)
+    int32_t cruise_mm_s;         ///< travelling speed, mm/s (default 350, 50..3000)
+    uint32_t period_us;          ///< control period, µs (default 100000: 10 Hz; 1000..1000000)
+    explorer_tuning_t tuning;    ///< behavioural tunables (explorer_tuning_t)
 } explorer_def_t;
 
 /// A landmark's state in the explorer's list (paper §3), as reported in telemetry.

@@ -1,0 +1,127 @@
+/*
+ * explorer_internal.h — what the explorer's parts share, private to firmware/core/src.
+ *
+ *   explorer.c           entry points, frame checks, the state machine (§3 loop)
+ *   explorer_perceive.c  pose tracks, sightings, relations, local maps, budgeted places/edges
+ *   explorer_travel.c    target selection by place-graph cost, route planning and following
+ *   explorer_circuit.c   approach, circumnavigation, closest approach, inside test, closure
+ *   explorer_reactive.c  bug-style direct/reactive travel and wandering
+ *
+ * Every function here works on the one explorer_t and reads its tunables from
+ * ex->def.tuning (explorer.h); none keeps state of its own.
+ */
+#ifndef EXPLORE_EXPLORER_INTERNAL_H
+#define EXPLORE_EXPLORER_INTERNAL_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "explore/explorer.h"
+
+/* ---- explorer.c ------------------------------------------------------------------------- */
+
+/// Enter state `s` and restart its frame count (ex->state_frames = 0).
+void explorer_set_state(explorer_t *ex, explorer_state_t s);
+
+/// True when `id` is a landmark id within EXPLORE_MAX_LANDMARK_ID.
+bool ex_landmark_id_ok(uint32_t id);
+
+/// True when an observation is usable: id in range, range and its bound not negative.
+bool ex_obs_ok(const landmark_obs_t *o);
+
+/* ---- explorer_perceive.c (§4.1, §4.2) ---------------------------------------------------- */
+
+/// One frame's perception: carry every track over the odometry, take every sighting (an
+/// UNSEEN or LOST landmark becomes SEEN), fuse every pair seen together into the relational
+/// map, put the range ring into one local map in view, mark visibility, and every
+/// places_every_frames frames recompute one changed landmark's places (else every
+/// pairs_every_frames frames rebuild one pair's place-graph edges).
+void explorer_perceive(explorer_t *ex, const sensor_frame_t *f);
+
+/// Apply the frame's range ring to slot k's grid from the robot's pose there (k's track must
+/// be valid); marks the grid dirty when any cell changed.
+void ex_map_ring(explorer_t *ex, const sensor_frame_t *f, uint8_t k);
+
+/// When slot k has no valid track, give it one carried through the relational map from the
+/// first slot with a valid track whose carried box is narrower than NAV_TRACK_MAX_WIDTH_MM.
+void ex_carry_track(explorer_t *ex, uint32_t k);
+
+/// The robot in slot k's frame: the middle of its track into *pt (mm) and that point's cell
+/// into *cell. False when the track is not valid or the point is off the grid.
+bool ex_robot_cell(const explorer_t *ex, uint8_t k, geom_point_t *pt, uint16_t *cell);
+
+/// The place of slot k's grid the robot is in (k in view): the place holding its cell, else
+/// one of the cell's four neighbours', else k's place whose centre is nearest within
+/// start_place_near_mm. False when there is none.
+bool ex_robot_place(const explorer_t *ex, uint8_t k, place_handle_t *out);
+
+/* ---- explorer_travel.c (§3 selection, §4.3 planning) ------------------------------------- */
+
+/// The SEEN landmark nearest by place-graph path cost (unreached ones by their straight
+/// distance × unplanned_scale_pct / 100 + unplanned_charge_mm); counts the selection and the
+/// landmark's travels. Marks SEEN landmarks travelled to travel_max_tries times UNREACHABLE
+/// (no path). MAPS_NO_SLOT when none is left.
+uint8_t explorer_select_target(explorer_t *ex);
+
+/// Plan the way to ex->target (one global try): DIRECT when it is in view or its place is
+/// the only one left, PLANNED along a place-graph chain (or one stage through its own grid
+/// when the graph does not reach it), REACTIVE (counted) after global_tries_max tries or
+/// when no stage can be set up.
+void explorer_plan_route(explorer_t *ex);
+
+/// One step along a PLANNED route into *out: local plans through each stage's grid, a local
+/// replan when the way is blocked, a global replan after local_tries_max local plans or
+/// stage_max_frames frames. False (nothing written) when the route left PLANNED.
+bool explorer_follow_route(explorer_t *ex, const sensor_frame_t *f, nav_cmd_t *out);
+
+/* ---- explorer_circuit.c (§3: approach, circumnavigation, Figure 2) ----------------------- */
+
+/// APPROACH with a target whose track is valid: head for it until its obstacle is ahead
+/// (blocked within follow + blocked_ahead_extra_mm) or it is within robot_radius_mm +
+/// approach_contact_extra_mm; then begin the circuit and start following the boundary.
+nav_cmd_t explorer_approach(explorer_t *ex, const sensor_frame_t *f);
+
+/// Begin a circuit round ex->target's obstacle: reset the circuit's odometry, anchor it in
+/// the target's frame, forget every closest approach, enter CIRCUMNAVIGATE.
+void explorer_begin_circuit(explorer_t *ex);
+
+/// One CIRCUMNAVIGATE step: integrate odometry, count boundary frames, record closest
+/// approaches; finish the circuit when it closed (or grew past circuit_max_path_mm, as not
+/// closed) and stop, else follow the boundary on the right.
+nav_cmd_t explorer_circumnavigate(explorer_t *ex, const sensor_frame_t *f);
+
+/// The inside test for observation `o` of frame `f` (§3): the landmark lies on the boundary
+/// side (the right, between -inside_side_max_bam and -inside_side_min_bam) and the beam
+/// towards it reads no more than its range + inside_beam_margin_mm and no more than
+/// follow × inside_beam_follow_pct / 100 + inside_beam_margin_mm.
+bool explorer_landmark_inside(const explorer_t *ex, const sensor_frame_t *f, const landmark_obs_t *o);
+
+/// Keep, for every known landmark in view, its closest approach this circuit and the inside
+/// test's answer there.
+void explorer_record_closest(explorer_t *ex, const sensor_frame_t *f);
+
+/// True when the circuit has closed: long enough, along a boundary for enough of its frames,
+/// turned at least circuit_min_turn_bam, and back near its start (in the anchor's frame when
+/// it is in view, else by odometry) — or turned circuit_sure_turn_bam.
+bool explorer_circuit_closed(const explorer_t *ex);
+
+/// End the circuit: when closed, every landmark found inside becomes VISITED (inside the
+/// circled obstacle); a target not found inside counts an attempt and becomes UNREACHABLE
+/// when the circuit did not close or after circuit_max_attempts. Then SELECT.
+void explorer_finish_circuit(explorer_t *ex, bool closed);
+
+/* ---- explorer_reactive.c (§3 bug-style travel) ------------------------------------------- */
+
+/// True when the way ahead is blocked within follow + blocked_ahead_extra_mm (or a bump).
+bool ex_blocked_ahead(const explorer_t *ex, const sensor_frame_t *f);
+
+/// One step of direct/reactive travel to the target at `dist_mm`, `bearing_bam` (robot
+/// frame): straight for it, or round the boundary of whatever is in the way, bug-style,
+/// until it is nearer by bug_leave_margin_mm (or bug_leave_path_mm were followed) and the
+/// way to it is clear.
+nav_cmd_t explorer_reactive_travel(explorer_t *ex, const sensor_frame_t *f, int32_t dist_mm, int32_t bearing_bam);
+
+/// Nothing seen yet: straight ahead until blocked, then round whatever it is.
+nav_cmd_t explorer_wander(explorer_t *ex, const sensor_frame_t *f);
+
+#endif /* EXPLORE_EXPLORER_INTERNAL_H */

@@ -1,0 +1,219 @@
+/*
+ * explorer_perceive.c — the explorer's perception, Taylor & Kriegman 1993 §4.1–§4.2: every
+ * landmark slot's pose track (carried by odometry, corrected by sightings), the relational map
+ * fed with every pair seen together, the local maps fed with the range ring and with
+ * visibility, and the budgeted upkeep of places and place-graph edges (one landmark's places
+ * every places_every_frames frames, one related pair's edges every pairs_every_frames frames in
+ * between: the expensive work is spread so that one step stays within its budget). Also where
+ * the robot is in a landmark's frame: its cell and its place (what §4.3's planning starts from).
+ */
+#include <string.h>
+
+#include "explore/explorer.h"
+#include "explore/geom.h"
+#include "explorer_internal.h"
+
+/* Rebuild the place-graph edges of one related pair: the next pair of a landmark whose places
+ * changed, or, when none did, the next relation round robin. */
+static void update_one_pair(explorer_t *ex)
+{
+    explore_maps_t *m = &ex->maps;
+    const uint32_t count = relmap_count(&m->relmap);
+    if (ex->edges_slot == MAPS_NO_SLOT) {
+        for (uint32_t k = 0; k < m->landmark_count; ++k) {
+            if (ex->edges_todo[k]) {
+                ex->edges_todo[k] = 0;
+                ex->edges_slot = (uint8_t)k;
+                ex->edges_cursor = 0;
+                break;
+            }
+        }
+    }
+    if (ex->edges_slot != MAPS_NO_SLOT) {
+        while (ex->edges_cursor < count) {
+            const relmap_relation_t *r = relmap_relation_at(&m->relmap, ex->edges_cursor++);
+            if (r != NULL && (r->slot_lo == ex->edges_slot || r->slot_hi == ex->edges_slot)) {
+                (void)place_graph_update_pair(&m->graph, &m->places, &m->geom, &m->relmap, r->slot_lo, r->slot_hi);
+                return;
+            }
+        }
+        ex->edges_slot = MAPS_NO_SLOT; /* every pair of it done */
+    }
+    const relmap_relation_t *r = relmap_relation_at(&m->relmap, (uint16_t)(ex->pair_cursor++ % count));
+    if (r != NULL) {
+        (void)place_graph_update_pair(&m->graph, &m->places, &m->geom, &m->relmap, r->slot_lo, r->slot_hi);
+    }
+}
+
+/* Apply the frame's range ring to slot k's grid from the robot's pose there; the grid counts
+ * as changed when any cell was updated. */
+void ex_map_ring(explorer_t *ex, const sensor_frame_t *f, uint8_t k)
+{
+    explore_maps_t *m = &ex->maps;
+    for (uint32_t b = 0; b < f->range_count; ++b) {
+        const int32_t angle = (int32_t)((b * 65536u) / f->range_count);
+        const int32_t r = f->range_mm[b] > f->range_max_mm ? f->range_max_mm : f->range_mm[b];
+        polar_update_result_t res;
+        (void)polar_grid_update_beam(&m->grid[k], &m->geom, &ex->lm[k].track.pose, angle, r,
+                                     r < f->range_max_mm, &res);
+        if (res.full + res.half > 0u) {
+            ex->grid_dirty[k] = 1;
+        }
+    }
+}
+
+void explorer_perceive(explorer_t *ex, const sensor_frame_t *f)
+{
+    explore_maps_t *m = &ex->maps;
+    const uint32_t frame = ex->counters.frames;
+    for (uint32_t k = 0; k < m->landmark_count; ++k) {
+        ex->lm[k].in_view = 0;
+        nav_track_odometry(&ex->lm[k].track, f->odom_dx_mm, f->odom_dy_mm, f->odom_dtheta_bam);
+    }
+    uint8_t seen_slot[EXPLORE_MAX_OBSERVATIONS];
+    ipose_t seen_pose[EXPLORE_MAX_OBSERVATIONS];
+    uint32_t seen = 0;
+    for (uint32_t i = 0; i < f->obs_count; ++i) {
+        const landmark_obs_t *o = &f->obs[i];
+        uint8_t slot;
+        ipose_t meas;
+        if (!ex_obs_ok(o) || maps_landmark_slot(m, o->id, true, &slot) != EXPLORE_OK ||
+            relmap_robot_in_landmark(o->range_mm, o->range_bound_mm, o->bearing_bam, o->bearing_bound_bam,
+                                     o->heading_bam, o->heading_bound_bam, &meas) != EXPLORE_OK) {
+            continue; /* a full landmark list is counted by maps */
+        }
+        explorer_landmark_t *l = &ex->lm[slot];
+        if (l->state == EXPLORER_LANDMARK_UNSEEN || l->state == EXPLORER_LANDMARK_LOST) {
+            l->state = EXPLORER_LANDMARK_SEEN;
+            l->reason = EXPLORER_REASON_NONE;
+        }
+        l->in_view = 1;
+        if (l->sightings < UINT16_MAX) {
+            l->sightings++;
+        }
+        nav_track_sighting(&l->track, &meas, frame);
+        seen_slot[seen] = slot;
+        seen_pose[seen] = meas;
+        seen++;
+    }
+    /* relations between every pair seen together (§4.2) */
+    for (uint32_t a = 0; a < seen; ++a) {
+        for (uint32_t b = a + 1u; b < seen; ++b) {
+            if (seen_slot[a] != seen_slot[b]) {
+                (void)relmap_observe_pair(&m->relmap, seen_slot[a], &seen_pose[a], seen_slot[b], &seen_pose[b]);
+            }
+        }
+    }
+    if (m->landmark_count == 0u) {
+        return;
+    }
+    /* one local map a step gets the range ring, round robin over the landmarks in view */
+    const uint32_t n = m->landmark_count;
+    for (uint32_t step = 0; step < n; ++step) {
+        const uint32_t k = (ex->place_cursor + step) % n;
+        if (!ex->lm[k].in_view) {
+            continue;
+        }
+        ex_map_ring(ex, f, (uint8_t)k);
+        break;
+    }
+    /* visibility: recognised here, or not recognised where the pose is known (§4.1) */
+    for (uint32_t k = 0; k < n; ++k) {
+        if (ex->lm[k].track.valid) {
+            polar_update_result_t res;
+            if (ex->lm[k].in_view) {
+                (void)polar_grid_mark_sightline(&m->grid[k], &m->geom, &ex->lm[k].track.pose, &res);
+            } else {
+                (void)polar_grid_mark_visibility(&m->grid[k], &m->geom, &ex->lm[k].track.pose, false, &res);
+            }
+            if (res.full + res.half > 0u) {
+                ex->grid_dirty[k] = 1;
+            }
+        }
+    }
+    /* places of one changed landmark every places_every_frames; every pairs_every_frames in
+     * between, the place-graph edges of one related pair (§4.2): first the pairs of landmarks
+     * whose places changed (their old edges were pruned), else round robin over the relations */
+    if (frame % (uint32_t)ex->def.tuning.places_every_frames == 0u) {
+        for (uint32_t step = 0; step < n; ++step) {
+            const uint8_t k = (uint8_t)((ex->places_next + step) % n);
+            if (ex->grid_dirty[k]) {
+                ex->places_next = (uint8_t)((k + 1u) % n); /* round robin over the changed ones */
+                ex->grid_dirty[k] = 0;
+                (void)places_recompute(&m->places, k, &m->grid[k], &m->geom);
+                (void)place_graph_prune(&m->graph, &m->places);
+                ex->edges_todo[k] = 1;
+                break;
+            }
+        }
+    } else if (frame % (uint32_t)ex->def.tuning.pairs_every_frames == 0u && relmap_count(&m->relmap) > 0u) {
+        update_one_pair(ex);
+    }
+    ex->place_cursor++;
+}
+
+/* Give landmark k a pose track carried from one whose pose is known, through the relations. */
+void ex_carry_track(explorer_t *ex, uint32_t k)
+{
+    explorer_landmark_t *l = &ex->lm[k];
+    for (uint32_t j = 0; j < ex->maps.landmark_count && !l->track.valid; ++j) {
+        ipose_t carried;
+        if (j != k && ex->lm[j].track.valid &&
+            relmap_carry_pose(&ex->maps.relmap, (uint8_t)j, &ex->lm[j].track.pose, (uint8_t)k, &carried) == EXPLORE_OK &&
+            interval_width(carried.x) < NAV_TRACK_MAX_WIDTH_MM && interval_width(carried.y) < NAV_TRACK_MAX_WIDTH_MM) {
+            l->track.pose = carried;
+            l->track.valid = 1;
+        }
+    }
+}
+
+/* The robot's position in slot k's frame (the middle of its track) and its cell there. */
+bool ex_robot_cell(const explorer_t *ex, uint8_t k, geom_point_t *pt, uint16_t *cell)
+{
+    const nav_track_t *t = &ex->lm[k].track;
+    if (!t->valid) {
+        return false;
+    }
+    pt->x_mm = interval_mid(t->pose.x);
+    pt->y_mm = interval_mid(t->pose.y);
+    return polar_point_to_cell(&ex->maps.geom, *pt, cell) == EXPLORE_OK;
+}
+
+/* The place of slot k's grid the robot is in: the one holding its cell, or else one of the
+ * cell's four neighbours (the robot's own cell may still be undecided). */
+bool ex_robot_place(const explorer_t *ex, uint8_t k, place_handle_t *out)
+{
+    geom_point_t pt;
+    uint16_t cell;
+    if (!ex->lm[k].in_view || !ex_robot_cell(ex, k, &pt, &cell)) {
+        return false;
+    }
+    if (places_find_cell(&ex->maps.places, k, cell, out) == EXPLORE_OK) {
+        return true;
+    }
+    for (uint32_t d = 0; d < 4u; ++d) {
+        uint16_t nb;
+        if (polar_cell_neighbor(cell, (polar_dir_t)d, &nb) &&
+            places_find_cell(&ex->maps.places, k, nb, out) == EXPLORE_OK) {
+            return true;
+        }
+    }
+    /* not in one yet (places lag the map): the place of k whose centre is nearest, when near */
+    const int64_t near_mm = ex->def.tuning.start_place_near_mm;
+    int64_t best = near_mm * near_mm;
+    bool found = false;
+    for (uint32_t q = 0; q < EXPLORE_MAX_PLACES; ++q) {
+        const place_t *pl = &ex->maps.places.place[q];
+        if (pl->landmark != k) {
+            continue;
+        }
+        const int64_t dx = (int64_t)pl->centroid.x_mm - pt.x_mm, dy = (int64_t)pl->centroid.y_mm - pt.y_mm;
+        if (dx * dx + dy * dy < best) {
+            best = dx * dx + dy * dy;
+            out->index = (uint8_t)q;
+            out->generation = pl->generation;
+            found = true;
+        }
+    }
+    return found;
+}

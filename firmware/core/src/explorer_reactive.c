@@ -1,0 +1,53 @@
+/*
+ * explorer_reactive.c — travel without a plan, Taylor & Kriegman 1993 §3: "directs the robot
+ * toward the obstacle containing the landmark". Used when the target is in sight (DIRECT) and
+ * when no plan can be made or kept (REACTIVE): head straight for it and, when something is in
+ * the way, follow that boundary on the right, bug-style, until the target is nearer than where
+ * the obstacle was met (or enough boundary has been followed: the travel may have begun beside
+ * it) and the way to it is clear. Before any landmark is seen, wander: straight ahead until
+ * blocked, then round whatever it is, until a landmark shows.
+ */
+#include "explore/explorer.h"
+#include "explore/geom.h"
+#include "explorer_internal.h"
+
+bool ex_blocked_ahead(const explorer_t *ex, const sensor_frame_t *f)
+{
+    return nav_blocked_ahead(f, ex->nav.follow_mm + ex->def.tuning.blocked_ahead_extra_mm);
+}
+
+nav_cmd_t explorer_reactive_travel(explorer_t *ex, const sensor_frame_t *f, int32_t dist_mm, int32_t bearing_bam)
+{
+    const explorer_tuning_t *tu = &ex->def.tuning;
+    const int32_t d = dist_mm, b = bearing_bam;
+    const int32_t ahead = nav_range_toward(f, b);
+    if (ex->bug_following) {
+        ex->bug_path_mm += (int32_t)geom_isqrt64((uint64_t)((int64_t)f->odom_dx_mm * f->odom_dx_mm +
+                                                            (int64_t)f->odom_dy_mm * f->odom_dy_mm));
+    }
+    if (!ex->bug_following && ex_blocked_ahead(ex, f) && d > ex->nav.follow_mm + tu->approach_extra_mm) {
+        ex->bug_following = 1; /* something in the way: round it, bug-style */
+        ex->bug_hit_dist_mm = d;
+        ex->bug_path_mm = 0;
+    } else if (ex->bug_following &&
+               (d < ex->bug_hit_dist_mm - tu->bug_leave_margin_mm || ex->bug_path_mm > tu->bug_leave_path_mm) &&
+               (ahead >= d || ahead >= tu->bug_clear_ahead_mm) && b > -tu->bug_leave_bearing_bam &&
+               b < tu->bug_leave_bearing_bam) {
+        /* the way to it is clear, and it is nearer than where the obstacle was met, or the
+         * boundary has been followed for a while (the travel may have begun beside it) */
+        ex->bug_following = 0;
+    }
+    if (ex->bug_following) {
+        return nav_follow_right(&ex->nav, f);
+    }
+    return nav_go_toward(&ex->nav, d, b);
+}
+
+nav_cmd_t explorer_wander(explorer_t *ex, const sensor_frame_t *f)
+{
+    if (ex->bug_following || ex_blocked_ahead(ex, f)) {
+        ex->bug_following = 1;
+        return nav_follow_right(&ex->nav, f);
+    }
+    return nav_go_to(&ex->nav, ex->def.tuning.wander_ahead_mm, 0);
+}
