@@ -106,8 +106,20 @@ nav_cmd_t nav_go_toward(const nav_def_t *def, int32_t dist_mm, int32_t bearing_b
 
 /* Odometry bounds: 3 % of the translation + 5 mm; 3 % of the rotation + 0.01 rad per metre
  * travelled + 20 BAM. */
+/* The point estimate composed with one increment, exactly (rounded down): it has no bound. */
+static void estimate_odometry(nav_estimate_t *e, int32_t dx_mm, int32_t dy_mm, int32_t dtheta_bam)
+{
+    const int64_t c = trig_cos(e->theta_bam), s = trig_sin(e->theta_bam);
+    e->x_mm += (int32_t)interval_shr_floor(c * dx_mm - s * dy_mm, TRIG_SHIFT);
+    e->y_mm += (int32_t)interval_shr_floor(s * dx_mm + c * dy_mm, TRIG_SHIFT);
+    e->theta_bam = trig_wrap_bam(e->theta_bam + dtheta_bam);
+}
+
 void nav_track_odometry(nav_track_t *t, int32_t dx_mm, int32_t dy_mm, int32_t dtheta_bam)
 {
+    if (t->est.valid) {
+        estimate_odometry(&t->est, dx_mm, dy_mm, dtheta_bam);
+    }
     if (!t->valid) {
         return;
     }
@@ -134,6 +146,39 @@ void nav_track_sighting(nav_track_t *t, const ipose_t *meas, uint32_t frame)
     }
     t->valid = 1;
     t->seen_frame = frame;
+    nav_track_set_estimate(t, &t->pose);
+}
+
+void nav_track_set_estimate(nav_track_t *t, const ipose_t *pose)
+{
+    t->est.x_mm = interval_mid(pose->x);
+    t->est.y_mm = interval_mid(pose->y);
+    t->est.theta_bam = interval_mid(pose->theta);
+    t->est.valid = 1;
+}
+
+bool nav_track_estimate_landmark(const nav_track_t *t, int32_t *dist_mm, int32_t *bearing_bam)
+{
+    if (!t->est.valid) {
+        return false;
+    }
+    const int32_t x = t->est.x_mm, y = t->est.y_mm;
+    *dist_mm = (int32_t)geom_isqrt64((uint64_t)((int64_t)x * x + (int64_t)y * y));
+    *bearing_bam = trig_wrap_bam(geom_atan2_bam(-y, -x) - t->est.theta_bam);
+    return true;
+}
+
+bool nav_track_estimate_to_robot(const nav_track_t *t, int32_t x_mm, int32_t y_mm, int32_t *dx_mm,
+                                 int32_t *dy_mm)
+{
+    if (!t->est.valid) {
+        return false;
+    }
+    const int64_t vx = (int64_t)x_mm - t->est.x_mm, vy = (int64_t)y_mm - t->est.y_mm;
+    const int64_t c = trig_cos(t->est.theta_bam), s = trig_sin(t->est.theta_bam);
+    *dx_mm = (int32_t)interval_shr_floor(c * vx + s * vy, TRIG_SHIFT);
+    *dy_mm = (int32_t)interval_shr_floor(c * vy - s * vx, TRIG_SHIFT);
+    return true;
 }
 
 void nav_track_landmark(const nav_track_t *t, int32_t *dist_mm, int32_t *bearing_bam)

@@ -52,23 +52,50 @@ nav_cmd_t nav_go_toward(const nav_def_t *def, int32_t dist_mm, int32_t bearing_b
 /// True when the way ahead is blocked within `clear_mm` (or the bumper is pressed).
 bool nav_blocked_ahead(const sensor_frame_t *f, int32_t clear_mm);
 
+/// A point estimate of the robot's pose in a landmark's frame: the middle of the last pose box,
+/// carried by odometry as if it were exact. It has no bound and is never dropped, so it says
+/// where to look for a landmark whose box grew too wide to act on; it never decides anything
+/// that needs a bound (the inside test, circuit closure, map updates).
+typedef struct nav_estimate {
+    int32_t x_mm;                ///< robot in the landmark frame, mm
+    int32_t y_mm;
+    int32_t theta_bam;           ///< robot heading in the landmark frame, BAM
+    uint8_t valid;               ///< 1 once the landmark was seen or its pose carried
+} nav_estimate_t;
+
 /// The robot's pose in one landmark's frame, with bounds.
 typedef struct nav_track {
     ipose_t pose;                ///< robot in the landmark frame: x, y mm; theta BAM
     uint32_t seen_frame;         ///< frame count of the last sighting
     uint8_t valid;               ///< 1 while the pose is known well enough to act on
+    nav_estimate_t est;          ///< the unbounded point estimate (kept when `valid` drops)
 } nav_track_t;
 
 /// Largest position width a track may grow to before it is dropped, mm.
 #define NAV_TRACK_MAX_WIDTH_MM 6000
 
 /// Carry `t` over one odometry increment (dx, dy mm in the robot frame at the period's start,
-/// dtheta BAM) with the odometry bounds of nav.c; drops it when it grew too wide.
+/// dtheta BAM) with the odometry bounds of nav.c; drops it when it grew too wide. The point
+/// estimate is carried too (exactly, without bounds), also when the box is no longer valid.
 void nav_track_odometry(nav_track_t *t, int32_t dx_mm, int32_t dy_mm, int32_t dtheta_bam);
 
 /// Take a sighting: `meas` (relmap_robot_in_landmark) intersected with the carried pose, or
-/// `meas` alone when they do not meet or the track was not valid.
+/// `meas` alone when they do not meet or the track was not valid. The point estimate becomes
+/// the middle of the new box.
 void nav_track_sighting(nav_track_t *t, const ipose_t *meas, uint32_t frame);
+
+/// Set the point estimate to the middle of `pose` (a pose carried through the relational map,
+/// however wide); the box and `valid` are left as they are.
+void nav_track_set_estimate(nav_track_t *t, const ipose_t *pose);
+
+/// The landmark seen from the robot by the point estimate: distance (mm) and direction in the
+/// robot frame (BAM). False (outputs untouched) when there is no estimate.
+bool nav_track_estimate_landmark(const nav_track_t *t, int32_t *dist_mm, int32_t *bearing_bam);
+
+/// The point (x, y) mm of the landmark's frame in the robot frame by the point estimate, into
+/// *dx_mm, *dy_mm. False (outputs untouched) when there is no estimate.
+bool nav_track_estimate_to_robot(const nav_track_t *t, int32_t x_mm, int32_t y_mm, int32_t *dx_mm,
+                                 int32_t *dy_mm);
 
 /// The landmark seen from the robot: distance (mm) and direction in the robot frame (BAM),
 /// from the middle of the track's pose box.
