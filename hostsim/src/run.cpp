@@ -5,6 +5,12 @@
 // of the run goes into log.lcm with the simulated time as its timestamp, in the order the
 // simulator handled it, so the same world and seed give the same log, bit for bit (the firmware
 // publishes its telemetry for frame k before the command for k; see lcm_bridge.c).
+//
+// The summary holds raw facts only: per landmark what the explorer reported (state, reason,
+// inside_of: the landmark whose obstacle it circled when it put this one inside) next to what
+// the world file says (its obstacle) and what vision saw. Judging the run against the truth
+// (classification in configuration space, relation containment) is the tools' job
+// (explore_tools.grade, run by the launcher after hostsim exits).
 #include "run.hpp"
 
 #include <atomic>
@@ -25,7 +31,6 @@
 #include "explore/explorer_status_t.hpp"
 #include "explore/landmark_report_t.hpp"
 #include "explore/motion_cmd_t.hpp"
-#include "explore/relation_set_t.hpp"
 #include "sim.hpp"
 
 namespace hostsim {
@@ -77,8 +82,6 @@ struct Inbox {
     explore::motion_cmd_t last_cmd;
     bool have_status = false;
     explore::explorer_status_t status;
-    bool have_relations = false;
-    explore::relation_set_t relations;
     uint64_t stale_cmds = 0;
     uint64_t undecodable = 0;
 
@@ -124,9 +127,6 @@ struct Inbox {
     void on_telemetry(const lcm_recv_buf_t *rb, const std::string &channel)
     {
         rec->write(*now_utime, channel, rb->data, static_cast<int32_t>(rb->data_size));
-        if (channel.find("RELATIONS") != std::string::npos) {
-            have_relations = relations.decode(rb->data, 0, static_cast<int>(rb->data_size)) >= 0;
-        }
     }
 };
 
@@ -154,40 +154,6 @@ std::string reason_text(int8_t r)
     case explore::landmark_report_t::REASON_GAVE_UP: return "step or time budget exhausted";
     default: return "reason code " + std::to_string(r);
     }
-}
-
-/// Fraction of reported relations whose interval box holds the true transform (pose of the
-/// to-landmark's frame in the from-landmark's frame), or -1 when none were reported.
-double relation_containment(const World &w, const Inbox &in)
-{
-    if (!in.have_relations || in.relations.count <= 0) {
-        return -1.0;
-    }
-    std::map<int, const Landmark *> by_id;
-    for (const auto &l : w.landmarks) by_id[l.id] = &l;
-    int held = 0, total = 0;
-    for (int k = 0; k < in.relations.count; ++k) {
-        const auto &r = in.relations.relations[static_cast<size_t>(k)];
-        auto a = by_id.find(r.from_id), b = by_id.find(r.to_id);
-        if (a == by_id.end() || b == by_id.end()) continue;
-        const Landmark &la = *a->second, &lb = *b->second;
-        const double dx = lb.position.x - la.position.x, dy = lb.position.y - la.position.y;
-        const double c = std::cos(la.facing_rad), s = std::sin(la.facing_rad);
-        const double tx = c * dx + s * dy, ty = -s * dx + c * dy;
-        double th = lb.facing_rad - la.facing_rad;
-        th = std::remainder(th, 2.0 * M_PI);
-        auto in_angle = [](double v, double lo, double hi) {
-            double d = std::remainder(v - lo, 2.0 * M_PI);
-            if (d < 0) d += 2.0 * M_PI;
-            return d <= (hi - lo) + 1e-9;
-        };
-        total++;
-        if (tx >= r.tx_lo_m - 1e-6 && tx <= r.tx_hi_m + 1e-6 && ty >= r.ty_lo_m - 1e-6 &&
-            ty <= r.ty_hi_m + 1e-6 && in_angle(th, r.theta_lo_rad, r.theta_hi_rad)) {
-            held++;
-        }
-    }
-    return total > 0 ? static_cast<double>(held) / total : -1.0;
 }
 
 /// The planning counters of the last status (explorer_travel_counters_t, paper §4.3).
@@ -219,8 +185,6 @@ void write_summary(const std::string &path, const World &w, const RunOptions &op
     }
     const auto &seen = sim.seen_landmarks();
     std::set<int> seen_set(seen.begin(), seen.end());
-    std::map<int, std::string> obstacle_of;
-    for (const auto &l : w.landmarks) obstacle_of[l.id] = l.obstacle;
     json lms = json::array();
     for (const auto &l : w.landmarks) {
         json j;
@@ -231,18 +195,14 @@ void write_summary(const std::string &path, const World &w, const RunOptions &op
         if (it != reports.end()) {
             const auto &r = *it->second;
             j["state"] = state_name(r.state);
-            if (r.inside_obstacle_landmark >= 0 && obstacle_of.count(r.inside_obstacle_landmark)) {
-                j["inside_obstacle"] = obstacle_of[r.inside_obstacle_landmark];
-                j["classification_correct"] = obstacle_of[r.inside_obstacle_landmark] == l.obstacle;
-            } else {
-                j["inside_obstacle"] = nullptr;
-                j["classification_correct"] = false;
-            }
+            j["inside_of"] = r.inside_obstacle_landmark >= 0 ? json(r.inside_obstacle_landmark) : json(nullptr);
+            j["closest_approach_m"] = r.closest_approach_m >= 0.0f
+                ? json(std::round(static_cast<double>(r.closest_approach_m) * 1000.0) / 1000.0) : json(nullptr);
             j["reason"] = reason_text(r.reason);
         } else {
             j["state"] = "unseen";
-            j["inside_obstacle"] = nullptr;
-            j["classification_correct"] = false;
+            j["inside_of"] = nullptr;
+            j["closest_approach_m"] = nullptr;
             j["reason"] = seen_set.count(l.id) ? "recognised by vision but not in the explorer's report"
                                                : "never recognised";
         }
@@ -264,8 +224,6 @@ void write_summary(const std::string &path, const World &w, const RunOptions &op
     s["contacts"] = sim.contacts();
     s["lockstep_misses"] = misses;
     s["frames"] = frames;
-    const double rc = relation_containment(w, in);
-    s["relation_containment"] = rc >= 0 ? json(rc) : json(nullptr);
     s["late_commands"] = in.stale_cmds;
     s["undecodable_messages"] = in.undecodable;
     s["explorer_state"] = in.have_status ? json(static_cast<int>(in.status.state)) : json(nullptr);

@@ -6,7 +6,8 @@ real LCM multicast, inside a private network namespace (run through tools/netns-
 
 Cases:
   lockstep     60 s of the Figure 5 world: every frame 1..600 logged once and answered, no
-               miss, summary.json complete (with the travel object of planning counters)
+               miss, summary.json complete (with the travel object of planning counters) and
+               ungraded (raw facts per landmark, inside_of; grading is explore_tools.grade's)
   determinism  the same seed twice gives byte-identical logs; another seed does not
   sigint       a real-time run stopped by SIGINT still writes summary.json (outcome aborted)
   no_firmware  without a firmware process hostsim gives up after --wait-firmware, exit 1,
@@ -91,8 +92,16 @@ def case_lockstep(args: argparse.Namespace, work: Path) -> None:
     s = json.loads((work / "run" / "summary.json").read_text())
     for key in ("format", "world", "seed", "mode", "search_target", "outcome", "landmarks",
                 "path_length_m", "sim_time_s", "wall_time_s", "real_time_factor", "contacts",
-                "lockstep_misses", "relation_containment"):
+                "lockstep_misses"):
         check(key in s, f"summary.json lacks {key}")
+    # hostsim records raw facts and judges nothing: grading is the tools' (explore_tools.grade)
+    for key in ("relation_containment",):
+        check(key not in s, f"hostsim's summary.json judges the run ({key}); the tools grade it")
+    for l in s["landmarks"]:
+        for key in ("id", "obstacle", "seen", "state", "inside_of", "reason"):
+            check(key in l, f"landmark {l.get('id')} lacks {key}")
+        check("classification_correct" not in l, f"hostsim graded landmark {l['id']}")
+        check(l["inside_of"] is None or isinstance(l["inside_of"], int), f"inside_of {l['inside_of']!r}")
     check(s["format"] == "explore-summary/1", "summary format")
     check(s["outcome"] == "time_limit", f"outcome {s['outcome']}")
     check(abs(s["sim_time_s"] - 60.0) < 1e-6, f"sim time {s['sim_time_s']}")

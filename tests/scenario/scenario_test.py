@@ -10,7 +10,8 @@ golden:  the SHA-256 of every EXPLORE_CMD payload of the run, in log order, must
          tests/scenario/golden/<world>-seed<N>.sha256 (--update rewrites it after an intended
          change of behaviour). The same world and seed give the same run, bit for bit.
 explore: the run ends with outcome "complete" (not the time limit), with every landmark of the
-         world visited and classified inside its own obstacle, and no lockstep miss.
+         world visited and classified inside its own C-space obstacle (as the launcher grades
+         it), and no lockstep miss.
 search:  search mode ends with outcome target_found or target_absent, as expected.
 """
 from __future__ import annotations
@@ -103,8 +104,12 @@ def main(argv: Optional[List[str]] = None) -> int:
             print(f"search: {args.world.stem} seed {args.seed}, landmark {args.search}: {s['outcome']} "
                   f"after {s['sim_time_s']} s simulated")
         else:
-            wrong = [l["id"] for l in s["landmarks"]
-                     if l["state"] != "visited" or not l.get("classification_correct")]
+            # classification_correct is the launcher's grade (explore_tools.grade: the obstacle
+            # named is in the landmark's own C-space obstacle), not a verdict of hostsim's
+            if any("component" not in l or "classification_correct" not in l for l in s["landmarks"]):
+                fail("the launcher left the summary ungraded (no component / classification_correct)")
+            wrong = [(l["id"], l["state"], l.get("inside_obstacle"), l.get("reason")) for l in s["landmarks"]
+                     if l["state"] != "visited" or not l["classification_correct"]]
             if s["outcome"] != "complete":
                 fail(f"outcome {s['outcome']}")
             if wrong:

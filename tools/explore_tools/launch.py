@@ -4,7 +4,9 @@ The main job (DESIGN §7): starts ``explore-firmware``, waits until it listens, 
 on the world until the run ends, stops the firmware, and leaves in the run directory:
 
     log.lcm          every LCM message of the run, written by hostsim (simulated time stamps)
-    summary.json     the run's summary (format explore-summary/1)
+    summary.json     the run's summary (format explore-summary/1), graded against the world
+                     by explore_tools.grade once hostsim has exited (classification_correct
+                     in configuration space, component, inside_obstacle, relation_containment)
     firmware.log     the firmware process' output, with its closing statistics line
     trajectory.png   the world and the robot's path (explore_tools.plot)
 
@@ -27,7 +29,8 @@ import time
 from pathlib import Path
 from typing import List, Optional
 
-from explore_tools import loopreport
+from explore_tools import grade, loopreport
+from explore_tools import world as worldmod
 
 REPO = Path(__file__).resolve().parents[2]
 DEFAULT_URL = "udpm://239.255.76.67:7667?ttl=0"
@@ -119,6 +122,8 @@ def print_summary(out: Path, summary: dict, picture: Optional[Path]) -> None:
           f"{visited} visited, {correct} classified correctly")
     for l in lms:
         extra = f" inside {l['inside_obstacle']}" if l.get("inside_obstacle") else ""
+        if l.get("state") == "visited" and not l.get("classification_correct"):
+            extra += f" (wrong: its C-space obstacle is {', '.join(l.get('component') or [l['obstacle']])})"
         why = f" ({l['reason']})" if l.get("reason") else ""
         print(f"  landmark {l['id']:>3} on {l['obstacle']:<14} {l.get('state', '?'):<11}{extra}{why}")
     print(f"path               {summary.get('path_length_m', 0):.1f} m, {summary.get('contacts', 0)} contacts")
@@ -155,6 +160,11 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
     summary = json.loads(summary_path.read_text())
     summary["firmware_exit_status"] = fw_rc
     summary["firmware_last_line"] = _last_line(out / "firmware.log")
+    try:  # the judgement against the truth: C-space classification, relation containment
+        summary = grade.grade_summary(summary, worldmod.load(world), out / "log.lcm")
+    except Exception as e:  # the run stands ungraded; say so rather than guess
+        print(f"explore: could not grade the run: {e}", file=sys.stderr)
+        summary["grading_error"] = str(e)
     summary_path.write_text(json.dumps(summary, indent=2) + "\n")
     picture = None
     try:

@@ -11,6 +11,10 @@ and local together) and reactive fallbacks ("-" for a summary without them: an o
 run in which no status arrived). The table is printed aligned as text; ``--markdown`` and
 ``--csv`` also write it in those forms.
 
+"Classified" counts the landmarks graded correct (explore_tools.grade: visited, and the obstacle
+the explorer named is in the landmark's own C-space obstacle). The launcher grades every run; a
+summary written by hostsim alone is graded here against its world file.
+
 A summary that cannot be read (not JSON, another format, fields missing) is named on stderr,
 skipped and counted. Exit status: 0 when every summary found was read, 1 when some were skipped,
 2 when no run could be read (none found, or all malformed) or on bad usage.
@@ -25,6 +29,8 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import List, Optional, Sequence, Tuple
+
+from explore_tools import grade
 
 FORMAT = "explore-summary/1"
 #: The summary fields a row needs.
@@ -134,6 +140,9 @@ def row_from_summary(summary: dict, run_dir: str = "") -> Row:
     lms = summary["landmarks"]
     if not isinstance(lms, list) or not all(isinstance(l, dict) for l in lms):
         raise MalformedSummary("landmarks is not a list of objects")
+    if not grade.is_graded(summary):  # straight from hostsim: judge it here (no log needed)
+        summary = grade.ensure_graded(summary)
+        lms = summary["landmarks"]
     rtf = _num(summary, "real_time_factor")
     sim, wall = _num(summary, "sim_time_s"), _num(summary, "wall_time_s")
     if rtf is None and wall:

@@ -33,6 +33,8 @@ class World:
     radius: float
     obstacles: List[Obstacle] = field(default_factory=list)
     landmarks: List[Landmark] = field(default_factory=list)
+    vision_range: float = 6.0                   #: m (sensors.vision_range)
+    vision_half_angle_rad: float = math.radians(80.0)  #: sensors.vision_half_angle_deg
 
     def landmark(self, lid: int) -> Optional[Landmark]:
         return next((l for l in self.landmarks if l.id == lid), None)
@@ -43,10 +45,19 @@ def load(path: Path) -> World:
     d = json.loads(Path(path).read_text())
     if d.get("format") != "explore-world/1":
         raise ValueError(f"{path}: not an explore-world/1 file")
+    return from_dict(d, Path(path).stem)
+
+
+def from_dict(d: dict, default_name: str = "world") -> World:
+    """The world of an explore-world/1 document already parsed (``default_name`` when it names
+    none)."""
     start = d["robot"]["start"]
-    w = World(name=d.get("name", Path(path).stem),
+    w = World(name=d.get("name", default_name),
               start=(float(start[0]), float(start[1]), math.radians(float(start[2]) if len(start) > 2 else 0.0)),
               radius=float(d["robot"].get("radius", 0.2)))
+    sensors = d.get("sensors") or {}
+    w.vision_range = float(sensors.get("vision_range", 6.0))
+    w.vision_half_angle_rad = math.radians(float(sensors.get("vision_half_angle_deg", 80.0)))
     for o in d["obstacles"]:
         if "polygon" in o:
             w.obstacles.append(Obstacle(o["id"], o["kind"], polygon=[(float(x), float(y)) for x, y in o["polygon"]]))
