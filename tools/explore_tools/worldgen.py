@@ -264,6 +264,25 @@ def _number_landmarks(d: Draft) -> None:
         lm["id"] = base + k
 
 
+def _renumber_obstacles(d: Draft) -> None:
+    """Obstacle ids numbered 1, 2, ... per stem in world order (draws that failed used some)."""
+    import re
+    count: Dict[str, int] = {}
+    names: Dict[str, str] = {}
+    for o in d.obs:
+        stem = re.sub(r"\d+$", "", o.id)
+        count[stem] = count.get(stem, 0) + 1
+        names[o.id] = f"{stem}{count[stem]}"
+    for o in d.obs:
+        o.id = names[o.id]
+    for lm in d.landmarks:
+        lm["obstacle"] = names.get(lm["obstacle"], lm["obstacle"])
+    for door in d.meta.get("doors", []):
+        door["between"] = [names[i] for i in door["between"]]
+    for pair in d.meta.get("near_pairs", []):
+        pair[0], pair[1] = names[pair[0]], names[pair[1]]
+
+
 def place_start(d: Draft, region: Optional[Tuple[float, float, float, float]] = None) -> None:
     rng = d.rng
     x0, y0, x1, y1 = region or d.wall.geom.bounds
@@ -777,6 +796,7 @@ def generate(family: str, seed: int, validator: Optional[Path] = None, validate:
             last = "fewer than 3 landmarks"
             continue
         _number_landmarks(d)
+        _renumber_obstacles(d)
         doc = _world_doc(d, description=f"generated: family {family}, seed {seed}: {desc}")
         problems = check_world(worldmod.from_dict(doc, f"{family}-{seed}"))
         if problems:

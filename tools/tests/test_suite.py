@@ -62,3 +62,22 @@ def test_suite_refuses_run_directories_left_from_an_earlier_suite(tmp_path, caps
     err = capsys.readouterr().err
     assert "exist already" in err and "tiny-seed2" in err
     assert not (out / "tiny-seed1").exists() and not (out / "suite.json").exists()
+
+
+def test_failures_and_family_table() -> None:
+    good = _run(visited=2)
+    assert suite.failures(good) == []
+    bad = _run(visited=1, outcome="time_limit")
+    bad["landmarks"][1].update(reason="no path through the place graph", obstacle="box")
+    why = suite.failures(bad)
+    assert why[0] == "outcome time_limit" and "landmark 1 on box: seen (no path" in why[1]
+    wrong = _run(visited=2)
+    wrong["landmarks"][0].update(classification_correct=False, inside_obstacle="far", component=["a", "b"])
+    assert "named far, its C-space obstacle a+b" in suite.failures(wrong)[0]
+    assert suite.failures({"error": "no summary"})[0].startswith("crash")
+    lines = suite.family_table({"rooms": [good, bad, {"error": "x", "wall_time_s": 1}]}, {"rooms": 2}).splitlines()
+    cells = _cells(lines[2])
+    assert cells[:7] == ["rooms", "2", "3", "4", "3 (75 %)", "3 (75 %)", "1/3"]
+    assert cells[7] == "complete 1, crash 1, time_limit 1"
+    assert suite.lcm_url(3) == "udpm://239.255.76.67:7670?ttl=0"
+    assert suite.parse_generated("rooms:2,hall") == [("rooms", 2), ("hall", None)]
