@@ -67,6 +67,12 @@ explorer_def_t explorer_default_def(void)
     t->bug_clear_ahead_mm = 1500;
     t->bug_leave_bearing_bam = DEG(100);
     t->wander_ahead_mm = 1000;
+    t->blind_charge_mm = 2000;
+    t->carry_every_frames = 10;
+    t->lookout_mm = 1500;
+    t->lookout_step_mm = 1000;
+    t->lookout_reach_mm = 600;
+    t->looks_max = 2;
     t->approach_extra_mm = 450;
     t->approach_max_frames = 300;
     t->approach_contact_extra_mm = 100;
@@ -79,6 +85,7 @@ explorer_def_t explorer_default_def(void)
     t->circuit_wall_to_bam = DEG(30);
     t->circuit_wall_range_pct = 200;
     t->circuit_wall_share_pct = 50;
+    t->circuit_lap_bam = DEG(540);
     t->circuit_max_attempts = 2;
     t->inside_side_min_bam = DEG(20);
     t->inside_side_max_bam = DEG(160);
@@ -116,6 +123,12 @@ static const tuning_range_t tuning_ranges[] = {
     RANGE(bug_clear_ahead_mm, 0, 20000),
     RANGE(bug_leave_bearing_bam, 0, 32768),
     RANGE(wander_ahead_mm, 100, 10000),
+    RANGE(blind_charge_mm, 0, 100000),
+    RANGE(carry_every_frames, 1, 1000),
+    RANGE(lookout_mm, 0, 10000),
+    RANGE(lookout_step_mm, 0, 10000),
+    RANGE(lookout_reach_mm, 100, 5000),
+    RANGE(looks_max, 1, 255),
     RANGE(approach_extra_mm, 0, 5000),
     RANGE(approach_max_frames, 1, 100000),
     RANGE(approach_contact_extra_mm, 0, 2000),
@@ -128,6 +141,7 @@ static const tuning_range_t tuning_ranges[] = {
     RANGE(circuit_wall_to_bam, -32768, 32767),
     RANGE(circuit_wall_range_pct, 50, 1000),
     RANGE(circuit_wall_share_pct, 0, 100),
+    RANGE(circuit_lap_bam, 32768, 327680),
     RANGE(circuit_max_attempts, 1, 255),
     RANGE(inside_side_min_bam, 0, 32768),
     RANGE(inside_side_max_bam, 0, 32768),
@@ -254,6 +268,7 @@ static nav_cmd_t think(explorer_t *ex, const sensor_frame_t *f)
     case EXPLORER_STATE_SELECT: {
         ex->target = explorer_select_target(ex);
         ex->bug_following = 0;
+        ex->bug_hits = 0;
         ex->travel_frames = 0;
         if (ex->target != MAPS_NO_SLOT) {
             explorer_set_state(ex, EXPLORER_STATE_TRAVEL);
@@ -293,10 +308,11 @@ static nav_cmd_t think(explorer_t *ex, const sensor_frame_t *f)
         return explorer_wander(ex, f);
     case EXPLORER_STATE_TRAVEL: {
         explorer_landmark_t *t = &ex->lm[ex->target];
-        if (t->state == EXPLORER_LANDMARK_SEEN && !t->track.valid) {
+        if (t->state == EXPLORER_LANDMARK_SEEN && !t->track.valid &&
+            ex->travel_frames % (uint32_t)tu->carry_every_frames == 0u) {
             ex_carry_track(ex, ex->target); /* its pose grew too wide: carry it again from one in view */
         }
-        if (t->state != EXPLORER_LANDMARK_SEEN || !t->track.valid) {
+        if (t->state != EXPLORER_LANDMARK_SEEN || (!t->track.valid && !t->track.est.valid)) {
             explorer_set_state(ex, EXPLORER_STATE_SELECT);
             return stop;
         }
@@ -311,9 +327,14 @@ static nav_cmd_t think(explorer_t *ex, const sensor_frame_t *f)
             return stop;
         }
         int32_t d, b;
-        nav_track_landmark(&t->track, &d, &b);
-        if (d < ex->nav.follow_mm + tu->approach_extra_mm) {
-            explorer_set_state(ex, EXPLORER_STATE_APPROACH); /* close in until its obstacle is ahead */
+        if (t->track.valid) {
+            nav_track_landmark(&t->track, &d, &b);
+            if (d < ex->nav.follow_mm + tu->approach_extra_mm) {
+                explorer_set_state(ex, EXPLORER_STATE_APPROACH); /* close in until its obstacle is ahead */
+                return stop;
+            }
+        } else if (!explorer_blind_goal(ex, t, &d, &b)) {
+            explorer_set_state(ex, EXPLORER_STATE_SELECT); /* at its lookout, and not seen there */
             return stop;
         }
         /* along the plan (explorer_travel.c), else directly or reactively (explorer_reactive.c) */

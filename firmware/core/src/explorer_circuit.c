@@ -81,7 +81,21 @@ bool explorer_landmark_inside(const explorer_t *ex, const sensor_frame_t *f, con
     return on_boundary_side && beam_meets_it;
 }
 
-/* Keep each landmark in view's closest approach and whether the boundary lay between (§3). */
+/* True when landmark l's closest approach came in the circuit's last lap: within
+ * circuit_lap_bam of turning of where the circuit is now. A circuit that began on one boundary
+ * and went on along another (a piece of furniture near the wall, then the wall through every
+ * room) never comes back to its start, and closes by circuit_sure_turn_bam round the second;
+ * what was passed on the first is not inside what was circled. The window is wider than one
+ * turn: a circuit begins with a left turn, and concave boundaries swing the heading back and
+ * forth. */
+static bool in_last_lap(const explorer_t *ex, const explorer_landmark_t *l)
+{
+    const int64_t d = (int64_t)ex->circuit_turn_bam - l->closest_turn_bam;
+    return (d < 0 ? -d : d) <= (int64_t)ex->def.tuning.circuit_lap_bam;
+}
+
+/* Keep each landmark in view's closest approach, whether the boundary lay between (§3), and
+ * how far the circuit had turned then. */
 void explorer_record_closest(explorer_t *ex, const sensor_frame_t *f)
 {
     for (uint32_t i = 0; i < f->obs_count; ++i) {
@@ -97,20 +111,30 @@ void explorer_record_closest(explorer_t *ex, const sensor_frame_t *f)
         const bool inside = explorer_landmark_inside(ex, f, o);
         l->closest_mm = o->range_mm;
         l->closest_inside = (uint8_t)inside;
+        l->closest_turn_bam = ex->circuit_turn_bam;
     }
+}
+
+/* Landmark l was found inside the circled obstacle: at its closest approach in the last lap,
+ * the boundary lay between it and the robot. */
+static bool counts_inside(const explorer_t *ex, const explorer_landmark_t *l)
+{
+    const int32_t turn = ex->circuit_turn_bam < 0 ? -ex->circuit_turn_bam : ex->circuit_turn_bam;
+    const bool sure_closed = turn >= ex->def.tuning.circuit_sure_turn_bam;
+    return l->closest_mm >= 0 && l->closest_inside && (!sure_closed || in_last_lap(ex, l));
 }
 
 /* The landmark that names the circled obstacle: the target when it was found inside, else the
  * inside landmark the robot passed nearest (the one most surely on the boundary followed). */
 static int32_t circuit_reference(const explorer_t *ex)
 {
-    if (ex->target != MAPS_NO_SLOT && ex->lm[ex->target].closest_mm >= 0 && ex->lm[ex->target].closest_inside) {
+    if (ex->target != MAPS_NO_SLOT && counts_inside(ex, &ex->lm[ex->target])) {
         return maps_landmark_id(&ex->maps, ex->target);
     }
     int32_t best = -1, best_mm = INT32_MAX;
     for (uint32_t k = 0; k < ex->maps.landmark_count; ++k) {
         const explorer_landmark_t *l = &ex->lm[k];
-        if (l->closest_mm >= 0 && l->closest_inside && l->closest_mm < best_mm) {
+        if (counts_inside(ex, l) && l->closest_mm < best_mm) {
             best_mm = l->closest_mm;
             best = maps_landmark_id(&ex->maps, (uint8_t)k);
         }
@@ -124,7 +148,7 @@ void explorer_finish_circuit(explorer_t *ex, bool closed)
     bool target_inside = false;
     for (uint32_t k = 0; k < ex->maps.landmark_count; ++k) {
         explorer_landmark_t *l = &ex->lm[k];
-        if (closed && l->closest_mm >= 0 && l->closest_inside && l->state != EXPLORER_LANDMARK_VISITED) {
+        if (closed && counts_inside(ex, l) && l->state != EXPLORER_LANDMARK_VISITED) {
             l->state = EXPLORER_LANDMARK_VISITED;
             l->reason = EXPLORER_REASON_NONE;
             l->inside_of = reference;

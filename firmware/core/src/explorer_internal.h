@@ -63,6 +63,13 @@ bool ex_robot_place(const explorer_t *ex, uint8_t k, place_handle_t *out);
 /// (no path). MAPS_NO_SLOT when none is left.
 uint8_t explorer_select_target(explorer_t *ex);
 
+/// Blind travel to `t`, a landmark known by its point estimate alone: distance (mm) and bearing
+/// (BAM, robot frame) of its lookout, lookout_mm in front of it along its facing and
+/// lookout_step_mm farther at each look, into *dist_mm, *bearing_bam; true while it is to be
+/// travelled to. At the lookout (within lookout_reach_mm) without seeing it, the look is counted
+/// and false returned; after looks_max looks it is LOST (not recognised again where expected).
+bool explorer_blind_goal(explorer_t *ex, explorer_landmark_t *t, int32_t *dist_mm, int32_t *bearing_bam);
+
 /// Plan the way to ex->target (one global try): DIRECT when it is in view or its place is
 /// the only one left, PLANNED along a place-graph chain (or one stage through its own grid
 /// when the graph does not reach it), REACTIVE (counted) after global_tries_max tries or
@@ -117,8 +124,8 @@ bool ex_blocked_ahead(const explorer_t *ex, const sensor_frame_t *f);
 
 /// One step of direct/reactive travel to the target at `dist_mm`, `bearing_bam` (robot
 /// frame): straight for it, or round the boundary of whatever is in the way, bug-style,
-/// until it is nearer by bug_leave_margin_mm (or bug_leave_path_mm were followed) and the
-/// way to it is clear.
+/// until it is nearer by bug_leave_margin_mm (or, at the first obstacle of the travel,
+/// bug_leave_path_mm were followed) and the way to it is clear.
 nav_cmd_t explorer_reactive_travel(explorer_t *ex, const sensor_frame_t *f, int32_t dist_mm, int32_t bearing_bam);
 
 /// Nothing seen yet: straight ahead until blocked, then round whatever it is.

@@ -156,13 +156,22 @@ void explorer_perceive(explorer_t *ex, const sensor_frame_t *f)
 void ex_carry_track(explorer_t *ex, uint32_t k)
 {
     explorer_landmark_t *l = &ex->lm[k];
+    bool renewed = false;
     for (uint32_t j = 0; j < ex->maps.landmark_count && !l->track.valid; ++j) {
         ipose_t carried;
-        if (j != k && ex->lm[j].track.valid &&
-            relmap_carry_pose(&ex->maps.relmap, (uint8_t)j, &ex->lm[j].track.pose, (uint8_t)k, &carried) == EXPLORE_OK &&
-            interval_width(carried.x) < NAV_TRACK_MAX_WIDTH_MM && interval_width(carried.y) < NAV_TRACK_MAX_WIDTH_MM) {
+        if (j == k || !ex->lm[j].track.valid ||
+            relmap_carry_pose(&ex->maps.relmap, (uint8_t)j, &ex->lm[j].track.pose, (uint8_t)k, &carried) != EXPLORE_OK) {
+            continue;
+        }
+        if (interval_width(carried.x) < NAV_TRACK_MAX_WIDTH_MM && interval_width(carried.y) < NAV_TRACK_MAX_WIDTH_MM) {
             l->track.pose = carried;
             l->track.valid = 1;
+            nav_track_set_estimate(&l->track, &carried);
+        } else if (!renewed && ex->lm[j].in_view) {
+            /* too wide to act on, but composed from a landmark in view through the relational
+             * map: a better point estimate than dead reckoning since the last sighting */
+            nav_track_set_estimate(&l->track, &carried);
+            renewed = true;
         }
     }
 }

@@ -3,8 +3,10 @@
  * toward the obstacle containing the landmark". Used when the target is in sight (DIRECT) and
  * when no plan can be made or kept (REACTIVE): head straight for it and, when something is in
  * the way, follow that boundary on the right, bug-style, until the target is nearer than where
- * the obstacle was met (or enough boundary has been followed: the travel may have begun beside
- * it) and the way to it is clear. Before any landmark is seen, wander: straight ahead until
+ * the obstacle was met (or, at the first obstacle of a travel, enough boundary has been
+ * followed: the travel may have begun beside it) and the way to it is clear. A target known by
+ * its point estimate alone (its pose box grew too wide) is travelled to the same way, heading
+ * for a lookout in front of it (explorer_blind_goal). Before any landmark is seen, wander: straight ahead until
  * blocked, then round whatever it is, until a landmark shows.
  */
 #include "explore/explorer.h"
@@ -29,12 +31,19 @@ nav_cmd_t explorer_reactive_travel(explorer_t *ex, const sensor_frame_t *f, int3
         ex->bug_following = 1; /* something in the way: round it, bug-style */
         ex->bug_hit_dist_mm = d;
         ex->bug_path_mm = 0;
+        if (ex->bug_hits < UINT8_MAX) {
+            ex->bug_hits++;
+        }
     } else if (ex->bug_following &&
-               (d < ex->bug_hit_dist_mm - tu->bug_leave_margin_mm || ex->bug_path_mm > tu->bug_leave_path_mm) &&
+               (d < ex->bug_hit_dist_mm - tu->bug_leave_margin_mm ||
+                (ex->bug_hits <= 1u && ex->bug_path_mm > tu->bug_leave_path_mm)) &&
                (ahead >= d || ahead >= tu->bug_clear_ahead_mm) && b > -tu->bug_leave_bearing_bam &&
                b < tu->bug_leave_bearing_bam) {
-        /* the way to it is clear, and it is nearer than where the obstacle was met, or the
-         * boundary has been followed for a while (the travel may have begun beside it) */
+        /* the way to it is clear, and it is nearer than where the obstacle was met, or, at the
+         * first obstacle of this travel, the boundary has been followed for a while (the travel
+         * may have begun beside it). At a later obstacle only nearer will do: leaving early
+         * there sends the robot back and forth against a wall between it and the target,
+         * where following on takes it round the wall's end or through the doorway. */
         ex->bug_following = 0;
     }
     if (ex->bug_following) {

@@ -92,15 +92,21 @@ uint8_t explorer_select_target(explorer_t *ex)
         if (!l->track.valid) {
             ex_carry_track(ex, k);
         }
-        if (!l->track.valid) {
+        if (!l->track.valid && !l->track.est.valid) {
             continue;
         }
         uint64_t c = cost[k];
         const bool graph = c != UINT64_MAX;
         if (!graph) {
             int32_t d, b;
-            nav_track_landmark(&l->track, &d, &b);
-            c = (uint64_t)d * (uint64_t)tu->unplanned_scale_pct / 100u + (uint64_t)tu->unplanned_charge_mm;
+            uint64_t charge = (uint64_t)tu->unplanned_charge_mm;
+            if (l->track.valid) {
+                nav_track_landmark(&l->track, &d, &b);
+            } else { /* known by its point estimate alone: a blind travel to its lookout */
+                (void)nav_track_estimate_landmark(&l->track, &d, &b);
+                charge += (uint64_t)tu->blind_charge_mm;
+            }
+            c = (uint64_t)d * (uint64_t)tu->unplanned_scale_pct / 100u + charge;
         }
         if (c < best_c) {
             best_c = c;
@@ -315,6 +321,24 @@ bool explorer_follow_route(explorer_t *ex, const sensor_frame_t *f, nav_cmd_t *o
         }
         r->have_path = 1;
         r->waypoint = 1;
+    }
+    return false;
+}
+
+bool explorer_blind_goal(explorer_t *ex, explorer_landmark_t *t, int32_t *dist_mm, int32_t *bearing_bam)
+{
+    const explorer_tuning_t *tu = &ex->def.tuning;
+    int32_t dx = 0, dy = 0;
+    const int32_t out_mm = tu->lookout_mm + (int32_t)t->looks * tu->lookout_step_mm;
+    (void)nav_track_estimate_to_robot(&t->track, out_mm, 0, &dx, &dy);
+    *dist_mm = (int32_t)geom_isqrt64((uint64_t)((int64_t)dx * dx + (int64_t)dy * dy));
+    *bearing_bam = geom_atan2_bam(dy, dx);
+    if (*dist_mm >= tu->lookout_reach_mm) {
+        return true;
+    }
+    if (++t->looks >= (uint32_t)tu->looks_max) {
+        t->state = EXPLORER_LANDMARK_LOST; /* been where it should be seen, and not seen there */
+        t->reason = EXPLORER_REASON_NOT_REACQUIRED;
     }
     return false;
 }

@@ -53,10 +53,17 @@ typedef struct explorer_tuning {
     /* direct and reactive travel, bug-style (§3) */
     int32_t blocked_ahead_extra_mm;  ///< the way ahead is blocked within follow + this, mm (default 150, 0..2000)
     int32_t bug_leave_margin_mm;     ///< a boundary may be left once the target is this much nearer than where it was met, mm (default 200, 0..5000)
-    int32_t bug_leave_path_mm;       ///< ... or once this much boundary has been followed, mm (default 1500, 0..100000)
+    int32_t bug_leave_path_mm;       ///< ... or, at the first obstacle met on the way, once this much boundary has been followed, mm (default 1500, 0..100000)
     int32_t bug_clear_ahead_mm;      ///< ... and the beam towards the target reads at least its distance or this, mm (default 1500, 0..20000)
     int32_t bug_leave_bearing_bam;   ///< ... and the target lies within this of the heading, BAM (default 18204 = 100°, 0..32768)
     int32_t wander_ahead_mm;         ///< nothing seen yet: head for the point this far straight ahead, mm (default 1000, 100..10000)
+    /* blind travel: to a landmark known by its point estimate alone (nav_estimate_t) */
+    int32_t blind_charge_mm;         ///< selection: added to the weighed distance of such a landmark, mm (default 2000, 0..100000)
+    int32_t carry_every_frames;      ///< frames between two carries of its pose through the relational map, frames (default 10, 1..1000)
+    int32_t lookout_mm;              ///< its lookout lies this far in front of it (along its facing), mm (default 1500, 0..10000)
+    int32_t lookout_step_mm;         ///< ... this much farther at each further look, mm (default 1000, 0..10000)
+    int32_t lookout_reach_mm;        ///< a lookout counts as reached this near, mm (default 600, 100..5000)
+    int32_t looks_max;               ///< lookouts reached without seeing it before it is lost, count (default 2, 1..255)
     /* approach and circumnavigation (§3) */
     int32_t approach_extra_mm;       ///< travel ends and the approach begins this far beyond follow from the landmark, mm (default 450, 0..5000)
     int32_t approach_max_frames;     ///< frames of approach before selecting again, frames (default 300, 1..100000)
@@ -70,6 +77,7 @@ typedef struct explorer_tuning {
     int32_t circuit_wall_to_bam;     ///< ... to here (relative to the heading), BAM (default 5461 = 30°, circuit_wall_from_bam..32767)
     int32_t circuit_wall_range_pct;  ///< ... reads less than this share of follow, % (default 200, 50..1000)
     int32_t circuit_wall_share_pct;  ///< a circuit closes only with a boundary beside it in at least this share of its frames, % (default 50, 0..100)
+    int32_t circuit_lap_bam;         ///< a circuit closed by circuit_sure_turn_bam counts a landmark only when its closest approach came within this much turning of the end (its last lap), BAM (default 98304 = 540°, 32768..327680)
     int32_t circuit_max_attempts;    ///< circuits for a landmark not found inside before it is unreachable (gave up), count (default 2, 1..255)
     /* the inside test (§3, Figure 2) */
     int32_t inside_side_min_bam;     ///< boundary side: the landmark lies between -this ... BAM (default 3640 = 20°, 0..inside_side_max_bam - 1)
@@ -178,8 +186,10 @@ typedef struct explorer_landmark {
     int32_t inside_of;           ///< id of the landmark whose circuit found it inside, or -1
     int32_t closest_mm;          ///< closest approach in the current or last circuit, mm, or -1
     uint8_t closest_inside;      ///< at that closest approach the boundary lay between robot and landmark
+    int32_t closest_turn_bam;    ///< the circuit's heading turned at that closest approach, BAM (signed)
     uint16_t sightings;          ///< frames it was recognised in (saturating)
     uint8_t travels;             ///< times selected as the travel target
+    uint8_t looks;               ///< lookouts reached by the point estimate without seeing it
     uint16_t travel_frames;      ///< frames spent travelling to it, over all travels (saturating)
     nav_track_t track;           ///< the robot's pose in its frame
 } explorer_landmark_t;
@@ -215,6 +225,7 @@ typedef struct explorer {
     uint8_t bug_following;       ///< travel: following a boundary round an obstacle in the way
     int32_t bug_hit_dist_mm;     ///< travel: distance to the target where the obstacle was met
     int32_t bug_path_mm;         ///< travel: distance followed along the boundary since then, mm
+    uint8_t bug_hits;            ///< travel: obstacles met on the way to the current target
     uint32_t state_frames;       ///< frames spent in the current state
     uint32_t travel_frames;      ///< frames spent travelling to the current target
     int32_t circuit_turn_bam;    ///< circuit: heading turned since it began, BAM (signed)
