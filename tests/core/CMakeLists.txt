@@ -1,13 +1,17 @@
 # One cmocka executable per core module (STYLE §10).
 #
-# explore_core_test(NAME [SMALL] sources...) builds NAME from the sources and test_support.c
-# against the default core, or with SMALL against the core built with test_config.h (small
-# capacities, so that every pool is cheap to fill).
+# explore_core_test(NAME [SMALL] [INTERNAL] sources...) builds NAME from the sources and
+# test_support.c against the default core, or with SMALL against the core built with
+# test_config.h (small capacities, so that every pool is cheap to fill). INTERNAL also gives it
+# the core's private headers (the explorer's parts are tested through explorer_internal.h).
 explore_add_core(explore_core_small CONFIG_FILE ${CMAKE_CURRENT_SOURCE_DIR}/test_config.h)
 
 function(explore_core_test name)
-  cmake_parse_arguments(arg "SMALL" "" "" ${ARGN})
+  cmake_parse_arguments(arg "SMALL;INTERNAL" "" "" ${ARGN})
   add_executable(${name} ${arg_UNPARSED_ARGUMENTS} test_support.c)
+  if(arg_INTERNAL)
+    target_include_directories(${name} PRIVATE ${EXPLORE_CORE_DIR}/src)
+  endif()
   if(arg_SMALL)
     target_link_libraries(${name} PRIVATE explore_core_small)
   else()
@@ -26,7 +30,12 @@ endmacro()
 
 explore_core_test(test_interval test_interval.c interval_digest.c ref_trig.c)
 explore_core_test(test_trig test_trig.c ref_trig.c)
-explore_core_test(test_explorer test_explorer.c)
+explore_core_test(test_explorer INTERNAL test_explorer.c explorer_script.c)
+explore_core_test(test_explorer_perceive INTERNAL test_explorer_perceive.c explorer_script.c)
+explore_core_test(test_explorer_travel INTERNAL test_explorer_travel.c explorer_script.c scene.c)
+explore_core_test(test_explorer_circuit INTERNAL test_explorer_circuit.c explorer_script.c)
+explore_core_test(test_explorer_reactive INTERNAL test_explorer_reactive.c explorer_script.c)
+explore_core_test(test_nav test_nav.c explorer_script.c)
 explore_core_test(test_scene test_scene.c scene.c)
 explore_core_test_if_present(test_geom test_geom.c ref_trig.c)
 explore_core_test_if_present(test_polar_grid test_polar_grid.c)

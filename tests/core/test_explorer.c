@@ -1,5 +1,6 @@
 /*
- * test_explorer.c — the core's entry point: argument checks, frame checks and counters.
+ * test_explorer.c — the core's entry point (explorer.c): argument and tunable checks, frame
+ * checks and counters, and the state machine driven by scripted frames.
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -9,6 +10,10 @@
 #include <cmocka.h>
 
 #include "explore/explorer.h"
+#include "explorer_internal.h"
+#include "explorer_script.h"
+
+static explorer_t ex_static;
 
 static sensor_frame_t frame_with_seq(uint32_t seq)
 {
@@ -107,6 +112,362 @@ static void test_step_counts_bad_elements(void **state)
     assert_int_equal(explorer_counters(&ex)->obs_rejected, 1);
 }
 
+/* ---- tunables ------------------------------------------------------------------------- */
+
+/* The documented range of every tunable (explorer.h), independently of the core's table. */
+typedef struct tunable {
+    const char *name;
+    size_t offset;
+    int32_t lo, hi;
+    int32_t def;
+} tunable_t;
+
+#define T(f, lo, hi, d) {#f, offsetof(explorer_tuning_t, f), (lo), (hi), (d)}
+static const tunable_t tunables[] = {
+    T(places_every_frames, 1, 1000, 40),
+    T(pairs_every_frames, 1, 1000, 20),
+    T(overlap_pct, 50, 100, 50),
+    T(start_place_near_mm, 0, 20000, 1500),
+    T(unplanned_scale_pct, 100, 1000, 150),
+    T(unplanned_charge_mm, 0, 100000, 1000),
+    T(travel_max_tries, 1, 255, 6),
+    T(travel_max_frames, 1, 60000, 3000),
+    T(global_tries_max, 1, 255, 4),
+    T(local_tries_max, 1, 255, 4),
+    T(stage_max_frames, 1, 100000, 600),
+    T(waypoint_reach_mm, 1, 5000, 300),
+    T(blocked_gap_mm, 0, 2000, 100),
+    T(blocked_half_angle_bam, 0, 16384, 3640),
+    T(blocked_ahead_extra_mm, 0, 2000, 150),
+    T(bug_leave_margin_mm, 0, 5000, 200),
+    T(bug_leave_path_mm, 0, 100000, 1500),
+    T(bug_clear_ahead_mm, 0, 20000, 1500),
+    T(bug_leave_bearing_bam, 0, 32768, 18204),
+    T(wander_ahead_mm, 100, 10000, 1000),
+    T(blind_charge_mm, 0, 100000, 2000),
+    T(carry_every_frames, 1, 1000, 10),
+    T(lookout_mm, 0, 10000, 1500),
+    T(lookout_step_mm, 0, 10000, 1000),
+    T(lookout_reach_mm, 100, 5000, 600),
+    T(looks_max, 1, 255, 2),
+    T(circuit_lap_bam, 32768, 327680, 98304),
+    T(approach_extra_mm, 0, 5000, 450),
+    T(approach_max_frames, 1, 100000, 300),
+    T(approach_contact_extra_mm, 0, 2000, 100),
+    T(circuit_min_path_mm, 0, 100000, 1500),
+    T(circuit_max_path_mm, 1000, 1000000, 200000),
+    T(circuit_close_mm, 1, 10000, 700),
+    T(circuit_min_turn_bam, 32768, 196608, 60074),
+    T(circuit_sure_turn_bam, 32768, 327680, 125610),
+    T(circuit_wall_from_bam, -32768, 32767, -24576),
+    T(circuit_wall_to_bam, -32768, 32767, 5461),
+    T(circuit_wall_range_pct, 50, 1000, 200),
+    T(circuit_wall_share_pct, 0, 100, 50),
+    T(circuit_max_attempts, 1, 255, 2),
+    T(inside_side_min_bam, 0, 32768, 3640),
+    T(inside_side_max_bam, 0, 32768, 29127),
+    T(inside_beam_margin_mm, 0, 5000, 300),
+    T(inside_beam_follow_pct, 50, 1000, 200),
+    T(search_confirm, 1, 65535, 3),
+};
+#undef T
+
+static int32_t get_tunable(const explorer_def_t *d, const tunable_t *t)
+{
+    int32_t v;
+    memcpy(&v, (const uint8_t *)&d->tuning + t->offset, sizeof v);
+    return v;
+}
+
+static void set_tunable(explorer_def_t *d, const tunable_t *t, int32_t v)
+{
+    memcpy((uint8_t *)&d->tuning + t->offset, &v, sizeof v);
+}
+
+static void test_default_tuning_is_todays_behaviour(void **state)
+{
+    (void)state;
+    const explorer_def_t def = explorer_default_def();
+    assert_int_equal(sizeof def.tuning, sizeof tunables / sizeof tunables[0] * sizeof(int32_t)); /* every field listed */
+    for (size_t i = 0; i < sizeof tunables / sizeof tunables[0]; ++i) {
+        if (get_tunable(&def, &tunables[i]) != tunables[i].def) {
+            fail_msg("%s: default %d, expected %d", tunables[i].name, (int)get_tunable(&def, &tunables[i]),
+                     (int)tunables[i].def);
+        }
+    }
+    assert_int_equal(explorer_init(&ex_static, &def), EXPLORE_OK);
+    assert_int_equal(ex_static.maps.graph.min_inside_pct, 50);
+}
+
+static void test_init_refuses_every_tunable_out_of_range(void **state)
+{
+    (void)state;
+    for (size_t i = 0; i < sizeof tunables / sizeof tunables[0]; ++i) {
+        const tunable_t *t = &tunables[i];
+        explorer_def_t def = explorer_default_def();
+        set_tunable(&def, t, t->lo - 1);
+        if (explorer_init(&ex_static, &def) != EXPLORE_ERR_ARG) {
+            fail_msg("%s = %d (below its range) accepted", t->name, (int)(t->lo - 1));
+        }
+        set_tunable(&def, t, t->hi + 1);
+        if (explorer_init(&ex_static, &def) != EXPLORE_ERR_ARG) {
+            fail_msg("%s = %d (above its range) accepted", t->name, (int)(t->hi + 1));
+        }
+        def = explorer_default_def();
+        set_tunable(&def, t, t->lo);
+        if (explorer_init(&ex_static, &def) != EXPLORE_OK && t->offset != offsetof(explorer_tuning_t, inside_side_max_bam) &&
+            t->offset != offsetof(explorer_tuning_t, circuit_sure_turn_bam) &&
+            t->offset != offsetof(explorer_tuning_t, circuit_wall_to_bam)) {
+            fail_msg("%s = %d (its lower end) refused", t->name, (int)t->lo);
+        }
+        def = explorer_default_def();
+        set_tunable(&def, t, t->hi);
+        if (explorer_init(&ex_static, &def) != EXPLORE_OK && t->offset != offsetof(explorer_tuning_t, inside_side_min_bam) &&
+            t->offset != offsetof(explorer_tuning_t, circuit_min_turn_bam) &&
+            t->offset != offsetof(explorer_tuning_t, circuit_wall_from_bam)) {
+            fail_msg("%s = %d (its upper end) refused", t->name, (int)t->hi);
+        }
+    }
+}
+
+static void test_init_refuses_tunables_out_of_order(void **state)
+{
+    (void)state;
+    explorer_def_t def = explorer_default_def();
+    def.tuning.circuit_sure_turn_bam = def.tuning.circuit_min_turn_bam - 1;
+    assert_int_equal(explorer_init(&ex_static, &def), EXPLORE_ERR_ARG);
+    def.tuning.circuit_sure_turn_bam = def.tuning.circuit_min_turn_bam; /* equal is allowed */
+    assert_int_equal(explorer_init(&ex_static, &def), EXPLORE_OK);
+    def = explorer_default_def();
+    def.tuning.circuit_wall_from_bam = def.tuning.circuit_wall_to_bam + 1;
+    assert_int_equal(explorer_init(&ex_static, &def), EXPLORE_ERR_ARG);
+    def = explorer_default_def();
+    def.tuning.inside_side_min_bam = def.tuning.inside_side_max_bam; /* an empty side */
+    assert_int_equal(explorer_init(&ex_static, &def), EXPLORE_ERR_ARG);
+    def.tuning.inside_side_min_bam = def.tuning.inside_side_max_bam - 1;
+    assert_int_equal(explorer_init(&ex_static, &def), EXPLORE_OK);
+}
+
+/* ---- the state machine, on scripted frames ---------------------------------------------- */
+
+/* One whole exploration of one landmark (id 5) on an obstacle: nothing seen, wander; seen:
+ * select, travel, approach, circle its obstacle (the landmark on the right, the boundary
+ * beside), find it inside, select again, done. */
+static void test_states_of_one_exploration(void **state)
+{
+    (void)state;
+    explorer_t *ex = &ex_static;
+    explorer_def_t def = explorer_default_def();
+    assert_int_equal(explorer_init(ex, &def), EXPLORE_OK);
+    assert_int_equal(explorer_state(ex), EXPLORER_STATE_IDLE);
+    uint32_t seq = 1;
+
+    /* nothing seen, open ground: wander straight ahead */
+    sensor_frame_t f = script_frame(seq++, 3500);
+    motion_cmd_t c = script_step(ex, &f);
+    assert_int_equal(c.state, EXPLORER_STATE_APPROACH);
+    f = script_frame(seq++, 3500);
+    c = script_step(ex, &f);
+    assert_int_equal(c.state, EXPLORER_STATE_APPROACH);
+    assert_true(c.v_mm_s > 0);
+    assert_int_equal(c.omega_bam_s, 0);
+
+    /* landmark 5 ahead, 3 m away (the robot at (3000, 0) in its frame, facing it) */
+    f = script_frame(seq++, 3500);
+    script_see(&f, 5, 3000, 0, SCRIPT_DEG(180));
+    c = script_step(ex, &f);
+    assert_int_equal(c.state, EXPLORER_STATE_SELECT);
+    assert_int_equal(c.v_mm_s, 0);
+    f = script_frame(seq++, 3500);
+    script_see(&f, 5, 3000, 0, SCRIPT_DEG(180));
+    c = script_step(ex, &f);
+    assert_int_equal(c.state, EXPLORER_STATE_TRAVEL);
+    explorer_travel_report_t tr;
+    assert_int_equal(explorer_travel(ex, &tr), EXPLORE_OK);
+    assert_int_equal(tr.mode, EXPLORER_TRAVEL_DIRECT); /* in sight of it */
+    assert_int_equal(tr.target_id, 5);
+    assert_int_equal(explorer_travel_counters(ex)->selections, 1);
+
+    /* travel: straight for it */
+    f = script_frame(seq++, 3500);
+    script_see(&f, 5, 2000, 0, SCRIPT_DEG(180));
+    c = script_step(ex, &f);
+    assert_int_equal(c.state, EXPLORER_STATE_TRAVEL);
+    assert_true(c.v_mm_s > 0);
+
+    /* within follow + approach_extra_mm (350 + 450): approach */
+    f = script_frame(seq++, 3500);
+    script_see(&f, 5, 700, 0, SCRIPT_DEG(180));
+    c = script_step(ex, &f);
+    assert_int_equal(c.state, EXPLORER_STATE_APPROACH);
+    f = script_frame(seq++, 3500);
+    script_see(&f, 5, 700, 0, SCRIPT_DEG(180));
+    c = script_step(ex, &f);
+    assert_int_equal(c.state, EXPLORER_STATE_APPROACH);
+    assert_true(c.v_mm_s > 0); /* nothing ahead yet */
+
+    /* its obstacle right ahead: the circuit begins, turning left to put it on the right */
+    f = script_frame(seq++, 3500);
+    script_wall(&f, -SCRIPT_DEG(30), SCRIPT_DEG(30), 400);
+    script_see(&f, 5, 600, 0, SCRIPT_DEG(180));
+    c = script_step(ex, &f);
+    assert_int_equal(c.state, EXPLORER_STATE_CIRCUMNAVIGATE);
+    assert_true(c.omega_bam_s > 0);
+
+    /* round it: 40 steps of 100 mm turning 9° each, the boundary on the right, the landmark
+     * at the robot's right (heading -90° at (500, 0) in its frame) */
+    for (int k = 0; k < 40 && explorer_state(ex) == EXPLORER_STATE_CIRCUMNAVIGATE; ++k) {
+        f = script_frame(seq++, 3500);
+        script_wall(&f, -SCRIPT_DEG(135), -SCRIPT_DEG(45), 450);
+        script_odom(&f, 100, 0, SCRIPT_DEG(9));
+        script_see(&f, 5, 500, 0, -SCRIPT_DEG(90));
+        c = script_step(ex, &f);
+    }
+    assert_int_equal(c.state, EXPLORER_STATE_SELECT); /* closed */
+    explorer_landmark_report_t lr;
+    assert_int_equal(explorer_landmark(ex, 0, &lr), EXPLORE_OK);
+    assert_int_equal(lr.id, 5);
+    assert_int_equal(lr.state, EXPLORER_LANDMARK_VISITED);
+    assert_int_equal(lr.inside_of, 5);
+    assert_int_equal(lr.closest_mm, 500);
+
+    /* nothing left to visit */
+    f = script_frame(seq++, 3500);
+    c = script_step(ex, &f);
+    assert_int_equal(c.state, EXPLORER_STATE_DONE);
+    f = script_frame(seq++, 3500);
+    c = script_step(ex, &f);
+    assert_int_equal(c.state, EXPLORER_STATE_DONE);
+    assert_int_equal(c.v_mm_s, 0);
+    assert_int_equal(c.omega_bam_s, 0);
+}
+
+/* The lost rule at SELECT: when SELECT finds no landmark it can travel to (none with a pose
+ * box or a point estimate to act on), every one still SEEN becomes LOST (not reacquired) and
+ * the explorer is DONE; a LOST landmark seen again is SEEN again, but DONE stays DONE. */
+static void test_lost_rule(void **state)
+{
+    (void)state;
+    explorer_t *ex = &ex_static;
+    explorer_def_t def = explorer_default_def();
+    assert_int_equal(explorer_init(ex, &def), EXPLORE_OK);
+    sensor_frame_t f = script_frame(1, 3500);
+    script_see(&f, 7, 3000, 0, SCRIPT_DEG(180));
+    motion_cmd_t c = script_step(ex, &f);
+    assert_int_equal(c.state, EXPLORER_STATE_TRAVEL);
+    /* out of sight, and odometry so poor that the pose box outgrows NAV_TRACK_MAX_WIDTH_MM */
+    f = script_frame(2, 3500);
+    script_odom(&f, 250000, 0, 0);
+    c = script_step(ex, &f);
+    assert_false(ex->lm[0].track.valid);
+    /* and no point estimate either: nothing to travel to, blind or not */
+    ex->lm[0].track.est.valid = 0;
+    f = script_frame(3, 3500);
+    c = script_step(ex, &f);
+    assert_int_equal(c.state, EXPLORER_STATE_SELECT);
+    assert_int_equal(ex->lm[0].state, EXPLORER_LANDMARK_SEEN);
+    f = script_frame(5, 3500);
+    c = script_step(ex, &f);
+    assert_int_equal(c.state, EXPLORER_STATE_DONE);
+    explorer_landmark_report_t lr;
+    assert_int_equal(explorer_landmark(ex, 0, &lr), EXPLORE_OK);
+    assert_int_equal(lr.state, EXPLORER_LANDMARK_LOST);
+    assert_int_equal(lr.reason, EXPLORER_REASON_NOT_REACQUIRED);
+    f = script_frame(6, 3500);
+    script_see(&f, 7, 3000, 0, SCRIPT_DEG(180));
+    c = script_step(ex, &f);
+    assert_int_equal(explorer_landmark(ex, 0, &lr), EXPLORE_OK);
+    assert_int_equal(lr.state, EXPLORER_LANDMARK_SEEN);
+    assert_int_equal(c.state, EXPLORER_STATE_DONE);
+}
+
+/* Search mode: search_confirm sightings of the target decide it found; with nothing left to
+ * visit and the target never seen, absent. */
+static void test_search_confirm_and_absent(void **state)
+{
+    (void)state;
+    explorer_t *ex = &ex_static;
+    explorer_def_t def = explorer_default_def();
+    def.mode = EXPLORER_MODE_SEARCH;
+    def.search_target = 9;
+    def.tuning.search_confirm = 4;
+    assert_int_equal(explorer_init(ex, &def), EXPLORE_OK);
+    uint32_t seq = 1;
+    for (int k = 0; k < 3; ++k) {
+        sensor_frame_t f = script_frame(seq++, 3500);
+        script_see(&f, 9, 3000, 0, SCRIPT_DEG(180));
+        motion_cmd_t c = script_step(ex, &f);
+        assert_int_not_equal(c.state, EXPLORER_STATE_DONE);
+    }
+    assert_int_equal(explorer_search_result(ex), EXPLORER_SEARCH_NONE);
+    sensor_frame_t f = script_frame(seq++, 3500);
+    script_see(&f, 9, 3000, 0, SCRIPT_DEG(180));
+    motion_cmd_t c = script_step(ex, &f);
+    assert_int_equal(c.state, EXPLORER_STATE_DONE);
+    assert_int_equal(explorer_search_result(ex), EXPLORER_SEARCH_FOUND);
+
+    /* absent: another landmark seen, given up on, the target never */
+    assert_int_equal(explorer_init(ex, &def), EXPLORE_OK);
+    assert_int_equal(explorer_landmark_count(ex), 1); /* the target, never seen */
+    f = script_frame(1, 3500);
+    script_see(&f, 3, 3000, 0, SCRIPT_DEG(180));
+    (void)script_step(ex, &f);
+    ex->lm[0].state = EXPLORER_LANDMARK_UNREACHABLE;
+    explorer_set_state(ex, EXPLORER_STATE_SELECT);
+    f = script_frame(2, 3500);
+    c = script_step(ex, &f);
+    assert_int_equal(c.state, EXPLORER_STATE_DONE);
+    assert_int_equal(explorer_search_result(ex), EXPLORER_SEARCH_ABSENT);
+    assert_int_equal(explorer_landmark_count(ex), 2);
+}
+
+/* TRAVEL gives a landmark up (unreachable, no path) after travel_max_frames frames, and
+ * APPROACH gives up after approach_max_frames. */
+static void test_travel_and_approach_time_limits(void **state)
+{
+    (void)state;
+    explorer_t *ex = &ex_static;
+    explorer_def_t def = explorer_default_def();
+    def.tuning.travel_max_frames = 5;
+    assert_int_equal(explorer_init(ex, &def), EXPLORE_OK);
+    uint32_t seq = 1;
+    motion_cmd_t c;
+    for (int k = 0; k < 6; ++k) { /* the selecting frame, then five of travel */
+        sensor_frame_t f = script_frame(seq++, 3500);
+        script_see(&f, 5, 3000, 0, SCRIPT_DEG(180));
+        c = script_step(ex, &f);
+        assert_int_equal(c.state, EXPLORER_STATE_TRAVEL);
+    }
+    sensor_frame_t f = script_frame(seq++, 3500);
+    script_see(&f, 5, 3000, 0, SCRIPT_DEG(180));
+    c = script_step(ex, &f);
+    assert_int_equal(c.state, EXPLORER_STATE_SELECT);
+    assert_int_equal(ex->lm[0].state, EXPLORER_LANDMARK_UNREACHABLE);
+    assert_int_equal(ex->lm[0].reason, EXPLORER_REASON_NO_PATH);
+
+    def = explorer_default_def();
+    def.tuning.approach_max_frames = 3;
+    assert_int_equal(explorer_init(ex, &def), EXPLORE_OK);
+    seq = 1;
+    f = script_frame(seq++, 3500);
+    script_see(&f, 5, 700, 0, SCRIPT_DEG(180));
+    c = script_step(ex, &f); /* selected */
+    f = script_frame(seq++, 3500);
+    script_see(&f, 5, 700, 0, SCRIPT_DEG(180));
+    c = script_step(ex, &f);
+    assert_int_equal(c.state, EXPLORER_STATE_APPROACH);
+    for (int k = 0; k < 3; ++k) {
+        f = script_frame(seq++, 3500);
+        script_see(&f, 5, 700, 0, SCRIPT_DEG(180));
+        c = script_step(ex, &f);
+        assert_int_equal(c.state, EXPLORER_STATE_APPROACH);
+    }
+    f = script_frame(seq++, 3500);
+    script_see(&f, 5, 700, 0, SCRIPT_DEG(180));
+    c = script_step(ex, &f);
+    assert_int_equal(c.state, EXPLORER_STATE_SELECT);
+}
+
 static void test_status_names(void **state)
 {
     (void)state;
@@ -122,6 +483,13 @@ int main(void)
         cmocka_unit_test(test_step_refuses_repeated_and_oversized_frames),
         cmocka_unit_test(test_step_counts_bad_elements),
         cmocka_unit_test(test_status_names),
+        cmocka_unit_test(test_default_tuning_is_todays_behaviour),
+        cmocka_unit_test(test_init_refuses_every_tunable_out_of_range),
+        cmocka_unit_test(test_init_refuses_tunables_out_of_order),
+        cmocka_unit_test(test_states_of_one_exploration),
+        cmocka_unit_test(test_lost_rule),
+        cmocka_unit_test(test_search_confirm_and_absent),
+        cmocka_unit_test(test_travel_and_approach_time_limits),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,0 +1,163 @@
+/*
+ * test_explorer_perceive.c — explorer_perceive.c: pose tracks and sightings, relations of
+ * landmarks seen together, the range ring and visibility in the local maps, the budgeted
+ * places/edges upkeep, carried tracks and the robot's cell and place.
+ */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "explore/explorer.h"
+#include "explorer_internal.h"
+#include "explorer_script.h"
+
+static explorer_t ex_static;
+
+static explorer_t *fresh(const explorer_def_t *def)
+{
+    assert_int_equal(explorer_init(&ex_static, def), EXPLORE_OK);
+    return &ex_static;
+}
+
+/* Perceive `f` as explorer_step would: counted first. */
+static void perceive(explorer_t *ex, const sensor_frame_t *f)
+{
+    ex->counters.frames++;
+    explorer_perceive(ex, f);
+}
+
+static void test_sightings_make_tracks(void **state)
+{
+    (void)state;
+    const explorer_def_t def = explorer_default_def();
+    explorer_t *ex = fresh(&def);
+    sensor_frame_t f = script_frame(1, 3500);
+    script_see(&f, 5, 2000, 0, SCRIPT_DEG(180));
+    f.obs[f.obs_count] = f.obs[0];
+    f.obs[f.obs_count].id = 8;
+    f.obs[f.obs_count++].range_mm = -3; /* bad: dropped */
+    perceive(ex, &f);
+    assert_int_equal(ex->maps.landmark_count, 1);
+    explorer_landmark_t *l = &ex->lm[0];
+    assert_int_equal(l->state, EXPLORER_LANDMARK_SEEN);
+    assert_int_equal(l->in_view, 1);
+    assert_int_equal(l->sightings, 1);
+    assert_int_equal(l->track.valid, 1);
+    assert_true(interval_mid(l->track.pose.x) >= 1990 && interval_mid(l->track.pose.x) <= 2010);
+    /* out of view: carried by odometry, 500 mm forward facing the landmark */
+    f = script_frame(2, 3500);
+    script_odom(&f, 500, 0, 0);
+    perceive(ex, &f);
+    assert_int_equal(l->in_view, 0);
+    assert_int_equal(l->sightings, 1);
+    assert_true(interval_mid(l->track.pose.x) >= 1480 && interval_mid(l->track.pose.x) <= 1520);
+    assert_true(interval_width(l->track.pose.x) > 40u); /* wider than the sighting's box */
+    /* LOST is SEEN again when recognised */
+    l->state = EXPLORER_LANDMARK_LOST;
+    l->reason = EXPLORER_REASON_NOT_REACQUIRED;
+    f = script_frame(3, 3500);
+    script_see(&f, 5, 1500, 0, SCRIPT_DEG(180));
+    perceive(ex, &f);
+    assert_int_equal(l->state, EXPLORER_LANDMARK_SEEN);
+    assert_int_equal(l->reason, EXPLORER_REASON_NONE);
+    assert_int_equal(l->sightings, 2);
+    /* VISITED stays VISITED */
+    l->state = EXPLORER_LANDMARK_VISITED;
+    perceive(ex, &f);
+    assert_int_equal(l->state, EXPLORER_LANDMARK_VISITED);
+}
+
+static void test_pairs_seen_together_are_related_and_carry(void **state)
+{
+    (void)state;
+    const explorer_def_t def = explorer_default_def();
+    explorer_t *ex = fresh(&def);
+    /* 5 at the origin, 6 at (3000, 0) facing back: the robot at (1000, 0) in 5's frame is at
+     * (2000, 0) in 6's, headings differing by 180° */
+    sensor_frame_t f = script_frame(1, 3500);
+    script_see(&f, 5, 1000, 0, SCRIPT_DEG(90));
+    script_see(&f, 6, 2000, 0, -SCRIPT_DEG(90));
+    perceive(ex, &f);
+    assert_int_equal(relmap_count(&ex->maps.relmap), 1);
+    /* 6's track lost: carried from 5's through the relation */
+    ex->lm[1].track.valid = 0;
+    ex_carry_track(ex, 1);
+    assert_int_equal(ex->lm[1].track.valid, 1);
+    assert_true(interval_mid(ex->lm[1].track.pose.x) >= 1900 && interval_mid(ex->lm[1].track.pose.x) <= 2100);
+    /* nothing to carry from: stays invalid */
+    ex->lm[0].track.valid = 0;
+    ex->lm[1].track.valid = 0;
+    ex_carry_track(ex, 1);
+    assert_int_equal(ex->lm[1].track.valid, 0);
+}
+
+static void test_ring_and_visibility_dirty_the_grid(void **state)
+{
+    (void)state;
+    const explorer_def_t def = explorer_default_def();
+    explorer_t *ex = fresh(&def);
+    sensor_frame_t f = script_frame(1, 1500);
+    script_see(&f, 5, 2000, 0, SCRIPT_DEG(180));
+    perceive(ex, &f);
+    assert_int_equal(ex->grid_dirty[0], 1);
+    ex->grid_dirty[0] = 0;
+    f.range_count = 0; /* no ring: nothing for the ring to change */
+    ex_map_ring(ex, &f, 0);
+    assert_int_equal(ex->grid_dirty[0], 0);
+    f = script_frame(2, 1500);
+    ex_map_ring(ex, &f, 0);
+    assert_int_equal(ex->grid_dirty[0], 1);
+}
+
+static void test_places_budget(void **state)
+{
+    (void)state;
+    explorer_def_t def = explorer_default_def();
+    def.tuning.places_every_frames = 5;
+    explorer_t *ex = fresh(&def);
+    for (uint32_t k = 1; k <= 4; ++k) {
+        sensor_frame_t f = script_frame(k, 1500);
+        script_see(&f, 5, 2000, 0, SCRIPT_DEG(180));
+        perceive(ex, &f);
+        assert_int_equal(ex->grid_dirty[0], 1);
+        assert_int_equal(ex->edges_todo[0], 0);
+    }
+    sensor_frame_t f = script_frame(5, 1500);
+    f.range_count = 0;
+    perceive(ex, &f); /* the fifth frame: 5's places recomputed, its pairs' edges to rebuild */
+    assert_int_equal(ex->grid_dirty[0], 0);
+    assert_int_equal(ex->edges_todo[0], 1);
+}
+
+static void test_robot_cell_and_place(void **state)
+{
+    (void)state;
+    const explorer_def_t def = explorer_default_def();
+    explorer_t *ex = fresh(&def);
+    sensor_frame_t f = script_frame(1, 1500);
+    script_see(&f, 5, 1000, 0, SCRIPT_DEG(180));
+    perceive(ex, &f);
+    geom_point_t pt;
+    uint16_t cell;
+    assert_true(ex_robot_cell(ex, 0, &pt, &cell));
+    assert_true(pt.x_mm >= 990 && pt.x_mm <= 1010);
+    place_handle_t h;
+    assert_false(ex_robot_place(ex, 0, &h)); /* no places yet */
+    ex->lm[0].track.valid = 0;
+    assert_false(ex_robot_cell(ex, 0, &pt, &cell));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_sightings_make_tracks),
+        cmocka_unit_test(test_pairs_seen_together_are_related_and_carry),
+        cmocka_unit_test(test_ring_and_visibility_dirty_the_grid),
+        cmocka_unit_test(test_places_budget),
+        cmocka_unit_test(test_robot_cell_and_place),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,240 @@
+/*
+ * test_nav.c — nav.c: the range-ring queries, the motion primitives and the pose tracks
+ * (odometry growth and dropping, sightings intersected, the point estimate).
+ */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "explore/nav.h"
+#include "explorer_script.h"
+
+static const nav_def_t nav = {350, 350};
+
+static ipose_t box(int32_t x, int32_t y, int32_t th, uint32_t r_mm, uint32_t r_bam)
+{
+    return ipose_make(interval_around(x, r_mm), interval_around(y, r_mm), interval_angle_around(th, r_bam));
+}
+
+static void test_min_range_and_range_toward(void **state)
+{
+    (void)state;
+    sensor_frame_t f = script_frame(1, 3000);
+    f.range_mm[0] = 900;   /* ahead */
+    f.range_mm[4] = 800;   /* left, 90° */
+    f.range_mm[12] = 700;  /* right, -90° */
+    f.range_mm[8] = 600;   /* behind, 180° = -180° */
+    assert_int_equal(nav_min_range(&f, -SCRIPT_DEG(30), SCRIPT_DEG(30)), 900);
+    assert_int_equal(nav_min_range(&f, 0, SCRIPT_DEG(100)), 800);
+    assert_int_equal(nav_min_range(&f, -SCRIPT_DEG(100), 0), 700);
+    assert_int_equal(nav_min_range(&f, -SCRIPT_DEG(180), -SCRIPT_DEG(170)), 600); /* 180° wraps to -180° */
+    assert_int_equal(nav_min_range(&f, SCRIPT_DEG(10), SCRIPT_DEG(20)), 4000);    /* no beam: range_max */
+    assert_int_equal(nav_range_toward(&f, 0), 900);
+    assert_int_equal(nav_range_toward(&f, SCRIPT_DEG(85)), 800);   /* nearest beam */
+    assert_int_equal(nav_range_toward(&f, -SCRIPT_DEG(95)), 700);
+    assert_int_equal(nav_range_toward(&f, SCRIPT_DEG(270)), 700);  /* any turn */
+    assert_int_equal(nav_range_toward(&f, SCRIPT_DEG(11)), 900);   /* nearer beam 0 than beam 1 (22.5°) */
+    assert_int_equal(nav_range_toward(&f, SCRIPT_DEG(12)), 3000);
+    f.range_count = 0;
+    assert_int_equal(nav_range_toward(&f, 0), 4000);
+    assert_int_equal(nav_min_range(&f, -32768, 32767), 4000);
+}
+
+static void test_blocked_ahead(void **state)
+{
+    (void)state;
+    sensor_frame_t f = script_frame(1, 3000);
+    assert_false(nav_blocked_ahead(&f, 500));
+    f.range_mm[1] = 499; /* 22.5°: inside ±30° */
+    assert_true(nav_blocked_ahead(&f, 500));
+    assert_false(nav_blocked_ahead(&f, 499));
+    f = script_frame(1, 3000);
+    f.range_mm[2] = 100; /* 45°: outside */
+    assert_false(nav_blocked_ahead(&f, 500));
+    f.bumper = true;
+    assert_true(nav_blocked_ahead(&f, 0));
+}
+
+static void test_go_to_and_go_toward(void **state)
+{
+    (void)state;
+    nav_cmd_t c = nav_go_to(&nav, 2000, 0);
+    assert_int_equal(c.v_mm_s, 350);
+    assert_int_equal(c.omega_bam_s, 0);
+    c = nav_go_to(&nav, 500, 0); /* near: half speed */
+    assert_int_equal(c.v_mm_s, 175);
+    c = nav_go_to(&nav, 2000, 2000); /* 45° left: a third, turning left */
+    assert_int_equal(c.v_mm_s, 116);
+    assert_true(c.omega_bam_s > 0);
+    c = nav_go_to(&nav, 0, -2000); /* 90° right: turn on the spot, capped at 1 rad/s */
+    assert_int_equal(c.v_mm_s, 0);
+    assert_int_equal(c.omega_bam_s, -NAV_BAM_PER_RAD);
+    c = nav_go_to(&nav, 2000, 350); /* ~10°: full speed, turn 2 rad/s per rad */
+    assert_int_equal(c.v_mm_s, 350);
+    assert_true(c.omega_bam_s > 3000 && c.omega_bam_s < 4000);
+    nav_cmd_t a = nav_go_toward(&nav, 2000, SCRIPT_DEG(45));
+    nav_cmd_t b = nav_go_to(&nav, 1414, 1414);
+    assert_int_equal(a.v_mm_s, b.v_mm_s);
+    assert_true(a.omega_bam_s - b.omega_bam_s <= 4 && b.omega_bam_s - a.omega_bam_s <= 4);
+    a = nav_go_toward(&nav, 3000, SCRIPT_DEG(180));
+    assert_int_equal(a.v_mm_s, 0);
+}
+
+static void test_follow_right(void **state)
+{
+    (void)state;
+    sensor_frame_t f = script_frame(1, 3000);
+    f.bumper = true;
+    nav_cmd_t c = nav_follow_right(&nav, &f);
+    assert_int_equal(c.v_mm_s, -100); /* back off */
+    assert_true(c.omega_bam_s > 0);
+    /* a wall ahead within follow + 150: turn left on the spot */
+    f = script_frame(1, 3000);
+    script_wall(&f, -SCRIPT_DEG(25), SCRIPT_DEG(25), 450);
+    c = nav_follow_right(&nav, &f);
+    assert_int_equal(c.v_mm_s, 0);
+    assert_int_equal(c.omega_bam_s, NAV_BAM_PER_RAD);
+    /* closing in on the front right: veer left at half speed */
+    f = script_frame(1, 3000);
+    script_wall(&f, -SCRIPT_DEG(70), -SCRIPT_DEG(25), 250);
+    c = nav_follow_right(&nav, &f);
+    assert_int_equal(c.v_mm_s, 175);
+    assert_int_equal(c.omega_bam_s, NAV_BAM_PER_RAD / 2);
+    /* nothing on the right: curve right round the corner */
+    f = script_frame(1, 3000);
+    c = nav_follow_right(&nav, &f);
+    assert_int_equal(c.v_mm_s, 210);
+    assert_int_equal(c.omega_bam_s, -(NAV_BAM_PER_RAD * 9 / 10));
+    /* the wall on the right at the follow distance: straight on */
+    f = script_frame(1, 3000);
+    script_wall(&f, -SCRIPT_DEG(115), -SCRIPT_DEG(65), 350);
+    script_wall(&f, -SCRIPT_DEG(70), -SCRIPT_DEG(25), 500);
+    c = nav_follow_right(&nav, &f);
+    assert_int_equal(c.v_mm_s, 280);
+    assert_int_equal(c.omega_bam_s, 0);
+    /* too far from it: turn right towards it, 1 rad/s per metre */
+    script_wall(&f, -SCRIPT_DEG(115), -SCRIPT_DEG(65), 550);
+    c = nav_follow_right(&nav, &f);
+    assert_int_equal(c.omega_bam_s, -(200 * NAV_BAM_PER_RAD) / 1000);
+    /* too near: turn left */
+    script_wall(&f, -SCRIPT_DEG(115), -SCRIPT_DEG(65), 300);
+    c = nav_follow_right(&nav, &f);
+    assert_true(c.omega_bam_s > 0);
+}
+
+static void test_track_odometry_grows_and_drops(void **state)
+{
+    (void)state;
+    nav_track_t t;
+    memset(&t, 0, sizeof t);
+    nav_track_odometry(&t, 100, 0, 0); /* not valid: untouched */
+    assert_int_equal(t.valid, 0);
+    assert_int_equal(interval_width(t.pose.x), 0);
+    const ipose_t meas = box(1000, 0, 0, 10, 50);
+    nav_track_sighting(&t, &meas, 7);
+    assert_int_equal(t.valid, 1);
+    assert_int_equal(t.seen_frame, 7);
+    const uint32_t w0 = interval_width(t.pose.x);
+    /* 100 mm forward: moved, and wider by at least 2 × (3 % + 5 mm) */
+    nav_track_odometry(&t, 100, 0, 0);
+    assert_true(interval_mid(t.pose.x) >= 1095 && interval_mid(t.pose.x) <= 1105);
+    assert_true(interval_width(t.pose.x) >= w0 + 16u);
+    const uint32_t w1 = interval_width(t.pose.x), th1 = interval_width(t.pose.theta);
+    nav_track_odometry(&t, 0, 0, SCRIPT_DEG(90)); /* a turn widens the heading */
+    assert_true(interval_width(t.pose.theta) > th1);
+    assert_true(interval_width(t.pose.x) >= w1);
+    /* bounds keep growing until the box is too wide to act on: dropped */
+    int steps = 0;
+    while (t.valid && steps < 1000) {
+        nav_track_odometry(&t, 1000, 0, 0);
+        ++steps;
+    }
+    assert_int_equal(t.valid, 0);
+    assert_true(steps > 3);
+    assert_true(interval_width(t.pose.x) > NAV_TRACK_MAX_WIDTH_MM || interval_width(t.pose.y) > NAV_TRACK_MAX_WIDTH_MM ||
+                interval_angle_is_full(t.pose.theta));
+}
+
+static void test_track_sighting_intersects(void **state)
+{
+    (void)state;
+    nav_track_t t;
+    memset(&t, 0, sizeof t);
+    const ipose_t wide = box(1000, 0, 0, 200, 500);
+    nav_track_sighting(&t, &wide, 1);
+    const ipose_t narrow = box(1100, 50, 100, 150, 300);
+    nav_track_sighting(&t, &narrow, 2);
+    /* the intersection: x in [950, 1200] ∩ ... = [950, 1200]; y [-100, 200] ∩ [-200, 200] */
+    assert_int_equal(t.pose.x.lo, 950);
+    assert_int_equal(t.pose.x.hi, 1200);
+    assert_int_equal(t.pose.y.lo, -100);
+    assert_int_equal(t.pose.y.hi, 200);
+    assert_int_equal(t.seen_frame, 2);
+    /* disjoint: the new sighting alone */
+    const ipose_t far = box(3000, 0, 0, 10, 50);
+    nav_track_sighting(&t, &far, 3);
+    assert_int_equal(t.pose.x.lo, 2990);
+    assert_int_equal(t.pose.x.hi, 3010);
+    assert_int_equal(t.valid, 1);
+}
+
+static void test_track_landmark_and_estimate(void **state)
+{
+    (void)state;
+    nav_track_t t;
+    memset(&t, 0, sizeof t);
+    int32_t d = -1, b = -1, dx = -1, dy = -1;
+    assert_false(nav_track_estimate_landmark(&t, &d, &b));
+    assert_false(nav_track_estimate_to_robot(&t, 0, 0, &dx, &dy));
+    assert_int_equal(d, -1);
+    assert_int_equal(dx, -1);
+    /* the robot at (3000, 0) facing the landmark: 3 m dead ahead */
+    const ipose_t meas = box(3000, 0, SCRIPT_DEG(180), 10, 50);
+    nav_track_sighting(&t, &meas, 1);
+    nav_track_landmark(&t, &d, &b);
+    assert_int_equal(d, 3000);
+    assert_true(b >= -2 && b <= 2);
+    assert_true(nav_track_estimate_landmark(&t, &d, &b));
+    assert_int_equal(d, 3000);
+    assert_true(b >= -2 && b <= 2);
+    /* at (0, 2000) facing +x: the landmark is to the right */
+    const ipose_t side = box(0, 2000, 0, 10, 50);
+    nav_track_sighting(&t, &side, 2);
+    nav_track_landmark(&t, &d, &b);
+    assert_int_equal(d, 2000);
+    assert_true(b >= -SCRIPT_DEG(90) - 3 && b <= -SCRIPT_DEG(90) + 3);
+    /* the landmark frame's point (0, 1000) seen from the robot: 1 m to its right */
+    assert_true(nav_track_estimate_to_robot(&t, 0, 1000, &dx, &dy));
+    assert_true(dx >= -2 && dx <= 2);
+    assert_true(dy >= -1002 && dy <= -998);
+    /* the estimate survives a dropped box, carried without bounds */
+    for (int k = 0; k < 50 && t.valid; ++k) {
+        nav_track_odometry(&t, 1000, 0, 0);
+    }
+    assert_int_equal(t.valid, 0);
+    assert_true(nav_track_estimate_landmark(&t, &d, &b));
+    assert_true(d > 2000);
+    /* set_estimate: the middle of any box, the box itself untouched */
+    const ipose_t carried = box(-500, 400, 0, 5000, 20000);
+    nav_track_set_estimate(&t, &carried);
+    assert_int_equal(t.est.x_mm, -500);
+    assert_int_equal(t.est.y_mm, 400);
+    assert_int_equal(t.valid, 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_min_range_and_range_toward),
+        cmocka_unit_test(test_blocked_ahead),
+        cmocka_unit_test(test_go_to_and_go_toward),
+        cmocka_unit_test(test_follow_right),
+        cmocka_unit_test(test_track_odometry_grows_and_drops),
+        cmocka_unit_test(test_track_sighting_intersects),
+        cmocka_unit_test(test_track_landmark_and_estimate),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
