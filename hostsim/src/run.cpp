@@ -168,6 +168,10 @@ nlohmann::json travel_json(const explore::explorer_status_t &st)
     t["local_replans"] = st.local_replans;
     t["stages_done"] = st.stages_done;
     t["reactive_fallbacks"] = st.reactive_fallbacks;
+    t["out_of_view"] = st.out_of_view;
+    t["out_of_view_planned"] = st.out_of_view_planned;
+    t["blind_travels"] = st.blind_travels;
+    t["frontier_trips"] = st.frontier_trips;
     return t;
 }
 

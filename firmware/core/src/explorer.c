@@ -69,6 +69,11 @@ explorer_def_t explorer_default_def(void)
     t->wander_ahead_mm = 1000;
     t->blind_charge_mm = 2000;
     t->carry_every_frames = 10;
+    t->frontier_max_trips = 12;
+    t->frontier_trip_max_frames = 900;
+    t->frontier_range_mm = 8000;
+    t->frontier_tried_mm = 1000;
+    t->frontier_min_mm = 3000;
     t->lookout_mm = 1500;
     t->lookout_step_mm = 1000;
     t->lookout_reach_mm = 600;
@@ -125,6 +130,11 @@ static const tuning_range_t tuning_ranges[] = {
     RANGE(wander_ahead_mm, 100, 10000),
     RANGE(blind_charge_mm, 0, 100000),
     RANGE(carry_every_frames, 1, 1000),
+    RANGE(frontier_max_trips, 0, 255),
+    RANGE(frontier_trip_max_frames, 1, 60000),
+    RANGE(frontier_range_mm, 500, 20000),
+    RANGE(frontier_tried_mm, 0, 10000),
+    RANGE(frontier_min_mm, 0, 10000),
     RANGE(lookout_mm, 0, 10000),
     RANGE(lookout_step_mm, 0, 10000),
     RANGE(lookout_reach_mm, 100, 5000),
@@ -187,6 +197,7 @@ explore_status_t explorer_init(explorer_t *ex, const explorer_def_t *def)
     ex->target = MAPS_NO_SLOT;
     ex->anchor = MAPS_NO_SLOT;
     ex->edges_slot = MAPS_NO_SLOT;
+    ex->frontier_slot = MAPS_NO_SLOT;
     ex->nav.follow_mm = def->robot_radius_mm + def->standoff_mm;
     ex->nav.cruise_mm_s = def->cruise_mm_s;
     for (uint32_t k = 0; k < EXPLORE_MAX_LANDMARKS; ++k) {
@@ -274,8 +285,17 @@ static nav_cmd_t think(explorer_t *ex, const sensor_frame_t *f)
             explorer_set_state(ex, EXPLORER_STATE_TRAVEL);
             ex->route.global_tries = 0;
             explorer_plan_route(ex);
+            const explorer_landmark_t *t = &ex->lm[ex->target];
+            if (!t->in_view) {
+                ex->travel_counters.out_of_view++;
+                ex->travel_counters.out_of_view_planned +=
+                    (ex->route.mode == EXPLORER_TRAVEL_PLANNED && !ex->route.reach) ? 1u : 0u;
+            }
+            ex->travel_counters.blind_travels += t->track.valid ? 0u : 1u;
         } else if (ex->maps.landmark_count == 0u) {
             explorer_set_state(ex, EXPLORER_STATE_APPROACH); /* nothing seen yet: wander to the nearest boundary */
+        } else if (explorer_frontier_begin(ex)) {
+            /* nothing left to visit: a frontier trip (explorer_frontier.c) to look for more */
         } else {
             for (uint32_t k = 0; k < ex->maps.landmark_count; ++k) {
                 if (ex->lm[k].state == EXPLORER_LANDMARK_SEEN) {
@@ -307,6 +327,9 @@ static nav_cmd_t think(explorer_t *ex, const sensor_frame_t *f)
         }
         return explorer_wander(ex, f);
     case EXPLORER_STATE_TRAVEL: {
+        if (ex->route.mode == EXPLORER_TRAVEL_FRONTIER) {
+            return explorer_frontier_step(ex, f);
+        }
         explorer_landmark_t *t = &ex->lm[ex->target];
         if (t->state == EXPLORER_LANDMARK_SEEN && !t->track.valid &&
             ex->travel_frames % (uint32_t)tu->carry_every_frames == 0u) {

@@ -6,6 +6,7 @@
  *   explorer_travel.c    target selection by place-graph cost, route planning and following
  *   explorer_circuit.c   approach, circumnavigation, closest approach, inside test, closure
  *   explorer_reactive.c  bug-style direct/reactive travel and wandering
+ *   explorer_frontier.c  frontier trips: looking for landmarks not seen yet
  *
  * Every function here works on the one explorer_t and reads its tunables from
  * ex->def.tuning (explorer.h); none keeps state of its own.
@@ -81,6 +82,9 @@ void explorer_plan_route(explorer_t *ex);
 /// stage_max_frames frames. False (nothing written) when the route left PLANNED.
 bool explorer_follow_route(explorer_t *ex, const sensor_frame_t *f, nav_cmd_t *out);
 
+/// Head for point `p` (slot k's frame, mm) from the middle of the robot's pose box there.
+nav_cmd_t ex_go_to_point(const explorer_t *ex, uint8_t k, geom_point_t p);
+
 /* ---- explorer_circuit.c (§3: approach, circumnavigation, Figure 2) ----------------------- */
 
 /// APPROACH with a target whose track is valid: head for it until its obstacle is ahead
@@ -130,5 +134,17 @@ nav_cmd_t explorer_reactive_travel(explorer_t *ex, const sensor_frame_t *f, int3
 
 /// Nothing seen yet: straight ahead until blocked, then round whatever it is.
 nav_cmd_t explorer_wander(explorer_t *ex, const sensor_frame_t *f);
+
+/* ---- explorer_frontier.c (looking for landmarks not seen yet) ----------------------------- */
+/// No landmark is left to visit: plan a frontier trip (a local path to the unknown edge of the
+/// known map of a landmark whose pose is known) and enter TRAVEL with the FRONTIER travel mode.
+/// False when frontier_max_trips trips in a row found no new landmark, or no frontier is left:
+/// exploration is over.
+bool explorer_frontier_begin(explorer_t *ex);
+
+/// One step of a frontier trip: follow the path, replanning when the way is blocked; back to
+/// SELECT (stop) when a landmark to visit shows up, at the goal, or when the trip cannot go on
+/// (then its goal is not tried again).
+nav_cmd_t explorer_frontier_step(explorer_t *ex, const sensor_frame_t *f);
 
 #endif /* EXPLORE_EXPLORER_INTERNAL_H */

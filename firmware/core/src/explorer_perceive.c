@@ -107,9 +107,15 @@ void explorer_perceive(explorer_t *ex, const sensor_frame_t *f)
     if (m->landmark_count == 0u) {
         return;
     }
-    /* one local map a step gets the range ring, round robin over the landmarks in view */
+    /* one local map a step gets the range ring: the grid a frontier trip is planned in, else
+     * round robin over the landmarks in view */
     const uint32_t n = m->landmark_count;
-    for (uint32_t step = 0; step < n; ++step) {
+    const bool frontier = ex->state == EXPLORER_STATE_TRAVEL && ex->route.mode == EXPLORER_TRAVEL_FRONTIER &&
+                          ex->frontier_slot != MAPS_NO_SLOT && ex->lm[ex->frontier_slot].track.valid;
+    if (frontier) {
+        ex_map_ring(ex, f, ex->frontier_slot);
+    }
+    for (uint32_t step = 0; step < n && !frontier; ++step) {
         const uint32_t k = (ex->place_cursor + step) % n;
         if (!ex->lm[k].in_view) {
             continue;

@@ -229,7 +229,7 @@ static void replan_global(explorer_t *ex)
 }
 
 /* Head for point `p` (slot k's frame, mm) from the robot's pose there. */
-static nav_cmd_t go_to_point(const explorer_t *ex, uint8_t k, geom_point_t p)
+nav_cmd_t ex_go_to_point(const explorer_t *ex, uint8_t k, geom_point_t p)
 {
     const ipose_t *pose = &ex->lm[k].track.pose;
     const int64_t vx = (int64_t)p.x_mm - interval_mid(pose->x);
@@ -302,7 +302,7 @@ bool explorer_follow_route(explorer_t *ex, const sensor_frame_t *f, nav_cmd_t *o
                 *out = nav_follow_right(&ex->nav, f); /* step away from it meanwhile */
                 return true;
             }
-            *out = go_to_point(ex, k, w);
+            *out = ex_go_to_point(ex, k, w);
             return true;
         }
         if ((uint32_t)r->local_tries >= (uint32_t)tu->local_tries_max) {

@@ -76,6 +76,7 @@ TELEMETRY_CHECK(travel_none, EXPLORER_TRAVEL_NONE == EXPLORE_EXPLORER_STATUS_T_T
 TELEMETRY_CHECK(travel_planned, EXPLORER_TRAVEL_PLANNED == EXPLORE_EXPLORER_STATUS_T_TRAVEL_PLANNED);
 TELEMETRY_CHECK(travel_direct, EXPLORER_TRAVEL_DIRECT == EXPLORE_EXPLORER_STATUS_T_TRAVEL_DIRECT);
 TELEMETRY_CHECK(travel_reactive, EXPLORER_TRAVEL_REACTIVE == EXPLORE_EXPLORER_STATUS_T_TRAVEL_REACTIVE);
+TELEMETRY_CHECK(travel_frontier, EXPLORER_TRAVEL_FRONTIER == EXPLORE_EXPLORER_STATUS_T_TRAVEL_FRONTIER);
 
 /* The wire types' integers hold the core's capacities (local_map_t, place_graph_t). */
 TELEMETRY_CHECK(map_rings, EXPLORE_GRID_RINGS + 1 <= INT16_MAX && EXPLORE_GRID_SECTORS <= INT16_MAX);
@@ -259,6 +260,10 @@ void telemetry_fill_status(const explorer_t *ex, const telemetry_host_t *host,
     msg->local_replans = (int64_t)tc->local_replans;
     msg->stages_done = (int64_t)tc->stages_done;
     msg->reactive_fallbacks = (int64_t)tc->reactive_fallbacks;
+    msg->out_of_view = (int64_t)tc->out_of_view;
+    msg->out_of_view_planned = (int64_t)tc->out_of_view_planned;
+    msg->blind_travels = (int64_t)tc->blind_travels;
+    msg->frontier_trips = (int64_t)tc->frontier_trips;
 }
 
 void telemetry_fill_relations(const explorer_t *ex, int64_t utime, explore_relation_t *storage,

@@ -130,6 +130,17 @@
 #endif
 
 /**
+ * \brief Goals of frontier trips remembered as tried.
+ * \par Description: once no landmark is left to visit, the explorer makes trips to the edge of
+ *      its known map to find more; the goals of trips that found nothing are not tried again.
+ *      When full, the oldest is forgotten.
+ * \par Limits: 1 to 255.
+ */
+#ifndef EXPLORE_MAX_FRONTIER_TRIED
+#define EXPLORE_MAX_FRONTIER_TRIED 16
+#endif
+
+/**
  * \brief Largest size of one explorer_t, bytes.
  * \par Description: the RAM a Labmate-class controller gives the exploration core; a
  *      configuration whose explorer_t is larger does not compile (explorer.c).

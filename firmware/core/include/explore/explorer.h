@@ -60,10 +60,16 @@ typedef struct explorer_tuning {
     /* blind travel: to a landmark known by its point estimate alone (nav_estimate_t) */
     int32_t blind_charge_mm;         ///< selection: added to the weighed distance of such a landmark, mm (default 2000, 0..100000)
     int32_t carry_every_frames;      ///< frames between two carries of its pose through the relational map, frames (default 10, 1..1000)
-    int32_t lookout_mm;              ///< its lookout lies this far in front of it (along its facing), mm (default 1500, 0..10000)
+    int32_t lookout_mm;              ///< its lookout lies this far in front of it (along its facing), mm (default 3000, 0..10000)
     int32_t lookout_step_mm;         ///< ... this much farther at each further look, mm (default 1000, 0..10000)
     int32_t lookout_reach_mm;        ///< a lookout counts as reached this near, mm (default 600, 100..5000)
     int32_t looks_max;               ///< lookouts reached without seeing it before it is lost, count (default 2, 1..255)
+    /* frontier trips: looking for landmarks not yet seen, once none is left to visit */
+    int32_t frontier_max_trips;      ///< trips in a row that find no new landmark before exploration ends, count (default 12, 0..255; 0: none)
+    int32_t frontier_trip_max_frames; ///< frames of one trip before it is given up, frames (default 900, 1..60000)
+    int32_t frontier_range_mm;       ///< frontier cells lie at most this far from their landmark, mm (default 8000, 500..20000)
+    int32_t frontier_tried_mm;       ///< a cell this near a goal already tried is not a frontier any more, mm (default 1000, 0..10000)
+    int32_t frontier_min_mm;         ///< frontier cells lie at least this far from the robot, mm (default 3000, 0..10000)
     /* approach and circumnavigation (§3) */
     int32_t approach_extra_mm;       ///< travel ends and the approach begins this far beyond follow from the landmark, mm (default 450, 0..5000)
     int32_t approach_max_frames;     ///< frames of approach before selecting again, frames (default 300, 1..100000)
@@ -150,6 +156,7 @@ typedef enum explorer_travel_mode {
     EXPLORER_TRAVEL_PLANNED = 1,  ///< along a global place-graph plan, each stage by the local grid planner
     EXPLORER_TRAVEL_DIRECT = 2,   ///< in sight of the target: straight for it, round anything in the way
     EXPLORER_TRAVEL_REACTIVE = 3, ///< no plan could be made or kept: heading for the target, bug-style
+    EXPLORER_TRAVEL_FRONTIER = 4, ///< no landmark left to visit: along a local plan to the edge of the known map, to find more
 } explorer_travel_mode_t;
 
 /// Counters of planning and replanning (paper §4.3); never reset by explorer_step.
@@ -162,6 +169,10 @@ typedef struct explorer_travel_counters {
     uint32_t local_replans;      ///< of those, replans: an obstacle in the way, or the path left
     uint32_t stages_done;        ///< plan stages completed (the robot reached the next place)
     uint32_t reactive_fallbacks; ///< travels that fell back to reactive (no plan possible)
+    uint32_t out_of_view;        ///< travels begun with the target out of view
+    uint32_t out_of_view_planned; ///< of those, begun along a place-graph plan of two or more places
+    uint32_t blind_travels;      ///< travels begun to a target known by its point estimate alone
+    uint32_t frontier_trips;     ///< trips to the edge of the known map (no landmark was left to visit)
 } explorer_travel_counters_t;
 
 /// The current plan, as reported in telemetry: the sensor plan (which landmark to watch at
@@ -246,6 +257,12 @@ typedef struct explorer {
     uint16_t edges_cursor;       ///< the next relation to look at for edges_slot
     nav_def_t nav;               ///< motion primitive settings (from def)
     explorer_route_t route;      ///< travel: the plan being followed
+    uint8_t frontier_slot;       ///< frontier trip: the landmark whose grid it is planned in, MAPS_NO_SLOT when none
+    uint8_t frontier_dry;        ///< frontier trips in a row that found no new landmark
+    uint8_t frontier_known;      ///< landmarks known when the dry spell began
+    uint8_t frontier_tried_count; ///< goals of frontier trips tried, entries of frontier_tried
+    uint8_t frontier_tried_slot[EXPLORE_MAX_FRONTIER_TRIED]; ///< landmark frame of each tried goal
+    geom_point_t frontier_tried[EXPLORE_MAX_FRONTIER_TRIED]; ///< tried goals, in that frame, mm
     explorer_travel_counters_t travel_counters; ///< planning and replanning, counted
     explorer_landmark_t lm[EXPLORE_MAX_LANDMARKS]; ///< the landmark list, by slot
     explore_maps_t maps;         ///< the world model: landmarks, local maps, places, relations

@@ -1,0 +1,233 @@
+/*
+ * explorer_frontier.c — looking for landmarks not seen yet, once every landmark seen is done.
+ *
+ * The paper's loop (Taylor & Kriegman 1993, §3) visits the landmarks it has recognised; a
+ * landmark that can only be seen from somewhere the robot never went (inside the mouth of a U,
+ * in a room behind a doorway) is never on its list. Before exploration ends, the robot
+ * therefore makes frontier trips (after Yamauchi's frontier-based exploration): in the local
+ * map (§4.1) of a landmark whose pose it knows, the frontier is the unknown cells (the range ring
+ * never said free or occupied) next to free ones, within frontier_range_mm of the landmark and at
+ * least frontier_min_mm from the robot: the edge of the mapped free space, where vision gets
+ * views it never had from the path so far, and the range ring maps further. The local planner (§4.3) finds the
+ * cheapest path to one of them through that grid, and the robot follows it while the range ring
+ * goes into that grid. A trip ends when the robot gets
+ * there, when a landmark to visit shows up (back to selection), or when it cannot go on (local
+ * replans, time); its goal is remembered so that it is not tried again. Exploration ends after
+ * frontier_max_trips trips in a row found no new landmark, or when no frontier is left.
+ *
+ * Work: choosing a trip scans at most FRONTIER_GRIDS grids (EXPLORE_GRID_CELLS cells each, four
+ * neighbours) and plans in one; a step of a trip is a waypoint update and, on a blocked way, one
+ * local replan.
+ */
+#include <string.h>
+
+#include "explore/explorer.h"
+#include "explore/geom.h"
+#include "explore/trig.h"
+#include "explorer_internal.h"
+
+/* Grids scanned for a frontier when a trip is chosen (those in view first). */
+#define FRONTIER_GRIDS 8u
+
+/* True when point p of slot k's frame lies within frontier_tried_mm of a goal already tried. */
+static bool tried_near(const explorer_t *ex, uint8_t k, geom_point_t p)
+{
+    const int64_t r = ex->def.tuning.frontier_tried_mm;
+    for (uint32_t i = 0; i < ex->frontier_tried_count; ++i) {
+        if (ex->frontier_tried_slot[i] != k) {
+            continue;
+        }
+        const int64_t dx = (int64_t)p.x_mm - ex->frontier_tried[i].x_mm;
+        const int64_t dy = (int64_t)p.y_mm - ex->frontier_tried[i].y_mm;
+        if (dx * dx + dy * dy <= r * r) {
+            return true;
+        }
+    }
+    return false;
+}
+
+/* Remember the goal of the current trip (the end of its path) as tried; the oldest goes first. */
+static void remember_goal(explorer_t *ex)
+{
+    const explorer_route_t *r = &ex->route;
+    if (ex->frontier_slot == MAPS_NO_SLOT || r->path.count == 0u) {
+        return;
+    }
+    if (ex->frontier_tried_count >= EXPLORE_MAX_FRONTIER_TRIED) {
+        memmove(&ex->frontier_tried[0], &ex->frontier_tried[1],
+                sizeof ex->frontier_tried[0] * (EXPLORE_MAX_FRONTIER_TRIED - 1u));
+        memmove(&ex->frontier_tried_slot[0], &ex->frontier_tried_slot[1], EXPLORE_MAX_FRONTIER_TRIED - 1u);
+        ex->frontier_tried_count--;
+    }
+    ex->frontier_tried[ex->frontier_tried_count] = r->path.points[r->path.count - 1u];
+    ex->frontier_tried_slot[ex->frontier_tried_count] = ex->frontier_slot;
+    ex->frontier_tried_count++;
+}
+
+/* The frontier of slot k's grid into goal (GRID_PLAN_CELL_BYTES), for a robot at `robot` (k's
+ * frame, mm): unknown cells (neither free nor occupied) with a free 4-neighbour, starting within frontier_range_mm of the landmark, at least frontier_min_mm from
+ * the robot, and not near a goal already tried. Returns how many. */
+static uint32_t frontier_cells(const explorer_t *ex, uint8_t k, geom_point_t robot, uint8_t *goal)
+{
+    const explorer_tuning_t *tu = &ex->def.tuning;
+    const polar_grid_t *g = &ex->maps.grid[k];
+    const int64_t near = tu->frontier_min_mm;
+    uint32_t n = 0;
+    memset(goal, 0, GRID_PLAN_CELL_BYTES);
+    for (uint32_t c = 0; c < EXPLORE_GRID_CELLS; ++c) {
+        const uint16_t cell = (uint16_t)c;
+        if (polar_grid_is_free(g, cell) || polar_grid_is_occupied(g, cell) ||
+            ex->maps.geom.edge_mm[polar_cell_ring(cell)] >= tu->frontier_range_mm) {
+            continue;
+        }
+        bool edge = false;
+        for (uint32_t d = 0; d < 4u && !edge; ++d) {
+            uint16_t nb;
+            edge = polar_cell_neighbor(cell, (polar_dir_t)d, &nb) && polar_grid_is_free(g, nb);
+        }
+        geom_point_t centre;
+        if (!edge || polar_cell_center(&ex->maps.geom, cell, &centre) != EXPLORE_OK || tried_near(ex, k, centre)) {
+            continue;
+        }
+        const int64_t dx = (int64_t)centre.x_mm - robot.x_mm, dy = (int64_t)centre.y_mm - robot.y_mm;
+        if (dx * dx + dy * dy < near * near) {
+            continue;
+        }
+        goal[c >> 3] = (uint8_t)(goal[c >> 3] | (1u << (c & 7u)));
+        n++;
+    }
+    return n;
+}
+
+/* A local path through slot k's grid from the robot to its frontier, into ex->route (goal and
+ * path). False when the robot is off the grid, there is no frontier, or no way to it. */
+static bool plan_to_frontier(explorer_t *ex, uint8_t k)
+{
+    explorer_route_t *r = &ex->route;
+    geom_point_t pt;
+    uint16_t cell;
+    if (!ex_robot_cell(ex, k, &pt, &cell) || frontier_cells(ex, k, pt, r->goal) == 0u) {
+        return false;
+    }
+    grid_plan_def_t def = grid_plan_default_def();
+    def.clearance_mm = ex->def.robot_radius_mm;
+    const explore_status_t st = grid_plan_shortest(&ex->maps.scratch.local, &def, &ex->maps.geom, &ex->maps.grid[k],
+                                                   cell, r->goal, 0u, &r->path);
+    ex->travel_counters.local_plans++;
+    if (st != EXPLORE_OK && st != EXPLORE_ERR_FULL) {
+        return false;
+    }
+    r->have_path = 1;
+    r->waypoint = 1;
+    return true;
+}
+
+bool explorer_frontier_begin(explorer_t *ex)
+{
+    const explorer_tuning_t *tu = &ex->def.tuning;
+    if (ex->maps.landmark_count != ex->frontier_known) {
+        ex->frontier_known = (uint8_t)ex->maps.landmark_count; /* something new since: a new dry spell */
+        ex->frontier_dry = 0;
+    }
+    if ((int32_t)ex->frontier_dry >= tu->frontier_max_trips) {
+        return false;
+    }
+    /* the grids to scan: landmarks in view first, then any whose pose is known */
+    uint8_t cand[FRONTIER_GRIDS];
+    uint32_t nc = 0;
+    for (uint32_t pass = 0; pass < 2u; ++pass) {
+        for (uint32_t k = 0; k < ex->maps.landmark_count && nc < FRONTIER_GRIDS; ++k) {
+            const explorer_landmark_t *l = &ex->lm[k];
+            if (l->track.valid && (pass == 0u ? l->in_view != 0u : l->in_view == 0u)) {
+                cand[nc++] = (uint8_t)k;
+            }
+        }
+    }
+    /* plan in the one with the most frontier cells; on no way there, the next */
+    uint8_t scratch_goal[GRID_PLAN_CELL_BYTES];
+    uint32_t count[FRONTIER_GRIDS];
+    for (uint32_t i = 0; i < nc; ++i) {
+        geom_point_t pt;
+        uint16_t cell;
+        count[i] = ex_robot_cell(ex, cand[i], &pt, &cell) ? frontier_cells(ex, cand[i], pt, scratch_goal) : 0u;
+    }
+    for (uint32_t tries = 0; tries < nc; ++tries) {
+        uint32_t best = nc;
+        for (uint32_t i = 0; i < nc; ++i) {
+            if (count[i] > 0u && (best == nc || count[i] > count[best])) {
+                best = i;
+            }
+        }
+        if (best == nc) {
+            break; /* no frontier left anywhere near */
+        }
+        count[best] = 0;
+        memset(&ex->route, 0, sizeof ex->route);
+        if (plan_to_frontier(ex, cand[best])) {
+            ex->route.mode = EXPLORER_TRAVEL_FRONTIER;
+            ex->frontier_slot = cand[best];
+            ex->frontier_dry++;
+            ex->travel_counters.frontier_trips++;
+            ex->target = MAPS_NO_SLOT;
+            ex->travel_frames = 0;
+            explorer_set_state(ex, EXPLORER_STATE_TRAVEL);
+            return true;
+        }
+    }
+    memset(&ex->route, 0, sizeof ex->route);
+    return false;
+}
+
+/* End the trip: remember its goal, back to selection. */
+static nav_cmd_t end_trip(explorer_t *ex)
+{
+    const nav_cmd_t stop = {0, 0};
+    remember_goal(ex);
+    ex->route.mode = EXPLORER_TRAVEL_NONE;
+    ex->route.have_path = 0;
+    ex->frontier_slot = MAPS_NO_SLOT;
+    explorer_set_state(ex, EXPLORER_STATE_SELECT);
+    return stop;
+}
+
+nav_cmd_t explorer_frontier_step(explorer_t *ex, const sensor_frame_t *f)
+{
+    const explorer_tuning_t *tu = &ex->def.tuning;
+    explorer_route_t *r = &ex->route;
+    for (uint32_t k = 0; k < ex->maps.landmark_count; ++k) {
+        if (ex->lm[k].state == EXPLORER_LANDMARK_SEEN) {
+            return end_trip(ex); /* a landmark to visit: the trip has done its job */
+        }
+    }
+    const uint8_t k = ex->frontier_slot;
+    if (!ex->lm[k].track.valid) {
+        ex_carry_track(ex, k);
+    }
+    geom_point_t pt;
+    uint16_t cell;
+    if (++ex->travel_frames > (uint32_t)tu->frontier_trip_max_frames || !ex_robot_cell(ex, k, &pt, &cell)) {
+        return end_trip(ex);
+    }
+    uint16_t wp = r->waypoint;
+    (void)grid_plan_next_waypoint(&r->path, r->waypoint, pt, (uint32_t)tu->waypoint_reach_mm, &wp);
+    r->waypoint = wp;
+    if (wp >= r->path.count || (r->goal[cell >> 3] & (uint8_t)(1u << (cell & 7u))) != 0u) {
+        return end_trip(ex); /* there: what lies beyond is being mapped now */
+    }
+    const geom_point_t w = r->path.points[wp];
+    const int64_t dx = (int64_t)w.x_mm - pt.x_mm, dy = (int64_t)w.y_mm - pt.y_mm;
+    const int32_t dist = (int32_t)geom_isqrt64((uint64_t)(dx * dx + dy * dy));
+    const int32_t bearing = trig_wrap_bam(geom_atan2_bam((int32_t)dy, (int32_t)dx) -
+                                          interval_mid(ex->lm[k].track.pose.theta));
+    const int32_t clear = nav_min_range(f, bearing - tu->blocked_half_angle_bam, bearing + tu->blocked_half_angle_bam);
+    if (f->bumper || (clear < ex->def.robot_radius_mm + tu->blocked_gap_mm && clear < dist)) {
+        /* something in the way that the grid did not know: it is in the grid now; plan again */
+        ex->travel_counters.local_replans++;
+        ex_map_ring(ex, f, k);
+        if ((int32_t)++r->local_tries > tu->local_tries_max || !plan_to_frontier(ex, k)) {
+            return end_trip(ex);
+        }
+        return nav_follow_right(&ex->nav, f); /* step away from it meanwhile */
+    }
+    return ex_go_to_point(ex, k, w);
+}
