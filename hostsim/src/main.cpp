@@ -28,7 +28,7 @@ void usage(FILE *to)
         "  --world FILE          explore-world/1 JSON file (required)\n"
         "  --out DIR             run directory, created if missing (required)\n"
         "  --seed N              seed of all noise (default 1)\n"
-        "  --max-sim-time S      end the run after S simulated seconds (default 1800)\n"
+        "  --max-sim-time S      end the run after S simulated seconds (default 3600)\n"
         "  --realtime            free-running at wall-clock speed, for watching live\n"
         "  --lcm-url URL         LCM URL (default: LCM's default, LCM_DEFAULT_URL)\n"
         "  --timeout-ms N        lockstep: wait this long for a command, then stop the robot\n"

@@ -146,12 +146,12 @@ std::string reason_text(int8_t r)
 {
     switch (r) {
     case explore::landmark_report_t::REASON_NONE: return "";
-    case explore::landmark_report_t::REASON_NO_PATH: return "no path through the place graph";
+    case explore::landmark_report_t::REASON_NO_PATH: return "no way there: the travels to it ran out of tries or time";
     case explore::landmark_report_t::REASON_BLOCKED: return "boundary following could not close the circuit";
-    case explore::landmark_report_t::REASON_NOT_REACQUIRED: return "not recognised again from its places";
+    case explore::landmark_report_t::REASON_NOT_REACQUIRED: return "not recognised again where it should be seen";
     case explore::landmark_report_t::REASON_CAPACITY: return "a fixed pool of the core ran out";
     case explore::landmark_report_t::REASON_INCONSISTENT: return "its relations were inconsistent";
-    case explore::landmark_report_t::REASON_GAVE_UP: return "step or time budget exhausted";
+    case explore::landmark_report_t::REASON_GAVE_UP: return "its obstacle circled without finding it inside, too often";
     default: return "reason code " + std::to_string(r);
     }
 }
@@ -203,6 +203,10 @@ void write_summary(const std::string &path, const World &w, const RunOptions &op
             j["closest_approach_m"] = r.closest_approach_m >= 0.0f
                 ? json(std::round(static_cast<double>(r.closest_approach_m) * 1000.0) / 1000.0) : json(nullptr);
             j["reason"] = reason_text(r.reason);
+            j["tried"] = {{"travels", r.travels},
+                          {"travel_s", std::round(static_cast<double>(r.travel_s) * 10.0) / 10.0},
+                          {"looks", r.looks},
+                          {"circuits", r.circuits}};
         } else {
             j["state"] = "unseen";
             j["inside_of"] = nullptr;

@@ -13,7 +13,7 @@ struct RunOptions {
     std::string world_file;
     uint64_t seed = 1;
     std::string out_dir;
-    double max_sim_time_s = 1800.0;   ///< the run ends with outcome time_limit here
+    double max_sim_time_s = 3600.0;   ///< the run ends with outcome time_limit here
     bool realtime = false;            ///< free-running at wall-clock speed instead of lockstep
     std::string lcm_url;              ///< "" = LCM's default
     int timeout_ms = 1000;            ///< lockstep: longest wait for the command of a frame

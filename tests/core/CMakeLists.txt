@@ -35,6 +35,7 @@ explore_core_test(test_explorer_perceive INTERNAL test_explorer_perceive.c explo
 explore_core_test(test_explorer_travel INTERNAL test_explorer_travel.c explorer_script.c scene.c)
 explore_core_test(test_explorer_circuit INTERNAL test_explorer_circuit.c explorer_script.c)
 explore_core_test(test_explorer_reactive INTERNAL test_explorer_reactive.c explorer_script.c)
+explore_core_test(test_explorer_frontier INTERNAL test_explorer_frontier.c explorer_script.c)
 explore_core_test(test_nav test_nav.c explorer_script.c)
 explore_core_test(test_scene test_scene.c scene.c)
 explore_core_test_if_present(test_geom test_geom.c ref_trig.c)

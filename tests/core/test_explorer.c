@@ -150,6 +150,11 @@ static const tunable_t tunables[] = {
     T(lookout_step_mm, 0, 10000, 1000),
     T(lookout_reach_mm, 100, 5000, 600),
     T(looks_max, 1, 255, 2),
+    T(frontier_max_trips, 0, 255, 12),
+    T(frontier_trip_max_frames, 1, 60000, 900),
+    T(frontier_range_mm, 500, 20000, 8000),
+    T(frontier_tried_mm, 0, 10000, 1000),
+    T(frontier_min_mm, 0, 10000, 3000),
     T(circuit_lap_bam, 32768, 327680, 98304),
     T(approach_extra_mm, 0, 5000, 450),
     T(approach_max_frames, 1, 100000, 300),
@@ -258,6 +263,7 @@ static void test_states_of_one_exploration(void **state)
     (void)state;
     explorer_t *ex = &ex_static;
     explorer_def_t def = explorer_default_def();
+    def.tuning.frontier_max_trips = 0; /* the paper's loop alone: done once nothing is left to visit */
     assert_int_equal(explorer_init(ex, &def), EXPLORE_OK);
     assert_int_equal(explorer_state(ex), EXPLORER_STATE_IDLE);
     uint32_t seq = 1;

@@ -31,7 +31,8 @@ from typing import List, NoReturn, Optional
 URL = "udpm://239.255.76.67:7667?ttl=0"
 #: The planning counters of summary.json's "travel" object (explorer_status_t's).
 TRAVEL_COUNTERS = ("selections", "selected_by_graph", "global_plans", "global_replans",
-                   "local_plans", "local_replans", "stages_done", "reactive_fallbacks")
+                   "local_plans", "local_replans", "stages_done", "reactive_fallbacks",
+                   "out_of_view", "out_of_view_planned", "blind_travels", "frontier_trips")
 
 
 def fail(msg: str) -> NoReturn:

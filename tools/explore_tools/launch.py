@@ -124,7 +124,7 @@ def print_summary(out: Path, summary: dict, picture: Optional[Path]) -> None:
         extra = f" inside {l['inside_obstacle']}" if l.get("inside_obstacle") else ""
         if l.get("state") == "visited" and not l.get("classification_correct"):
             extra += f" (wrong: its C-space obstacle is {', '.join(l.get('component') or [l['obstacle']])})"
-        why = f" ({l['reason']})" if l.get("reason") else ""
+        why = f" ({l['reason']}{tried_text(l.get('tried'))})" if l.get("reason") else ""
         print(f"  landmark {l['id']:>3} on {l['obstacle']:<14} {l.get('state', '?'):<11}{extra}{why}")
     print(f"path               {summary.get('path_length_m', 0):.1f} m, {summary.get('contacts', 0)} contacts")
     print(f"time               {summary.get('sim_time_s', 0):.1f} s simulated in {summary.get('wall_time_s', 0):.2f} s "

@@ -295,5 +295,17 @@ def main(argv: Optional[List[str]] = None) -> int:
     return 1 if bad else 0
 
 
+def tried_text(tried: Optional[dict]) -> str:
+    """A landmark's ``tried`` (travels, travel time, lookouts, circuits) as words after its reason."""
+    if not isinstance(tried, dict) or not any(tried.get(k) for k in ("travels", "looks", "circuits")):
+        return ""
+    parts = [f"{tried.get('travels', 0)} travels, {tried.get('travel_s', 0):.0f} s"]
+    if tried.get("looks"):
+        parts.append(f"{tried['looks']} lookouts")
+    if tried.get("circuits"):
+        parts.append(f"{tried['circuits']} circuits")
+    return "; tried " + ", ".join(parts)
+
+
 if __name__ == "__main__":
     sys.exit(main())

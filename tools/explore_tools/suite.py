@@ -31,7 +31,7 @@ import time
 from pathlib import Path
 from typing import Dict, List, Optional, Tuple
 
-from explore_tools.report import MalformedSummary, travel_figures
+from explore_tools.report import MalformedSummary, travel_figures, tried_text
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -97,7 +97,7 @@ def failures(r: dict) -> List[str]:
             if l.get("state") == "visited":
                 what += f", named {l.get('inside_obstacle')}, its C-space obstacle {'+'.join(l.get('component') or [])}"
             if l.get("reason"):
-                what += f" ({l['reason']})"
+                what += f" ({l['reason']}{tried_text(l.get('tried'))})"
             why.append(f"landmark {l.get('id')} on {l.get('obstacle')}: {what}")
     return why
 
@@ -196,6 +196,31 @@ def family_table(results: Dict[str, List[dict]], worlds: Dict[str, int]) -> str:
         pct = lambda a: f" ({100.0 * a / n:.0f} %)" if n else ""
         lines.append(f"| {fam} | {worlds.get(fam, 0)} | {len(runs)} | {n} | {vis}{pct(vis)} | {cor}{pct(cor)} | "
                      f"{allc}/{len(runs)} | {outcomes} | {mean('path_length_m'):.1f} | {mean('sim_time_s'):.0f} |")
+    return "\n".join(lines)
+
+
+def endings_table(results: Dict[str, List[dict]], label: str = "family") -> str:
+    """One row per group of runs: travels begun with the target out of view and the share of
+    them along a place-graph plan, blind travels (the target known by its point estimate
+    alone), frontier trips, and the landmarks that ended lost or unreachable, by reason."""
+    lines = [f"| {label} | travels out of view | of those planned | blind travels | frontier trips | "
+             "lost | unreachable | reasons |",
+             "|---|---|---|---|---|---|---|---|"]
+    for group, runs in results.items():
+        ok = [r for r in runs if "error" not in r]
+        tr = [r["travel"] for r in ok if isinstance(r.get("travel"), dict)]
+        get = lambda k: sum(int(t.get(k, 0) or 0) for t in tr)
+        oov, planned = get("out_of_view"), get("out_of_view_planned")
+        share = f"{planned} ({100.0 * planned / oov:.0f} %)" if oov else "0"
+        ends = [l for r in ok for l in r["landmarks"] if l.get("state") in ("lost", "unreachable")]
+        reasons: Dict[str, int] = {}
+        for l in ends:
+            key = f"{l['state']}: {l.get('reason') or '?'}"
+            reasons[key] = reasons.get(key, 0) + 1
+        why = "; ".join(f"{k} ×{v}" for k, v in sorted(reasons.items())) or "-"
+        lines.append(f"| {group} | {oov} | {share} | {get('blind_travels')} | {get('frontier_trips')} | "
+                     f"{sum(1 for l in ends if l['state'] == 'lost')} | "
+                     f"{sum(1 for l in ends if l['state'] == 'unreachable')} | {why} |")
     return "\n".join(lines)
 
 
@@ -315,12 +340,12 @@ def main(argv: Optional[List[str]] = None) -> int:
         for name, seed, r in ordered:
             by_fam.setdefault(families[name], []).append(r)
         counts = {fam: len(ws) for fam, ws in by_family.items()}
-        text = family_table(by_fam, counts)
+        text = family_table(by_fam, counts) + "\n\n" + endings_table(by_fam)
         md = ["# Generated worlds", "", f"gen seeds {args.gen_seeds}, run seeds {args.seeds}, "
               f"{len(jobs)} runs", "", text, "", "## Per world", "", table(results), "",
               failing_text(fails, True, args.out)]
     else:
-        text = table(results)
+        text = table(results) + "\n\n" + endings_table(results, "world")
         md = ["# World suite", "", text, "", failing_text(fails, True, args.out)]
     print(text)
     print(failing_text(fails))

@@ -445,6 +445,10 @@ explore_status_t explorer_landmark(const explorer_t *ex, uint32_t k, explorer_la
     out->reason = l->reason;
     out->inside_of = l->inside_of;
     out->closest_mm = l->closest_mm;
+    out->travels = l->travels;
+    out->looks = l->looks;
+    out->circuits = l->attempts;
+    out->travel_frames = l->travel_frames;
     return EXPLORE_OK;
 }
 

@@ -228,6 +228,10 @@ void telemetry_fill_status(const explorer_t *ex, const telemetry_host_t *host,
         w->inside_obstacle_landmark = r.inside_of;
         w->closest_approach_m =
             r.closest_mm >= 0 ? (float)((double)r.closest_mm / MM_PER_M) : -1.0f;
+        w->travels = (int16_t)r.travels;
+        w->travel_s = (float)((double)r.travel_frames * (double)ex->def.period_us / 1e6);
+        w->looks = (int16_t)r.looks;
+        w->circuits = (int16_t)r.circuits;
         used++;
     }
     msg->landmark_count = used;

@@ -60,7 +60,7 @@ typedef struct explorer_tuning {
     /* blind travel: to a landmark known by its point estimate alone (nav_estimate_t) */
     int32_t blind_charge_mm;         ///< selection: added to the weighed distance of such a landmark, mm (default 2000, 0..100000)
     int32_t carry_every_frames;      ///< frames between two carries of its pose through the relational map, frames (default 10, 1..1000)
-    int32_t lookout_mm;              ///< its lookout lies this far in front of it (along its facing), mm (default 3000, 0..10000)
+    int32_t lookout_mm;              ///< its lookout lies this far in front of it (along its facing), mm (default 1500, 0..10000)
     int32_t lookout_step_mm;         ///< ... this much farther at each further look, mm (default 1000, 0..10000)
     int32_t lookout_reach_mm;        ///< a lookout counts as reached this near, mm (default 600, 100..5000)
     int32_t looks_max;               ///< lookouts reached without seeing it before it is lost, count (default 2, 1..255)
@@ -133,6 +133,10 @@ typedef struct explorer_landmark_report {
     uint8_t reason;              ///< explorer_reason_t
     int32_t inside_of;           ///< id of the landmark whose obstacle was circled when this one was found inside, or -1
     int32_t closest_mm;          ///< closest approach during the last circuit, mm, or -1
+    uint8_t travels;             ///< what was tried: times travelled to
+    uint8_t looks;               ///< ... lookouts reached by its point estimate without seeing it
+    uint8_t circuits;            ///< ... circuits round its obstacle that did not find it inside
+    uint32_t travel_frames;      ///< ... frames spent travelling to it, over all travels
 } explorer_landmark_report_t;
 
 /// Search outcome (values as explorer_status_t's SEARCH_*).
