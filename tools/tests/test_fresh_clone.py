@@ -8,6 +8,7 @@ anything that only the test command (``tools/test``, the ``host`` preset) makes.
 """
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import subprocess
@@ -23,6 +24,13 @@ def test_main_command_on_a_fresh_clone(tmp_path: Path) -> None:
     clone = tmp_path / "clone"
     subprocess.run(["git", "clone", "--quiet", str(REPO), str(clone)], check=True, timeout=120)
     assert not (clone / "build").exists()
+    # The clone shares this checkout's venv; its bootstrap would rebuild that venv for the clone
+    # (and leave it pointing there) if the clone's requirements differed from what it was made for.
+    wanted = hashlib.sha256(b"".join((clone / "tools" / f).read_bytes()
+                                     for f in ("requirements.txt", "pyproject.toml"))).hexdigest()
+    stamp = (REPO / ".venv" / ".bootstrap-stamp").read_text().strip()
+    assert stamp == wanted, ("the venv was made for other requirements than the committed ones; "
+                             "commit tools/requirements.txt and tools/pyproject.toml, then run tools/bootstrap")
     (clone / ".venv").symlink_to(REPO / ".venv", target_is_directory=True)
     env = {k: v for k, v in os.environ.items() if k not in LEAKS}
     out = tmp_path / "run"
