@@ -31,6 +31,7 @@ from typing import List, Optional
 
 from explore_tools import grade, loopreport
 from explore_tools import world as worldmod
+from explore_tools.report import tried_text
 
 REPO = Path(__file__).resolve().parents[2]
 DEFAULT_URL = "udpm://239.255.76.67:7667?ttl=0"
