@@ -10,6 +10,7 @@
 #include <cmocka.h>
 
 #include "explore/nav.h"
+#include "explore/trig.h"
 #include "explorer_script.h"
 
 static const nav_def_t nav = {350, 350};
@@ -83,6 +84,19 @@ static void test_go_to_and_go_toward(void **state)
     assert_int_equal(a.v_mm_s, 0);
 }
 
+/* A straight wall on the robot's right, `dist_mm` from its centre, the heading turned
+ * `tilt_bam` into it (> 0: towards it): every beam that meets it reads its range. */
+static void wall_on_right(sensor_frame_t *f, int32_t dist_mm, int32_t tilt_bam)
+{
+    for (uint32_t k = 0; k < f->range_count; ++k) {
+        const int32_t a = (int32_t)((k * 65536u) / f->range_count);
+        const int32_t c = trig_cos(a + SCRIPT_DEG(90) - tilt_bam);
+        if (c > 0 && (int64_t)dist_mm * 32768 / c < f->range_max_mm) {
+            f->range_mm[k] = (uint16_t)((int64_t)dist_mm * 32768 / c);
+        }
+    }
+}
+
 static void test_follow_right(void **state)
 {
     (void)state;
@@ -97,32 +111,68 @@ static void test_follow_right(void **state)
     c = nav_follow_right(&nav, &f);
     assert_int_equal(c.v_mm_s, 0);
     assert_int_equal(c.omega_bam_s, NAV_BAM_PER_RAD);
-    /* closing in on the front right: veer left at half speed */
+    /* closing in on the front right: veer left, slower */
     f = script_frame(1, 3000);
     script_wall(&f, -SCRIPT_DEG(70), -SCRIPT_DEG(25), 250);
     c = nav_follow_right(&nav, &f);
-    assert_int_equal(c.v_mm_s, 175);
-    assert_int_equal(c.omega_bam_s, NAV_BAM_PER_RAD / 2);
+    assert_true(c.v_mm_s > 0 && c.v_mm_s < 280);
+    assert_true(c.omega_bam_s >= NAV_BAM_PER_RAD / 2);
     /* nothing on the right: curve right round the corner */
     f = script_frame(1, 3000);
     c = nav_follow_right(&nav, &f);
     assert_int_equal(c.v_mm_s, 210);
     assert_int_equal(c.omega_bam_s, -(NAV_BAM_PER_RAD * 9 / 10));
-    /* the wall on the right at the follow distance: straight on */
+    /* only a far return on the right (beyond twice the follow distance): lost, the same curve */
+    script_wall(&f, -SCRIPT_DEG(115), -SCRIPT_DEG(65), 800);
+    c = nav_follow_right(&nav, &f);
+    assert_int_equal(c.omega_bam_s, -(NAV_BAM_PER_RAD * 9 / 10));
+    /* a straight wall on the right at the follow distance: straight on at follow speed */
     f = script_frame(1, 3000);
-    script_wall(&f, -SCRIPT_DEG(115), -SCRIPT_DEG(65), 350);
-    script_wall(&f, -SCRIPT_DEG(70), -SCRIPT_DEG(25), 500);
+    wall_on_right(&f, 350, 0);
     c = nav_follow_right(&nav, &f);
     assert_int_equal(c.v_mm_s, 280);
-    assert_int_equal(c.omega_bam_s, 0);
-    /* too far from it: turn right towards it, 1 rad/s per metre */
-    script_wall(&f, -SCRIPT_DEG(115), -SCRIPT_DEG(65), 550);
+    assert_true(c.omega_bam_s >= -100 && c.omega_bam_s <= 100);
+    /* too far from it: turn right towards it; too near: turn left */
+    f = script_frame(1, 3000);
+    wall_on_right(&f, 500, 0);
     c = nav_follow_right(&nav, &f);
-    assert_int_equal(c.omega_bam_s, -(200 * NAV_BAM_PER_RAD) / 1000);
-    /* too near: turn left */
-    script_wall(&f, -SCRIPT_DEG(115), -SCRIPT_DEG(65), 300);
+    assert_true(c.omega_bam_s < -NAV_BAM_PER_RAD / 4);
+    f = script_frame(1, 3000);
+    wall_on_right(&f, 280, 0);
     c = nav_follow_right(&nav, &f);
-    assert_true(c.omega_bam_s > 0);
+    assert_true(c.omega_bam_s > NAV_BAM_PER_RAD / 4);
+    /* at the right distance but heading into it, or away from it: turn back parallel (the
+     * heading is read between the beams, from the line through two neighbouring hits) */
+    f = script_frame(1, 3000);
+    wall_on_right(&f, 350, SCRIPT_DEG(10));
+    c = nav_follow_right(&nav, &f);
+    assert_true(c.omega_bam_s > NAV_BAM_PER_RAD / 4);
+    f = script_frame(1, 3000);
+    wall_on_right(&f, 350, -SCRIPT_DEG(10));
+    c = nav_follow_right(&nav, &f);
+    assert_true(c.omega_bam_s < -NAV_BAM_PER_RAD / 4);
+    /* a doorway 0.9 m wide: 100 mm past the end of the slab followed on the right (its face
+     * 350 mm away, seen only behind), the far slab's end across the gap ahead on the right.
+     * The gap is not bridged: the robot turns right round the end, into the doorway. */
+    f = script_frame(1, 3000);
+    f.range_mm[9] = 915;   /* -157.5°: the slab followed */
+    f.range_mm[10] = 495;  /* -135° */
+    f.range_mm[11] = 379;  /* -112.5° */
+    f.range_mm[15] = 920;  /* -22.5°: the far slab's end */
+    c = nav_follow_right(&nav, &f);
+    assert_true(c.v_mm_s > 0);
+    assert_true(c.omega_bam_s <= -NAV_BAM_PER_RAD / 2);
+    /* in the doorway, going round the end at the follow distance (the end abeam, 350 mm; the
+     * far slab 550 mm away on the left, unseen by the follower): on at follow speed, not
+     * turning away from the end */
+    f = script_frame(1, 3000);
+    f.range_mm[12] = 350;  /* -90°: the slab's end */
+    f.range_mm[11] = 400;  /* -112.5°: its face behind */
+    f.range_mm[4] = 550;   /* 90°: the far slab */
+    f.range_mm[3] = 600;   /* 67.5° */
+    c = nav_follow_right(&nav, &f);
+    assert_int_equal(c.v_mm_s, 280);
+    assert_true(c.omega_bam_s <= 0);
 }
 
 static void test_track_odometry_grows_and_drops(void **state)

@@ -1,10 +1,15 @@
 /*
  * nav.c — motion primitives and pose tracks (see nav.h).
  *
- * Boundary following is the classic right-hand wall follower on a ring of range beams: the
- * closest return on the right side is held at follow_mm by a proportional turn; a wall ahead
- * turns the robot left (concave corners); a right side that opens up curves it right (convex
- * corners and the ends of thin obstacles); a bump backs it off. It works the same for
+ * Boundary following is a right-hand wall follower on a ring of range beams that holds the
+ * closest point of the boundary on the right abeam at follow_mm: a heading error towards that
+ * point (and a lean into it or away from it for the distance error) turns the robot. Along a
+ * straight wall the point lies between two beams, on the line through their hits; round a
+ * convex corner, a pillar or a slab's end it moves behind abeam and the robot turns right with
+ * it, on a circle of about follow_mm, so at a doorway it goes round the slab's end into the gap
+ * and on along the far side (the far slab's end, across the gap, is never joined to the near
+ * one). A wall ahead turns the robot left on the spot (concave corners); a boundary lost
+ * curves it right; a bump moves it away from the nearest return. It works the same for
  * transparent obstacles, which the range ring sees like any other (paper §2).
  */
 #include "explore/nav.h"
@@ -51,29 +56,98 @@ bool nav_blocked_ahead(const sensor_frame_t *f, int32_t clear_mm)
     return f->bumper || nav_min_range(f, -DEG(30), DEG(30)) < clear_mm;
 }
 
+/* The closest point of the boundary on the robot's right, as a distance and a bearing. The
+ * beams from behind the right (-160°) round to just left of ahead (+25°) give hit points; two
+ * neighbouring hits closer together than `join_mm` are taken as one stretch of boundary, and the
+ * closest point of that segment counts (on a straight wall it is the foot of the perpendicular,
+ * between the beams); hits farther apart are separate points, with open space between them: a
+ * doorway is never bridged. False when no beam there hit anything. */
+static bool closest_on_right(const sensor_frame_t *f, int32_t join_mm, int32_t *dist_mm, int32_t *bearing_bam)
+{
+    int64_t best = -1;
+    int32_t bx = 0, by = 0;
+    int32_t px = 0, py = 0;
+    bool prev = false;
+    const int64_t join2 = (int64_t)join_mm * join_mm;
+    for (uint32_t i = 0; i < f->range_count; ++i) {
+        /* walk the beams clockwise from +25° round to -160° */
+        const uint32_t k = (f->range_count - i + (f->range_count * 25u + 359u) / 360u) % f->range_count;
+        const int32_t a = beam_angle(k, f->range_count);
+        const int32_t r = f->range_mm[k];
+        if (a > DEG(25) || a < -DEG(160)) {
+            prev = false;
+            continue;
+        }
+        if (r >= f->range_max_mm) {
+            prev = false;
+            continue;
+        }
+        const int32_t x = (int32_t)interval_shr_floor((int64_t)trig_cos(a) * r, TRIG_SHIFT);
+        const int32_t y = (int32_t)interval_shr_floor((int64_t)trig_sin(a) * r, TRIG_SHIFT);
+        int32_t cx = x, cy = y;
+        if (prev) { /* the segment from the previous hit: its point closest to the robot */
+            const int64_t ux = (int64_t)x - px, uy = (int64_t)y - py;
+            const int64_t den = ux * ux + uy * uy;
+            if (den > 0 && den <= join2) {
+                int64_t num = -((int64_t)px * ux + (int64_t)py * uy);
+                num = num < 0 ? 0 : (num > den ? den : num);
+                cx = px + (int32_t)((num * ux) / den);
+                cy = py + (int32_t)((num * uy) / den);
+            }
+        }
+        const int64_t d2 = (int64_t)cx * cx + (int64_t)cy * cy;
+        if (best < 0 || d2 < best) {
+            best = d2;
+            bx = cx;
+            by = cy;
+        }
+        px = x;
+        py = y;
+        prev = true;
+    }
+    if (best < 0) {
+        return false;
+    }
+    *dist_mm = (int32_t)geom_isqrt64((uint64_t)best);
+    *bearing_bam = geom_atan2_bam(by, bx);
+    return true;
+}
+
 nav_cmd_t nav_follow_right(const nav_def_t *def, const sensor_frame_t *f)
 {
     nav_cmd_t c;
     const int32_t want = def->follow_mm;
     const int32_t front = nav_min_range(f, -DEG(25), DEG(25));
-    const int32_t front_right = nav_min_range(f, -DEG(70), -DEG(25));
-    const int32_t right = nav_min_range(f, -DEG(115), -DEG(65));
+    int32_t d, b;
     if (f->bumper) {
-        c.v_mm_s = -100;
-        c.omega_bam_s = NAV_BAM_PER_RAD * 8 / 10;
+        /* away from the nearest return: back off from one ahead, pull forward from one
+         * behind, turning the contact away from the side it is on */
+        uint32_t kmin = 0;
+        for (uint32_t k = 1; k < f->range_count; ++k) {
+            if (f->range_mm[k] < f->range_mm[kmin]) {
+                kmin = k;
+            }
+        }
+        const int32_t a = f->range_count != 0u ? beam_angle(kmin, f->range_count) : 0;
+        c.v_mm_s = (a >= -DEG(90) && a <= DEG(90)) ? -100 : 100;
+        c.omega_bam_s = a <= DEG(30) && a >= -DEG(150) ? NAV_BAM_PER_RAD * 8 / 10 : -(NAV_BAM_PER_RAD * 8 / 10);
     } else if (front < want + 150) {          /* wall ahead: turn left on the spot */
         c.v_mm_s = 0;
         c.omega_bam_s = NAV_BAM_PER_RAD;
-    } else if (front_right < want * 8 / 10) { /* closing in on the front right: veer left */
-        c.v_mm_s = def->cruise_mm_s / 2;
-        c.omega_bam_s = NAV_BAM_PER_RAD / 2;
-    } else if (right > 2 * want && front_right > 2 * want) { /* wall lost: curve right round it */
+    } else if (!closest_on_right(f, want, &d, &b) || d > 2 * want) { /* boundary lost: curve right round it */
         c.v_mm_s = def->cruise_mm_s * 6 / 10;
         c.omega_bam_s = -(NAV_BAM_PER_RAD * 9 / 10);
-    } else {                                  /* hold the wall at `want` */
-        const int32_t err = right - want;     /* > 0: too far, turn right */
-        c.omega_bam_s = clamp32(-(err * NAV_BAM_PER_RAD) / 1000, -NAV_BAM_PER_RAD, NAV_BAM_PER_RAD); /* 1 rad/s per m */
-        c.v_mm_s = def->cruise_mm_s * 8 / 10;
+    } else {
+        /* hold the closest point abeam on the right (-90°) at `want`: too far, aim into it
+         * (up to 60°), too near, away from it; 2 rad/s per rad of heading error */
+        const int32_t lean = clamp32(((d - want) * NAV_BAM_PER_RAD) / 200, -DEG(60), DEG(60)); /* 1 rad per 200 mm */
+        const int32_t err = trig_wrap_bam(b + DEG(90) - lean); /* > 0: turn left */
+        const int32_t aerr = err < 0 ? -err : err;
+        c.omega_bam_s = clamp32(2 * err, -NAV_BAM_PER_RAD, NAV_BAM_PER_RAD);
+        /* full follow speed while roughly on course, slower the more it has to turn */
+        const int32_t top = def->cruise_mm_s * 8 / 10, low = def->cruise_mm_s * 2 / 10;
+        c.v_mm_s = aerr <= DEG(20) ? top
+                   : (aerr >= DEG(90) ? low : top - ((top - low) * (aerr - DEG(20))) / (DEG(90) - DEG(20)));
     }
     return c;
 }

@@ -38,8 +38,14 @@ int32_t nav_min_range(const sensor_frame_t *f, int32_t from_bam, int32_t to_bam)
 /// The range of the beam pointing closest to `angle_bam` (relative to the heading), mm.
 int32_t nav_range_toward(const sensor_frame_t *f, int32_t angle_bam);
 
-/// Follow the boundary keeping it on the robot's right at def->follow_mm: turn left at walls
-/// ahead, curve right round convex corners, back off on a bump.
+/// Follow the boundary keeping it on the robot's right at def->follow_mm: the closest point of
+/// the boundary on the right (beams from -160° round to +25°; two neighbouring hits less than
+/// follow_mm apart are one stretch of boundary, hits farther apart have open space between
+/// them) is held abeam at follow_mm. So the robot rounds convex corners, pillars and the ends
+/// of thin slabs on a circle of about follow_mm, and follows the boundary through doorways and
+/// gaps wider than about twice follow_mm instead of passing them by. It turns left on the spot
+/// at a wall ahead (within follow_mm + 150), curves right when nothing is within twice
+/// follow_mm on the right, and on a bump moves away from the nearest return.
 nav_cmd_t nav_follow_right(const nav_def_t *def, const sensor_frame_t *f);
 
 /// Head for the point (dx, dy) mm in the robot's frame: turn on the spot when it lies more
