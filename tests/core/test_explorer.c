@@ -132,6 +132,7 @@ static const tunable_t tunables[] = {
     T(unplanned_charge_mm, 0, 100000, 1000),
     T(travel_max_tries, 1, 255, 6),
     T(travel_max_frames, 1, 60000, 3000),
+    T(travel_total_max_frames, 1, 60000, 9000),
     T(global_tries_max, 1, 255, 4),
     T(local_tries_max, 1, 255, 4),
     T(stage_max_frames, 1, 100000, 600),
@@ -427,7 +428,8 @@ static void test_search_confirm_and_absent(void **state)
     assert_int_equal(explorer_landmark_count(ex), 2);
 }
 
-/* TRAVEL gives a landmark up (unreachable, no path) after travel_max_frames frames, and
+/* TRAVEL breaks a travel off after travel_max_frames frames (the landmark stays to visit) and
+ * gives the landmark up (unreachable, no path) after travel_total_max_frames over all travels;
  * APPROACH gives up after approach_max_frames. */
 static void test_travel_and_approach_time_limits(void **state)
 {
@@ -435,6 +437,7 @@ static void test_travel_and_approach_time_limits(void **state)
     explorer_t *ex = &ex_static;
     explorer_def_t def = explorer_default_def();
     def.tuning.travel_max_frames = 5;
+    def.tuning.travel_total_max_frames = 8;
     assert_int_equal(explorer_init(ex, &def), EXPLORE_OK);
     uint32_t seq = 1;
     motion_cmd_t c;
@@ -445,6 +448,17 @@ static void test_travel_and_approach_time_limits(void **state)
         assert_int_equal(c.state, EXPLORER_STATE_TRAVEL);
     }
     sensor_frame_t f = script_frame(seq++, 3500);
+    script_see(&f, 5, 3000, 0, SCRIPT_DEG(180));
+    c = script_step(ex, &f);
+    assert_int_equal(c.state, EXPLORER_STATE_SELECT); /* this travel broken off */
+    assert_int_equal(ex->lm[0].state, EXPLORER_LANDMARK_SEEN);
+    for (int k = 0; k < 3; ++k) { /* selected again, two more frames of travel: 8 in all */
+        f = script_frame(seq++, 3500);
+        script_see(&f, 5, 3000, 0, SCRIPT_DEG(180));
+        c = script_step(ex, &f);
+        assert_int_equal(c.state, EXPLORER_STATE_TRAVEL);
+    }
+    f = script_frame(seq++, 3500);
     script_see(&f, 5, 3000, 0, SCRIPT_DEG(180));
     c = script_step(ex, &f);
     assert_int_equal(c.state, EXPLORER_STATE_SELECT);

@@ -55,6 +55,7 @@ explorer_def_t explorer_default_def(void)
     t->unplanned_charge_mm = 1000;
     t->travel_max_tries = 6;
     t->travel_max_frames = 3000;
+    t->travel_total_max_frames = 9000;
     t->global_tries_max = 4;
     t->local_tries_max = 4;
     t->stage_max_frames = 600;
@@ -116,6 +117,7 @@ static const tuning_range_t tuning_ranges[] = {
     RANGE(unplanned_charge_mm, 0, 100000),
     RANGE(travel_max_tries, 1, 255),
     RANGE(travel_max_frames, 1, 60000),
+    RANGE(travel_total_max_frames, 1, 60000),
     RANGE(global_tries_max, 1, 255),
     RANGE(local_tries_max, 1, 255),
     RANGE(stage_max_frames, 1, 100000),
@@ -342,11 +344,14 @@ static nav_cmd_t think(explorer_t *ex, const sensor_frame_t *f)
         if (t->travel_frames < UINT16_MAX) {
             t->travel_frames++;
         }
-        const uint32_t max_frames = (uint32_t)tu->travel_max_frames;
-        if (++ex->travel_frames > max_frames || t->travel_frames > max_frames) {
-            t->state = EXPLORER_LANDMARK_UNREACHABLE;
+        if (t->travel_frames > (uint32_t)tu->travel_total_max_frames) {
+            t->state = EXPLORER_LANDMARK_UNREACHABLE; /* every way tried took too long */
             t->reason = EXPLORER_REASON_NO_PATH;
             explorer_set_state(ex, EXPLORER_STATE_SELECT);
+            return stop;
+        }
+        if (++ex->travel_frames > (uint32_t)tu->travel_max_frames) {
+            explorer_set_state(ex, EXPLORER_STATE_SELECT); /* this way took too long: try it again later, from elsewhere */
             return stop;
         }
         int32_t d, b;

@@ -42,7 +42,8 @@ typedef struct explorer_tuning {
     int32_t unplanned_scale_pct;     ///< selection: straight distance to a landmark the graph does not reach, weighed by this, % (default 150, 100..1000)
     int32_t unplanned_charge_mm;     ///< selection: added to that weighed distance, mm (default 1000, 0..100000)
     int32_t travel_max_tries;        ///< travels to one landmark before it is unreachable (no path), count (default 6, 1..255)
-    int32_t travel_max_frames;       ///< frames travelling to one landmark (per travel and over all travels) before it is unreachable, frames (default 3000, 1..60000)
+    int32_t travel_max_frames;       ///< frames of one travel before it is broken off (the landmark stays to visit), frames (default 3000, 1..60000)
+    int32_t travel_total_max_frames; ///< frames travelling to one landmark over all its travels before it is unreachable, frames (default 9000, 1..60000)
     /* planned travel (§4.3) */
     int32_t global_tries_max;        ///< global plans for one target before travelling reactively, count (default 4, 1..255)
     int32_t local_tries_max;         ///< local plans for one stage before replanning globally, count (default 4, 1..255)
