@@ -16,8 +16,8 @@ from explore_tools import suite, worldgen
 
 VALIDATOR = HOSTSIM.resolve().parents[1] / "tests" / "hostsim" / "test_world"
 CI_GEN_SEEDS = "1000-1001"
-CI_BAR = 0.90
-CI_MAX_SIM_TIME = 2400
+CI_BAR = 0.98
+CI_MAX_SIM_TIME = 3600
 
 
 def _suite(out: Path, *args: str, timeout: float = 600) -> subprocess.CompletedProcess:
