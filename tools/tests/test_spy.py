@@ -1,9 +1,13 @@
 """explore_tools.spy: lcm-spy, headless under Xvfb in a private network namespace, loads the
-project's types and shows a window while explore messages of several types are on the bus.
+project's types and lists every channel of a run, decoded, while messages are on the bus.
 
 Signals checked: lcm-spy's own "Found N LCM types" line (N >= the project's type count, and
-every type's class in the jar), no decode exception printed, and a non-blank screenshot
-(xwd -root → PNG, kept in the test's tmp dir and copied to /tmp/explore-test-spy.png).
+every type's class in the jar); lcm-spy's channel table as its window shows it, read inside
+lcm-spy's JVM by a small Java agent (SpyTableProbe.java beside this file, loaded through the
+launcher's LCM_JVM_OPT): each of the seven channels of a run is listed with the short name of
+its decoded type (an undecoded channel shows "?? <fingerprint>"); no decode exception printed;
+and a non-blank screenshot (xwd -root → PNG, kept in the test's tmp dir and copied to
+/tmp/explore-test-spy.png).
 """
 from __future__ import annotations
 
@@ -16,6 +20,7 @@ import sys
 import time
 import zipfile
 from pathlib import Path
+from typing import Dict, Tuple
 
 import pytest
 
@@ -24,6 +29,20 @@ from explore_tools import spy
 REPO = Path(__file__).resolve().parents[2]
 URL = "udpm://239.255.76.67:7667?ttl=0"
 STABLE_SHOT = Path("/tmp/explore-test-spy.png")
+PROBE_SRC = Path(__file__).resolve().with_name("SpyTableProbe.java")
+
+#: Every channel a run carries and the type on it: hostsim publishes the frames and the truth,
+#: explore-firmware the commands and its telemetry (the defaults of hostsim's run options and
+#: of explore-firmware's --*-channel options).
+RUN_CHANNELS = {
+    "EXPLORE_SENSOR": "sensor_frame_t",
+    "EXPLORE_CMD": "motion_cmd_t",
+    "EXPLORE_STATUS": "explorer_status_t",
+    "EXPLORE_RELATIONS": "relation_set_t",
+    "EXPLORE_MAP": "local_map_t",
+    "EXPLORE_GRAPH": "place_graph_t",
+    "EXPLORE_TRUTH": "truth_t",
+}
 
 
 def _stop(proc: subprocess.Popen) -> None:
@@ -67,29 +86,75 @@ def _wait_for(path: Path, pattern: str, timeout_s: float, proc: subprocess.Popen
     return None
 
 
+def _messages(i: int):
+    """One message for every channel of RUN_CHANNELS, for frame i: (channel, message)."""
+    from explore_tools import lcmtypes as t
+    utime = i * 100000
+    f = t.sensor_frame_t(); f.seq = i; f.utime = utime; f.range_count = 8
+    f.range_max_m = 5.0; f.range_m = [5.0] * 32; f.obs_count = 1
+    f.obs = [t.landmark_observation_t() for _ in range(16)]; f.obs[0].id = 3
+    f.obs[0].range_m = 1.5
+    c = t.motion_cmd_t(); c.seq = i; c.utime = utime; c.v_m_s = 0.3
+    c.state = t.motion_cmd_t.STATE_TRAVEL
+    s = t.explorer_status_t(); s.utime = utime
+    rel = t.relation_t(); rel.from_id = 3; rel.to_id = 4; rel.tx_lo_m = 1.0; rel.tx_hi_m = 1.2
+    rel.fused_count = 1
+    rs = t.relation_set_t(); rs.utime = utime; rs.count = 1; rs.relations = [rel]
+    m = t.local_map_t(); m.utime = utime; m.landmark_id = 3; m.rings = 2; m.sectors = 2
+    m.ring_edge_count = 3; m.ring_edge_m = [0.0, 0.5, 1.0]; m.cell_count = 4
+    m.log_odds_scale = 0.1; m.occupied = [0, 10, -10, 0]; m.visible = [5, 5, 0, 0]
+    m.place_of_cell = [0, -1, -1, -1]; m.place_count = 1
+    g = t.place_graph_t(); g.utime = utime; g.node_count = 2; g.node_landmark_id = [3, 4]
+    g.node_place = [0, 0]; g.node_centroid_x_m = [1.0, 2.0]; g.node_centroid_y_m = [0.0, 0.0]
+    g.edge_count = 1; g.edge_from = [0]; g.edge_to = [1]; g.edge_cost_m = [1.0]
+    g.edge_region_cells = [3]; g.plan_count = 2; g.plan_nodes = [0, 1]
+    tr = t.truth_t(); tr.seq = i; tr.utime = utime; tr.x_m = 0.05 * i; tr.y_m = 1.0
+    tr.visible_count = 1; tr.visible_ids = [3]
+    return [("EXPLORE_SENSOR", f), ("EXPLORE_CMD", c), ("EXPLORE_STATUS", s),
+            ("EXPLORE_RELATIONS", rs), ("EXPLORE_MAP", m), ("EXPLORE_GRAPH", g),
+            ("EXPLORE_TRUTH", tr)]
+
+
 def _publish(seconds: float) -> None:
     import lcm
-    from explore_tools import lcmtypes as t
     lc = lcm.LCM(URL)
     end = time.monotonic() + seconds
     i = 0
     while time.monotonic() < end:
-        f = t.sensor_frame_t(); f.seq = i; f.utime = i * 100000; f.range_count = 8
-        f.range_max_m = 5.0; f.range_m = [5.0] * 32; f.obs_count = 1
-        f.obs = [t.landmark_observation_t() for _ in range(16)]; f.obs[0].id = 3
-        f.obs[0].range_m = 1.5
-        lc.publish("EXPLORE_SENSOR", f.encode())
-        c = t.motion_cmd_t(); c.seq = i; c.utime = f.utime; c.v_m_s = 0.3
-        c.state = t.motion_cmd_t.STATE_TRAVEL
-        lc.publish("EXPLORE_CMD", c.encode())
-        tr = t.truth_t(); tr.seq = i; tr.utime = f.utime; tr.x_m = 0.05 * i; tr.y_m = 1.0
-        tr.visible_count = 1; tr.visible_ids = [3]
-        lc.publish("EXPLORE_TRUTH", tr.encode())
-        if i % 5 == 0:
-            s = t.explorer_status_t(); s.utime = f.utime
-            lc.publish("EXPLORE_STATUS", s.encode())
+        for channel, msg in _messages(i):
+            lc.publish(channel, msg.encode())
         i += 1
         time.sleep(0.1)
+
+
+def _probe_jar(tmp_path: Path) -> Path:
+    """SpyTableProbe compiled into a Java agent jar (Premain-Class in its manifest)."""
+    classes = tmp_path / "probe-classes"
+    classes.mkdir()
+    subprocess.run(["javac", "-d", str(classes), str(PROBE_SRC)], check=True, timeout=120)
+    jar = tmp_path / "spy-table-probe.jar"
+    with zipfile.ZipFile(jar, "w") as z:
+        z.writestr("META-INF/MANIFEST.MF",
+                   "Manifest-Version: 1.0\r\nPremain-Class: SpyTableProbe\r\n\r\n")
+        for cls in classes.glob("*.class"):
+            z.write(cls, cls.name)
+    return jar
+
+
+def _spy_table(log_text: str) -> Dict[str, Tuple[str, int]]:
+    """The last channel table the probe printed: channel → (type shown, messages received)."""
+    blocks = re.findall(r"((?:^spy-table: .*\n)+)^spy-table-end: \d+$", log_text, re.M)
+    table: Dict[str, Tuple[str, int]] = {}
+    if blocks:
+        for line in blocks[-1].splitlines():
+            channel, shown, count = line[len("spy-table: "):].split("\t")
+            table[channel] = (shown, int(count))
+    return table
+
+
+def _table_complete(log_text: str) -> bool:
+    table = _spy_table(log_text)
+    return all(ch in table and table[ch][0] == tn for ch, tn in RUN_CHANNELS.items())
 
 
 def _inside(tmp_path: Path, shot: Path) -> None:
@@ -97,7 +162,7 @@ def _inside(tmp_path: Path, shot: Path) -> None:
     import numpy as np
     from explore_tools import lcmtypes
 
-    for tool in ("Xvfb", "xwd", "java"):
+    for tool in ("Xvfb", "xwd", "java", "javac"):
         assert shutil.which(tool), f"{tool} is not installed (tools/bootstrap)"
     jar = spy.DEFAULT_JAR
     assert jar.is_file(), f"{jar} missing: build the host preset"
@@ -105,6 +170,7 @@ def _inside(tmp_path: Path, shot: Path) -> None:
     for tn in lcmtypes.TYPE_NAMES:
         assert f"explore/{tn}.class" in names, f"{tn} not in {jar}"
 
+    probe = _probe_jar(tmp_path)
     spy_log = tmp_path / "spy.log"
     proc = None
     # The JVM of lcm-spy now and then fails to open a display that Xvfb has just reported
@@ -115,6 +181,8 @@ def _inside(tmp_path: Path, shot: Path) -> None:
         xvfb, display = _start_xvfb(tmp_path / f"xvfb{attempt}.log", 100 + (os.getpid() % 400) + attempt)
         env = dict(os.environ, DISPLAY=display)
         env.pop("WAYLAND_DISPLAY", None)
+        # the launcher's own JVM options (lcm-spy's defaults) plus the table probe
+        env["LCM_JVM_OPT"] = f"-Xmx128m -Xms64m -javaagent:{probe}"
         proc = subprocess.Popen([sys.executable, "-m", "explore_tools.spy", "--lcm-url", URL],
                                 cwd=REPO / "tools", env=env, stdout=open(spy_log, "w"),
                                 stderr=subprocess.STDOUT, start_new_session=True)
@@ -128,7 +196,11 @@ def _inside(tmp_path: Path, shot: Path) -> None:
         assert int(m.group(1)) >= len(lcmtypes.TYPE_NAMES), m.group(0)
         assert _wait_for(spy_log, r"Found \d+ plugins", 30, proc), spy_log.read_text()[-3000:]
         _publish(3.0)
-        time.sleep(1.0)  # a repaint
+        time.sleep(1.0)  # a repaint, and the probe's next look at the table
+        deadline = time.monotonic() + 10
+        while not _table_complete(spy_log.read_text(errors="replace")) and \
+                time.monotonic() < deadline and proc.poll() is None:
+            time.sleep(0.2)
         assert proc.poll() is None, f"lcm-spy ended early:\n{spy_log.read_text()[-3000:]}"
         xwd = tmp_path / "screen.xwd"
         subprocess.run(["xwd", "-root", "-silent", "-display", display, "-out", str(xwd)],
@@ -149,6 +221,15 @@ def _inside(tmp_path: Path, shot: Path) -> None:
         _stop(xvfb)
 
     log = spy_log.read_text(errors="replace")
+    assert "spy-table-error" not in log, log[-3000:]
+    table = _spy_table(log)
+    assert table, f"the probe never saw lcm-spy's channel table:\n{log[-3000:]}"
+    shown = "\n".join(f"  {ch}: {tn} ({n} messages)" for ch, (tn, n) in sorted(table.items()))
+    for channel, type_name in RUN_CHANNELS.items():
+        assert channel in table, f"lcm-spy does not list {channel}; it lists:\n{shown}"
+        assert table[channel][0] == type_name, (
+            f"lcm-spy shows {channel} as {table[channel][0]!r}, not decoded as {type_name}:\n{shown}")
+        assert table[channel][1] > 0, f"lcm-spy counted no message on {channel}:\n{shown}"
     assert "Spy.messageReceived ex" not in log, log[-3000:]
     assert "WARNING: Class changed" not in log, log[-3000:]
     img = np.asarray(Image.open(shot).convert("RGB"))
