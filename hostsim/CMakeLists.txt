@@ -1,22 +1,27 @@
-# hostsim — the Box2D host simulator (DESIGN §1, §3, §5–§7), C++17.
+# hostsim — the Box2D host simulator, C++17: loads a world, simulates the robot and its sensors,
+# feeds explore-firmware in lockstep over LCM, records the log and the summary.
 #
-#   hostsim_lib  world loading, physics, sensors, lockstep, recorder (every src/*.cpp but main)
-#   hostsim      the simulator process (src/main.cpp)
+#   hostsim_lib  explore::hostsim_lib: world loading, physics, sensors, lockstep, recorder
+#   hostsim      explore::hostsim: the simulator process (src/main.cpp); installed with the
+#                world suite (share/explore/worlds)
 find_package(box2d 2.4 REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 
-file(GLOB _hostsim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-list(FILTER _hostsim_sources EXCLUDE REGEX "/main\\.cpp$")
-if(NOT _hostsim_sources)
-  return()
-endif()
-add_library(hostsim_lib STATIC ${_hostsim_sources})
+add_library(hostsim_lib STATIC
+  src/rng.cpp src/rng.hpp
+  src/run.cpp src/run.hpp
+  src/sim.cpp src/sim.hpp
+  src/world.cpp src/world.hpp)
+add_library(explore::hostsim_lib ALIAS hostsim_lib)
 target_include_directories(hostsim_lib PUBLIC src)
 target_link_libraries(hostsim_lib
-  PUBLIC explore_lcmtypes_cpp box2d::box2d nlohmann_json::nlohmann_json lcm
-  PRIVATE explore_warnings)
+  PUBLIC explore::lcmtypes_cpp box2d::box2d nlohmann_json::nlohmann_json lcm
+  PRIVATE explore::warnings)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
-  add_executable(hostsim src/main.cpp)
-  target_link_libraries(hostsim PRIVATE hostsim_lib explore_warnings)
-endif()
+add_executable(hostsim src/main.cpp)
+add_executable(explore::hostsim ALIAS hostsim)
+target_link_libraries(hostsim PRIVATE explore::hostsim_lib explore::warnings)
+
+install(TARGETS hostsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY worlds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/explore/worlds
+  FILES_MATCHING PATTERN "*.json")

@@ -1,9 +1,16 @@
-# Tests: cmocka executables per core module, integration tests over real LCM.
+# Tests, each labelled for CTest's -L/-LE (the unit test preset leaves out integration, scenario
+# and install):
+#   core/, host/, hostsim/  unit         cmocka tests of the core, the host bridge, the simulator
+#   bench/                  bench        the core benchmark driver runs every operation
+#   integration/            integration  real processes over real LCM
+#   scenario/               scenario     whole explorations, the golden command stream
+#   install/                install      the installed package used by another project
+set(CMAKE_DIRECTORY_LABELS unit)
 add_subdirectory(core)
-add_subdirectory(bench)
 add_subdirectory(host)
+add_subdirectory(hostsim)
+unset(CMAKE_DIRECTORY_LABELS)
+add_subdirectory(bench)
 add_subdirectory(integration)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/hostsim/CMakeLists.txt)
-  add_subdirectory(hostsim)
-endif()
 add_subdirectory(scenario)
+add_subdirectory(install)

@@ -1,18 +1,14 @@
 # tests/hostsim — cmocka tests of the simulator library (hostsim/src): world loading, sensors,
-# noise bounds.
+# noise bounds. Labelled unit (tests/CMakeLists.txt).
 #
 # hostsim_test(NAME sources...) builds NAME from the sources, linked with hostsim_lib and cmocka,
 # and registers it with CTest. Every such test is told where the world suite is through the
 # definition EXPLORE_WORLDS_DIR (a string: the absolute path of hostsim/worlds).
-if(NOT TARGET hostsim_lib)
-  return()  # no simulator sources yet
-endif()
-
-set(EXPLORE_WORLDS_DIR ${CMAKE_SOURCE_DIR}/hostsim/worlds)
+set(EXPLORE_WORLDS_DIR ${PROJECT_SOURCE_DIR}/hostsim/worlds)
 
 function(hostsim_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE hostsim_lib PkgConfig::CMOCKA explore_warnings)
+  target_link_libraries(${name} PRIVATE explore::hostsim_lib PkgConfig::CMOCKA explore::warnings)
   target_compile_definitions(${name} PRIVATE EXPLORE_WORLDS_DIR="${EXPLORE_WORLDS_DIR}")
   add_test(NAME ${name} COMMAND ${name})
 endfunction()

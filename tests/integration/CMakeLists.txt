@@ -1,4 +1,4 @@
-# tests/integration — real processes over real LCM, in a private network namespace (DESIGN §5).
+# tests/integration — real processes over real LCM, in a private network namespace.
 #
 # integration_lockstep: explore-firmware and the Python frame source (explore_tools.framesource)
 # as two processes over udpm://239.255.76.67:7667?ttl=0 inside `unshare -n`; 2000 frames and
@@ -10,7 +10,7 @@ add_test(NAME integration_lockstep
   COMMAND ${EXPLORE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lockstep_test.py
           --firmware $<TARGET_FILE:explore-firmware>
           --types-python ${EXPLORE_LCMTYPES_PYTHON_DIR}
-          --tools ${CMAKE_SOURCE_DIR}/tools
+          --tools ${PROJECT_SOURCE_DIR}/tools
           --frames 2000 --bad-packets 6)
 set_tests_properties(integration_lockstep PROPERTIES TIMEOUT 180 LABELS integration)
 
@@ -25,10 +25,10 @@ set_tests_properties(integration_firmware_bad_option PROPERTIES WILL_FAIL TRUE L
 # determinism of the whole run's log, SIGINT, a missing firmware, a bad world.
 foreach(case lockstep determinism sigint no_firmware bad_world)
   add_test(NAME integration_hostsim_${case}
-    COMMAND ${CMAKE_SOURCE_DIR}/tools/netns-run -- ${EXPLORE_PYTHON}
+    COMMAND ${PROJECT_SOURCE_DIR}/tools/netns-run -- ${EXPLORE_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/hostsim_test.py ${case}
             --hostsim $<TARGET_FILE:hostsim> --firmware $<TARGET_FILE:explore-firmware>
-            --worlds ${CMAKE_SOURCE_DIR}/hostsim/worlds --types-python ${EXPLORE_LCMTYPES_PYTHON_DIR})
+            --worlds ${PROJECT_SOURCE_DIR}/hostsim/worlds --types-python ${EXPLORE_LCMTYPES_PYTHON_DIR})
   set_tests_properties(integration_hostsim_${case} PROPERTIES TIMEOUT 180 LABELS integration)
 endforeach()
 add_test(NAME integration_hostsim_help COMMAND hostsim --help)

@@ -2,10 +2,10 @@
 #   scenario_golden_*   the command stream pinned by its SHA-256 (tests/scenario/golden/)
 #   scenario_explore_*  a fast subset of the world suite explored completely and correctly
 #   scenario_search_*   search mode finds a present target and reports an absent one
-set(_scenario ${CMAKE_SOURCE_DIR}/tools/netns-run -- ${EXPLORE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scenario_test.py)
+set(_scenario ${PROJECT_SOURCE_DIR}/tools/netns-run -- ${EXPLORE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scenario_test.py)
 set(_bins --firmware $<TARGET_FILE:explore-firmware> --hostsim $<TARGET_FILE:hostsim>
           --types-python ${EXPLORE_LCMTYPES_PYTHON_DIR})
-set(_worlds ${CMAKE_SOURCE_DIR}/hostsim/worlds)
+set(_worlds ${PROJECT_SOURCE_DIR}/hostsim/worlds)
 
 add_test(NAME scenario_golden_fig5_room_seed1
   COMMAND ${_scenario} golden --world ${_worlds}/fig5_room.json --seed 1 ${_bins})

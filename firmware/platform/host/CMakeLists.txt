@@ -8,23 +8,26 @@
 #                       and the telemetry, runs the watchdog
 
 add_library(explore_host_codec STATIC frame_codec.c)
+add_library(explore::host_codec ALIAS explore_host_codec)
 target_include_directories(explore_host_codec PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(explore_host_codec
-  PUBLIC explore_core explore_lcmtypes_c m
-  PRIVATE explore_warnings)
+  PUBLIC explore::core explore::lcmtypes_c m
+  PRIVATE explore::warnings)
 
 add_library(explore_host_telemetry STATIC telemetry.c)
+add_library(explore::host_telemetry ALIAS explore_host_telemetry)
 target_include_directories(explore_host_telemetry PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(explore_host_telemetry
-  PUBLIC explore_host_codec explore_core explore_lcmtypes_c m
-  PRIVATE explore_warnings)
+  PUBLIC explore::host_codec explore::core explore::lcmtypes_c m
+  PRIVATE explore::warnings)
 
 add_executable(explore-firmware main.c lcm_bridge.c)
 # The wheel's shared liblcm (lcm-static would need a GLib2::glib target).
 target_link_libraries(explore-firmware
-  PRIVATE explore_host_telemetry explore_host_codec explore_core lcm m explore_warnings)
+  PRIVATE explore::host_telemetry explore::host_codec explore::core lcm m explore::warnings)
+install(TARGETS explore-firmware RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 #   explore-sizes       prints sizeof(explorer_t) part by part; run after every build
 add_executable(explore-sizes sizes.c)
-target_link_libraries(explore-sizes PRIVATE explore_core explore_warnings)
+target_link_libraries(explore-sizes PRIVATE explore::core explore::warnings)
 add_custom_command(TARGET explore-sizes POST_BUILD COMMAND explore-sizes VERBATIM)
