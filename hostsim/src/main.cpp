@@ -1,4 +1,5 @@
-// main.cpp — hostsim: the Box2D host simulator of the landmark explorer (DESIGN §1, §5–§7).
+// main.cpp — hostsim: the Box2D host simulator of the landmark explorer: the command line
+// (docs/DESIGN.md#parts, docs/DESIGN.md#lockstep-and-its-timeout).
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>

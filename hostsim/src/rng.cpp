@@ -1,5 +1,5 @@
-// rng.cpp — the simulator's one seeded generator (DESIGN §3: the same world and seed give the
-// same run, bit for bit). xoshiro256** (Blackman & Vigna, 2018) seeded by splitmix64, as its
+// rng.cpp — the simulator's one seeded generator (all noise comes from it: the same world and
+// seed give the same run, bit for bit; docs/DESIGN.md#determinism). xoshiro256** (Blackman & Vigna, 2018) seeded by splitmix64, as its
 // authors recommend: splitmix64 turns any 64-bit seed, 0 included, into a well-mixed state that
 // is never all zero. Doubles come from the top 53 bits only, so unit() and symmetric() depend on
 // nothing but IEEE-754 double arithmetic: no std:: distribution (their algorithms differ between

@@ -1,4 +1,5 @@
-// run.cpp — the lockstep loop, the recorder and the summary (DESIGN §5, §7).
+// run.cpp — the lockstep loop, the recorder and the summary (docs/DESIGN.md#lockstep-and-its-timeout,
+// docs/DESIGN.md#the-run-summary).
 //
 // Lockstep: publish frame k (and truth k), wait for the command that echoes k (timeout: the
 // robot stops for this period and the miss is counted), then step the physics. Every message

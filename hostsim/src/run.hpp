@@ -1,5 +1,6 @@
-// run.hpp — one simulated run: the lockstep loop over LCM with the firmware process (DESIGN
-// §5), the recorder of every channel into the run's LCM log, and summary.json (DESIGN §7).
+// run.hpp — one simulated run: the lockstep loop over LCM with the firmware process
+// (docs/DESIGN.md#lockstep-and-its-timeout), the recorder of every channel into the run's LCM
+// log, and summary.json (explore-summary/1, docs/DESIGN.md#the-run-summary).
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// sim.cpp — the robot in its world (DESIGN §3, paper §2 and §5): Box2D physics of a circular
+// sim.cpp — the robot in its world (paper §2 and §5): Box2D physics of a circular
 // robot among static obstacles, and the sensors the exploration core is built for — vision that
 // returns the robot's pose in every recognised landmark's frame with bounded errors, a range
 // ring, a bumper and odometry — plus the control noise the paper adds to the commanded (v, ω).

@@ -1,5 +1,5 @@
 // sim.hpp — the robot in its world: Box2D physics of a circular robot among static obstacles,
-// and the paper's sensors (DESIGN §3): vision with bounded errors, a range ring, a bumper and
+// and the paper's sensors (paper §2 and §5): vision with bounded errors, a range ring, a bumper and
 // odometry. One seeded generator drives all noise: the same world and seed give the same run.
 #pragma once
 

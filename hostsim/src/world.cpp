@@ -1,4 +1,5 @@
-// world.cpp — loading and validating explore-world/1 files (DESIGN §3, §6).
+// world.cpp — loading and validating explore-world/1 files (docs/DESIGN.md#world-files; the
+// format reference is hostsim/worlds/README.md).
 //
 // A world is the paper's model (§2): obstacles are simple closed contours, opaque or
 // transparent; landmarks sit on obstacle boundaries and face out into free space; the room's

@@ -1,5 +1,5 @@
 // world.hpp — the simulated world: obstacles, landmarks, robot and sensor settings, loaded from
-// an explore-world/1 JSON file (DESIGN §3, §6). Units here are SI: metres, radians, seconds
+// an explore-world/1 JSON file (docs/DESIGN.md#world-files). Units here are SI: metres, radians, seconds
 // (the file gives angles in degrees; the loader converts).
 #pragma once
 
@@ -55,7 +55,9 @@ struct SensorSpec {
     double control_rate_hz = 10.0;    ///< frames per simulated second
 };
 
-/// Noise model (DESIGN §3). Every error is drawn uniformly within its bound, so bounds hold.
+/// Noise model: the paper's vision bounds (|e_r| <= k_r·r², angles <= k_a·r; ±25 cm and ±10° at
+/// 5 m with the defaults), range, odometry and control noise. Every error is drawn uniformly
+/// within its bound, so bounds hold.
 struct NoiseSpec {
     double k_r_per_m = 0.01;                                ///< |e_r| <= k_r·r²
     double k_a_rad_per_m = 2.0 * 3.14159265358979323846 / 180.0; ///< |e_bearing|, |e_heading| <= k_a·r

@@ -1,5 +1,6 @@
 // test_rng.cpp — the simulator's one generator (hostsim/src/rng.cpp): pinned outputs, so that a
-// run's noise is the same on every platform and standard library (DESIGN §3), and the ranges and
+// run's noise is the same on every platform and standard library (docs/DESIGN.md#determinism),
+// and the ranges and
 // rough uniformity of unit() and symmetric().
 //
 // The pinned values come from an independent reference (splitmix64 seeding into xoshiro256**,

@@ -1,5 +1,5 @@
 // test_sensors.cpp — the simulator's physics and sensors (hostsim/src/sim.cpp) on hand-built
-// worlds (DESIGN §3, paper §2 and §5): vision recognition (transparent obstacles do not occlude,
+// worlds (paper §2 and §5): vision recognition (transparent obstacles do not occlude,
 // opaque ones and the landmark's own obstacle do, the half-angle and range limits), the range
 // ring (nearest surface, transparent obstacles echo, nothing → range_max), bumper and contact
 // count, walls that hold, odometry, every noise draw inside its bound (and using it), and

@@ -1,4 +1,4 @@
-// test_world.cpp — loading and validating explore-world/1 files (hostsim/src/world.cpp, DESIGN §6).
+// test_world.cpp — loading and validating explore-world/1 files (hostsim/src/world.cpp, docs/DESIGN.md#world-files).
 //
 // 1. The world suite: every hostsim/worlds/*.json loads, and is what the suite promises (room wall
 //    around everything, 1 m clearances, landmarks on boundaries that can be seen from free space
@@ -130,7 +130,7 @@ World parse_ok(const std::string &text) {
 // ---------------------------------------------------------------------------------------------
 // Ground-truth visibility and reachability, computed independently of the simulator, to check
 // the suite: a landmark is recognised within vision range and half-angle of its facing, with no
-// opaque contour in between (DESIGN §3).
+// opaque contour in between (paper §2: opaque obstacles occlude, transparent ones do not).
 
 double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
 Vec2 sub(Vec2 a, Vec2 b) { return Vec2{a.x - b.x, a.y - b.y}; }

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Integration test: the real explore-firmware and the real Python frame source, two
-processes talking over real LCM multicast, in lockstep (DESIGN §5).
+processes talking over real LCM multicast, in lockstep (docs/DESIGN.md#lockstep-and-its-timeout).
 
 The test first moves itself into a private network namespace (``unshare -n``; ``lo`` up, the
 route 224.0.0.0/4 via ``lo``) so that no packet can leave the machine, and checks that

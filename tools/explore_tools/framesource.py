@@ -1,11 +1,11 @@
 """A lockstep source of synthetic sensor frames, for bring-up, tests and benchmarks.
 
 Publishes ``explore.sensor_frame_t`` frames on the sensor channel and, for each, waits for the
-``explore.motion_cmd_t`` with the same ``seq`` on the command channel (DESIGN §5 lockstep; a
-timeout is a counted miss). The frames come from a small synthetic world — a 10 m × 8 m room
+``explore.motion_cmd_t`` with the same ``seq`` on the command channel (lockstep, as hostsim does:
+docs/DESIGN.md#lockstep-and-its-timeout; a timeout is a counted miss). The frames come from a small synthetic world — a 10 m × 8 m room
 with a pillar, five landmarks and a robot driving a circle — and are deterministic for a seed:
-a plausible range ring and landmark observations whose errors lie within the DESIGN §3
-bounds. Optionally injects malformed packets among them, to show that the firmware counts
+a plausible range ring and landmark observations whose errors lie within the paper's vision
+bounds (|e_r| <= k_r·r², |e_β|, |e_φ| <= k_a·r; the simulator's defaults). Optionally injects malformed packets among them, to show that the firmware counts
 them and carries on::
 
     python -m explore_tools.framesource --frames 2000 --bad-packets 4
@@ -33,14 +33,14 @@ SENSOR_CHANNEL = "EXPLORE_SENSOR"
 CMD_CHANNEL = "EXPLORE_CMD"
 STATUS_CHANNEL = "EXPLORE_STATUS"
 
-PERIOD_US = 100_000                   #: control period, µs (10 Hz, DESIGN §3)
+PERIOD_US = 100_000                   #: control period, µs (10 Hz, the simulator's default)
 RANGE_BEAMS = 16                      #: beams of the synthetic ring (capacity: 32)
 RANGE_MAX_M = 5.0                     #: the ring's maximum range, m
 RANGE_NOISE_M = 0.01                  #: range beam noise, ±m
 VISION_RANGE_M = 6.0                  #: landmarks recognised up to this distance, m
 VISION_HALF_ANGLE_RAD = math.radians(80.0)
-K_R_PER_M = 0.01                      #: range bound k_r·r², 1/m (DESIGN §3)
-K_A_RAD_PER_M = math.radians(2.0)     #: angle bounds k_a·r, rad/m (DESIGN §3)
+K_R_PER_M = 0.01                      #: range bound k_r·r², 1/m (±25 cm at 5 m, paper §5)
+K_A_RAD_PER_M = math.radians(2.0)     #: angle bounds k_a·r, rad/m (±10° at 5 m, paper §5)
 ODOM_NOISE_M = 0.002                  #: odometry noise per period, ±m
 ODOM_NOISE_RAD = math.radians(0.2)    #: odometry heading noise per period, ±rad
 

@@ -1,6 +1,6 @@
 """Launcher of a run: the exploration core (explore-firmware) and the simulator in lockstep.
 
-The main job (DESIGN §7): starts ``explore-firmware``, waits until it listens, runs ``hostsim``
+The main job (``tools/explore``; docs/DESIGN.md#data-flow-of-one-frame): starts ``explore-firmware``, waits until it listens, runs ``hostsim``
 on the world until the run ends, stops the firmware, and leaves in the run directory:
 
     log.lcm          every LCM message of the run, written by hostsim (simulated time stamps)
