@@ -17,6 +17,7 @@
 #include <string.h>
 
 #include "explore/explorer.h"
+#include "core_private.h"
 #include "scene.h"
 
 static explorer_t ex;
@@ -33,7 +34,7 @@ static const place_t *largest_place(uint8_t slot)
 {
     const place_t *best = NULL;
     for (uint32_t k = 0; k < EXPLORE_MAX_PLACES; ++k) {
-        const place_t *p = &ex.maps.places.place[k];
+        const place_t *p = &explorer_impl(&ex)->maps.places.place[k];
         if (p->landmark == slot && (best == NULL || p->cell_count > best->cell_count)) {
             best = p;
         }
@@ -47,10 +48,10 @@ static int op_overlap(void)
     place_overlap_t ov;
     static uint8_t region[PLACES_CELL_BYTES];
     const place_t *p = largest_place(0), *q = largest_place(1);
-    if (p == NULL || q == NULL || relmap_find(&ex.maps.relmap, 1, 0, &b_from_a) != EXPLORE_OK) {
+    if (p == NULL || q == NULL || relmap_find(&explorer_impl(&ex)->maps.relmap, 1, 0, &b_from_a) != EXPLORE_OK) {
         return 1;
     }
-    return place_graph_overlap(&ex.maps.geom, p, q, &b_from_a, region, &ov) != EXPLORE_OK;
+    return place_graph_overlap(&explorer_impl(&ex)->maps.geom, p, q, &b_from_a, region, &ov) != EXPLORE_OK;
 }
 
 static int op_relation(void)
@@ -60,7 +61,7 @@ static int op_relation(void)
         relmap_robot_in_landmark(3000, 90, -32768, 273, -32768, 273, &in_b) != EXPLORE_OK) {
         return 1;
     }
-    explore_status_t st = relmap_observe_pair(&ex.maps.relmap, 0, &in_a, 1, &in_b);
+    explore_status_t st = relmap_observe_pair(&explorer_impl(&ex)->maps.relmap, 0, &in_a, 1, &in_b);
     return st != EXPLORE_OK && st != EXPLORE_ERR_EMPTY;
 }
 
@@ -76,7 +77,7 @@ static int op_dijkstra(void)
     }
     graph_plan_graph_t g = {edges, NULL, NULL, EXPLORE_MAX_PLACES, EXPLORE_MAX_EDGES};
     graph_plan_path_t path;
-    explore_status_t st = graph_plan_shortest(&ex.maps.scratch.global, &g, 0, EXPLORE_MAX_PLACES / 2, &path);
+    explore_status_t st = graph_plan_shortest(&explorer_impl(&ex)->maps.scratch.global, &g, 0, EXPLORE_MAX_PLACES / 2, &path);
     return st != EXPLORE_OK && st != EXPLORE_ERR_FULL;
 }
 
@@ -85,15 +86,15 @@ static int op_gridplan(void)
     static uint8_t target[PLACES_CELL_BYTES];
     geom_point_t from = {800, 0}, to = {4500, 2000};
     uint16_t start, goal;
-    if (polar_point_to_cell(&ex.maps.geom, from, &start) != EXPLORE_OK ||
-        polar_point_to_cell(&ex.maps.geom, to, &goal) != EXPLORE_OK) {
+    if (polar_point_to_cell(&explorer_impl(&ex)->maps.geom, from, &start) != EXPLORE_OK ||
+        polar_point_to_cell(&explorer_impl(&ex)->maps.geom, to, &goal) != EXPLORE_OK) {
         return 1;
     }
     memset(target, 0, sizeof target);
     target[goal / 8] = (uint8_t)(1u << (goal % 8));
     grid_plan_def_t def = grid_plan_default_def();
-    explore_status_t st = grid_plan_shortest(&ex.maps.scratch.local, &def, &ex.maps.geom,
-                                             &ex.maps.grid[0], start, target, 0, &lpath);
+    explore_status_t st = grid_plan_shortest(&explorer_impl(&ex)->maps.scratch.local, &def, &explorer_impl(&ex)->maps.geom,
+                                             &explorer_impl(&ex)->maps.grid[0], start, target, 0, &lpath);
     return st != EXPLORE_OK && st != EXPLORE_ERR_FULL;
 }
 
@@ -116,11 +117,11 @@ __attribute__((noinline)) int bench_measure(const char *op)
 {
     if (strcmp(op, "beam") == 0) return scene_one_beam(&ex) != EXPLORE_OK;
     if (strcmp(op, "places") == 0)
-        return places_recompute(&ex.maps.places, 0, &ex.maps.grid[0], &ex.maps.geom) != EXPLORE_OK;
+        return places_recompute(&explorer_impl(&ex)->maps.places, 0, &explorer_impl(&ex)->maps.grid[0], &explorer_impl(&ex)->maps.geom) != EXPLORE_OK;
     if (strcmp(op, "overlap") == 0) return op_overlap();
     if (strcmp(op, "pair") == 0)
-        return place_graph_update_pair(&ex.maps.graph, &ex.maps.places, &ex.maps.geom,
-                                       &ex.maps.relmap, 0, 1) != EXPLORE_OK;
+        return place_graph_update_pair(&explorer_impl(&ex)->maps.graph, &explorer_impl(&ex)->maps.places, &explorer_impl(&ex)->maps.geom,
+                                       &explorer_impl(&ex)->maps.relmap, 0, 1) != EXPLORE_OK;
     if (strcmp(op, "relation") == 0) return op_relation();
     if (strcmp(op, "dijkstra") == 0) return op_dijkstra();
     if (strcmp(op, "gridplan") == 0) return op_gridplan();

@@ -8,7 +8,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "explore/geom.h"
+#include "geom.h"
 #include "explorer_script.h"
 
 sensor_frame_t script_frame(uint32_t seq, int32_t range_mm)

@@ -11,8 +11,7 @@
  */
 #include <stdint.h>
 
-#include "explore/interval.h"
-#include "explore/trig.h"
+#include "core_private.h"
 #include "interval_digest.h"
 
 typedef struct digest {

@@ -3,7 +3,7 @@
  */
 #include <string.h>
 
-#include "explore/trig.h"
+#include "core_private.h"
 #include "scene.h"
 
 #define ROOM_X_LO (-1000)
@@ -44,7 +44,7 @@ static ipose_t box_pose(int32_t x, int32_t y, int32_t th)
 
 static explore_status_t visit(explorer_t *ex, int32_t x, int32_t y, int32_t th)
 {
-    explore_maps_t *m = &ex->maps;
+    explore_maps_t *m = &explorer_impl(ex)->maps;
     /* the robot's pose in A's frame, and in B's: x_B = 5000 - x, y_B = -y, th_B = th - 180° */
     const ipose_t in_a = box_pose(x, y, th);
     const ipose_t in_b = box_pose(B_X_MM - x, -y, trig_wrap_bam(th - 32768));
@@ -76,7 +76,7 @@ static explore_status_t visit(explorer_t *ex, int32_t x, int32_t y, int32_t th)
 
 explore_status_t scene_build(explorer_t *ex)
 {
-    explore_maps_t *m = &ex->maps;
+    explore_maps_t *m = &explorer_impl(ex)->maps;
     uint8_t slot;
     explore_status_t st = maps_landmark_slot(m, 1, true, &slot);
     if (st == EXPLORE_OK) {
@@ -103,7 +103,7 @@ explore_status_t scene_one_beam(explorer_t *ex)
 {
     const ipose_t in_a = box_pose(1500, 0, 0);
     polar_update_result_t res;
-    return polar_grid_update_beam(&ex->maps.grid[0], &ex->maps.geom, &in_a, 0, 4000, true, &res);
+    return polar_grid_update_beam(&explorer_impl(ex)->maps.grid[0], &explorer_impl(ex)->maps.geom, &in_a, 0, 4000, true, &res);
 }
 
 static uint32_t fnv(uint32_t h, const void *data, size_t n)
@@ -117,7 +117,7 @@ static uint32_t fnv(uint32_t h, const void *data, size_t n)
 
 uint32_t scene_digest(explorer_t *ex)
 {
-    explore_maps_t *m = &ex->maps;
+    explore_maps_t *m = &explorer_impl(ex)->maps;
     uint32_t h = 2166136261u;
     h = fnv(h, m->grid, 2u * sizeof m->grid[0]);
     for (uint32_t k = 0; k < EXPLORE_MAX_PLACES; ++k) {

@@ -39,7 +39,7 @@ static void test_init_rejects_bad_arguments(void **state)
     assert_int_equal(explorer_init(&ex, &def), EXPLORE_ERR_ARG);
     def = explorer_default_def();
     assert_int_equal(explorer_init(&ex, &def), EXPLORE_OK);
-    assert_int_equal(ex.state, EXPLORER_STATE_IDLE);
+    assert_int_equal(explorer_impl(&ex)->state, EXPLORER_STATE_IDLE);
 }
 
 static void test_step_answers_every_frame_with_its_sequence(void **state)
@@ -202,7 +202,7 @@ static void test_default_tuning_is_todays_behaviour(void **state)
         }
     }
     assert_int_equal(explorer_init(&ex_static, &def), EXPLORE_OK);
-    assert_int_equal(ex_static.maps.graph.min_inside_pct, 50);
+    assert_int_equal(explorer_impl(&ex_static)->maps.graph.min_inside_pct, 50);
 }
 
 static void test_init_refuses_every_tunable_out_of_range(void **state)
@@ -366,13 +366,13 @@ static void test_lost_rule(void **state)
     f = script_frame(2, 3500);
     script_odom(&f, 250000, 0, 0);
     c = script_step(ex, &f);
-    assert_false(ex->lm[0].track.valid);
+    assert_false(explorer_impl(ex)->lm[0].track.valid);
     /* and no point estimate either: nothing to travel to, blind or not */
-    ex->lm[0].track.est.valid = 0;
+    explorer_impl(ex)->lm[0].track.est.valid = 0;
     f = script_frame(3, 3500);
     c = script_step(ex, &f);
     assert_int_equal(c.state, EXPLORER_STATE_SELECT);
-    assert_int_equal(ex->lm[0].state, EXPLORER_LANDMARK_SEEN);
+    assert_int_equal(explorer_impl(ex)->lm[0].state, EXPLORER_LANDMARK_SEEN);
     f = script_frame(5, 3500);
     c = script_step(ex, &f);
     assert_int_equal(c.state, EXPLORER_STATE_DONE);
@@ -419,8 +419,8 @@ static void test_search_confirm_and_absent(void **state)
     f = script_frame(1, 3500);
     script_see(&f, 3, 3000, 0, SCRIPT_DEG(180));
     (void)script_step(ex, &f);
-    ex->lm[0].state = EXPLORER_LANDMARK_UNREACHABLE;
-    explorer_set_state(ex, EXPLORER_STATE_SELECT);
+    explorer_impl(ex)->lm[0].state = EXPLORER_LANDMARK_UNREACHABLE;
+    explorer_set_state(explorer_impl(ex), EXPLORER_STATE_SELECT);
     f = script_frame(2, 3500);
     c = script_step(ex, &f);
     assert_int_equal(c.state, EXPLORER_STATE_DONE);
@@ -451,7 +451,7 @@ static void test_travel_and_approach_time_limits(void **state)
     script_see(&f, 5, 3000, 0, SCRIPT_DEG(180));
     c = script_step(ex, &f);
     assert_int_equal(c.state, EXPLORER_STATE_SELECT); /* this travel broken off */
-    assert_int_equal(ex->lm[0].state, EXPLORER_LANDMARK_SEEN);
+    assert_int_equal(explorer_impl(ex)->lm[0].state, EXPLORER_LANDMARK_SEEN);
     for (int k = 0; k < 3; ++k) { /* selected again, two more frames of travel: 8 in all */
         f = script_frame(seq++, 3500);
         script_see(&f, 5, 3000, 0, SCRIPT_DEG(180));
@@ -462,8 +462,8 @@ static void test_travel_and_approach_time_limits(void **state)
     script_see(&f, 5, 3000, 0, SCRIPT_DEG(180));
     c = script_step(ex, &f);
     assert_int_equal(c.state, EXPLORER_STATE_SELECT);
-    assert_int_equal(ex->lm[0].state, EXPLORER_LANDMARK_UNREACHABLE);
-    assert_int_equal(ex->lm[0].reason, EXPLORER_REASON_NO_PATH);
+    assert_int_equal(explorer_impl(ex)->lm[0].state, EXPLORER_LANDMARK_UNREACHABLE);
+    assert_int_equal(explorer_impl(ex)->lm[0].reason, EXPLORER_REASON_NO_PATH);
 
     def = explorer_default_def();
     def.tuning.approach_max_frames = 3;

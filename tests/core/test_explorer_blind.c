@@ -25,9 +25,9 @@ static explorer_t *two_seen(const explorer_def_t *def, int32_t d5_mm, int32_t d6
     sensor_frame_t f = script_frame(1, 3500);
     script_see(&f, 5, d5_mm, 0, SCRIPT_DEG(180));
     script_see(&f, 6, d6_mm, 0, SCRIPT_DEG(180));
-    ex->counters.frames = 1;
-    explorer_perceive(ex, &f);
-    assert_int_equal(ex->maps.landmark_count, 2);
+    explorer_impl(ex)->counters.frames = 1;
+    explorer_perceive(explorer_impl(ex), &f);
+    assert_int_equal(explorer_impl(ex)->maps.landmark_count, 2);
     return ex;
 }
 
@@ -35,9 +35,9 @@ static explorer_t *two_seen(const explorer_def_t *def, int32_t d5_mm, int32_t d6
  * through which a box could be carried back. */
 static void drop_box(explorer_t *ex, uint8_t k)
 {
-    ex->lm[k].track.valid = 0;
-    assert_true(ex->lm[k].track.est.valid);
-    (void)relmap_init(&ex->maps.relmap);
+    explorer_impl(ex)->lm[k].track.valid = 0;
+    assert_true(explorer_impl(ex)->lm[k].track.est.valid);
+    (void)relmap_init(&explorer_impl(ex)->maps.relmap);
 }
 
 static void test_selection_weighs_a_blind_landmark_by_its_estimate_and_the_charge(void **state)
@@ -47,14 +47,14 @@ static void test_selection_weighs_a_blind_landmark_by_its_estimate_and_the_charg
     /* 6 blind at 2 m: 2·1.5 + 1 + 2 = 6 m against 5 seen at 3 m: 3·1.5 + 1 = 5.5 m */
     explorer_t *ex = two_seen(&def, 3000, 2000);
     drop_box(ex, 1);
-    assert_int_equal(explorer_select_target(ex), 0);
+    assert_int_equal(explorer_select_target(explorer_impl(ex)), 0);
     /* 6 blind at 1 m: 1.5 + 1 + 2 = 4.5 m, now the cheaper */
     ex = two_seen(&def, 3000, 1000);
     drop_box(ex, 1);
-    assert_int_equal(explorer_select_target(ex), 1);
+    assert_int_equal(explorer_select_target(explorer_impl(ex)), 1);
     /* without an estimate either, it cannot be travelled to at all */
-    ex->lm[1].track.est.valid = 0;
-    assert_int_equal(explorer_select_target(ex), 0);
+    explorer_impl(ex)->lm[1].track.est.valid = 0;
+    assert_int_equal(explorer_select_target(explorer_impl(ex)), 0);
 }
 
 static void test_blind_goal_is_a_lookout_in_front_and_looks_make_it_lost(void **state)
@@ -63,26 +63,26 @@ static void test_blind_goal_is_a_lookout_in_front_and_looks_make_it_lost(void **
     const explorer_def_t def = explorer_default_def();
     explorer_t *ex = two_seen(&def, 3000, 2000);
     drop_box(ex, 0);
-    explorer_landmark_t *t = &ex->lm[0];
+    explorer_landmark_t *t = &explorer_impl(ex)->lm[0];
     /* the robot 3 m in front of the landmark, facing it: the lookout 1.5 m ahead */
     int32_t d = 0, b = 0;
-    assert_true(explorer_blind_goal(ex, t, &d, &b));
+    assert_true(explorer_blind_goal(explorer_impl(ex), t, &d, &b));
     assert_in_range(d, 1450, 1550);
     assert_in_range(b < 0 ? -b : b, 0, SCRIPT_DEG(2));
     assert_int_equal(t->looks, 0);
     /* at the lookout, not seen there: one look, still to visit; the next lookout 1 m farther */
     t->track.est.x_mm = 1600;
-    assert_false(explorer_blind_goal(ex, t, &d, &b));
+    assert_false(explorer_blind_goal(explorer_impl(ex), t, &d, &b));
     assert_int_equal(t->looks, 1);
     assert_int_equal(t->state, EXPLORER_LANDMARK_SEEN);
     t->track.est.x_mm = 1000; /* short of the second lookout (2.5 m out): behind the robot */
-    assert_true(explorer_blind_goal(ex, t, &d, &b));
+    assert_true(explorer_blind_goal(explorer_impl(ex), t, &d, &b));
     assert_in_range(d, 1450, 1550);
     assert_true(b > SCRIPT_DEG(170) || b < -SCRIPT_DEG(170));
     /* at the second lookout, not seen there either: lost, for not being where it should be */
     t->track.est.x_mm = 2500;
     t->track.est.y_mm = 300;
-    assert_false(explorer_blind_goal(ex, t, &d, &b));
+    assert_false(explorer_blind_goal(explorer_impl(ex), t, &d, &b));
     assert_int_equal(t->looks, 2);
     assert_int_equal(t->state, EXPLORER_LANDMARK_LOST);
     assert_int_equal(t->reason, EXPLORER_REASON_NOT_REACQUIRED);
@@ -99,7 +99,7 @@ static void test_travel_heads_for_the_lookout_and_a_sighting_ends_blindness(void
     sensor_frame_t f = script_frame(1, 3500);
     script_see(&f, 5, 4000, 0, SCRIPT_DEG(180));
     motion_cmd_t c = script_step(ex, &f);
-    ex->lm[0].track.valid = 0;
+    explorer_impl(ex)->lm[0].track.valid = 0;
     f = script_frame(2, 3500);
     c = script_step(ex, &f);
     assert_int_equal(c.state, EXPLORER_STATE_TRAVEL);
@@ -108,8 +108,8 @@ static void test_travel_heads_for_the_lookout_and_a_sighting_ends_blindness(void
     f = script_frame(3, 3500);
     script_see(&f, 5, 3900, 0, SCRIPT_DEG(180));
     c = script_step(ex, &f);
-    assert_true(ex->lm[0].track.valid);
-    assert_int_equal(ex->lm[0].looks, 0);
+    assert_true(explorer_impl(ex)->lm[0].track.valid);
+    assert_int_equal(explorer_impl(ex)->lm[0].looks, 0);
     assert_int_equal(c.state, EXPLORER_STATE_TRAVEL);
 }
 

@@ -25,25 +25,25 @@ static explorer_t *circling(const explorer_def_t *def)
     script_see(&f, 5, 600, 0, SCRIPT_DEG(180));
     script_see(&f, 6, 2000, 500, SCRIPT_DEG(180));
     (void)script_step(ex, &f);
-    assert_int_equal(ex->maps.landmark_count, 2);
-    ex->target = 0;
-    explorer_begin_circuit(ex);
+    assert_int_equal(explorer_impl(ex)->maps.landmark_count, 2);
+    explorer_impl(ex)->target = 0;
+    explorer_begin_circuit(explorer_impl(ex));
     assert_int_equal(explorer_state(ex), EXPLORER_STATE_CIRCUMNAVIGATE);
-    assert_int_equal(ex->anchor, 0);
-    ex->lm[0].in_view = 0; /* closure by odometry unless a test says otherwise */
-    ex->lm[1].in_view = 0;
+    assert_int_equal(explorer_impl(ex)->anchor, 0);
+    explorer_impl(ex)->lm[0].in_view = 0; /* closure by odometry unless a test says otherwise */
+    explorer_impl(ex)->lm[1].in_view = 0;
     return ex;
 }
 
 /* A circuit long enough, along a boundary all the way, back at its start by odometry. */
 static void set_circuit(explorer_t *ex, int32_t turn_bam, int32_t x_mm, int32_t y_mm)
 {
-    ex->circuit_path_mm = 4000;
-    ex->circuit_wall_frames = 40;
-    ex->state_frames = 40;
-    ex->circuit_turn_bam = turn_bam;
-    ex->circuit_x_mm = x_mm;
-    ex->circuit_y_mm = y_mm;
+    explorer_impl(ex)->circuit_path_mm = 4000;
+    explorer_impl(ex)->circuit_wall_frames = 40;
+    explorer_impl(ex)->state_frames = 40;
+    explorer_impl(ex)->circuit_turn_bam = turn_bam;
+    explorer_impl(ex)->circuit_x_mm = x_mm;
+    explorer_impl(ex)->circuit_y_mm = y_mm;
 }
 
 static void test_closure_needs_a_full_turn(void **state)
@@ -52,18 +52,18 @@ static void test_closure_needs_a_full_turn(void **state)
     const explorer_def_t def = explorer_default_def();
     explorer_t *ex = circling(&def);
     set_circuit(ex, SCRIPT_DEG(320), 0, 0);
-    assert_false(explorer_circuit_closed(ex)); /* at its start, but not round yet */
+    assert_false(explorer_circuit_closed(explorer_impl(ex))); /* at its start, but not round yet */
     set_circuit(ex, SCRIPT_DEG(329), 0, 0);
-    assert_false(explorer_circuit_closed(ex));
+    assert_false(explorer_circuit_closed(explorer_impl(ex)));
     set_circuit(ex, SCRIPT_DEG(331), 0, 0);
-    assert_true(explorer_circuit_closed(ex));
+    assert_true(explorer_circuit_closed(explorer_impl(ex)));
     set_circuit(ex, -SCRIPT_DEG(331), 0, 0); /* either way round */
-    assert_true(explorer_circuit_closed(ex));
+    assert_true(explorer_circuit_closed(explorer_impl(ex)));
     /* round, but not back: the odometry tolerance is circuit_close_mm */
     set_circuit(ex, SCRIPT_DEG(360), 690, 0);
-    assert_true(explorer_circuit_closed(ex));
+    assert_true(explorer_circuit_closed(explorer_impl(ex)));
     set_circuit(ex, SCRIPT_DEG(360), 500, 500);
-    assert_false(explorer_circuit_closed(ex));
+    assert_false(explorer_circuit_closed(explorer_impl(ex)));
 }
 
 static void test_two_full_turns_close_regardless(void **state)
@@ -72,18 +72,18 @@ static void test_two_full_turns_close_regardless(void **state)
     const explorer_def_t def = explorer_default_def();
     explorer_t *ex = circling(&def);
     set_circuit(ex, SCRIPT_DEG(680), 5000, 5000);
-    assert_false(explorer_circuit_closed(ex));
+    assert_false(explorer_circuit_closed(explorer_impl(ex)));
     set_circuit(ex, SCRIPT_DEG(691), 5000, 5000);
-    assert_true(explorer_circuit_closed(ex));
+    assert_true(explorer_circuit_closed(explorer_impl(ex)));
     set_circuit(ex, -SCRIPT_DEG(700), 5000, 5000);
-    assert_true(explorer_circuit_closed(ex));
+    assert_true(explorer_circuit_closed(explorer_impl(ex)));
     /* ... in the anchor's frame too, however far from the start it says */
-    ex->lm[0].in_view = 1;
-    ex->lm[0].track.pose = ipose_make(interval_around(9000, 10), interval_around(0, 10), interval_angle_around(0, 10));
+    explorer_impl(ex)->lm[0].in_view = 1;
+    explorer_impl(ex)->lm[0].track.pose = ipose_make(interval_around(9000, 10), interval_around(0, 10), interval_angle_around(0, 10));
     set_circuit(ex, SCRIPT_DEG(700), 0, 0);
-    assert_true(explorer_circuit_closed(ex));
+    assert_true(explorer_circuit_closed(explorer_impl(ex)));
     set_circuit(ex, SCRIPT_DEG(360), 0, 0);
-    assert_false(explorer_circuit_closed(ex)); /* odometry says back, the anchor says far */
+    assert_false(explorer_circuit_closed(explorer_impl(ex))); /* odometry says back, the anchor says far */
 }
 
 static void test_too_short_or_off_the_boundary_does_not_close(void **state)
@@ -92,18 +92,18 @@ static void test_too_short_or_off_the_boundary_does_not_close(void **state)
     const explorer_def_t def = explorer_default_def();
     explorer_t *ex = circling(&def);
     set_circuit(ex, SCRIPT_DEG(360), 0, 0);
-    ex->circuit_path_mm = 1499;
-    assert_false(explorer_circuit_closed(ex));
-    ex->circuit_path_mm = 1500;
-    assert_true(explorer_circuit_closed(ex));
+    explorer_impl(ex)->circuit_path_mm = 1499;
+    assert_false(explorer_circuit_closed(explorer_impl(ex)));
+    explorer_impl(ex)->circuit_path_mm = 1500;
+    assert_true(explorer_circuit_closed(explorer_impl(ex)));
     set_circuit(ex, SCRIPT_DEG(720), 0, 0);
-    ex->circuit_path_mm = 1000; /* two turns, but too short */
-    assert_false(explorer_circuit_closed(ex));
+    explorer_impl(ex)->circuit_path_mm = 1000; /* two turns, but too short */
+    assert_false(explorer_circuit_closed(explorer_impl(ex)));
     set_circuit(ex, SCRIPT_DEG(360), 0, 0);
-    ex->circuit_wall_frames = 19; /* beside a boundary for less than half its frames */
-    assert_false(explorer_circuit_closed(ex));
-    ex->circuit_wall_frames = 20;
-    assert_true(explorer_circuit_closed(ex));
+    explorer_impl(ex)->circuit_wall_frames = 19; /* beside a boundary for less than half its frames */
+    assert_false(explorer_circuit_closed(explorer_impl(ex)));
+    explorer_impl(ex)->circuit_wall_frames = 20;
+    assert_true(explorer_circuit_closed(explorer_impl(ex)));
 }
 
 static void test_closure_in_the_anchor_frame(void **state)
@@ -112,22 +112,22 @@ static void test_closure_in_the_anchor_frame(void **state)
     const explorer_def_t def = explorer_default_def();
     explorer_t *ex = circling(&def);
     /* the start was (600, 0) in 5's frame (the middle of its box) */
-    assert_in_range(ex->anchor_start.x_mm, 595, 605);
-    assert_true(ex->anchor_start.y_mm >= -5 && ex->anchor_start.y_mm <= 5);
-    ex->lm[0].in_view = 1;
-    ex->lm[0].track.pose = ipose_make(interval_around(1200, 20), interval_around(0, 20), interval_angle_around(0, 10));
+    assert_in_range(explorer_impl(ex)->anchor_start.x_mm, 595, 605);
+    assert_true(explorer_impl(ex)->anchor_start.y_mm >= -5 && explorer_impl(ex)->anchor_start.y_mm <= 5);
+    explorer_impl(ex)->lm[0].in_view = 1;
+    explorer_impl(ex)->lm[0].track.pose = ipose_make(interval_around(1200, 20), interval_around(0, 20), interval_angle_around(0, 10));
     set_circuit(ex, SCRIPT_DEG(360), 5000, 0); /* odometry drifted far: the anchor decides */
-    assert_true(explorer_circuit_closed(ex));
-    ex->lm[0].track.pose = ipose_make(interval_around(1400, 20), interval_around(0, 20), interval_angle_around(0, 10));
-    assert_false(explorer_circuit_closed(ex));
+    assert_true(explorer_circuit_closed(explorer_impl(ex)));
+    explorer_impl(ex)->lm[0].track.pose = ipose_make(interval_around(1400, 20), interval_around(0, 20), interval_angle_around(0, 10));
+    assert_false(explorer_circuit_closed(explorer_impl(ex)));
     /* the tolerance is a tunable */
     explorer_def_t tight = explorer_default_def();
     tight.tuning.circuit_close_mm = 100;
     ex = circling(&tight);
     set_circuit(ex, SCRIPT_DEG(360), 200, 0);
-    assert_false(explorer_circuit_closed(ex));
+    assert_false(explorer_circuit_closed(explorer_impl(ex)));
     set_circuit(ex, SCRIPT_DEG(360), 90, 0);
-    assert_true(explorer_circuit_closed(ex));
+    assert_true(explorer_circuit_closed(explorer_impl(ex)));
 }
 
 /* The robot at (x, y) heading h in landmark 5's frame; every beam reads ring_mm. */
@@ -135,7 +135,7 @@ static bool inside_from(const explorer_t *ex, int32_t x, int32_t y, int32_t h, i
 {
     sensor_frame_t f = script_frame(100, ring_mm);
     script_see(&f, 5, x, y, h);
-    return explorer_landmark_inside(ex, &f, &f.obs[0]);
+    return explorer_landmark_inside(explorer_impl_const(ex), &f, &f.obs[0]);
 }
 
 static void test_inside_test(void **state)
@@ -171,24 +171,24 @@ static void test_record_keeps_the_closest_approach(void **state)
     (void)state;
     const explorer_def_t def = explorer_default_def();
     explorer_t *ex = circling(&def);
-    assert_int_equal(ex->lm[0].closest_mm, -1); /* forgotten when the circuit began */
+    assert_int_equal(explorer_impl(ex)->lm[0].closest_mm, -1); /* forgotten when the circuit began */
     const int32_t x[] = {800, 500, 700};
     const int32_t ring[] = {450, 3000, 450};
     for (int i = 0; i < 3; ++i) {
         sensor_frame_t f = script_frame(100u + (uint32_t)i, ring[i]);
         script_see(&f, 5, x[i], 0, -SCRIPT_DEG(90));
-        explorer_record_closest(ex, &f);
+        explorer_record_closest(explorer_impl(ex), &f);
     }
-    assert_int_equal(ex->lm[0].closest_mm, 500);
-    assert_int_equal(ex->lm[0].closest_inside, 0); /* at 500 mm the beam met nothing near */
-    assert_int_equal(ex->lm[1].closest_mm, -1);    /* never in view */
+    assert_int_equal(explorer_impl(ex)->lm[0].closest_mm, 500);
+    assert_int_equal(explorer_impl(ex)->lm[0].closest_inside, 0); /* at 500 mm the beam met nothing near */
+    assert_int_equal(explorer_impl(ex)->lm[1].closest_mm, -1);    /* never in view */
     sensor_frame_t f = script_frame(200, 450);
     script_see(&f, 5, 400, 0, -SCRIPT_DEG(90));
     script_see(&f, 77, 400, 0, -SCRIPT_DEG(90)); /* not a known landmark: ignored */
-    explorer_record_closest(ex, &f);
-    assert_int_equal(ex->lm[0].closest_mm, 400);
-    assert_int_equal(ex->lm[0].closest_inside, 1);
-    assert_int_equal(ex->maps.landmark_count, 2);
+    explorer_record_closest(explorer_impl(ex), &f);
+    assert_int_equal(explorer_impl(ex)->lm[0].closest_mm, 400);
+    assert_int_equal(explorer_impl(ex)->lm[0].closest_inside, 1);
+    assert_int_equal(explorer_impl(ex)->maps.landmark_count, 2);
 }
 
 static void test_finish_classifies_and_gives_up(void **state)
@@ -197,39 +197,39 @@ static void test_finish_classifies_and_gives_up(void **state)
     const explorer_def_t def = explorer_default_def();
     /* closed, the target found inside */
     explorer_t *ex = circling(&def);
-    ex->lm[0].closest_mm = 400;
-    ex->lm[0].closest_inside = 1;
-    explorer_finish_circuit(ex, true);
+    explorer_impl(ex)->lm[0].closest_mm = 400;
+    explorer_impl(ex)->lm[0].closest_inside = 1;
+    explorer_finish_circuit(explorer_impl(ex), true);
     assert_int_equal(explorer_state(ex), EXPLORER_STATE_SELECT);
-    assert_int_equal(ex->target, MAPS_NO_SLOT);
-    assert_int_equal(ex->lm[0].state, EXPLORER_LANDMARK_VISITED);
-    assert_int_equal(ex->lm[0].inside_of, 5);
-    assert_int_equal(ex->lm[1].state, EXPLORER_LANDMARK_SEEN);
+    assert_int_equal(explorer_impl(ex)->target, MAPS_NO_SLOT);
+    assert_int_equal(explorer_impl(ex)->lm[0].state, EXPLORER_LANDMARK_VISITED);
+    assert_int_equal(explorer_impl(ex)->lm[0].inside_of, 5);
+    assert_int_equal(explorer_impl(ex)->lm[1].state, EXPLORER_LANDMARK_SEEN);
 
     /* closed, another found inside (named after itself), the target not: one attempt, then
      * after circuit_max_attempts, given up */
     ex = circling(&def);
-    ex->lm[1].closest_mm = 900;
-    ex->lm[1].closest_inside = 1;
-    explorer_finish_circuit(ex, true);
-    assert_int_equal(ex->lm[1].state, EXPLORER_LANDMARK_VISITED);
-    assert_int_equal(ex->lm[1].inside_of, 6);
-    assert_int_equal(ex->lm[0].state, EXPLORER_LANDMARK_SEEN);
-    assert_int_equal(ex->lm[0].attempts, 1);
-    ex->target = 0;
-    explorer_begin_circuit(ex);
-    explorer_finish_circuit(ex, true);
-    assert_int_equal(ex->lm[0].state, EXPLORER_LANDMARK_UNREACHABLE);
-    assert_int_equal(ex->lm[0].reason, EXPLORER_REASON_GAVE_UP);
+    explorer_impl(ex)->lm[1].closest_mm = 900;
+    explorer_impl(ex)->lm[1].closest_inside = 1;
+    explorer_finish_circuit(explorer_impl(ex), true);
+    assert_int_equal(explorer_impl(ex)->lm[1].state, EXPLORER_LANDMARK_VISITED);
+    assert_int_equal(explorer_impl(ex)->lm[1].inside_of, 6);
+    assert_int_equal(explorer_impl(ex)->lm[0].state, EXPLORER_LANDMARK_SEEN);
+    assert_int_equal(explorer_impl(ex)->lm[0].attempts, 1);
+    explorer_impl(ex)->target = 0;
+    explorer_begin_circuit(explorer_impl(ex));
+    explorer_finish_circuit(explorer_impl(ex), true);
+    assert_int_equal(explorer_impl(ex)->lm[0].state, EXPLORER_LANDMARK_UNREACHABLE);
+    assert_int_equal(explorer_impl(ex)->lm[0].reason, EXPLORER_REASON_GAVE_UP);
 
     /* not closed: nothing classified, the target blocked at once */
     ex = circling(&def);
-    ex->lm[0].closest_mm = 400;
-    ex->lm[0].closest_inside = 1;
-    explorer_finish_circuit(ex, false);
-    assert_int_equal(ex->lm[0].state, EXPLORER_LANDMARK_UNREACHABLE);
-    assert_int_equal(ex->lm[0].reason, EXPLORER_REASON_BLOCKED);
-    assert_int_equal(ex->lm[0].inside_of, -1);
+    explorer_impl(ex)->lm[0].closest_mm = 400;
+    explorer_impl(ex)->lm[0].closest_inside = 1;
+    explorer_finish_circuit(explorer_impl(ex), false);
+    assert_int_equal(explorer_impl(ex)->lm[0].state, EXPLORER_LANDMARK_UNREACHABLE);
+    assert_int_equal(explorer_impl(ex)->lm[0].reason, EXPLORER_REASON_BLOCKED);
+    assert_int_equal(explorer_impl(ex)->lm[0].inside_of, -1);
 }
 
 static void test_circumnavigate_step(void **state)
@@ -240,21 +240,21 @@ static void test_circumnavigate_step(void **state)
     explorer_t *ex = circling(&def);
     sensor_frame_t f = script_frame(50, 450);
     script_odom(&f, 600, 0, SCRIPT_DEG(10));
-    nav_cmd_t c = explorer_circumnavigate(ex, &f);
+    nav_cmd_t c = explorer_circumnavigate(explorer_impl(ex), &f);
     assert_int_equal(explorer_state(ex), EXPLORER_STATE_CIRCUMNAVIGATE);
-    assert_int_equal(ex->circuit_path_mm, 600);
-    assert_int_equal(ex->circuit_turn_bam, SCRIPT_DEG(10));
-    assert_int_equal(ex->circuit_wall_frames, 1); /* 450 < 2 × follow */
+    assert_int_equal(explorer_impl(ex)->circuit_path_mm, 600);
+    assert_int_equal(explorer_impl(ex)->circuit_turn_bam, SCRIPT_DEG(10));
+    assert_int_equal(explorer_impl(ex)->circuit_wall_frames, 1); /* 450 < 2 × follow */
     assert_true(c.v_mm_s != 0 || c.omega_bam_s != 0);
     f = script_frame(51, 3500); /* open: no boundary beside, not counted */
     script_odom(&f, 600, 0, SCRIPT_DEG(10));
-    c = explorer_circumnavigate(ex, &f);
-    assert_int_equal(ex->circuit_wall_frames, 1);
+    c = explorer_circumnavigate(explorer_impl(ex), &f);
+    assert_int_equal(explorer_impl(ex)->circuit_wall_frames, 1);
     assert_int_equal(c.v_mm_s, 0);
     assert_int_equal(c.omega_bam_s, 0); /* past circuit_max_path_mm: given up */
     assert_int_equal(explorer_state(ex), EXPLORER_STATE_SELECT);
-    assert_int_equal(ex->lm[0].state, EXPLORER_LANDMARK_UNREACHABLE);
-    assert_int_equal(ex->lm[0].reason, EXPLORER_REASON_BLOCKED);
+    assert_int_equal(explorer_impl(ex)->lm[0].state, EXPLORER_LANDMARK_UNREACHABLE);
+    assert_int_equal(explorer_impl(ex)->lm[0].reason, EXPLORER_REASON_BLOCKED);
 }
 
 static void test_approach_begins_the_circuit(void **state)
@@ -262,29 +262,29 @@ static void test_approach_begins_the_circuit(void **state)
     (void)state;
     const explorer_def_t def = explorer_default_def();
     explorer_t *ex = circling(&def);
-    explorer_set_state(ex, EXPLORER_STATE_APPROACH);
+    explorer_set_state(explorer_impl(ex), EXPLORER_STATE_APPROACH);
     /* clear ahead, the landmark 600 mm away: head for it */
     sensor_frame_t f = script_frame(60, 3500);
-    nav_cmd_t c = explorer_approach(ex, &f);
+    nav_cmd_t c = explorer_approach(explorer_impl(ex), &f);
     assert_int_equal(explorer_state(ex), EXPLORER_STATE_APPROACH);
     assert_true(c.v_mm_s > 0);
     /* a boundary within follow + 150 mm ahead: circle it, turning left first */
     script_wall(&f, -SCRIPT_DEG(30), SCRIPT_DEG(30), 490);
-    c = explorer_approach(ex, &f);
+    c = explorer_approach(explorer_impl(ex), &f);
     assert_int_equal(explorer_state(ex), EXPLORER_STATE_CIRCUMNAVIGATE);
     assert_int_equal(c.v_mm_s, 0);
     assert_true(c.omega_bam_s > 0);
     /* 510 mm ahead is not blocked */
     ex = circling(&def);
-    explorer_set_state(ex, EXPLORER_STATE_APPROACH);
+    explorer_set_state(explorer_impl(ex), EXPLORER_STATE_APPROACH);
     f = script_frame(61, 3500);
     script_wall(&f, -SCRIPT_DEG(30), SCRIPT_DEG(30), 510);
-    (void)explorer_approach(ex, &f);
+    (void)explorer_approach(explorer_impl(ex), &f);
     assert_int_equal(explorer_state(ex), EXPLORER_STATE_APPROACH);
     /* nothing ahead, but within robot_radius + 100 mm of the landmark */
-    ex->lm[0].track.pose = ipose_make(interval_around(290, 5), interval_around(0, 5), interval_angle_around(32767, 10));
+    explorer_impl(ex)->lm[0].track.pose = ipose_make(interval_around(290, 5), interval_around(0, 5), interval_angle_around(32767, 10));
     f = script_frame(62, 3500);
-    (void)explorer_approach(ex, &f);
+    (void)explorer_approach(explorer_impl(ex), &f);
     assert_int_equal(explorer_state(ex), EXPLORER_STATE_CIRCUMNAVIGATE);
 }
 

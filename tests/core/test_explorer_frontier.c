@@ -13,7 +13,7 @@
 #include <cmocka.h>
 
 #include "explore/explorer.h"
-#include "explore/geom.h"
+#include "geom.h"
 #include "explorer_internal.h"
 #include "explorer_script.h"
 
@@ -29,11 +29,11 @@ static explorer_t *mapped_scene(const explorer_def_t *def, int32_t range_mm)
     for (uint32_t seq = 1; seq <= 4; ++seq) { /* the ring goes into the one grid in view each step */
         sensor_frame_t f = script_frame(seq, range_mm);
         script_see(&f, 5, 3000, 0, SCRIPT_DEG(180));
-        ex->counters.frames = seq;
-        explorer_perceive(ex, &f);
+        explorer_impl(ex)->counters.frames = seq;
+        explorer_perceive(explorer_impl(ex), &f);
     }
-    assert_int_equal(ex->maps.landmark_count, 1);
-    ex->lm[0].state = EXPLORER_LANDMARK_VISITED;
+    assert_int_equal(explorer_impl(ex)->maps.landmark_count, 1);
+    explorer_impl(ex)->lm[0].state = EXPLORER_LANDMARK_VISITED;
     return ex;
 }
 
@@ -48,21 +48,21 @@ static void test_trip_to_the_edge_of_the_map(void **state)
     (void)state;
     const explorer_def_t def = explorer_default_def();
     explorer_t *ex = mapped_scene(&def, SCRIPT_RANGE_MAX_MM);
-    assert_true(explorer_frontier_begin(ex));
-    assert_int_equal(ex->state, EXPLORER_STATE_TRAVEL);
-    assert_int_equal(ex->route.mode, EXPLORER_TRAVEL_FRONTIER);
-    assert_int_equal(ex->frontier_slot, 0);
-    assert_int_equal(ex->target, MAPS_NO_SLOT);
-    assert_int_equal(ex->travel_counters.frontier_trips, 1);
-    assert_true(ex->route.have_path);
-    assert_true(ex->route.path.count >= 2u);
+    assert_true(explorer_frontier_begin(explorer_impl(ex)));
+    assert_int_equal(explorer_impl(ex)->state, EXPLORER_STATE_TRAVEL);
+    assert_int_equal(explorer_impl(ex)->route.mode, EXPLORER_TRAVEL_FRONTIER);
+    assert_int_equal(explorer_impl(ex)->frontier_slot, 0);
+    assert_int_equal(explorer_impl(ex)->target, MAPS_NO_SLOT);
+    assert_int_equal(explorer_impl(ex)->travel_counters.frontier_trips, 1);
+    assert_true(explorer_impl(ex)->route.have_path);
+    assert_true(explorer_impl(ex)->route.path.count >= 2u);
     /* the goal lies at least frontier_min_mm from the robot, in an unknown cell */
-    const geom_point_t goal = ex->route.path.points[ex->route.path.count - 1u];
+    const geom_point_t goal = explorer_impl(ex)->route.path.points[explorer_impl(ex)->route.path.count - 1u];
     const int64_t min = def.tuning.frontier_min_mm - 1000; /* the cell centre, not its edge */
     assert_true(dist2(goal, 3000, 0) >= min * min);
-    const uint16_t last = ex->route.path.cells[ex->route.path.count - 1u];
-    assert_false(polar_grid_is_free(&ex->maps.grid[0], last));
-    assert_false(polar_grid_is_occupied(&ex->maps.grid[0], last));
+    const uint16_t last = explorer_impl(ex)->route.path.cells[explorer_impl(ex)->route.path.count - 1u];
+    assert_false(polar_grid_is_free(&explorer_impl(ex)->maps.grid[0], last));
+    assert_false(polar_grid_is_occupied(&explorer_impl(ex)->maps.grid[0], last));
     /* the telemetry reports the trip */
     explorer_travel_report_t tr;
     assert_int_equal(explorer_travel(ex, &tr), EXPLORE_OK);
@@ -76,9 +76,9 @@ static void test_no_frontier_far_enough(void **state)
     explorer_def_t def = explorer_default_def();
     def.tuning.frontier_min_mm = 10000; /* farther than the grid reaches from the robot */
     explorer_t *ex = mapped_scene(&def, SCRIPT_RANGE_MAX_MM);
-    assert_false(explorer_frontier_begin(ex));
-    assert_int_equal(ex->travel_counters.frontier_trips, 0);
-    assert_int_equal(ex->route.mode, EXPLORER_TRAVEL_NONE);
+    assert_false(explorer_frontier_begin(explorer_impl(ex)));
+    assert_int_equal(explorer_impl(ex)->travel_counters.frontier_trips, 0);
+    assert_int_equal(explorer_impl(ex)->route.mode, EXPLORER_TRAVEL_NONE);
 }
 
 static void test_trips_off(void **state)
@@ -87,7 +87,7 @@ static void test_trips_off(void **state)
     explorer_def_t def = explorer_default_def();
     def.tuning.frontier_max_trips = 0;
     explorer_t *ex = mapped_scene(&def, SCRIPT_RANGE_MAX_MM);
-    assert_false(explorer_frontier_begin(ex));
+    assert_false(explorer_frontier_begin(explorer_impl(ex)));
 }
 
 static void test_dry_spell_ends_exploration_and_a_new_landmark_restarts_it(void **state)
@@ -96,18 +96,18 @@ static void test_dry_spell_ends_exploration_and_a_new_landmark_restarts_it(void 
     explorer_def_t def = explorer_default_def();
     def.tuning.frontier_max_trips = 2;
     explorer_t *ex = mapped_scene(&def, SCRIPT_RANGE_MAX_MM);
-    assert_true(explorer_frontier_begin(ex));
-    assert_true(explorer_frontier_begin(ex));
-    assert_false(explorer_frontier_begin(ex)); /* two trips found nothing */
+    assert_true(explorer_frontier_begin(explorer_impl(ex)));
+    assert_true(explorer_frontier_begin(explorer_impl(ex)));
+    assert_false(explorer_frontier_begin(explorer_impl(ex))); /* two trips found nothing */
     /* a landmark not known before: a new spell */
     sensor_frame_t f = script_frame(9, SCRIPT_RANGE_MAX_MM);
     script_see(&f, 5, 3000, 0, SCRIPT_DEG(180));
     script_see(&f, 6, 2000, 500, SCRIPT_DEG(180));
-    ex->counters.frames = 9;
-    explorer_perceive(ex, &f);
-    assert_int_equal(ex->maps.landmark_count, 2);
-    assert_true(explorer_frontier_begin(ex));
-    assert_int_equal(ex->travel_counters.frontier_trips, 3);
+    explorer_impl(ex)->counters.frames = 9;
+    explorer_perceive(explorer_impl(ex), &f);
+    assert_int_equal(explorer_impl(ex)->maps.landmark_count, 2);
+    assert_true(explorer_frontier_begin(explorer_impl(ex)));
+    assert_int_equal(explorer_impl(ex)->travel_counters.frontier_trips, 3);
 }
 
 static void test_a_landmark_to_visit_ends_the_trip_and_its_goal_is_not_tried_again(void **state)
@@ -115,23 +115,23 @@ static void test_a_landmark_to_visit_ends_the_trip_and_its_goal_is_not_tried_aga
     (void)state;
     explorer_def_t def = explorer_default_def();
     explorer_t *ex = mapped_scene(&def, SCRIPT_RANGE_MAX_MM);
-    assert_true(explorer_frontier_begin(ex));
-    const geom_point_t first = ex->route.path.points[ex->route.path.count - 1u];
-    ex->lm[0].state = EXPLORER_LANDMARK_SEEN; /* something to visit again */
+    assert_true(explorer_frontier_begin(explorer_impl(ex)));
+    const geom_point_t first = explorer_impl(ex)->route.path.points[explorer_impl(ex)->route.path.count - 1u];
+    explorer_impl(ex)->lm[0].state = EXPLORER_LANDMARK_SEEN; /* something to visit again */
     sensor_frame_t f = script_frame(5, SCRIPT_RANGE_MAX_MM);
     script_see(&f, 5, 3000, 0, SCRIPT_DEG(180));
-    const nav_cmd_t c = explorer_frontier_step(ex, &f);
+    const nav_cmd_t c = explorer_frontier_step(explorer_impl(ex), &f);
     assert_int_equal(c.v_mm_s, 0);
     assert_int_equal(c.omega_bam_s, 0);
-    assert_int_equal(ex->state, EXPLORER_STATE_SELECT);
-    assert_int_equal(ex->route.mode, EXPLORER_TRAVEL_NONE);
-    assert_int_equal(ex->frontier_tried_count, 1);
-    assert_int_equal(ex->frontier_tried[0].x_mm, first.x_mm);
-    assert_int_equal(ex->frontier_tried[0].y_mm, first.y_mm);
+    assert_int_equal(explorer_impl(ex)->state, EXPLORER_STATE_SELECT);
+    assert_int_equal(explorer_impl(ex)->route.mode, EXPLORER_TRAVEL_NONE);
+    assert_int_equal(explorer_impl(ex)->frontier_tried_count, 1);
+    assert_int_equal(explorer_impl(ex)->frontier_tried[0].x_mm, first.x_mm);
+    assert_int_equal(explorer_impl(ex)->frontier_tried[0].y_mm, first.y_mm);
     /* the next trip goes elsewhere: no goal within frontier_tried_mm of the first */
-    ex->lm[0].state = EXPLORER_LANDMARK_VISITED;
-    assert_true(explorer_frontier_begin(ex));
-    const geom_point_t second = ex->route.path.points[ex->route.path.count - 1u];
+    explorer_impl(ex)->lm[0].state = EXPLORER_LANDMARK_VISITED;
+    assert_true(explorer_frontier_begin(explorer_impl(ex)));
+    const geom_point_t second = explorer_impl(ex)->route.path.points[explorer_impl(ex)->route.path.count - 1u];
     const int64_t r = def.tuning.frontier_tried_mm;
     assert_true(dist2(second, first.x_mm, first.y_mm) > r * r);
 }
@@ -142,20 +142,20 @@ static void test_trip_heads_for_its_path_and_gives_up_in_time(void **state)
     explorer_def_t def = explorer_default_def();
     def.tuning.frontier_trip_max_frames = 5;
     explorer_t *ex = mapped_scene(&def, SCRIPT_RANGE_MAX_MM);
-    assert_true(explorer_frontier_begin(ex));
+    assert_true(explorer_frontier_begin(explorer_impl(ex)));
     nav_cmd_t c = {0, 0};
     for (uint32_t k = 0; k < 5u; ++k) {
         sensor_frame_t f = script_frame(10 + k, SCRIPT_RANGE_MAX_MM);
         script_see(&f, 5, 3000, 0, SCRIPT_DEG(180));
-        c = explorer_frontier_step(ex, &f);
-        assert_int_equal(ex->state, EXPLORER_STATE_TRAVEL);
+        c = explorer_frontier_step(explorer_impl(ex), &f);
+        assert_int_equal(explorer_impl(ex)->state, EXPLORER_STATE_TRAVEL);
         assert_true(c.v_mm_s != 0 || c.omega_bam_s != 0); /* on its way */
     }
     sensor_frame_t f = script_frame(20, SCRIPT_RANGE_MAX_MM);
     script_see(&f, 5, 3000, 0, SCRIPT_DEG(180));
-    c = explorer_frontier_step(ex, &f);
-    assert_int_equal(ex->state, EXPLORER_STATE_SELECT); /* out of time */
-    assert_int_equal(ex->frontier_tried_count, 1);
+    c = explorer_frontier_step(explorer_impl(ex), &f);
+    assert_int_equal(explorer_impl(ex)->state, EXPLORER_STATE_SELECT); /* out of time */
+    assert_int_equal(explorer_impl(ex)->frontier_tried_count, 1);
 }
 
 static void test_blocked_way_replans_then_gives_up(void **state)
@@ -164,18 +164,18 @@ static void test_blocked_way_replans_then_gives_up(void **state)
     explorer_def_t def = explorer_default_def();
     def.tuning.local_tries_max = 1;
     explorer_t *ex = mapped_scene(&def, SCRIPT_RANGE_MAX_MM);
-    assert_true(explorer_frontier_begin(ex));
-    const uint32_t plans = ex->travel_counters.local_plans;
+    assert_true(explorer_frontier_begin(explorer_impl(ex)));
+    const uint32_t plans = explorer_impl(ex)->travel_counters.local_plans;
     sensor_frame_t f = script_frame(30, SCRIPT_RANGE_MAX_MM);
     script_see(&f, 5, 3000, 0, SCRIPT_DEG(180));
     f.bumper = 1;
-    (void)explorer_frontier_step(ex, &f);
-    assert_int_equal(ex->travel_counters.local_replans, 1);
-    assert_int_equal(ex->state, EXPLORER_STATE_TRAVEL);
-    assert_int_equal(ex->travel_counters.local_plans, plans + 1u);
+    (void)explorer_frontier_step(explorer_impl(ex), &f);
+    assert_int_equal(explorer_impl(ex)->travel_counters.local_replans, 1);
+    assert_int_equal(explorer_impl(ex)->state, EXPLORER_STATE_TRAVEL);
+    assert_int_equal(explorer_impl(ex)->travel_counters.local_plans, plans + 1u);
     f.seq = 31;
-    (void)explorer_frontier_step(ex, &f);
-    assert_int_equal(ex->state, EXPLORER_STATE_SELECT); /* a second block: past local_tries_max */
+    (void)explorer_frontier_step(explorer_impl(ex), &f);
+    assert_int_equal(explorer_impl(ex)->state, EXPLORER_STATE_SELECT); /* a second block: past local_tries_max */
 }
 
 int main(void)

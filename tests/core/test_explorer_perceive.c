@@ -25,8 +25,8 @@ static explorer_t *fresh(const explorer_def_t *def)
 /* Perceive `f` as explorer_step would: counted first. */
 static void perceive(explorer_t *ex, const sensor_frame_t *f)
 {
-    ex->counters.frames++;
-    explorer_perceive(ex, f);
+    explorer_impl(ex)->counters.frames++;
+    explorer_perceive(explorer_impl(ex), f);
 }
 
 static void test_sightings_make_tracks(void **state)
@@ -40,8 +40,8 @@ static void test_sightings_make_tracks(void **state)
     f.obs[f.obs_count].id = 8;
     f.obs[f.obs_count++].range_mm = -3; /* bad: dropped */
     perceive(ex, &f);
-    assert_int_equal(ex->maps.landmark_count, 1);
-    explorer_landmark_t *l = &ex->lm[0];
+    assert_int_equal(explorer_impl(ex)->maps.landmark_count, 1);
+    explorer_landmark_t *l = &explorer_impl(ex)->lm[0];
     assert_int_equal(l->state, EXPLORER_LANDMARK_SEEN);
     assert_int_equal(l->in_view, 1);
     assert_int_equal(l->sightings, 1);
@@ -81,17 +81,17 @@ static void test_pairs_seen_together_are_related_and_carry(void **state)
     script_see(&f, 5, 1000, 0, SCRIPT_DEG(90));
     script_see(&f, 6, 2000, 0, -SCRIPT_DEG(90));
     perceive(ex, &f);
-    assert_int_equal(relmap_count(&ex->maps.relmap), 1);
+    assert_int_equal(relmap_count(&explorer_impl(ex)->maps.relmap), 1);
     /* 6's track lost: carried from 5's through the relation */
-    ex->lm[1].track.valid = 0;
-    ex_carry_track(ex, 1);
-    assert_int_equal(ex->lm[1].track.valid, 1);
-    assert_true(interval_mid(ex->lm[1].track.pose.x) >= 1900 && interval_mid(ex->lm[1].track.pose.x) <= 2100);
+    explorer_impl(ex)->lm[1].track.valid = 0;
+    ex_carry_track(explorer_impl(ex), 1);
+    assert_int_equal(explorer_impl(ex)->lm[1].track.valid, 1);
+    assert_true(interval_mid(explorer_impl(ex)->lm[1].track.pose.x) >= 1900 && interval_mid(explorer_impl(ex)->lm[1].track.pose.x) <= 2100);
     /* nothing to carry from: stays invalid */
-    ex->lm[0].track.valid = 0;
-    ex->lm[1].track.valid = 0;
-    ex_carry_track(ex, 1);
-    assert_int_equal(ex->lm[1].track.valid, 0);
+    explorer_impl(ex)->lm[0].track.valid = 0;
+    explorer_impl(ex)->lm[1].track.valid = 0;
+    ex_carry_track(explorer_impl(ex), 1);
+    assert_int_equal(explorer_impl(ex)->lm[1].track.valid, 0);
 }
 
 static void test_ring_and_visibility_dirty_the_grid(void **state)
@@ -102,14 +102,14 @@ static void test_ring_and_visibility_dirty_the_grid(void **state)
     sensor_frame_t f = script_frame(1, 1500);
     script_see(&f, 5, 2000, 0, SCRIPT_DEG(180));
     perceive(ex, &f);
-    assert_int_equal(ex->grid_dirty[0], 1);
-    ex->grid_dirty[0] = 0;
+    assert_int_equal(explorer_impl(ex)->grid_dirty[0], 1);
+    explorer_impl(ex)->grid_dirty[0] = 0;
     f.range_count = 0; /* no ring: nothing for the ring to change */
-    ex_map_ring(ex, &f, 0);
-    assert_int_equal(ex->grid_dirty[0], 0);
+    ex_map_ring(explorer_impl(ex), &f, 0);
+    assert_int_equal(explorer_impl(ex)->grid_dirty[0], 0);
     f = script_frame(2, 1500);
-    ex_map_ring(ex, &f, 0);
-    assert_int_equal(ex->grid_dirty[0], 1);
+    ex_map_ring(explorer_impl(ex), &f, 0);
+    assert_int_equal(explorer_impl(ex)->grid_dirty[0], 1);
 }
 
 static void test_places_budget(void **state)
@@ -122,14 +122,14 @@ static void test_places_budget(void **state)
         sensor_frame_t f = script_frame(k, 1500);
         script_see(&f, 5, 2000, 0, SCRIPT_DEG(180));
         perceive(ex, &f);
-        assert_int_equal(ex->grid_dirty[0], 1);
-        assert_int_equal(ex->edges_todo[0], 0);
+        assert_int_equal(explorer_impl(ex)->grid_dirty[0], 1);
+        assert_int_equal(explorer_impl(ex)->edges_todo[0], 0);
     }
     sensor_frame_t f = script_frame(5, 1500);
     f.range_count = 0;
     perceive(ex, &f); /* the fifth frame: 5's places recomputed, its pairs' edges to rebuild */
-    assert_int_equal(ex->grid_dirty[0], 0);
-    assert_int_equal(ex->edges_todo[0], 1);
+    assert_int_equal(explorer_impl(ex)->grid_dirty[0], 0);
+    assert_int_equal(explorer_impl(ex)->edges_todo[0], 1);
 }
 
 static void test_robot_cell_and_place(void **state)
@@ -142,12 +142,12 @@ static void test_robot_cell_and_place(void **state)
     perceive(ex, &f);
     geom_point_t pt;
     uint16_t cell;
-    assert_true(ex_robot_cell(ex, 0, &pt, &cell));
+    assert_true(ex_robot_cell(explorer_impl(ex), 0, &pt, &cell));
     assert_true(pt.x_mm >= 990 && pt.x_mm <= 1010);
     place_handle_t h;
-    assert_false(ex_robot_place(ex, 0, &h)); /* no places yet */
-    ex->lm[0].track.valid = 0;
-    assert_false(ex_robot_cell(ex, 0, &pt, &cell));
+    assert_false(ex_robot_place(explorer_impl(ex), 0, &h)); /* no places yet */
+    explorer_impl(ex)->lm[0].track.valid = 0;
+    assert_false(ex_robot_cell(explorer_impl(ex), 0, &pt, &cell));
 }
 
 int main(void)

@@ -28,15 +28,15 @@ static void test_blocked_ahead_margin(void **state)
     explorer_t *ex = fresh(&def);
     sensor_frame_t f = script_frame(1, 3500);
     script_wall(&f, -SCRIPT_DEG(30), SCRIPT_DEG(30), 499); /* follow 350 + 150 */
-    assert_true(ex_blocked_ahead(ex, &f));
+    assert_true(ex_blocked_ahead(explorer_impl(ex), &f));
     script_wall(&f, -SCRIPT_DEG(30), SCRIPT_DEG(30), 500);
-    assert_false(ex_blocked_ahead(ex, &f));
+    assert_false(ex_blocked_ahead(explorer_impl(ex), &f));
     f.bumper = true;
-    assert_true(ex_blocked_ahead(ex, &f));
+    assert_true(ex_blocked_ahead(explorer_impl(ex), &f));
     def.tuning.blocked_ahead_extra_mm = 300;
     ex = fresh(&def);
     f.bumper = false;
-    assert_true(ex_blocked_ahead(ex, &f));
+    assert_true(ex_blocked_ahead(explorer_impl(ex), &f));
 }
 
 static void test_wander(void **state)
@@ -45,18 +45,18 @@ static void test_wander(void **state)
     const explorer_def_t def = explorer_default_def();
     explorer_t *ex = fresh(&def);
     sensor_frame_t f = script_frame(1, 3500);
-    nav_cmd_t c = explorer_wander(ex, &f);
+    nav_cmd_t c = explorer_wander(explorer_impl(ex), &f);
     assert_int_equal(c.v_mm_s, def.cruise_mm_s); /* straight ahead, full speed */
     assert_int_equal(c.omega_bam_s, 0);
-    assert_false(ex->bug_following);
+    assert_false(explorer_impl(ex)->bug_following);
     script_wall(&f, -SCRIPT_DEG(30), SCRIPT_DEG(30), 400);
-    c = explorer_wander(ex, &f);
-    assert_true(ex->bug_following);
+    c = explorer_wander(explorer_impl(ex), &f);
+    assert_true(explorer_impl(ex)->bug_following);
     assert_int_equal(c.v_mm_s, 0); /* wall ahead: turn left on the spot */
     assert_true(c.omega_bam_s > 0);
     f = script_frame(2, 3500); /* clear again, but it keeps round the boundary */
-    c = explorer_wander(ex, &f);
-    assert_true(ex->bug_following);
+    c = explorer_wander(explorer_impl(ex), &f);
+    assert_true(explorer_impl(ex)->bug_following);
     assert_true(c.omega_bam_s < 0); /* wall lost: curve right round it */
 }
 
@@ -66,11 +66,11 @@ static void test_reactive_straight_for_it(void **state)
     const explorer_def_t def = explorer_default_def();
     explorer_t *ex = fresh(&def);
     sensor_frame_t f = script_frame(1, 3500);
-    nav_cmd_t c = explorer_reactive_travel(ex, &f, 3000, 0);
-    assert_false(ex->bug_following);
+    nav_cmd_t c = explorer_reactive_travel(explorer_impl(ex), &f, 3000, 0);
+    assert_false(explorer_impl(ex)->bug_following);
     assert_int_equal(c.v_mm_s, def.cruise_mm_s);
     assert_int_equal(c.omega_bam_s, 0);
-    c = explorer_reactive_travel(ex, &f, 3000, SCRIPT_DEG(90)); /* to the left: turn there */
+    c = explorer_reactive_travel(explorer_impl(ex), &f, 3000, SCRIPT_DEG(90)); /* to the left: turn there */
     assert_int_equal(c.v_mm_s, 0);
     assert_true(c.omega_bam_s > 0);
 }
@@ -82,28 +82,28 @@ static void test_reactive_rounds_an_obstacle_and_leaves_it(void **state)
     explorer_t *ex = fresh(&def);
     sensor_frame_t f = script_frame(1, 3500);
     script_wall(&f, -SCRIPT_DEG(30), SCRIPT_DEG(30), 400);
-    nav_cmd_t c = explorer_reactive_travel(ex, &f, 3000, 0);
-    assert_true(ex->bug_following);
-    assert_int_equal(ex->bug_hit_dist_mm, 3000);
-    assert_int_equal(ex->bug_path_mm, 0);
+    nav_cmd_t c = explorer_reactive_travel(explorer_impl(ex), &f, 3000, 0);
+    assert_true(explorer_impl(ex)->bug_following);
+    assert_int_equal(explorer_impl(ex)->bug_hit_dist_mm, 3000);
+    assert_int_equal(explorer_impl(ex)->bug_path_mm, 0);
     assert_true(c.omega_bam_s > 0); /* turning left, the boundary to the right */
     /* along it, not yet nearer by bug_leave_margin_mm (200): keep following */
     f = script_frame(2, 3500);
     script_odom(&f, 300, 0, 0);
-    (void)explorer_reactive_travel(ex, &f, 2850, 0);
-    assert_true(ex->bug_following);
-    assert_int_equal(ex->bug_path_mm, 300);
+    (void)explorer_reactive_travel(explorer_impl(ex), &f, 2850, 0);
+    assert_true(explorer_impl(ex)->bug_following);
+    assert_int_equal(explorer_impl(ex)->bug_path_mm, 300);
     /* nearer, but the target behind (beyond ±100°): keep following */
-    (void)explorer_reactive_travel(ex, &f, 2700, SCRIPT_DEG(120));
-    assert_true(ex->bug_following);
+    (void)explorer_reactive_travel(explorer_impl(ex), &f, 2700, SCRIPT_DEG(120));
+    assert_true(explorer_impl(ex)->bug_following);
     /* nearer, but the way to it blocked (beam short of it and of 1500 mm) */
     script_wall(&f, -SCRIPT_DEG(5), SCRIPT_DEG(5), 1000);
-    (void)explorer_reactive_travel(ex, &f, 2700, 0);
-    assert_true(ex->bug_following);
+    (void)explorer_reactive_travel(explorer_impl(ex), &f, 2700, 0);
+    assert_true(explorer_impl(ex)->bug_following);
     /* nearer and clear: leave the boundary, head for it */
     f = script_frame(3, 3500);
-    c = explorer_reactive_travel(ex, &f, 2700, 0);
-    assert_false(ex->bug_following);
+    c = explorer_reactive_travel(explorer_impl(ex), &f, 2700, 0);
+    assert_false(explorer_impl(ex)->bug_following);
     assert_true(c.v_mm_s > 0);
 }
 
@@ -114,20 +114,20 @@ static void test_reactive_leaves_after_bug_leave_path(void **state)
     explorer_t *ex = fresh(&def);
     sensor_frame_t f = script_frame(1, 3500);
     script_wall(&f, -SCRIPT_DEG(30), SCRIPT_DEG(30), 400);
-    (void)explorer_reactive_travel(ex, &f, 3000, 0);
-    assert_true(ex->bug_following);
+    (void)explorer_reactive_travel(explorer_impl(ex), &f, 3000, 0);
+    assert_true(explorer_impl(ex)->bug_following);
     /* never nearer, but 1500 mm of boundary followed: then more than that leaves */
     for (int k = 0; k < 5; ++k) {
         f = script_frame(2u + (uint32_t)k, 3500);
         script_odom(&f, 300, 0, 0);
-        (void)explorer_reactive_travel(ex, &f, 3100, 0);
-        assert_true(ex->bug_following);
+        (void)explorer_reactive_travel(explorer_impl(ex), &f, 3100, 0);
+        assert_true(explorer_impl(ex)->bug_following);
     }
-    assert_int_equal(ex->bug_path_mm, 1500);
+    assert_int_equal(explorer_impl(ex)->bug_path_mm, 1500);
     f = script_frame(10, 3500);
     script_odom(&f, 10, 0, 0);
-    (void)explorer_reactive_travel(ex, &f, 3100, 0);
-    assert_false(ex->bug_following);
+    (void)explorer_reactive_travel(explorer_impl(ex), &f, 3100, 0);
+    assert_false(explorer_impl(ex)->bug_following);
 }
 
 static void test_no_bug_near_the_target(void **state)
@@ -138,10 +138,10 @@ static void test_no_bug_near_the_target(void **state)
     sensor_frame_t f = script_frame(1, 3500);
     script_wall(&f, -SCRIPT_DEG(30), SCRIPT_DEG(30), 400);
     /* within follow + approach_extra_mm (800) of it: its own obstacle, not one in the way */
-    (void)explorer_reactive_travel(ex, &f, 800, 0);
-    assert_false(ex->bug_following);
-    (void)explorer_reactive_travel(ex, &f, 801, 0);
-    assert_true(ex->bug_following);
+    (void)explorer_reactive_travel(explorer_impl(ex), &f, 800, 0);
+    assert_false(explorer_impl(ex)->bug_following);
+    (void)explorer_reactive_travel(explorer_impl(ex), &f, 801, 0);
+    assert_true(explorer_impl(ex)->bug_following);
 }
 
 int main(void)

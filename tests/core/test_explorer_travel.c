@@ -25,9 +25,9 @@ static explorer_t *two_seen(const explorer_def_t *def)
     sensor_frame_t f = script_frame(1, 3500);
     script_see(&f, 5, 3000, 0, SCRIPT_DEG(180));
     script_see(&f, 6, 2000, 0, SCRIPT_DEG(180));
-    ex->counters.frames = 1; /* as explorer_step counts it: not a places frame */
-    explorer_perceive(ex, &f);
-    assert_int_equal(ex->maps.landmark_count, 2);
+    explorer_impl(ex)->counters.frames = 1; /* as explorer_step counts it: not a places frame */
+    explorer_perceive(explorer_impl(ex), &f);
+    assert_int_equal(explorer_impl(ex)->maps.landmark_count, 2);
     return ex;
 }
 
@@ -36,26 +36,26 @@ static void test_select_nearest_seen(void **state)
     (void)state;
     const explorer_def_t def = explorer_default_def();
     explorer_t *ex = two_seen(&def);
-    assert_int_equal(explorer_select_target(ex), 1); /* 6 is nearer */
-    assert_int_equal(ex->lm[1].travels, 1);
-    assert_int_equal(ex->lm[0].travels, 0);
+    assert_int_equal(explorer_select_target(explorer_impl(ex)), 1); /* 6 is nearer */
+    assert_int_equal(explorer_impl(ex)->lm[1].travels, 1);
+    assert_int_equal(explorer_impl(ex)->lm[0].travels, 0);
     assert_int_equal(explorer_travel_counters(ex)->selections, 1);
     assert_int_equal(explorer_travel_counters(ex)->selected_by_graph, 0); /* no graph: by distance */
     /* SEEN only */
-    ex->lm[1].state = EXPLORER_LANDMARK_VISITED;
-    assert_int_equal(explorer_select_target(ex), 0);
-    ex->lm[0].state = EXPLORER_LANDMARK_LOST;
-    assert_int_equal(explorer_select_target(ex), MAPS_NO_SLOT);
-    ex->lm[0].state = EXPLORER_LANDMARK_UNREACHABLE;
-    assert_int_equal(explorer_select_target(ex), MAPS_NO_SLOT);
+    explorer_impl(ex)->lm[1].state = EXPLORER_LANDMARK_VISITED;
+    assert_int_equal(explorer_select_target(explorer_impl(ex)), 0);
+    explorer_impl(ex)->lm[0].state = EXPLORER_LANDMARK_LOST;
+    assert_int_equal(explorer_select_target(explorer_impl(ex)), MAPS_NO_SLOT);
+    explorer_impl(ex)->lm[0].state = EXPLORER_LANDMARK_UNREACHABLE;
+    assert_int_equal(explorer_select_target(explorer_impl(ex)), MAPS_NO_SLOT);
     assert_int_equal(explorer_travel_counters(ex)->selections, 2);
     /* without a pose box or a point estimate (and none to carry one from), not selectable */
     ex = two_seen(&def);
-    ex->lm[1].track.valid = 0;
-    ex->lm[0].track.valid = 0;
-    ex->lm[1].track.est.valid = 0;
-    ex->lm[0].track.est.valid = 0;
-    assert_int_equal(explorer_select_target(ex), MAPS_NO_SLOT);
+    explorer_impl(ex)->lm[1].track.valid = 0;
+    explorer_impl(ex)->lm[0].track.valid = 0;
+    explorer_impl(ex)->lm[1].track.est.valid = 0;
+    explorer_impl(ex)->lm[0].track.est.valid = 0;
+    assert_int_equal(explorer_select_target(explorer_impl(ex)), MAPS_NO_SLOT);
 }
 
 static void test_select_travels_limit(void **state)
@@ -63,18 +63,18 @@ static void test_select_travels_limit(void **state)
     (void)state;
     const explorer_def_t def = explorer_default_def();
     explorer_t *ex = two_seen(&def);
-    ex->lm[1].travels = 5;
-    assert_int_equal(explorer_select_target(ex), 1); /* the sixth travel */
-    assert_int_equal(explorer_select_target(ex), 0); /* travelled to six times: given up */
-    assert_int_equal(ex->lm[1].state, EXPLORER_LANDMARK_UNREACHABLE);
-    assert_int_equal(ex->lm[1].reason, EXPLORER_REASON_NO_PATH);
+    explorer_impl(ex)->lm[1].travels = 5;
+    assert_int_equal(explorer_select_target(explorer_impl(ex)), 1); /* the sixth travel */
+    assert_int_equal(explorer_select_target(explorer_impl(ex)), 0); /* travelled to six times: given up */
+    assert_int_equal(explorer_impl(ex)->lm[1].state, EXPLORER_LANDMARK_UNREACHABLE);
+    assert_int_equal(explorer_impl(ex)->lm[1].reason, EXPLORER_REASON_NO_PATH);
     explorer_def_t once = explorer_default_def();
     once.tuning.travel_max_tries = 1;
     ex = two_seen(&once);
-    assert_int_equal(explorer_select_target(ex), 1);
-    assert_int_equal(explorer_select_target(ex), 0);
-    assert_int_equal(explorer_select_target(ex), MAPS_NO_SLOT);
-    assert_int_equal(ex->lm[0].state, EXPLORER_LANDMARK_UNREACHABLE);
+    assert_int_equal(explorer_select_target(explorer_impl(ex)), 1);
+    assert_int_equal(explorer_select_target(explorer_impl(ex)), 0);
+    assert_int_equal(explorer_select_target(explorer_impl(ex)), MAPS_NO_SLOT);
+    assert_int_equal(explorer_impl(ex)->lm[0].state, EXPLORER_LANDMARK_UNREACHABLE);
 }
 
 static void test_select_unplanned_weighing(void **state)
@@ -83,12 +83,12 @@ static void test_select_unplanned_weighing(void **state)
     /* 3000 × 1.5 + 1000 against 2000 × 1.5 + 1000: only the distances decide... */
     explorer_def_t def = explorer_default_def();
     explorer_t *ex = two_seen(&def);
-    assert_int_equal(explorer_select_target(ex), 1);
+    assert_int_equal(explorer_select_target(explorer_impl(ex)), 1);
     /* ... so the weighing must not change the order of two unreached landmarks */
     def.tuning.unplanned_scale_pct = 1000;
     def.tuning.unplanned_charge_mm = 0;
     ex = two_seen(&def);
-    assert_int_equal(explorer_select_target(ex), 1);
+    assert_int_equal(explorer_select_target(explorer_impl(ex)), 1);
 }
 
 /* The scene's room: landmarks 1 (slot 0) and 2 (slot 1), their places and the edges between;
@@ -99,13 +99,13 @@ static explorer_t *scene_at(const explorer_def_t *def, int32_t x, bool see0, boo
     assert_int_equal(explorer_init(ex, def), EXPLORE_OK);
     assert_int_equal(scene_build(ex), EXPLORE_OK);
     for (uint8_t k = 0; k < 2; ++k) {
-        ex->lm[k].state = EXPLORER_LANDMARK_SEEN;
-        ex->lm[k].track.valid = 1;
+        explorer_impl(ex)->lm[k].state = EXPLORER_LANDMARK_SEEN;
+        explorer_impl(ex)->lm[k].track.valid = 1;
     }
-    ex->lm[0].track.pose = ipose_make(interval_around(x, 50), interval_around(0, 50), interval_angle_around(0, 200));
-    ex->lm[1].track.pose = ipose_make(interval_around(5000 - x, 50), interval_around(0, 50), interval_angle_around(32767, 200));
-    ex->lm[0].in_view = see0;
-    ex->lm[1].in_view = see1;
+    explorer_impl(ex)->lm[0].track.pose = ipose_make(interval_around(x, 50), interval_around(0, 50), interval_angle_around(0, 200));
+    explorer_impl(ex)->lm[1].track.pose = ipose_make(interval_around(5000 - x, 50), interval_around(0, 50), interval_angle_around(32767, 200));
+    explorer_impl(ex)->lm[0].in_view = see0;
+    explorer_impl(ex)->lm[1].in_view = see1;
     return ex;
 }
 
@@ -114,16 +114,16 @@ static void test_select_by_graph_cost(void **state)
     (void)state;
     const explorer_def_t def = explorer_default_def();
     explorer_t *ex = scene_at(&def, 1500, true, true);
-    assert_true(ex->maps.graph.count > 0u);
-    assert_int_equal(explorer_select_target(ex), 0); /* 1.5 m to 1, 3.5 m to 2 */
+    assert_true(explorer_impl(ex)->maps.graph.count > 0u);
+    assert_int_equal(explorer_select_target(explorer_impl(ex)), 0); /* 1.5 m to 1, 3.5 m to 2 */
     assert_int_equal(explorer_travel_counters(ex)->selected_by_graph, 1);
     ex = scene_at(&def, 4000, true, true);
-    assert_int_equal(explorer_select_target(ex), 1);
+    assert_int_equal(explorer_select_target(explorer_impl(ex)), 1);
     assert_int_equal(explorer_travel_counters(ex)->selected_by_graph, 1);
     /* in 1's place only: 2 is reached through the graph, still by cost */
     ex = scene_at(&def, 1500, true, false);
-    ex->lm[0].state = EXPLORER_LANDMARK_VISITED;
-    assert_int_equal(explorer_select_target(ex), 1);
+    explorer_impl(ex)->lm[0].state = EXPLORER_LANDMARK_VISITED;
+    assert_int_equal(explorer_select_target(explorer_impl(ex)), 1);
     assert_int_equal(explorer_travel_counters(ex)->selected_by_graph, 1);
 }
 
@@ -133,26 +133,26 @@ static void test_plan_route_modes(void **state)
     const explorer_def_t def = explorer_default_def();
     /* the target in view: direct */
     explorer_t *ex = scene_at(&def, 1500, true, true);
-    ex->target = 1;
-    explorer_plan_route(ex);
-    assert_int_equal(ex->route.mode, EXPLORER_TRAVEL_DIRECT);
+    explorer_impl(ex)->target = 1;
+    explorer_plan_route(explorer_impl(ex));
+    assert_int_equal(explorer_impl(ex)->route.mode, EXPLORER_TRAVEL_DIRECT);
     /* out of view, reached through the place graph: planned */
     ex = scene_at(&def, 1500, true, false);
-    ex->target = 1;
-    explorer_plan_route(ex);
-    assert_int_equal(ex->route.mode, EXPLORER_TRAVEL_PLANNED);
+    explorer_impl(ex)->target = 1;
+    explorer_plan_route(explorer_impl(ex));
+    assert_int_equal(explorer_impl(ex)->route.mode, EXPLORER_TRAVEL_PLANNED);
     assert_int_equal(explorer_travel_counters(ex)->global_plans, 1);
     assert_int_equal(explorer_travel_counters(ex)->global_replans, 0);
-    assert_true(ex->route.stage_count >= 1u);
-    assert_int_equal(ex->route.landmark[0], 0); /* the first stage watches landmark 1 */
+    assert_true(explorer_impl(ex)->route.stage_count >= 1u);
+    assert_int_equal(explorer_impl(ex)->route.landmark[0], 0); /* the first stage watches landmark 1 */
     /* global_tries_max plans: then reactive */
     for (int k = 1; k < 4; ++k) {
-        explorer_plan_route(ex);
+        explorer_plan_route(explorer_impl(ex));
     }
     assert_int_equal(explorer_travel_counters(ex)->global_replans, 3);
     assert_int_equal(explorer_travel_counters(ex)->reactive_fallbacks, 0);
-    explorer_plan_route(ex);
-    assert_int_equal(ex->route.mode, EXPLORER_TRAVEL_REACTIVE);
+    explorer_plan_route(explorer_impl(ex));
+    assert_int_equal(explorer_impl(ex)->route.mode, EXPLORER_TRAVEL_REACTIVE);
     assert_int_equal(explorer_travel_counters(ex)->reactive_fallbacks, 1);
 }
 
@@ -162,39 +162,39 @@ static void test_replanning_counters(void **state)
     (void)state;
     const explorer_def_t def = explorer_default_def();
     explorer_t *ex = scene_at(&def, 600, true, false);
-    ex->target = 1;
-    explorer_plan_route(ex);
-    assert_int_equal(ex->route.mode, EXPLORER_TRAVEL_PLANNED);
+    explorer_impl(ex)->target = 1;
+    explorer_plan_route(explorer_impl(ex));
+    assert_int_equal(explorer_impl(ex)->route.mode, EXPLORER_TRAVEL_PLANNED);
     /* a clear way: a local plan, followed */
     sensor_frame_t f = script_frame(2, 3500);
     nav_cmd_t c;
-    assert_true(explorer_follow_route(ex, &f, &c));
+    assert_true(explorer_follow_route(explorer_impl(ex), &f, &c));
     assert_int_equal(explorer_travel_counters(ex)->local_plans, 1);
     assert_int_equal(explorer_travel_counters(ex)->local_replans, 0);
-    assert_true(ex->route.have_path);
-    assert_true(explorer_follow_route(ex, &f, &c));
+    assert_true(explorer_impl(ex)->route.have_path);
+    assert_true(explorer_follow_route(explorer_impl(ex), &f, &c));
     assert_int_equal(explorer_travel_counters(ex)->local_plans, 1); /* the same path */
     /* something in the way (a bump): a local replan, stepping away meanwhile */
     f = script_frame(3, 3500);
     f.bumper = true;
-    assert_true(explorer_follow_route(ex, &f, &c));
+    assert_true(explorer_follow_route(explorer_impl(ex), &f, &c));
     assert_int_equal(explorer_travel_counters(ex)->local_replans, 1);
-    assert_false(ex->route.have_path);
+    assert_false(explorer_impl(ex)->route.have_path);
     assert_int_equal(c.v_mm_s, -100);
     /* blocked again and again: local_tries_max (4) local plans, then a global replan */
     for (int k = 0; k < 3; ++k) {
-        assert_true(explorer_follow_route(ex, &f, &c));
+        assert_true(explorer_follow_route(explorer_impl(ex), &f, &c));
     }
     assert_int_equal(explorer_travel_counters(ex)->local_plans, 4);
     assert_int_equal(explorer_travel_counters(ex)->local_replans, 4);
     assert_int_equal(explorer_travel_counters(ex)->global_replans, 0);
-    (void)explorer_follow_route(ex, &f, &c);
+    (void)explorer_follow_route(explorer_impl(ex), &f, &c);
     assert_int_equal(explorer_travel_counters(ex)->global_replans, 1);
-    assert_int_equal(ex->maps.graph.counters.edges_blocked, 1); /* the stage's edge */
+    assert_int_equal(explorer_impl(ex)->maps.graph.counters.edges_blocked, 1); /* the stage's edge */
     /* the scene's graph has no other way: the new route is one stage through 2's own grid */
     assert_int_equal(explorer_travel_counters(ex)->global_plans, 1);
-    assert_int_equal(ex->route.reach, 1);
-    assert_int_equal(ex->route.landmark[0], 1);
+    assert_int_equal(explorer_impl(ex)->route.reach, 1);
+    assert_int_equal(explorer_impl(ex)->route.landmark[0], 1);
 }
 
 static void test_blocked_needs_an_obstacle_near_the_way(void **state)
@@ -202,17 +202,17 @@ static void test_blocked_needs_an_obstacle_near_the_way(void **state)
     (void)state;
     const explorer_def_t def = explorer_default_def();
     explorer_t *ex = scene_at(&def, 600, true, false);
-    ex->target = 1;
-    explorer_plan_route(ex);
+    explorer_impl(ex)->target = 1;
+    explorer_plan_route(explorer_impl(ex));
     sensor_frame_t f = script_frame(2, 3500);
     nav_cmd_t c;
-    assert_true(explorer_follow_route(ex, &f, &c));
+    assert_true(explorer_follow_route(explorer_impl(ex), &f, &c));
     /* a wall all round at robot_radius + blocked_gap_mm: not nearer than that, not blocked */
     f = script_frame(3, 300);
-    assert_true(explorer_follow_route(ex, &f, &c));
+    assert_true(explorer_follow_route(explorer_impl(ex), &f, &c));
     assert_int_equal(explorer_travel_counters(ex)->local_replans, 0);
     f = script_frame(4, 299);
-    assert_true(explorer_follow_route(ex, &f, &c));
+    assert_true(explorer_follow_route(explorer_impl(ex), &f, &c));
     assert_int_equal(explorer_travel_counters(ex)->local_replans, 1);
 }
 
@@ -222,26 +222,26 @@ static void test_stage_time_limit_replans_globally(void **state)
     explorer_def_t def = explorer_default_def();
     def.tuning.stage_max_frames = 5;
     explorer_t *ex = scene_at(&def, 600, true, false);
-    ex->target = 1;
-    explorer_plan_route(ex);
+    explorer_impl(ex)->target = 1;
+    explorer_plan_route(explorer_impl(ex));
     sensor_frame_t f = script_frame(2, 3500);
     nav_cmd_t c;
     /* stage_frames counts the passes of the following loop: the step that makes the local plan
      * counts two (plan, then follow), every later step one */
     for (int k = 0; k < 4; ++k) {
-        assert_true(explorer_follow_route(ex, &f, &c));
+        assert_true(explorer_follow_route(explorer_impl(ex), &f, &c));
     }
-    assert_int_equal(ex->route.stage_frames, 5);
+    assert_int_equal(explorer_impl(ex)->route.stage_frames, 5);
     assert_int_equal(explorer_travel_counters(ex)->global_replans, 0);
-    (void)explorer_follow_route(ex, &f, &c); /* past stage_max_frames */
+    (void)explorer_follow_route(explorer_impl(ex), &f, &c); /* past stage_max_frames */
     assert_int_equal(explorer_travel_counters(ex)->global_replans, 1);
-    assert_int_equal(ex->maps.graph.counters.edges_blocked, 1);
-    explorer_plan_route(ex);
-    ex->route.mode = EXPLORER_TRAVEL_PLANNED;
+    assert_int_equal(explorer_impl(ex)->maps.graph.counters.edges_blocked, 1);
+    explorer_plan_route(explorer_impl(ex));
+    explorer_impl(ex)->route.mode = EXPLORER_TRAVEL_PLANNED;
     /* the target in sight: the route leaves PLANNED for DIRECT */
-    ex->lm[1].in_view = 1;
-    assert_false(explorer_follow_route(ex, &f, &c));
-    assert_int_equal(ex->route.mode, EXPLORER_TRAVEL_DIRECT);
+    explorer_impl(ex)->lm[1].in_view = 1;
+    assert_false(explorer_follow_route(explorer_impl(ex), &f, &c));
+    assert_int_equal(explorer_impl(ex)->route.mode, EXPLORER_TRAVEL_DIRECT);
 }
 
 int main(void)

@@ -20,9 +20,9 @@
 #define TEST_RNG_DEFAULT_SEED UINT64_C(0x6E0A1993)
 #include "test_rng.h"
 
-#include "explore/geom.h"
-#include "explore/interval.h"
-#include "explore/trig.h"
+#include "geom.h"
+#include "interval.h"
+#include "trig.h"
 #include "ref_trig.h"
 
 #define PROP_CASES 100000L

@@ -19,7 +19,7 @@
 #define TEST_RNG_DEFAULT_SEED UINT64_C(0x5EED1993)
 #include "test_rng.h"
 
-#include "explore/graph_plan.h"
+#include "graph_plan.h"
 
 #define SMALL_GRAPHS 4000L /* n <= 12 */
 #define LARGE_GRAPHS 300L  /* n = EXPLORE_MAX_PLACES, e = EXPLORE_MAX_EDGES */

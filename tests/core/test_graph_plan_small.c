@@ -13,7 +13,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "explore/graph_plan.h"
+#include "graph_plan.h"
 
 #if EXPLORE_MAX_PLACES != 5 || EXPLORE_MAX_EDGES != 6 || EXPLORE_MAX_PLAN_STEPS != 4
 #error "test_graph_plan_small.c expects tests/core/test_config.h"

@@ -22,8 +22,8 @@
 #define TEST_RNG_DEFAULT_SEED UINT64_C(0x5EED1993)
 #include "test_rng.h"
 
-#include "explore/grid_plan.h"
-#include "explore/polar_grid.h"
+#include "grid_plan.h"
+#include "polar_grid.h"
 
 #define RINGS ((uint32_t)EXPLORE_GRID_RINGS)
 #define SECTORS ((uint32_t)EXPLORE_GRID_SECTORS)

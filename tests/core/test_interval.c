@@ -27,9 +27,9 @@
 #define TEST_RNG_DEFAULT_SEED UINT64_C(0x5EED1993)
 #include "test_rng.h"
 
-#include "explore/interval.h"
+#include "interval.h"
 #include "ref_trig.h"
-#include "explore/trig.h"
+#include "trig.h"
 #include "interval_digest.h"
 
 #define PROP_CASES 100000L

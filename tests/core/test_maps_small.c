@@ -9,6 +9,7 @@
 #include <cmocka.h>
 
 #include "explore/explorer.h"
+#include "explorer_impl.h"
 
 static explorer_t ex;
 
@@ -17,7 +18,7 @@ static void test_landmark_slots_fill_and_refuse(void **state)
     (void)state;
     explorer_def_t def = explorer_default_def();
     assert_int_equal(explorer_init(&ex, &def), EXPLORE_OK);
-    explore_maps_t *m = &ex.maps;
+    explore_maps_t *m = &explorer_impl(&ex)->maps;
     uint8_t slot = 0;
     assert_int_equal(maps_landmark_slot(m, 7, false, &slot), EXPLORE_ERR_EMPTY);
     const uint32_t ids[EXPLORE_MAX_LANDMARKS] = {7, 3, 99, 0};
@@ -48,13 +49,13 @@ static void test_init_leaves_every_map_empty(void **state)
     assert_int_equal(explorer_init(&ex, &def), EXPLORE_OK);
     for (uint32_t k = 0; k < EXPLORE_MAX_LANDMARKS; ++k) {
         for (uint32_t c = 0; c < EXPLORE_GRID_CELLS; ++c) {
-            assert_int_equal(ex.maps.grid[k].occ[c], 0);
-            assert_int_equal(ex.maps.grid[k].vis[c], 0);
+            assert_int_equal(explorer_impl(&ex)->maps.grid[k].occ[c], 0);
+            assert_int_equal(explorer_impl(&ex)->maps.grid[k].vis[c], 0);
         }
-        assert_int_equal(places_count(&ex.maps.places, (uint8_t)k), 0);
+        assert_int_equal(places_count(&explorer_impl(&ex)->maps.places, (uint8_t)k), 0);
     }
-    assert_int_equal(relmap_count(&ex.maps.relmap), 0);
-    assert_int_equal(ex.maps.graph.count, 0);
+    assert_int_equal(relmap_count(&explorer_impl(&ex)->maps.relmap), 0);
+    assert_int_equal(explorer_impl(&ex)->maps.graph.count, 0);
     /* a bad geometry is refused */
     def.maps.geometry.outer_radius_mm = 0;
     assert_int_equal(explorer_init(&ex, &def), EXPLORE_ERR_ARG);

@@ -9,8 +9,8 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "explore/nav.h"
-#include "explore/trig.h"
+#include "nav.h"
+#include "trig.h"
 #include "explorer_script.h"
 
 static const nav_def_t nav = {350, 350};

@@ -15,7 +15,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "explore/place_graph.h"
+#include "place_graph.h"
 #include "ref_trig.h"
 
 static polar_geometry_t geom;

@@ -10,7 +10,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "explore/place_graph.h"
+#include "place_graph.h"
 
 static polar_geometry_t geom;
 static polar_grid_t grid[2];

@@ -11,8 +11,8 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "explore/places.h"
-#include "explore/polar_grid.h"
+#include "places.h"
+#include "polar_grid.h"
 
 #define S EXPLORE_GRID_SECTORS
 #define R EXPLORE_GRID_RINGS

@@ -19,10 +19,10 @@
 #define TEST_RNG_DEFAULT_SEED UINT64_C(0x9017A1993)
 #include "test_rng.h"
 
-#include "explore/geom.h"
-#include "explore/interval.h"
-#include "explore/polar_grid.h"
-#include "explore/trig.h"
+#include "geom.h"
+#include "interval.h"
+#include "polar_grid.h"
+#include "trig.h"
 
 #define S EXPLORE_GRID_SECTORS
 #define R EXPLORE_GRID_RINGS

@@ -25,7 +25,7 @@
 #define TEST_RNG_DEFAULT_SEED UINT64_C(0x5EED1993)
 #include "test_rng.h"
 
-#include "explore/relmap.h"
+#include "relmap.h"
 #include "ref_trig.h"
 
 #define TRIALS 10000L

@@ -13,7 +13,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "explore/relmap.h"
+#include "relmap.h"
 
 #if EXPLORE_MAX_LANDMARKS != 4 || EXPLORE_MAX_RELATIONS != 4
 #error "test_relmap_small.c expects tests/core/test_config.h"

@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <cmocka.h>
 
+#include "explorer_impl.h"
 #include "scene.h"
 
 static explorer_t ex;
@@ -20,7 +21,7 @@ static void test_scene_builds_maps_places_relation_and_edges(void **state)
     explorer_def_t def = explorer_default_def();
     assert_int_equal(explorer_init(&ex, &def), EXPLORE_OK);
     assert_int_equal(scene_build(&ex), EXPLORE_OK);
-    explore_maps_t *m = &ex.maps;
+    explore_maps_t *m = &explorer_impl(&ex)->maps;
     uint32_t free_cells = 0, occupied = 0;
     for (uint32_t c = 0; c < EXPLORE_GRID_CELLS; ++c) {
         free_cells += polar_grid_is_free(&m->grid[0], (uint16_t)c);

@@ -13,7 +13,7 @@
 #include <stdio.h>
 #include <cmocka.h>
 
-#include "explore/trig.h"
+#include "trig.h"
 #include "ref_trig.h"
 
 #define REF_EPS_LSB 1e-9L /* the reference's own error is below 1e-14 LSB */

@@ -20,8 +20,9 @@
 #include <string.h>
 
 #include "explore/explorer.h"
-#include "explore/interval.h"
-#include "explore/places.h"
+#include "explorer_impl.h"
+#include "interval.h"
+#include "places.h"
 #include "explore_explorer_status_t.h"
 #include "explore_local_map_t.h"
 #include "explore_place_graph_t.h"
@@ -274,11 +275,11 @@ static void test_status_counts_every_full_pool(void **state)
     run_scene(EXPLORER_MODE_EXPLORE, 0);
     /* The four "pool full" counters of the maps, set to distinct powers of two so that the
      * sum shows each was added once; and the relational map's inconsistencies. */
-    ex.maps.relmap.counters.full = 1;
-    ex.maps.counters.landmarks_refused = 2;
-    ex.maps.places.dropped_pool_full = 4;
-    ex.maps.graph.counters.edges_dropped_full = 8;
-    ex.maps.relmap.counters.inconsistencies = 3;
+    explorer_impl(&ex)->maps.relmap.counters.full = 1;
+    explorer_impl(&ex)->maps.counters.landmarks_refused = 2;
+    explorer_impl(&ex)->maps.places.dropped_pool_full = 4;
+    explorer_impl(&ex)->maps.graph.counters.edges_dropped_full = 8;
+    explorer_impl(&ex)->maps.relmap.counters.inconsistencies = 3;
     telemetry_host_t host = scene_host(EXPLORER_MODE_EXPLORE, -1);
     explore_explorer_status_t s;
     telemetry_fill_status(&ex, &host, &s);
@@ -369,25 +370,25 @@ static void test_status_planned_travel(void **state)
 {
     (void)state;
     run_scene(EXPLORER_MODE_EXPLORE, 0);
-    ex.state = EXPLORER_STATE_TRAVEL;
-    ex.target = 1;
-    ex.route.mode = EXPLORER_TRAVEL_PLANNED;
-    ex.route.stage = 1;
-    ex.route.stage_count = 2;
-    ex.route.landmark[0] = 0;
-    ex.route.landmark[1] = 1;
-    ex.route.cost_mm = 4321;
-    ex.route.have_path = 1;
-    ex.route.waypoint = 3;
-    ex.route.path.count = 7;
-    ex.travel_counters.selections = 11;
-    ex.travel_counters.selected_by_graph = 5;
-    ex.travel_counters.global_plans = 9;
-    ex.travel_counters.global_replans = 2;
-    ex.travel_counters.local_plans = 23;
-    ex.travel_counters.local_replans = 13;
-    ex.travel_counters.stages_done = 17;
-    ex.travel_counters.reactive_fallbacks = 3;
+    explorer_impl(&ex)->state = EXPLORER_STATE_TRAVEL;
+    explorer_impl(&ex)->target = 1;
+    explorer_impl(&ex)->route.mode = EXPLORER_TRAVEL_PLANNED;
+    explorer_impl(&ex)->route.stage = 1;
+    explorer_impl(&ex)->route.stage_count = 2;
+    explorer_impl(&ex)->route.landmark[0] = 0;
+    explorer_impl(&ex)->route.landmark[1] = 1;
+    explorer_impl(&ex)->route.cost_mm = 4321;
+    explorer_impl(&ex)->route.have_path = 1;
+    explorer_impl(&ex)->route.waypoint = 3;
+    explorer_impl(&ex)->route.path.count = 7;
+    explorer_impl(&ex)->travel_counters.selections = 11;
+    explorer_impl(&ex)->travel_counters.selected_by_graph = 5;
+    explorer_impl(&ex)->travel_counters.global_plans = 9;
+    explorer_impl(&ex)->travel_counters.global_replans = 2;
+    explorer_impl(&ex)->travel_counters.local_plans = 23;
+    explorer_impl(&ex)->travel_counters.local_replans = 13;
+    explorer_impl(&ex)->travel_counters.stages_done = 17;
+    explorer_impl(&ex)->travel_counters.reactive_fallbacks = 3;
 
     telemetry_host_t host = scene_host(EXPLORER_MODE_EXPLORE, -1);
     explore_explorer_status_t filled, s;
@@ -416,10 +417,10 @@ static void test_status_planned_travel(void **state)
     assert_int_equal(s.reactive_fallbacks, 3);
 
     /* A plan cost beyond int32_t saturates; a whole plan of MAX_PLAN_STEPS stages fits. */
-    ex.route.cost_mm = UINT32_MAX;
-    ex.route.stage_count = EXPLORE_MAX_PLAN_STEPS;
+    explorer_impl(&ex)->route.cost_mm = UINT32_MAX;
+    explorer_impl(&ex)->route.stage_count = EXPLORE_MAX_PLAN_STEPS;
     for (int k = 0; k < EXPLORE_MAX_PLAN_STEPS; ++k) {
-        ex.route.landmark[k] = (uint8_t)(k % 2);
+        explorer_impl(&ex)->route.landmark[k] = (uint8_t)(k % 2);
     }
     telemetry_fill_status(&ex, &host, &filled);
     status_round_trip(&filled, &s);
@@ -430,7 +431,7 @@ static void test_status_planned_travel(void **state)
     }
 
     /* Travelling straight for it: the target, no plan. */
-    ex.route.mode = EXPLORER_TRAVEL_DIRECT;
+    explorer_impl(&ex)->route.mode = EXPLORER_TRAVEL_DIRECT;
     telemetry_fill_status(&ex, &host, &filled);
     status_round_trip(&filled, &s);
     assert_int_equal(s.travel_mode, EXPLORE_EXPLORER_STATUS_T_TRAVEL_DIRECT);
@@ -441,8 +442,8 @@ static void test_status_planned_travel(void **state)
     assert_int_equal(s.waypoint_count, 0);
 
     /* Out of the travel state: no travel mode, the counters stay. */
-    ex.route.mode = EXPLORER_TRAVEL_PLANNED;
-    ex.state = EXPLORER_STATE_APPROACH;
+    explorer_impl(&ex)->route.mode = EXPLORER_TRAVEL_PLANNED;
+    explorer_impl(&ex)->state = EXPLORER_STATE_APPROACH;
     telemetry_fill_status(&ex, &host, &filled);
     status_round_trip(&filled, &s);
     assert_int_equal(s.travel_mode, EXPLORE_EXPLORER_STATUS_T_TRAVEL_NONE);
@@ -487,7 +488,7 @@ static void test_relations_hold_the_truth(void **state)
     assert_true(r->theta_hi_rad - r->theta_lo_rad < 0.2);
 
     /* The box is exactly the core's, rounded outward. */
-    const relmap_relation_t *core = relmap_relation_at(&ex.maps.relmap, 0);
+    const relmap_relation_t *core = relmap_relation_at(&explorer_impl(&ex)->maps.relmap, 0);
     assert_non_null(core);
     assert_true(r->tx_lo_m * 1000.0 <= (double)core->pose.x.lo + 1e-9);
     assert_true(r->tx_hi_m * 1000.0 >= (double)core->pose.x.hi - 1e-9);
@@ -566,7 +567,7 @@ static int graph_round_trip(const explore_place_graph_t *in, explore_place_graph
  * numbered in pool order. */
 static void check_map_is_grid(uint8_t slot, const explore_local_map_t *m)
 {
-    const explore_maps_t *maps = &ex.maps;
+    const explore_maps_t *maps = &explorer_impl(&ex)->maps;
     assert_int_equal(m->landmark_id, maps_landmark_id(maps, slot));
     assert_int_equal(m->rings, EXPLORE_GRID_RINGS);
     assert_int_equal(m->sectors, EXPLORE_GRID_SECTORS);
@@ -636,7 +637,7 @@ static void test_local_map_places(void **state)
     run_walk();
     static telemetry_map_storage_t storage;
     int places_seen = 0;
-    for (uint8_t slot = 0; slot < ex.maps.landmark_count; ++slot) {
+    for (uint8_t slot = 0; slot < explorer_impl(&ex)->maps.landmark_count; ++slot) {
         explore_local_map_t filled, m;
         assert_int_equal(telemetry_fill_local_map(&ex, slot, 0, &storage, &filled), EXPLORE_OK);
         map_round_trip(&filled, &m);
@@ -644,7 +645,7 @@ static void test_local_map_places(void **state)
         places_seen += m.place_count;
         explore_local_map_t_decode_cleanup(&m);
     }
-    assert_int_equal(places_seen, (int)places_used(&ex.maps.places));
+    assert_int_equal(places_seen, (int)places_used(&explorer_impl(&ex)->maps.places));
     assert_true(places_seen >= 2); /* the walk is long enough for places of both landmarks */
 }
 
@@ -670,15 +671,15 @@ static void test_local_map_refuses_bad_slots(void **state)
 static const place_t *node_place(const explore_place_graph_t *g, int n)
 {
     uint8_t slot = MAPS_NO_SLOT;
-    assert_int_equal(maps_landmark_slot(&ex.maps, (uint32_t)g->node_landmark_id[n], false, &slot),
+    assert_int_equal(maps_landmark_slot(&explorer_impl(&ex)->maps, (uint32_t)g->node_landmark_id[n], false, &slot),
                      EXPLORE_OK);
     place_handle_t h[EXPLORE_MAX_PLACES_PER_LANDMARK];
     uint32_t count = 0;
-    assert_int_equal(places_list(&ex.maps.places, slot, h, EXPLORE_MAX_PLACES_PER_LANDMARK, &count),
+    assert_int_equal(places_list(&explorer_impl(&ex)->maps.places, slot, h, EXPLORE_MAX_PLACES_PER_LANDMARK, &count),
                      EXPLORE_OK);
     assert_true(g->node_place[n] >= 0 && (uint32_t)g->node_place[n] < count);
     const place_t *p = NULL;
-    assert_int_equal(places_lookup(&ex.maps.places, h[g->node_place[n]], &p), EXPLORE_OK);
+    assert_int_equal(places_lookup(&explorer_impl(&ex)->maps.places, h[g->node_place[n]], &p), EXPLORE_OK);
     assert_true(fabs((double)g->node_centroid_x_m[n] - p->centroid.x_mm / 1000.0) < 1e-6);
     assert_true(fabs((double)g->node_centroid_y_m[n] - p->centroid.y_mm / 1000.0) < 1e-6);
     return p;
@@ -686,7 +687,7 @@ static const place_t *node_place(const explore_place_graph_t *g, int n)
 
 static void check_graph(const explore_place_graph_t *g)
 {
-    assert_int_equal(g->node_count, (int)places_used(&ex.maps.places));
+    assert_int_equal(g->node_count, (int)places_used(&explorer_impl(&ex)->maps.places));
     const place_t *seen[EXPLORE_MAX_PLACES];
     for (int n = 0; n < g->node_count; ++n) {
         seen[n] = node_place(g, n);
@@ -709,7 +710,7 @@ static void check_graph(const explore_place_graph_t *g)
 static void add_edge(place_handle_t from, uint8_t from_slot, place_handle_t to, uint8_t to_slot,
                      uint32_t cost_mm, uint16_t region_cells)
 {
-    place_graph_t *g = &ex.maps.graph;
+    place_graph_t *g = &explorer_impl(&ex)->maps.graph;
     for (uint32_t e = 0; e < EXPLORE_MAX_EDGES; ++e) {
         if (!g->edge[e].used) {
             memset(&g->edge[e], 0, sizeof g->edge[e]);
@@ -737,7 +738,7 @@ static void test_place_graph_nodes_and_edges(void **state)
     graph_round_trip(&filled, &g);
     assert_int_equal(g.utime, 8000000);
     assert_true(g.node_count >= 2);
-    assert_int_equal(g.edge_count, (int)ex.maps.graph.count); /* the core's edges, none stale */
+    assert_int_equal(g.edge_count, (int)explorer_impl(&ex)->maps.graph.count); /* the core's edges, none stale */
     check_graph(&g);
     explore_place_graph_t_decode_cleanup(&g);
 
@@ -745,13 +746,13 @@ static void test_place_graph_nodes_and_edges(void **state)
      * whose source place has been replaced since (a stale handle), which is left out. */
     place_handle_t pa[EXPLORE_MAX_PLACES_PER_LANDMARK], pb[EXPLORE_MAX_PLACES_PER_LANDMARK];
     uint32_t na = 0, nb = 0;
-    assert_int_equal(places_list(&ex.maps.places, 0, pa, EXPLORE_MAX_PLACES_PER_LANDMARK, &na),
+    assert_int_equal(places_list(&explorer_impl(&ex)->maps.places, 0, pa, EXPLORE_MAX_PLACES_PER_LANDMARK, &na),
                      EXPLORE_OK);
-    assert_int_equal(places_list(&ex.maps.places, 1, pb, EXPLORE_MAX_PLACES_PER_LANDMARK, &nb),
+    assert_int_equal(places_list(&explorer_impl(&ex)->maps.places, 1, pb, EXPLORE_MAX_PLACES_PER_LANDMARK, &nb),
                      EXPLORE_OK);
     assert_true(na >= 1 && nb >= 1);
     const place_handle_t a = pa[0], b = pb[0]; /* place 0 of landmark 42, of landmark 7 */
-    const uint16_t before = (uint16_t)ex.maps.graph.count;
+    const uint16_t before = (uint16_t)explorer_impl(&ex)->maps.graph.count;
     add_edge(a, 0, b, 1, 1234, 5);
     add_edge(b, 1, a, 0, 2500, 7);
     place_handle_t stale = a;

@@ -23,8 +23,18 @@
 #include "explore/explorer.h"
 #include "explorer_internal.h"
 
-/* The whole state of an explorer must fit the controller's budget (config.h). */
-typedef char explorer_fits_state_budget[(sizeof(explorer_t) <= EXPLORE_STATE_BUDGET_BYTES) ? 1 : -1];
+/* The whole state of an explorer must fit the controller's budget (config.h); explorer_impl.h
+ * checks it against explorer_t's storage, which is that budget. */
+typedef char explorer_fits_state_budget[(sizeof(explorer_impl_t) <= EXPLORE_STATE_BUDGET_BYTES) ? 1 : -1];
+
+/* The public layout of the local maps is the polar geometry's. */
+static polar_geometry_def_t geometry_def(const explorer_geometry_def_t *g)
+{
+    polar_geometry_def_t d;
+    d.outer_radius_mm = g->outer_radius_mm;
+    d.first_ring_mm = g->first_ring_mm;
+    return d;
+}
 
 #define DEG(d) ((int32_t)((d) * 65536 / 360))
 
@@ -41,7 +51,9 @@ explorer_def_t explorer_default_def(void)
     memset(&def, 0, sizeof def);
     def.mode = EXPLORER_MODE_EXPLORE;
     def.search_target = 0;
-    def.maps = maps_default_def();
+    const maps_def_t md = maps_default_def();
+    def.maps.geometry.outer_radius_mm = md.geometry.outer_radius_mm;
+    def.maps.geometry.first_ring_mm = md.geometry.first_ring_mm;
     def.robot_radius_mm = 200;
     def.standoff_mm = 150;
     def.cruise_mm_s = 350;
@@ -178,8 +190,9 @@ static bool tuning_ok(const explorer_tuning_t *t)
            t->inside_side_min_bam < t->inside_side_max_bam;
 }
 
-explore_status_t explorer_init(explorer_t *ex, const explorer_def_t *def)
+explore_status_t explorer_init(explorer_t *handle, const explorer_def_t *def)
 {
+    explorer_impl_t *ex = explorer_impl(handle);
     if (ex == NULL || def == NULL) {
         return EXPLORE_ERR_ARG;
     }
@@ -206,14 +219,16 @@ explore_status_t explorer_init(explorer_t *ex, const explorer_def_t *def)
         ex->lm[k].inside_of = -1;
         ex->lm[k].closest_mm = -1;
     }
-    explore_status_t st = maps_init(&ex->maps, &def->maps);
+    maps_def_t md;
+    md.geometry = geometry_def(&def->maps.geometry);
+    explore_status_t st = maps_init(&ex->maps, &md);
     ex->maps.graph.min_inside_pct = (uint8_t)def->tuning.overlap_pct;
     return st;
 }
 
 /* Check a frame's shape: counts within capacity, sequence moving on. Per-element problems
  * (one bad observation or beam) drop that element only; they are counted. */
-static bool frame_is_sane(const explorer_t *ex, const sensor_frame_t *f)
+static bool frame_is_sane(const explorer_impl_t *ex, const sensor_frame_t *f)
 {
     if (f->range_count > EXPLORE_MAX_RANGE_BEAMS || f->obs_count > EXPLORE_MAX_OBSERVATIONS) {
         return false;
@@ -229,7 +244,7 @@ bool ex_obs_ok(const landmark_obs_t *o)
     return ex_landmark_id_ok(o->id) && o->range_mm >= 0 && o->range_bound_mm >= 0;
 }
 
-static void count_bad_elements(explorer_t *ex, const sensor_frame_t *f)
+static void count_bad_elements(explorer_impl_t *ex, const sensor_frame_t *f)
 {
     for (uint8_t i = 0; i < f->obs_count; ++i) {
         if (!ex_obs_ok(&f->obs[i])) {
@@ -245,13 +260,13 @@ static void count_bad_elements(explorer_t *ex, const sensor_frame_t *f)
 
 /* ---- the state machine ------------------------------------------------------------------ */
 
-void explorer_set_state(explorer_t *ex, explorer_state_t s)
+void explorer_set_state(explorer_impl_t *ex, explorer_state_t s)
 {
     ex->state = s;
     ex->state_frames = 0;
 }
 
-static bool search_decided(explorer_t *ex)
+static bool search_decided(explorer_impl_t *ex)
 {
     if (ex->def.mode != EXPLORER_MODE_SEARCH) {
         return false;
@@ -267,7 +282,7 @@ static bool search_decided(explorer_t *ex)
 
 /* One step of the §3 loop's decisions: the transitions between the states are all here; the
  * work of each state is in the part named beside it. */
-static nav_cmd_t think(explorer_t *ex, const sensor_frame_t *f)
+static nav_cmd_t think(explorer_impl_t *ex, const sensor_frame_t *f)
 {
     const explorer_tuning_t *tu = &ex->def.tuning;
     nav_cmd_t stop = {0, 0};
@@ -381,8 +396,9 @@ static nav_cmd_t think(explorer_t *ex, const sensor_frame_t *f)
     }
 }
 
-explore_status_t explorer_step(explorer_t *ex, const sensor_frame_t *frame, motion_cmd_t *out)
+explore_status_t explorer_step(explorer_t *handle, const sensor_frame_t *frame, motion_cmd_t *out)
 {
+    explorer_impl_t *ex = explorer_impl(handle);
     if (ex == NULL || frame == NULL || out == NULL) {
         return EXPLORE_ERR_ARG;
     }
@@ -411,13 +427,15 @@ explore_status_t explorer_step(explorer_t *ex, const sensor_frame_t *frame, moti
     return EXPLORE_OK;
 }
 
-const explorer_counters_t *explorer_counters(const explorer_t *ex)
+const explorer_counters_t *explorer_counters(const explorer_t *handle)
 {
+    const explorer_impl_t *ex = explorer_impl_const(handle);
     return &ex->counters;
 }
 
-uint32_t explorer_landmark_count(const explorer_t *ex)
+uint32_t explorer_landmark_count(const explorer_t *handle)
 {
+    const explorer_impl_t *ex = explorer_impl_const(handle);
     if (ex == NULL) {
         return 0;
     }
@@ -431,9 +449,10 @@ uint32_t explorer_landmark_count(const explorer_t *ex)
     return n;
 }
 
-explore_status_t explorer_landmark(const explorer_t *ex, uint32_t k, explorer_landmark_report_t *out)
+explore_status_t explorer_landmark(const explorer_t *handle, uint32_t k, explorer_landmark_report_t *out)
 {
-    if (ex == NULL || out == NULL || k >= explorer_landmark_count(ex)) {
+    const explorer_impl_t *ex = explorer_impl_const(handle);
+    if (ex == NULL || out == NULL || k >= explorer_landmark_count(handle)) {
         return EXPLORE_ERR_ARG;
     }
     memset(out, 0, sizeof *out);
@@ -457,23 +476,27 @@ explore_status_t explorer_landmark(const explorer_t *ex, uint32_t k, explorer_la
     return EXPLORE_OK;
 }
 
-explorer_search_result_t explorer_search_result(const explorer_t *ex)
+explorer_search_result_t explorer_search_result(const explorer_t *handle)
 {
+    const explorer_impl_t *ex = explorer_impl_const(handle);
     return ex == NULL ? EXPLORER_SEARCH_NONE : (explorer_search_result_t)ex->search_result;
 }
 
-explorer_state_t explorer_state(const explorer_t *ex)
+explorer_state_t explorer_state(const explorer_t *handle)
 {
+    const explorer_impl_t *ex = explorer_impl_const(handle);
     return ex == NULL ? EXPLORER_STATE_FAULT : ex->state;
 }
 
-const explorer_travel_counters_t *explorer_travel_counters(const explorer_t *ex)
+const explorer_travel_counters_t *explorer_travel_counters(const explorer_t *handle)
 {
+    const explorer_impl_t *ex = explorer_impl_const(handle);
     return &ex->travel_counters;
 }
 
-explore_status_t explorer_travel(const explorer_t *ex, explorer_travel_report_t *out)
+explore_status_t explorer_travel(const explorer_t *handle, explorer_travel_report_t *out)
 {
+    const explorer_impl_t *ex = explorer_impl_const(handle);
     if (ex == NULL || out == NULL) {
         return EXPLORE_ERR_ARG;
     }

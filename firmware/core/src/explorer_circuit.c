@@ -11,8 +11,8 @@
  * close a circuit whatever the position estimates say.
  */
 #include "explore/explorer.h"
-#include "explore/geom.h"
-#include "explore/trig.h"
+#include "geom.h"
+#include "trig.h"
 #include "explorer_internal.h"
 
 static const nav_cmd_t stop = {0, 0};
@@ -23,7 +23,7 @@ static int32_t obs_landmark_bearing(const landmark_obs_t *o)
     return trig_wrap_bam((int32_t)o->bearing_bam + 32768 - (int32_t)o->heading_bam);
 }
 
-static void integrate_circuit_odometry(explorer_t *ex, const sensor_frame_t *f)
+static void integrate_circuit_odometry(explorer_impl_t *ex, const sensor_frame_t *f)
 {
     const int32_t c = trig_cos(ex->circuit_th_bam), s = trig_sin(ex->circuit_th_bam);
     ex->circuit_x_mm += (int32_t)interval_shr_floor((int64_t)c * f->odom_dx_mm - (int64_t)s * f->odom_dy_mm, TRIG_SHIFT);
@@ -34,7 +34,7 @@ static void integrate_circuit_odometry(explorer_t *ex, const sensor_frame_t *f)
                                                             (int64_t)f->odom_dy_mm * f->odom_dy_mm));
 }
 
-nav_cmd_t explorer_approach(explorer_t *ex, const sensor_frame_t *f)
+nav_cmd_t explorer_approach(explorer_impl_t *ex, const sensor_frame_t *f)
 {
     /* the circuit then starts by turning left, which puts the boundary on the right */
     int32_t d, b;
@@ -46,7 +46,7 @@ nav_cmd_t explorer_approach(explorer_t *ex, const sensor_frame_t *f)
     return nav_go_toward(&ex->nav, d, b);
 }
 
-void explorer_begin_circuit(explorer_t *ex)
+void explorer_begin_circuit(explorer_impl_t *ex)
 {
     ex->circuit_turn_bam = 0;
     ex->circuit_path_mm = 0;
@@ -68,7 +68,7 @@ void explorer_begin_circuit(explorer_t *ex)
     explorer_set_state(ex, EXPLORER_STATE_CIRCUMNAVIGATE);
 }
 
-bool explorer_landmark_inside(const explorer_t *ex, const sensor_frame_t *f, const landmark_obs_t *o)
+bool explorer_landmark_inside(const explorer_impl_t *ex, const sensor_frame_t *f, const landmark_obs_t *o)
 {
     const explorer_tuning_t *tu = &ex->def.tuning;
     const int32_t a = obs_landmark_bearing(o);
@@ -88,7 +88,7 @@ bool explorer_landmark_inside(const explorer_t *ex, const sensor_frame_t *f, con
  * what was passed on the first is not inside what was circled. The window is wider than one
  * turn: a circuit begins with a left turn, and concave boundaries swing the heading back and
  * forth. */
-static bool in_last_lap(const explorer_t *ex, const explorer_landmark_t *l)
+static bool in_last_lap(const explorer_impl_t *ex, const explorer_landmark_t *l)
 {
     const int64_t d = (int64_t)ex->circuit_turn_bam - l->closest_turn_bam;
     return (d < 0 ? -d : d) <= (int64_t)ex->def.tuning.circuit_lap_bam;
@@ -96,7 +96,7 @@ static bool in_last_lap(const explorer_t *ex, const explorer_landmark_t *l)
 
 /* Keep each landmark in view's closest approach, whether the boundary lay between (§3), and
  * how far the circuit had turned then. */
-void explorer_record_closest(explorer_t *ex, const sensor_frame_t *f)
+void explorer_record_closest(explorer_impl_t *ex, const sensor_frame_t *f)
 {
     for (uint32_t i = 0; i < f->obs_count; ++i) {
         const landmark_obs_t *o = &f->obs[i];
@@ -117,7 +117,7 @@ void explorer_record_closest(explorer_t *ex, const sensor_frame_t *f)
 
 /* Landmark l was found inside the circled obstacle: at its closest approach in the last lap,
  * the boundary lay between it and the robot. */
-static bool counts_inside(const explorer_t *ex, const explorer_landmark_t *l)
+static bool counts_inside(const explorer_impl_t *ex, const explorer_landmark_t *l)
 {
     const int32_t turn = ex->circuit_turn_bam < 0 ? -ex->circuit_turn_bam : ex->circuit_turn_bam;
     const bool sure_closed = turn >= ex->def.tuning.circuit_sure_turn_bam;
@@ -126,7 +126,7 @@ static bool counts_inside(const explorer_t *ex, const explorer_landmark_t *l)
 
 /* The landmark that names the circled obstacle: the target when it was found inside, else the
  * inside landmark the robot passed nearest (the one most surely on the boundary followed). */
-static int32_t circuit_reference(const explorer_t *ex)
+static int32_t circuit_reference(const explorer_impl_t *ex)
 {
     if (ex->target != MAPS_NO_SLOT && counts_inside(ex, &ex->lm[ex->target])) {
         return maps_landmark_id(&ex->maps, ex->target);
@@ -142,7 +142,7 @@ static int32_t circuit_reference(const explorer_t *ex)
     return best;
 }
 
-void explorer_finish_circuit(explorer_t *ex, bool closed)
+void explorer_finish_circuit(explorer_impl_t *ex, bool closed)
 {
     const int32_t reference = circuit_reference(ex);
     bool target_inside = false;
@@ -172,7 +172,7 @@ void explorer_finish_circuit(explorer_t *ex, bool closed)
     explorer_set_state(ex, EXPLORER_STATE_SELECT);
 }
 
-bool explorer_circuit_closed(const explorer_t *ex)
+bool explorer_circuit_closed(const explorer_impl_t *ex)
 {
     const explorer_tuning_t *tu = &ex->def.tuning;
     if (ex->circuit_path_mm < tu->circuit_min_path_mm ||
@@ -201,7 +201,7 @@ bool explorer_circuit_closed(const explorer_t *ex)
     return dx * dx + dy * dy <= (int64_t)tu->circuit_close_mm * tu->circuit_close_mm;
 }
 
-nav_cmd_t explorer_circumnavigate(explorer_t *ex, const sensor_frame_t *f)
+nav_cmd_t explorer_circumnavigate(explorer_impl_t *ex, const sensor_frame_t *f)
 {
     const explorer_tuning_t *tu = &ex->def.tuning;
     integrate_circuit_odometry(ex, f);

@@ -22,15 +22,15 @@
 #include <string.h>
 
 #include "explore/explorer.h"
-#include "explore/geom.h"
-#include "explore/trig.h"
+#include "geom.h"
+#include "trig.h"
 #include "explorer_internal.h"
 
 /* Grids scanned for a frontier when a trip is chosen (those in view first). */
 #define FRONTIER_GRIDS 8u
 
 /* True when point p of slot k's frame lies within frontier_tried_mm of a goal already tried. */
-static bool tried_near(const explorer_t *ex, uint8_t k, geom_point_t p)
+static bool tried_near(const explorer_impl_t *ex, uint8_t k, geom_point_t p)
 {
     const int64_t r = ex->def.tuning.frontier_tried_mm;
     for (uint32_t i = 0; i < ex->frontier_tried_count; ++i) {
@@ -47,7 +47,7 @@ static bool tried_near(const explorer_t *ex, uint8_t k, geom_point_t p)
 }
 
 /* Remember the goal of the current trip (the end of its path) as tried; the oldest goes first. */
-static void remember_goal(explorer_t *ex)
+static void remember_goal(explorer_impl_t *ex)
 {
     const explorer_route_t *r = &ex->route;
     if (ex->frontier_slot == MAPS_NO_SLOT || r->path.count == 0u) {
@@ -67,7 +67,7 @@ static void remember_goal(explorer_t *ex)
 /* The frontier of slot k's grid into goal (GRID_PLAN_CELL_BYTES), for a robot at `robot` (k's
  * frame, mm): unknown cells (neither free nor occupied) with a free 4-neighbour, starting within frontier_range_mm of the landmark, at least frontier_min_mm from
  * the robot, and not near a goal already tried. Returns how many. */
-static uint32_t frontier_cells(const explorer_t *ex, uint8_t k, geom_point_t robot, uint8_t *goal)
+static uint32_t frontier_cells(const explorer_impl_t *ex, uint8_t k, geom_point_t robot, uint8_t *goal)
 {
     const explorer_tuning_t *tu = &ex->def.tuning;
     const polar_grid_t *g = &ex->maps.grid[k];
@@ -101,7 +101,7 @@ static uint32_t frontier_cells(const explorer_t *ex, uint8_t k, geom_point_t rob
 
 /* A local path through slot k's grid from the robot to its frontier, into ex->route (goal and
  * path). False when the robot is off the grid, there is no frontier, or no way to it. */
-static bool plan_to_frontier(explorer_t *ex, uint8_t k)
+static bool plan_to_frontier(explorer_impl_t *ex, uint8_t k)
 {
     explorer_route_t *r = &ex->route;
     geom_point_t pt;
@@ -122,7 +122,7 @@ static bool plan_to_frontier(explorer_t *ex, uint8_t k)
     return true;
 }
 
-bool explorer_frontier_begin(explorer_t *ex)
+bool explorer_frontier_begin(explorer_impl_t *ex)
 {
     const explorer_tuning_t *tu = &ex->def.tuning;
     if (ex->maps.landmark_count != ex->frontier_known) {
@@ -179,7 +179,7 @@ bool explorer_frontier_begin(explorer_t *ex)
 }
 
 /* End the trip: remember its goal, back to selection. */
-static nav_cmd_t end_trip(explorer_t *ex)
+static nav_cmd_t end_trip(explorer_impl_t *ex)
 {
     const nav_cmd_t stop = {0, 0};
     remember_goal(ex);
@@ -190,7 +190,7 @@ static nav_cmd_t end_trip(explorer_t *ex)
     return stop;
 }
 
-nav_cmd_t explorer_frontier_step(explorer_t *ex, const sensor_frame_t *f)
+nav_cmd_t explorer_frontier_step(explorer_impl_t *ex, const sensor_frame_t *f)
 {
     const explorer_tuning_t *tu = &ex->def.tuning;
     explorer_route_t *r = &ex->route;

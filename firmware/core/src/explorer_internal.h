@@ -8,7 +8,7 @@
  *   explorer_reactive.c  bug-style direct/reactive travel and wandering
  *   explorer_frontier.c  frontier trips: looking for landmarks not seen yet
  *
- * Every function here works on the one explorer_t and reads its tunables from
+ * Every function here works on the one explorer_impl_t and reads its tunables from
  * ex->def.tuning (explorer.h); none keeps state of its own.
  */
 #ifndef EXPLORE_EXPLORER_INTERNAL_H
@@ -17,12 +17,12 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "explore/explorer.h"
+#include "explorer_impl.h"
 
 /* ---- explorer.c ------------------------------------------------------------------------- */
 
 /// Enter state `s` and restart its frame count (ex->state_frames = 0).
-void explorer_set_state(explorer_t *ex, explorer_state_t s);
+void explorer_set_state(explorer_impl_t *ex, explorer_state_t s);
 
 /// True when `id` is a landmark id within EXPLORE_MAX_LANDMARK_ID.
 bool ex_landmark_id_ok(uint32_t id);
@@ -37,24 +37,24 @@ bool ex_obs_ok(const landmark_obs_t *o);
 /// map, put the range ring into one local map in view, mark visibility, and every
 /// places_every_frames frames recompute one changed landmark's places (else every
 /// pairs_every_frames frames rebuild one pair's place-graph edges).
-void explorer_perceive(explorer_t *ex, const sensor_frame_t *f);
+void explorer_perceive(explorer_impl_t *ex, const sensor_frame_t *f);
 
 /// Apply the frame's range ring to slot k's grid from the robot's pose there (k's track must
 /// be valid); marks the grid dirty when any cell changed.
-void ex_map_ring(explorer_t *ex, const sensor_frame_t *f, uint8_t k);
+void ex_map_ring(explorer_impl_t *ex, const sensor_frame_t *f, uint8_t k);
 
 /// When slot k has no valid track, give it one carried through the relational map from the
 /// first slot with a valid track whose carried box is narrower than NAV_TRACK_MAX_WIDTH_MM.
-void ex_carry_track(explorer_t *ex, uint32_t k);
+void ex_carry_track(explorer_impl_t *ex, uint32_t k);
 
 /// The robot in slot k's frame: the middle of its track into *pt (mm) and that point's cell
 /// into *cell. False when the track is not valid or the point is off the grid.
-bool ex_robot_cell(const explorer_t *ex, uint8_t k, geom_point_t *pt, uint16_t *cell);
+bool ex_robot_cell(const explorer_impl_t *ex, uint8_t k, geom_point_t *pt, uint16_t *cell);
 
 /// The place of slot k's grid the robot is in (k in view): the place holding its cell, else
 /// one of the cell's four neighbours', else k's place whose centre is nearest within
 /// start_place_near_mm. False when there is none.
-bool ex_robot_place(const explorer_t *ex, uint8_t k, place_handle_t *out);
+bool ex_robot_place(const explorer_impl_t *ex, uint8_t k, place_handle_t *out);
 
 /* ---- explorer_travel.c (§3 selection, §4.3 planning) ------------------------------------- */
 
@@ -62,89 +62,89 @@ bool ex_robot_place(const explorer_t *ex, uint8_t k, place_handle_t *out);
 /// distance × unplanned_scale_pct / 100 + unplanned_charge_mm); counts the selection and the
 /// landmark's travels. Marks SEEN landmarks travelled to travel_max_tries times UNREACHABLE
 /// (no path). MAPS_NO_SLOT when none is left.
-uint8_t explorer_select_target(explorer_t *ex);
+uint8_t explorer_select_target(explorer_impl_t *ex);
 
 /// Blind travel to `t`, a landmark known by its point estimate alone: distance (mm) and bearing
 /// (BAM, robot frame) of its lookout, lookout_mm in front of it along its facing and
 /// lookout_step_mm farther at each look, into *dist_mm, *bearing_bam; true while it is to be
 /// travelled to. At the lookout (within lookout_reach_mm) without seeing it, the look is counted
 /// and false returned; after looks_max looks it is LOST (not recognised again where expected).
-bool explorer_blind_goal(explorer_t *ex, explorer_landmark_t *t, int32_t *dist_mm, int32_t *bearing_bam);
+bool explorer_blind_goal(explorer_impl_t *ex, explorer_landmark_t *t, int32_t *dist_mm, int32_t *bearing_bam);
 
 /// Plan the way to ex->target (one global try): DIRECT when it is in view or its place is
 /// the only one left, PLANNED along a place-graph chain (or one stage through its own grid
 /// when the graph does not reach it), REACTIVE (counted) after global_tries_max tries or
 /// when no stage can be set up.
-void explorer_plan_route(explorer_t *ex);
+void explorer_plan_route(explorer_impl_t *ex);
 
 /// One step along a PLANNED route into *out: local plans through each stage's grid, a local
 /// replan when the way is blocked, a global replan after local_tries_max local plans or
 /// stage_max_frames frames. False (nothing written) when the route left PLANNED.
-bool explorer_follow_route(explorer_t *ex, const sensor_frame_t *f, nav_cmd_t *out);
+bool explorer_follow_route(explorer_impl_t *ex, const sensor_frame_t *f, nav_cmd_t *out);
 
 /// Head for point `p` (slot k's frame, mm) from the middle of the robot's pose box there.
-nav_cmd_t ex_go_to_point(const explorer_t *ex, uint8_t k, geom_point_t p);
+nav_cmd_t ex_go_to_point(const explorer_impl_t *ex, uint8_t k, geom_point_t p);
 
 /* ---- explorer_circuit.c (§3: approach, circumnavigation, Figure 2) ----------------------- */
 
 /// APPROACH with a target whose track is valid: head for it until its obstacle is ahead
 /// (blocked within follow + blocked_ahead_extra_mm) or it is within robot_radius_mm +
 /// approach_contact_extra_mm; then begin the circuit and start following the boundary.
-nav_cmd_t explorer_approach(explorer_t *ex, const sensor_frame_t *f);
+nav_cmd_t explorer_approach(explorer_impl_t *ex, const sensor_frame_t *f);
 
 /// Begin a circuit round ex->target's obstacle: reset the circuit's odometry, anchor it in
 /// the target's frame, forget every closest approach, enter CIRCUMNAVIGATE.
-void explorer_begin_circuit(explorer_t *ex);
+void explorer_begin_circuit(explorer_impl_t *ex);
 
 /// One CIRCUMNAVIGATE step: integrate odometry, count boundary frames, record closest
 /// approaches; finish the circuit when it closed (or grew past circuit_max_path_mm, as not
 /// closed) and stop, else follow the boundary on the right.
-nav_cmd_t explorer_circumnavigate(explorer_t *ex, const sensor_frame_t *f);
+nav_cmd_t explorer_circumnavigate(explorer_impl_t *ex, const sensor_frame_t *f);
 
 /// The inside test for observation `o` of frame `f` (§3): the landmark lies on the boundary
 /// side (the right, between -inside_side_max_bam and -inside_side_min_bam) and the beam
 /// towards it reads no more than its range + inside_beam_margin_mm and no more than
 /// follow × inside_beam_follow_pct / 100 + inside_beam_margin_mm.
-bool explorer_landmark_inside(const explorer_t *ex, const sensor_frame_t *f, const landmark_obs_t *o);
+bool explorer_landmark_inside(const explorer_impl_t *ex, const sensor_frame_t *f, const landmark_obs_t *o);
 
 /// Keep, for every known landmark in view, its closest approach this circuit and the inside
 /// test's answer there.
-void explorer_record_closest(explorer_t *ex, const sensor_frame_t *f);
+void explorer_record_closest(explorer_impl_t *ex, const sensor_frame_t *f);
 
 /// True when the circuit has closed: long enough, along a boundary for enough of its frames,
 /// turned at least circuit_min_turn_bam, and back near its start (in the anchor's frame when
 /// it is in view, else by odometry) — or turned circuit_sure_turn_bam.
-bool explorer_circuit_closed(const explorer_t *ex);
+bool explorer_circuit_closed(const explorer_impl_t *ex);
 
 /// End the circuit: when closed, every landmark found inside becomes VISITED (inside the
 /// circled obstacle); a target not found inside counts an attempt and becomes UNREACHABLE
 /// when the circuit did not close or after circuit_max_attempts. Then SELECT.
-void explorer_finish_circuit(explorer_t *ex, bool closed);
+void explorer_finish_circuit(explorer_impl_t *ex, bool closed);
 
 /* ---- explorer_reactive.c (§3 bug-style travel) ------------------------------------------- */
 
 /// True when the way ahead is blocked within follow + blocked_ahead_extra_mm (or a bump).
-bool ex_blocked_ahead(const explorer_t *ex, const sensor_frame_t *f);
+bool ex_blocked_ahead(const explorer_impl_t *ex, const sensor_frame_t *f);
 
 /// One step of direct/reactive travel to the target at `dist_mm`, `bearing_bam` (robot
 /// frame): straight for it, or round the boundary of whatever is in the way, bug-style,
 /// until it is nearer by bug_leave_margin_mm (or, at the first obstacle of the travel,
 /// bug_leave_path_mm were followed) and the way to it is clear.
-nav_cmd_t explorer_reactive_travel(explorer_t *ex, const sensor_frame_t *f, int32_t dist_mm, int32_t bearing_bam);
+nav_cmd_t explorer_reactive_travel(explorer_impl_t *ex, const sensor_frame_t *f, int32_t dist_mm, int32_t bearing_bam);
 
 /// Nothing seen yet: straight ahead until blocked, then round whatever it is.
-nav_cmd_t explorer_wander(explorer_t *ex, const sensor_frame_t *f);
+nav_cmd_t explorer_wander(explorer_impl_t *ex, const sensor_frame_t *f);
 
 /* ---- explorer_frontier.c (looking for landmarks not seen yet) ----------------------------- */
 /// No landmark is left to visit: plan a frontier trip (a local path to the unknown edge of the
 /// known map of a landmark whose pose is known) and enter TRAVEL with the FRONTIER travel mode.
 /// False when frontier_max_trips trips in a row found no new landmark, or no frontier is left:
 /// exploration is over.
-bool explorer_frontier_begin(explorer_t *ex);
+bool explorer_frontier_begin(explorer_impl_t *ex);
 
 /// One step of a frontier trip: follow the path, replanning when the way is blocked; back to
 /// SELECT (stop) when a landmark to visit shows up, at the goal, or when the trip cannot go on
 /// (then its goal is not tried again).
-nav_cmd_t explorer_frontier_step(explorer_t *ex, const sensor_frame_t *f);
+nav_cmd_t explorer_frontier_step(explorer_impl_t *ex, const sensor_frame_t *f);
 
 #endif /* EXPLORE_EXPLORER_INTERNAL_H */

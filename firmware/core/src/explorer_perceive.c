@@ -10,12 +10,12 @@
 #include <string.h>
 
 #include "explore/explorer.h"
-#include "explore/geom.h"
+#include "geom.h"
 #include "explorer_internal.h"
 
 /* Rebuild the place-graph edges of one related pair: the next pair of a landmark whose places
  * changed, or, when none did, the next relation round robin. */
-static void update_one_pair(explorer_t *ex)
+static void update_one_pair(explorer_impl_t *ex)
 {
     explore_maps_t *m = &ex->maps;
     const uint32_t count = relmap_count(&m->relmap);
@@ -47,7 +47,7 @@ static void update_one_pair(explorer_t *ex)
 
 /* Apply the frame's range ring to slot k's grid from the robot's pose there; the grid counts
  * as changed when any cell was updated. */
-void ex_map_ring(explorer_t *ex, const sensor_frame_t *f, uint8_t k)
+void ex_map_ring(explorer_impl_t *ex, const sensor_frame_t *f, uint8_t k)
 {
     explore_maps_t *m = &ex->maps;
     for (uint32_t b = 0; b < f->range_count; ++b) {
@@ -62,7 +62,7 @@ void ex_map_ring(explorer_t *ex, const sensor_frame_t *f, uint8_t k)
     }
 }
 
-void explorer_perceive(explorer_t *ex, const sensor_frame_t *f)
+void explorer_perceive(explorer_impl_t *ex, const sensor_frame_t *f)
 {
     explore_maps_t *m = &ex->maps;
     const uint32_t frame = ex->counters.frames;
@@ -159,7 +159,7 @@ void explorer_perceive(explorer_t *ex, const sensor_frame_t *f)
 }
 
 /* Give landmark k a pose track carried from one whose pose is known, through the relations. */
-void ex_carry_track(explorer_t *ex, uint32_t k)
+void ex_carry_track(explorer_impl_t *ex, uint32_t k)
 {
     explorer_landmark_t *l = &ex->lm[k];
     bool renewed = false;
@@ -183,7 +183,7 @@ void ex_carry_track(explorer_t *ex, uint32_t k)
 }
 
 /* The robot's position in slot k's frame (the middle of its track) and its cell there. */
-bool ex_robot_cell(const explorer_t *ex, uint8_t k, geom_point_t *pt, uint16_t *cell)
+bool ex_robot_cell(const explorer_impl_t *ex, uint8_t k, geom_point_t *pt, uint16_t *cell)
 {
     const nav_track_t *t = &ex->lm[k].track;
     if (!t->valid) {
@@ -196,7 +196,7 @@ bool ex_robot_cell(const explorer_t *ex, uint8_t k, geom_point_t *pt, uint16_t *
 
 /* The place of slot k's grid the robot is in: the one holding its cell, or else one of the
  * cell's four neighbours (the robot's own cell may still be undecided). */
-bool ex_robot_place(const explorer_t *ex, uint8_t k, place_handle_t *out)
+bool ex_robot_place(const explorer_impl_t *ex, uint8_t k, place_handle_t *out)
 {
     geom_point_t pt;
     uint16_t cell;

@@ -10,15 +10,15 @@
  * blocked, then round whatever it is, until a landmark shows.
  */
 #include "explore/explorer.h"
-#include "explore/geom.h"
+#include "geom.h"
 #include "explorer_internal.h"
 
-bool ex_blocked_ahead(const explorer_t *ex, const sensor_frame_t *f)
+bool ex_blocked_ahead(const explorer_impl_t *ex, const sensor_frame_t *f)
 {
     return nav_blocked_ahead(f, ex->nav.follow_mm + ex->def.tuning.blocked_ahead_extra_mm);
 }
 
-nav_cmd_t explorer_reactive_travel(explorer_t *ex, const sensor_frame_t *f, int32_t dist_mm, int32_t bearing_bam)
+nav_cmd_t explorer_reactive_travel(explorer_impl_t *ex, const sensor_frame_t *f, int32_t dist_mm, int32_t bearing_bam)
 {
     const explorer_tuning_t *tu = &ex->def.tuning;
     const int32_t d = dist_mm, b = bearing_bam;
@@ -52,7 +52,7 @@ nav_cmd_t explorer_reactive_travel(explorer_t *ex, const sensor_frame_t *f, int3
     return nav_go_toward(&ex->nav, d, b);
 }
 
-nav_cmd_t explorer_wander(explorer_t *ex, const sensor_frame_t *f)
+nav_cmd_t explorer_wander(explorer_impl_t *ex, const sensor_frame_t *f)
 {
     if (ex->bug_following || ex_blocked_ahead(ex, f)) {
         ex->bug_following = 1;

@@ -12,8 +12,8 @@
 #include <string.h>
 
 #include "explore/explorer.h"
-#include "explore/geom.h"
-#include "explore/trig.h"
+#include "geom.h"
+#include "trig.h"
 #include "explorer_internal.h"
 
 /* Distance from a place's centroid to its landmark, mm: the last walk of a plan ending there. */
@@ -26,7 +26,7 @@ static uint64_t place_reach_mm(const place_t *q)
 /* Place-graph path costs (§4.3) from every place the robot is in to every landmark still to
  * visit, into cost[slot] (UINT64_MAX where no path is known), and the best start and goal place
  * for `target` into *start / *goal (false when there is none; MAPS_NO_SLOT asks for costs only). */
-static bool graph_costs(explorer_t *ex, uint64_t *cost, uint8_t target, place_handle_t *start,
+static bool graph_costs(explorer_impl_t *ex, uint64_t *cost, uint8_t target, place_handle_t *start,
                         place_handle_t *goal)
 {
     explore_maps_t *m = &ex->maps;
@@ -70,7 +70,7 @@ static bool graph_costs(explorer_t *ex, uint64_t *cost, uint8_t target, place_ha
 /* The landmark still to visit that is nearest by place-graph path cost; those the graph does not
  * reach yet are weighed by the distance their track gives, half again, plus a charge.
  * MAPS_NO_SLOT when none is left. */
-uint8_t explorer_select_target(explorer_t *ex)
+uint8_t explorer_select_target(explorer_impl_t *ex)
 {
     const explorer_tuning_t *tu = &ex->def.tuning;
     uint64_t cost[EXPLORE_MAX_LANDMARKS];
@@ -126,7 +126,7 @@ uint8_t explorer_select_target(explorer_t *ex)
  * region of the edge to the next place; for the last stage of a route that the place graph could
  * not plan (`reach`), every place cell of the target's grid: where the target is in sight.
  * False when the edge is gone or the target has no place. */
-static bool begin_stage(explorer_t *ex, uint8_t k)
+static bool begin_stage(explorer_impl_t *ex, uint8_t k)
 {
     explore_maps_t *m = &ex->maps;
     explorer_route_t *r = &ex->route;
@@ -160,7 +160,7 @@ static bool begin_stage(explorer_t *ex, uint8_t k)
  * a chain of two or more places (the sensor plan), or, when it gives none, a local plan through
  * the target's own grid to where it is in sight; DIRECT when the robot is in a place of the
  * target already; REACTIVE (counted) when no plan can be made, or after global_tries_max. */
-void explorer_plan_route(explorer_t *ex)
+void explorer_plan_route(explorer_impl_t *ex)
 {
     explore_maps_t *m = &ex->maps;
     explorer_route_t *r = &ex->route;
@@ -219,7 +219,7 @@ void explorer_plan_route(explorer_t *ex)
 }
 
 /* The current stage cannot be completed: mark its edge blocked and plan again. */
-static void replan_global(explorer_t *ex)
+static void replan_global(explorer_impl_t *ex)
 {
     explorer_route_t *r = &ex->route;
     if (!r->reach || r->stage + 1u < r->stage_count) {
@@ -229,7 +229,7 @@ static void replan_global(explorer_t *ex)
 }
 
 /* Head for point `p` (slot k's frame, mm) from the robot's pose there. */
-nav_cmd_t ex_go_to_point(const explorer_t *ex, uint8_t k, geom_point_t p)
+nav_cmd_t ex_go_to_point(const explorer_impl_t *ex, uint8_t k, geom_point_t p)
 {
     const ipose_t *pose = &ex->lm[k].track.pose;
     const int64_t vx = (int64_t)p.x_mm - interval_mid(pose->x);
@@ -245,7 +245,7 @@ nav_cmd_t ex_go_to_point(const explorer_t *ex, uint8_t k, geom_point_t p)
  * to its goal cells, replanned locally when something blocks the way and globally when the stage
  * cannot be completed. Returns false when the route has just left PLANNED (the caller then
  * travels directly or reactively this step). */
-bool explorer_follow_route(explorer_t *ex, const sensor_frame_t *f, nav_cmd_t *out)
+bool explorer_follow_route(explorer_impl_t *ex, const sensor_frame_t *f, nav_cmd_t *out)
 {
     const explorer_tuning_t *tu = &ex->def.tuning;
     explore_maps_t *m = &ex->maps;
@@ -325,7 +325,7 @@ bool explorer_follow_route(explorer_t *ex, const sensor_frame_t *f, nav_cmd_t *o
     return false;
 }
 
-bool explorer_blind_goal(explorer_t *ex, explorer_landmark_t *t, int32_t *dist_mm, int32_t *bearing_bam)
+bool explorer_blind_goal(explorer_impl_t *ex, explorer_landmark_t *t, int32_t *dist_mm, int32_t *bearing_bam)
 {
     const explorer_tuning_t *tu = &ex->def.tuning;
     int32_t dx = 0, dy = 0;

@@ -20,10 +20,10 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "explore/geom.h"
-#include "explore/interval.h"
+#include "geom.h"
+#include "interval.h"
 #include "explore/status.h"
-#include "explore/trig.h"
+#include "trig.h"
 
 /* ---- square root ------------------------------------------------------------------------ */
 

@@ -21,7 +21,7 @@
 #include <stdint.h>
 #include <string.h>
 
-#include "explore/graph_plan.h"
+#include "graph_plan.h"
 
 /* pred_edge of a node with no predecessor (the start, or not reached). */
 #define NO_EDGE UINT16_MAX

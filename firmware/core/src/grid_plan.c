@@ -32,9 +32,9 @@
 #include <string.h>
 
 #include "explore/config.h"
-#include "explore/geom.h"
-#include "explore/grid_plan.h"
-#include "explore/polar_grid.h"
+#include "geom.h"
+#include "grid_plan.h"
+#include "polar_grid.h"
 #include "explore/status.h"
 
 #define RINGS ((uint32_t)EXPLORE_GRID_RINGS)

@@ -17,9 +17,9 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "explore/interval.h"
-#include "explore/geom.h"
-#include "explore/trig.h"
+#include "interval.h"
+#include "geom.h"
+#include "trig.h"
 
 #define INF ((int64_t)INTERVAL_INF)
 #define TURN ((int64_t)TRIG_TURN_BAM)

@@ -5,7 +5,7 @@
  */
 #include <string.h>
 
-#include "explore/maps.h"
+#include "maps.h"
 
 maps_def_t maps_default_def(void)
 {

@@ -12,9 +12,9 @@
  * curves it right; a bump moves it away from the nearest return. It works the same for
  * transparent obstacles, which the range ring sees like any other (paper §2).
  */
-#include "explore/nav.h"
-#include "explore/geom.h"
-#include "explore/trig.h"
+#include "nav.h"
+#include "geom.h"
+#include "trig.h"
 
 #define DEG(d) ((int32_t)((d) * 65536 / 360))
 

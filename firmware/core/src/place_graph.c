@@ -10,7 +10,7 @@
  */
 #include <string.h>
 
-#include "explore/place_graph.h"
+#include "place_graph.h"
 
 static bool bit_get(const uint8_t *bits, uint32_t i)
 {

@@ -21,12 +21,12 @@
 #include <string.h>
 
 #include "explore/config.h"
-#include "explore/geom.h"
-#include "explore/interval.h"
-#include "explore/places.h"
-#include "explore/polar_grid.h"
+#include "geom.h"
+#include "interval.h"
+#include "places.h"
+#include "polar_grid.h"
 #include "explore/status.h"
-#include "explore/trig.h"
+#include "trig.h"
 
 #define CELLS ((uint32_t)EXPLORE_GRID_CELLS)
 #define POOL ((uint32_t)EXPLORE_MAX_PLACES)

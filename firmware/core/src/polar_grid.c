@@ -35,11 +35,11 @@
 #include <string.h>
 
 #include "explore/config.h"
-#include "explore/geom.h"
-#include "explore/interval.h"
-#include "explore/polar_grid.h"
+#include "geom.h"
+#include "interval.h"
+#include "polar_grid.h"
 #include "explore/status.h"
-#include "explore/trig.h"
+#include "trig.h"
 
 #define RINGS ((uint32_t)EXPLORE_GRID_RINGS)
 #define SECTORS ((uint32_t)EXPLORE_GRID_SECTORS)

@@ -19,7 +19,7 @@
 #include <stdint.h>
 #include <string.h>
 
-#include "explore/relmap.h"
+#include "relmap.h"
 
 /* Link cost of "not reached" in the chain search; real costs saturate one below. */
 #define COST_NONE UINT32_MAX

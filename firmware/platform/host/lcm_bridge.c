@@ -275,7 +275,7 @@ static int publish_relations(lcm_bridge_t *b)
  * (nothing to send, the cursor stays). */
 static int publish_local_map(lcm_bridge_t *b)
 {
-    const uint8_t count = b->explorer.maps.landmark_count;
+    const uint32_t count = explorer_map_count(&b->explorer);
     if (count == 0u) {
         return 0;
     }

@@ -5,6 +5,7 @@
 #include <stdio.h>
 
 #include "explore/explorer.h"
+#include "explore/explorer_views.h"
 
 static void row(const char *what, size_t bytes)
 {
@@ -13,17 +14,18 @@ static void row(const char *what, size_t bytes)
 
 int main(void)
 {
-    const explorer_t *ex = NULL;
+    const explorer_memory_t m = explorer_memory();
     printf("explorer_t at %d landmarks, %dx%d cells, %d places, %d edges, %d relations:\n",
            EXPLORE_MAX_LANDMARKS, EXPLORE_GRID_RINGS, EXPLORE_GRID_SECTORS, EXPLORE_MAX_PLACES,
            EXPLORE_MAX_EDGES, EXPLORE_MAX_RELATIONS);
-    row("local maps (polar_grid_t)", sizeof ex->maps.grid);
-    row("places (places_t)", sizeof ex->maps.places);
-    row("relational map (relmap_t)", sizeof ex->maps.relmap);
-    row("place graph (place_graph_t)", sizeof ex->maps.graph);
-    row("planner scratch", sizeof ex->maps.scratch);
-    row("explorer_t", sizeof(explorer_t));
+    row("local maps (polar_grid_t)", m.grids);
+    row("places (places_t)", m.places);
+    row("relational map (relmap_t)", m.relmap);
+    row("place graph (place_graph_t)", m.graph);
+    row("planner scratch", m.scratch);
+    row("explorer state", m.state);
+    row("explorer_t (its storage)", m.storage);
     printf("  budget %d B: %s\n", EXPLORE_STATE_BUDGET_BYTES,
-           sizeof(explorer_t) <= EXPLORE_STATE_BUDGET_BYTES ? "fits" : "EXCEEDED");
-    return sizeof(explorer_t) <= EXPLORE_STATE_BUDGET_BYTES ? 0 : 1;
+           m.state <= (size_t)EXPLORE_STATE_BUDGET_BYTES ? "fits" : "EXCEEDED");
+    return m.state <= (size_t)EXPLORE_STATE_BUDGET_BYTES ? 0 : 1;
 }

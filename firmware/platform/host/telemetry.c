@@ -26,11 +26,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "explore/interval.h"
-#include "explore/maps.h"
-#include "explore/places.h"
-#include "explore/polar_grid.h"
-#include "explore/relmap.h"
+#include "explore/explorer_views.h"
 
 /* Telemetry capacity: the status message carries the whole landmark list. */
 typedef char telemetry_check_landmarks[(EXPLORE_MAX_LANDMARKS <=
@@ -84,12 +80,11 @@ TELEMETRY_CHECK(map_places, EXPLORE_MAX_PLACES_PER_LANDMARK <= INT8_MAX); /* pla
 TELEMETRY_CHECK(graph_nodes, EXPLORE_MAX_PLACES <= INT16_MAX);             /* node_count, edge ends */
 TELEMETRY_CHECK(graph_edges, EXPLORE_MAX_EDGES <= INT16_MAX);              /* edge_count */
 TELEMETRY_CHECK(graph_plan, EXPLORE_MAX_PLAN_STEPS <= INT16_MAX);          /* plan_count */
-TELEMETRY_CHECK(graph_place_slots, EXPLORE_MAX_PLACES < 256);              /* place_handle_t.index */
 TELEMETRY_CHECK(status_plan, EXPLORE_MAX_PLAN_STEPS <= INT8_MAX);         /* plan_stage, plan_count */
 TELEMETRY_CHECK(status_waypoints, EXPLORE_MAX_WAYPOINTS <= INT16_MAX);     /* waypoint, waypoint_count */
 
 /* One scale for both layers (telemetry_log_odds_scale): it needs their thresholds equal. */
-TELEMETRY_CHECK(thresholds_equal, POLAR_OCCUPIED_MIN == POLAR_VISIBLE_MIN);
+TELEMETRY_CHECK(thresholds_equal, EXPLORER_GRID_OCCUPIED_MIN == EXPLORER_GRID_VISIBLE_MIN);
 
 /* Marks "no node" in the pool-slot → node table of telemetry_fill_place_graph. */
 #define NO_NODE INT16_C(-1)
@@ -111,7 +106,7 @@ static int32_t saturate_i32(uint64_t v)
 
 double telemetry_mm_to_m_lo(int32_t mm)
 {
-    if (mm <= -INTERVAL_INF) {
+    if (mm <= -EXPLORER_VIEW_UNBOUNDED) {
         return -INFINITY;
     }
     double a = (double)mm;
@@ -124,7 +119,7 @@ double telemetry_mm_to_m_lo(int32_t mm)
 
 double telemetry_mm_to_m_hi(int32_t mm)
 {
-    if (mm >= INTERVAL_INF) {
+    if (mm >= EXPLORER_VIEW_UNBOUNDED) {
         return INFINITY;
     }
     double a = (double)mm;
@@ -169,18 +164,15 @@ double telemetry_bam_to_rad_hi(int32_t bam)
     return mul_up(b, bam >= 0 ? pi_above : PI_BELOW) / BAM_PER_HALF_TURN;
 }
 
-/* Every "a fixed pool was full" counter of the maps, summed (DESIGN §4: full is a status,
- * counted where it happens). */
-static uint64_t pool_full_total(const explore_maps_t *maps)
+/* Every "a fixed pool was full" counter of the maps, summed (full is a status, counted where
+ * it happens). */
+static uint64_t pool_full_total(const explorer_map_counters_t *mc)
 {
-    const relmap_counters_t *rc = relmap_counters(&maps->relmap);
     uint64_t n = 0;
-    if (rc != NULL) {
-        n += rc->full;
-    }
-    n += maps->counters.landmarks_refused;
-    n += maps->places.dropped_pool_full;
-    n += maps->graph.counters.edges_dropped_full;
+    n += mc->relations_full;
+    n += mc->landmarks_refused;
+    n += mc->places_dropped_full;
+    n += mc->edges_dropped_full;
     return n;
 }
 
@@ -207,10 +199,14 @@ void telemetry_fill_status(const explorer_t *ex, const telemetry_host_t *host,
     msg->frames_rejected = (int64_t)c->frames_rejected;
     msg->obs_rejected = (int64_t)c->obs_rejected;
     msg->beams_rejected = (int64_t)c->beams_rejected;
-    const relmap_counters_t *rc = relmap_counters(&ex->maps.relmap);
-    msg->inconsistencies = rc != NULL ? (int64_t)rc->inconsistencies : 0;
-    msg->pool_full = saturate_i64(pool_full_total(&ex->maps));
+    explorer_map_counters_t mc;
+    if (explorer_map_counters(ex, &mc) == EXPLORE_OK) {
+        msg->inconsistencies = (int64_t)mc.inconsistencies;
+        msg->pool_full = saturate_i64(pool_full_total(&mc));
+    }
 
+    const explorer_def_t *def = explorer_definition(ex);
+    const double period_us = def != NULL ? (double)def->period_us : 0.0;
     uint32_t count = explorer_landmark_count(ex);
     if (count > (uint32_t)EXPLORE_EXPLORER_STATUS_T_MAX_LANDMARKS) {
         count = (uint32_t)EXPLORE_EXPLORER_STATUS_T_MAX_LANDMARKS; /* not at these capacities */
@@ -229,7 +225,7 @@ void telemetry_fill_status(const explorer_t *ex, const telemetry_host_t *host,
         w->closest_approach_m =
             r.closest_mm >= 0 ? (float)((double)r.closest_mm / MM_PER_M) : -1.0f;
         w->travels = (int16_t)r.travels;
-        w->travel_s = (float)((double)r.travel_frames * (double)ex->def.period_us / 1e6);
+        w->travel_s = (float)((double)r.travel_frames * period_us / 1e6);
         w->looks = (int16_t)r.looks;
         w->circuits = (int16_t)r.circuits;
         used++;
@@ -273,32 +269,29 @@ void telemetry_fill_status(const explorer_t *ex, const telemetry_host_t *host,
 void telemetry_fill_relations(const explorer_t *ex, int64_t utime, explore_relation_t *storage,
                               uint32_t capacity, explore_relation_set_t *msg)
 {
-    const relmap_t *map = &ex->maps.relmap;
-    const uint16_t n = relmap_count(map);
+    const uint32_t n = explorer_relation_count(ex);
     uint32_t used = 0;
-    for (uint16_t k = 0; k < n && used < capacity; ++k) {
-        const relmap_relation_t *r = relmap_relation_at(map, k);
-        if (r == NULL) {
+    for (uint32_t k = 0; k < n && used < capacity; ++k) {
+        explorer_relation_view_t r;
+        if (explorer_relation(ex, k, &r) != EXPLORE_OK) {
             break;
         }
-        const int32_t from_id = maps_landmark_id(&ex->maps, r->slot_lo);
-        const int32_t to_id = maps_landmark_id(&ex->maps, r->slot_hi);
-        if (from_id < 0 || to_id < 0) {
+        if (r.from_id < 0 || r.to_id < 0) {
             continue; /* a relation of a slot without a landmark: nothing to name it by */
         }
         explore_relation_t *w = &storage[used];
         memset(w, 0, sizeof *w);
-        /* r->pose is slot_lo←slot_hi: p_lo = R(θ)·p_hi + t, exactly relation_t's from←to. */
-        w->from_id = from_id;
-        w->to_id = to_id;
-        w->tx_lo_m = telemetry_mm_to_m_lo(r->pose.x.lo);
-        w->tx_hi_m = telemetry_mm_to_m_hi(r->pose.x.hi);
-        w->ty_lo_m = telemetry_mm_to_m_lo(r->pose.y.lo);
-        w->ty_hi_m = telemetry_mm_to_m_hi(r->pose.y.hi);
-        w->theta_lo_rad = telemetry_bam_to_rad_lo(r->pose.theta.lo);
-        w->theta_hi_rad = telemetry_bam_to_rad_hi(r->pose.theta.hi);
-        w->fused_count = saturate_i32(r->fused);
-        w->inconsistent_count = (int32_t)r->inconsistencies;
+        /* the view is from←to: p_from = R(θ)·p_to + t, exactly relation_t's from←to. */
+        w->from_id = r.from_id;
+        w->to_id = r.to_id;
+        w->tx_lo_m = telemetry_mm_to_m_lo(r.x_lo_mm);
+        w->tx_hi_m = telemetry_mm_to_m_hi(r.x_hi_mm);
+        w->ty_lo_m = telemetry_mm_to_m_lo(r.y_lo_mm);
+        w->ty_hi_m = telemetry_mm_to_m_hi(r.y_hi_mm);
+        w->theta_lo_rad = telemetry_bam_to_rad_lo(r.theta_lo_bam);
+        w->theta_hi_rad = telemetry_bam_to_rad_hi(r.theta_hi_bam);
+        w->fused_count = saturate_i32(r.fused);
+        w->inconsistent_count = (int32_t)r.inconsistencies;
         used++;
     }
     msg->utime = utime;
@@ -308,7 +301,7 @@ void telemetry_fill_relations(const explorer_t *ex, int64_t utime, explore_relat
 
 double telemetry_log_odds_scale(void)
 {
-    return log(9.0) / (double)POLAR_OCCUPIED_MIN;
+    return log(9.0) / (double)EXPLORER_GRID_OCCUPIED_MIN;
 }
 
 static float mm_to_m_f(int32_t mm)
@@ -323,34 +316,39 @@ explore_status_t telemetry_fill_local_map(const explorer_t *ex, uint8_t slot, in
     if (ex == NULL || storage == NULL || msg == NULL) {
         return EXPLORE_ERR_ARG;
     }
-    const explore_maps_t *maps = &ex->maps;
-    const int32_t id = maps_landmark_id(maps, slot);
-    if (slot >= maps->landmark_count || id < 0) {
+    explorer_landmark_report_t lm;
+    if (slot >= explorer_map_count(ex) || explorer_landmark(ex, slot, &lm) != EXPLORE_OK) {
         return EXPLORE_ERR_ARG;
     }
+    const int32_t id = (int32_t)lm.id;
 
-    for (uint32_t k = 0; k <= (uint32_t)EXPLORE_GRID_RINGS; ++k) {
-        storage->ring_edge_m[k] = mm_to_m_f(maps->geom.edge_mm[k]);
+    explorer_grid_geometry_t geom;
+    if (explorer_grid_geometry(ex, &geom) != EXPLORE_OK ||
+        explorer_grid_cells(ex, slot, storage->occupied, storage->visible) != EXPLORE_OK) {
+        return EXPLORE_ERR_ARG;
     }
-    const polar_grid_t *grid = &maps->grid[slot];
-    memcpy(storage->occupied, grid->occ, sizeof storage->occupied);
-    memcpy(storage->visible, grid->vis, sizeof storage->visible);
+    for (uint32_t k = 0; k <= (uint32_t)EXPLORE_GRID_RINGS; ++k) {
+        storage->ring_edge_m[k] = mm_to_m_f(geom.edge_mm[k]);
+    }
 
     /* Places of this landmark, numbered in pool order; a landmark's places are disjoint (the
      * connected components of one grid), so each cell is written at most once. */
     memset(storage->place_of_cell, -1, sizeof storage->place_of_cell);
-    const places_t *places = &maps->places;
+    const uint32_t places = explorer_place_count(ex);
     int8_t place_count = 0;
-    for (uint32_t i = 0; i < (uint32_t)EXPLORE_MAX_PLACES; ++i) {
-        const place_t *p = &places->place[i];
-        if (p->landmark != slot) {
+    for (uint32_t i = 0; i < places; ++i) {
+        explorer_place_view_t p;
+        if (explorer_place(ex, i, &p) != EXPLORE_OK) {
+            break;
+        }
+        if (p.landmark != slot) {
             continue;
         }
         if (place_count >= (int8_t)EXPLORE_MAX_PLACES_PER_LANDMARK) {
             break; /* more than the cap places_recompute keeps: not at any valid state */
         }
-        for (uint32_t b = 0; b < (uint32_t)PLACES_CELL_BYTES; ++b) {
-            const uint8_t bits = p->cells[b];
+        for (uint32_t b = 0; b < (uint32_t)EXPLORER_PLACE_CELL_BYTES; ++b) {
+            const uint8_t bits = p.cells[b];
             if (bits == 0u) {
                 continue;
             }
@@ -386,58 +384,50 @@ explore_status_t telemetry_fill_place_graph(const explorer_t *ex, int64_t utime,
     if (ex == NULL || storage == NULL || msg == NULL) {
         return EXPLORE_ERR_ARG;
     }
-    const explore_maps_t *maps = &ex->maps;
-    const places_t *places = &maps->places;
 
-    /* Nodes: the used places in pool order, each numbered within its landmark in that same
-     * order (so node_place matches local_map_t's place_of_cell). */
-    int16_t node_of_slot[EXPLORE_MAX_PLACES];
-    uint8_t next_place[EXPLORE_MAX_LANDMARKS];
-    memset(next_place, 0, sizeof next_place);
+    /* Nodes: the places in pool order, each numbered within its landmark in that same order
+     * (so node_place matches local_map_t's place_of_cell). */
+    int16_t node_of_place[EXPLORE_MAX_PLACES];
+    const uint32_t places = explorer_place_count(ex);
     int16_t nodes = 0;
-    for (uint32_t i = 0; i < (uint32_t)EXPLORE_MAX_PLACES; ++i) {
-        node_of_slot[i] = NO_NODE;
-        const place_t *p = &places->place[i];
-        if (p->landmark == PLACES_NO_LANDMARK || p->landmark >= (uint8_t)EXPLORE_MAX_LANDMARKS) {
+    for (uint32_t i = 0; i < places && i < (uint32_t)EXPLORE_MAX_PLACES; ++i) {
+        node_of_place[i] = NO_NODE;
+        explorer_place_view_t p;
+        if (explorer_place(ex, i, &p) != EXPLORE_OK) {
             continue;
         }
-        const uint8_t index = next_place[p->landmark]++;
-        const int32_t id = maps_landmark_id(maps, p->landmark);
-        if (id < 0 || index >= (uint8_t)EXPLORE_MAX_PLACES_PER_LANDMARK) {
+        if (p.landmark_id < 0 || p.index >= (uint32_t)EXPLORE_MAX_PLACES_PER_LANDMARK) {
             continue; /* a slot without a landmark (nothing to name it by), or beyond the cap
                        * that places_recompute keeps (telemetry_fill_local_map stops there too) */
         }
-        storage->node_landmark_id[nodes] = id;
-        storage->node_place[nodes] = (int8_t)index;
-        storage->node_centroid_x_m[nodes] = mm_to_m_f(p->centroid.x_mm);
-        storage->node_centroid_y_m[nodes] = mm_to_m_f(p->centroid.y_mm);
-        node_of_slot[i] = nodes;
+        storage->node_landmark_id[nodes] = p.landmark_id;
+        storage->node_place[nodes] = (int8_t)p.index;
+        storage->node_centroid_x_m[nodes] = mm_to_m_f(p.centroid_x_mm);
+        storage->node_centroid_y_m[nodes] = mm_to_m_f(p.centroid_y_mm);
+        node_of_place[i] = nodes;
         nodes++;
     }
 
-    /* Edges: the live ones whose places are still the ones they were made between. */
-    const place_graph_t *graph = &maps->graph;
+    /* Edges: those whose places are still the ones they were made between. */
+    const uint32_t edge_count = explorer_edge_count(ex);
     int16_t edges = 0;
-    for (uint32_t e = 0; e < (uint32_t)EXPLORE_MAX_EDGES; ++e) {
-        const place_edge_t *w = &graph->edge[e];
-        if (!w->used) {
-            continue;
+    for (uint32_t e = 0; e < edge_count; ++e) {
+        explorer_edge_view_t w;
+        if (explorer_edge(ex, e, &w) != EXPLORE_OK) {
+            break;
         }
-        const place_t *from = NULL;
-        const place_t *to = NULL;
-        if (places_lookup(places, w->from, &from) != EXPLORE_OK ||
-            places_lookup(places, w->to, &to) != EXPLORE_OK) {
-            continue; /* stale: a place it joined was replaced, place_graph_prune will drop it */
+        if (w.from < 0 || w.to < 0 || (uint32_t)w.from >= places || (uint32_t)w.to >= places) {
+            continue; /* stale: a place it joined was replaced, the core will prune it */
         }
-        const int16_t a = node_of_slot[w->from.index];
-        const int16_t b = node_of_slot[w->to.index];
+        const int16_t a = node_of_place[w.from];
+        const int16_t b = node_of_place[w.to];
         if (a == NO_NODE || b == NO_NODE) {
             continue;
         }
         storage->edge_from[edges] = a;
         storage->edge_to[edges] = b;
-        storage->edge_cost_m[edges] = (float)((double)w->cost_mm / MM_PER_M);
-        storage->edge_region_cells[edges] = (int32_t)w->region_cells;
+        storage->edge_cost_m[edges] = (float)((double)w.cost_mm / MM_PER_M);
+        storage->edge_region_cells[edges] = (int32_t)w.region_cells;
         edges++;
     }
 
@@ -454,13 +444,13 @@ explore_status_t telemetry_fill_place_graph(const explorer_t *ex, int64_t utime,
     msg->edge_cost_m = storage->edge_cost_m;
     msg->edge_region_cells = storage->edge_region_cells;
     /* The global plan being followed, as nodes: its places that are still current. */
+    uint16_t plan_place[EXPLORE_MAX_PLAN_STEPS];
+    uint32_t plan_places = 0;
     int16_t plan = 0;
-    const explorer_route_t *r = &ex->route;
-    if (ex->state == EXPLORER_STATE_TRAVEL && r->mode == EXPLORER_TRAVEL_PLANNED && !r->reach) {
-        for (uint32_t k = 0; k <= r->stage_count && k < (uint32_t)EXPLORE_MAX_PLAN_STEPS; ++k) {
-            const place_t *p = NULL;
-            if (places_lookup(places, r->place[k], &p) == EXPLORE_OK && node_of_slot[r->place[k].index] != NO_NODE) {
-                storage->plan_nodes[plan++] = node_of_slot[r->place[k].index];
+    if (explorer_plan_places(ex, plan_place, &plan_places) == EXPLORE_OK) {
+        for (uint32_t k = 0; k < plan_places; ++k) {
+            if (plan_place[k] < places && node_of_place[plan_place[k]] != NO_NODE) {
+                storage->plan_nodes[plan++] = node_of_place[plan_place[k]];
             }
         }
     }

@@ -6,15 +6,16 @@
  *
  * Pure functions, no I/O, no allocation: the bridge (lcm_bridge.c) encodes and publishes what
  * they fill, and tests/host/test_telemetry.c decodes it back. Everything is read through the
- * explorer's API (explorer_landmark, explorer_state, ...) and, for the maps, through the
- * accessors of maps.h, relmap.h and places.h, or by reading the world model's public structs
- * (grid cells, the place and edge pools). Variable-length arrays point into storage the caller
- * owns (telemetry_map_storage_t, telemetry_graph_storage_t), sized by the core's capacities.
+ * explorer's API (explorer_landmark, explorer_state, ...) and, for the maps, through its
+ * read-only views (explorer_views.h: grid cells, places, edges, relations, the plan's places);
+ * nothing here reads the explorer's storage. Variable-length arrays point into storage the
+ * caller owns (telemetry_map_storage_t, telemetry_graph_storage_t), sized by the core's
+ * capacities.
  *
  * Units: the core's integers (mm, BAM) become SI doubles (m, rad). A relation's box is an
  * interval, so its ends round OUTWARD — lo to the double at or below the exact value, hi to the
  * one at or above — and the published box always holds the core's box (and so the truth, when
- * the core's is sound). An unbounded end (±INTERVAL_INF) becomes ±infinity.
+ * the core's is sound). An unbounded end (±EXPLORER_VIEW_UNBOUNDED) becomes ±infinity.
  */
 #ifndef EXPLORE_HOST_TELEMETRY_H
 #define EXPLORE_HOST_TELEMETRY_H
@@ -22,6 +23,7 @@
 #include <stdint.h>
 
 #include "explore/explorer.h"
+#include "explore/explorer_views.h"
 #include "explore/status.h"
 #include "explore_explorer_status_t.h"
 #include "explore_local_map_t.h"
@@ -63,9 +65,9 @@ void telemetry_fill_relations(const explorer_t *ex, int64_t utime, explore_relat
                               uint32_t capacity, explore_relation_set_t *msg);
 
 /// Nominal scale of the grids' log-odds units, natural log-odds per unit (local_map_t's
-/// log_odds_scale). The core's units are not calibrated (polar_grid.h); this one says that the
+/// log_odds_scale). The core's units are not calibrated; this one says that the
 /// level at which the core calls a cell occupied, or the landmark visible from it
-/// (POLAR_OCCUPIED_MIN = POLAR_VISIBLE_MIN = 10), is a probability of 0.9: ln(9) / 10. For
+/// (EXPLORER_GRID_OCCUPIED_MIN = EXPLORER_GRID_VISIBLE_MIN = 10), is a probability of 0.9: ln(9) / 10. For
 /// display only; the core's decisions use its own thresholds.
 double telemetry_log_odds_scale(void);
 
@@ -96,7 +98,7 @@ typedef struct telemetry_graph_storage {
 /// its vision id, EXPLORE_GRID_RINGS × EXPLORE_GRID_SECTORS cells, the ring edges in m, both
 /// log-odds layers as the core holds them with telemetry_log_odds_scale(), and the places.
 /// Places: a landmark's places are numbered 0 .. place_count - 1 in the order of their slots in
-/// the place pool (places_list's order); place_of_cell is that number, or -1 for a cell in no
+/// the place pool (explorer_place's order); place_of_cell is that number, or -1 for a cell in no
 /// place — the same numbering as place_graph_t's node_place. The arrays are `storage`'s.
 /// `utime` is the time stamp of the last frame stepped, µs. EXPLORE_ERR_ARG (msg untouched) on
 /// NULL or a slot not in use. Work: one copy of the grid and one pass over the place pool and
@@ -118,11 +120,11 @@ explore_status_t telemetry_fill_place_graph(const explorer_t *ex, int64_t utime,
                                             explore_place_graph_t *msg);
 
 /// Lower end of an interval of mm in m: the largest double <= mm / 1000 (exact real value);
-/// -infinity for -INTERVAL_INF.
+/// -infinity for -EXPLORER_VIEW_UNBOUNDED.
 double telemetry_mm_to_m_lo(int32_t mm);
 
 /// Upper end of an interval of mm in m: the smallest double >= mm / 1000; +infinity for
-/// +INTERVAL_INF.
+/// +EXPLORER_VIEW_UNBOUNDED.
 double telemetry_mm_to_m_hi(int32_t mm);
 
 /// Lower end of an angle interval in rad: a double <= bam · π / 32768 (exact real value),

@@ -7,17 +7,16 @@
  *     for (;;) { read frame; explorer_step(&ex, &frame, &cmd); send cmd; }
  *
  * The core is pure: no I/O, no heap, no clock. Everything it remembers lives in explorer_t,
- * which the caller owns (usually one static object).
+ * which the caller owns (usually one static object) and reads only through these functions and
+ * the read-only views of explorer_views.h.
  */
 #ifndef EXPLORE_EXPLORER_H
 #define EXPLORE_EXPLORER_H
 
 #include <stdint.h>
 
+#include "explore/config.h"
 #include "explore/frame.h"
-#include "explore/grid_plan.h"
-#include "explore/maps.h"
-#include "explore/nav.h"
 #include "explore/status.h"
 
 /// Exploration mode.
@@ -95,11 +94,23 @@ typedef struct explorer_tuning {
     int32_t search_confirm;          ///< sightings that confirm the search target, count (default 3, 1..65535)
 } explorer_tuning_t;
 
+/// Ring layout of every landmark's local map, a polar grid centred on the landmark (paper §4.1):
+/// EXPLORE_GRID_RINGS rings whose width grows linearly from first_ring_mm to the outer radius.
+typedef struct explorer_geometry_def {
+    int32_t outer_radius_mm;     ///< outer edge of the last ring, mm (default 8000, first_ring_mm × EXPLORE_GRID_RINGS .. 1048576)
+    int32_t first_ring_mm;       ///< width of ring 0, mm (default 250, at least 10)
+} explorer_geometry_def_t;
+
+/// Layout of the local maps.
+typedef struct explorer_maps_def {
+    explorer_geometry_def_t geometry; ///< ring layout of every local map
+} explorer_maps_def_t;
+
 /// Settings of an explorer; start from explorer_default_def().
 typedef struct explorer_def {
     explorer_mode_t mode;        ///< what to do
     uint16_t search_target;      ///< landmark id searched for in EXPLORER_MODE_SEARCH
-    maps_def_t maps;             ///< layout of the local maps
+    explorer_maps_def_t maps;    ///< layout of the local maps
     int32_t robot_radius_mm;     ///< the robot's radius, mm (default 200, 50..2000)
     int32_t standoff_mm;         ///< boundary following: clearance kept from the obstacle, mm (default 150, 50..2000)
     int32_t cruise_mm_s;         ///< travelling speed, mm/s (default 350, 50..3000)
@@ -193,84 +204,15 @@ typedef struct explorer_travel_report {
     uint32_t plan_cost_mm;       ///< cost of the global plan, mm (0 without one)
 } explorer_travel_report_t;
 
-/// What the explorer remembers of one landmark slot (paper §3's landmark list).
-typedef struct explorer_landmark {
-    uint8_t state;               ///< explorer_landmark_state_t
-    uint8_t reason;              ///< explorer_reason_t
-    uint8_t attempts;            ///< circuits made for it without finding it inside
-    uint8_t in_view;             ///< recognised in the current frame
-    int32_t inside_of;           ///< id of the landmark whose circuit found it inside, or -1
-    int32_t closest_mm;          ///< closest approach in the current or last circuit, mm, or -1
-    uint8_t closest_inside;      ///< at that closest approach the boundary lay between robot and landmark
-    int32_t closest_turn_bam;    ///< the circuit's heading turned at that closest approach, BAM (signed)
-    uint16_t sightings;          ///< frames it was recognised in (saturating)
-    uint8_t travels;             ///< times selected as the travel target
-    uint8_t looks;               ///< lookouts reached by the point estimate without seeing it
-    uint16_t travel_frames;      ///< frames spent travelling to it, over all travels (saturating)
-    nav_track_t track;           ///< the robot's pose in its frame
-} explorer_landmark_t;
+/// Words of explorer_t's storage: EXPLORE_STATE_BUDGET_BYTES, rounded up to whole uint64_t.
+#define EXPLORER_STORAGE_WORDS ((EXPLORE_STATE_BUDGET_BYTES + 7) / 8)
 
-/// The travel plan being followed: global stages (places) and the local path of the current one.
-typedef struct explorer_route {
-    uint8_t mode;                ///< explorer_travel_mode_t
-    uint8_t stage;               ///< current stage, index into place/landmark
-    uint8_t stage_count;         ///< places in the plan, 0 = none
-    uint8_t global_tries;        ///< global plans made for the current target
-    uint8_t local_tries;         ///< local plans made for the current stage
-    uint8_t have_path;           ///< 1 while `path` is being followed
-    uint8_t reach;               ///< the last stage is a local plan through the target's grid to its places
-    uint16_t waypoint;           ///< next waypoint of `path`
-    uint32_t stage_frames;       ///< frames spent in the current stage
-    uint32_t cost_mm;            ///< cost of the global plan, mm
-    uint8_t landmark[EXPLORE_MAX_PLAN_STEPS];          ///< slot watched at each stage
-    place_handle_t place[EXPLORE_MAX_PLAN_STEPS];      ///< place of each stage
-    place_edge_handle_t edge[EXPLORE_MAX_PLAN_STEPS];  ///< edge from stage k to k + 1
-    grid_plan_path_t path;       ///< local path through the current stage's grid
-    uint8_t goal[GRID_PLAN_CELL_BYTES]; ///< the current stage's goal cells in its grid
-} explorer_route_t;
-
-/// The whole state of one explorer. Treat as opaque; read it through the functions below.
+/// The whole state of one explorer, as storage of a fixed size (EXPLORE_STATE_BUDGET_BYTES) that
+/// the caller owns, usually one static object. Its contents are the core's: read them through
+/// the functions below and those of explorer_views.h. The core checks at compile time that its
+/// state fits this storage and its alignment; explore-sizes prints how much of it is used.
 typedef struct explorer {
-    explorer_def_t def;
-    explorer_state_t state;
-    explorer_counters_t counters;
-    uint32_t last_seq;
-    uint8_t have_frame;
-    uint8_t search_result;       ///< explorer_search_result_t
-    uint8_t target;              ///< slot travelled to / circled for, MAPS_NO_SLOT when none
-    uint8_t bug_following;       ///< travel: following a boundary round an obstacle in the way
-    int32_t bug_hit_dist_mm;     ///< travel: distance to the target where the obstacle was met
-    int32_t bug_path_mm;         ///< travel: distance followed along the boundary since then, mm
-    uint8_t bug_hits;            ///< travel: obstacles met on the way to the current target
-    uint32_t state_frames;       ///< frames spent in the current state
-    uint32_t travel_frames;      ///< frames spent travelling to the current target
-    int32_t circuit_turn_bam;    ///< circuit: heading turned since it began, BAM (signed)
-    int32_t circuit_path_mm;     ///< circuit: distance travelled since it began, mm
-    int32_t circuit_x_mm;        ///< circuit: odometry position relative to its start, mm
-    int32_t circuit_y_mm;
-    int32_t circuit_th_bam;
-    uint32_t circuit_wall_frames; ///< circuit: frames with a boundary beside or ahead of the robot
-    uint8_t anchor;              ///< circuit: the landmark seen at its start (closure in its frame)
-    geom_point_t anchor_start;   ///< circuit: the start, in the anchor's frame, mm
-    int32_t anchor_start_width_mm; ///< circuit: w(x) + w(y) of the start's pose box, mm
-    uint32_t place_cursor;       ///< round-robin slot for the budgeted map work
-    uint32_t pair_cursor;        ///< round-robin relation for the place-graph updates
-    uint8_t grid_dirty[EXPLORE_MAX_LANDMARKS];  ///< the grid changed since its places were computed
-    uint8_t edges_todo[EXPLORE_MAX_LANDMARKS];  ///< its places changed: its pairs' edges are to be rebuilt
-    uint8_t places_next;         ///< the landmark whose places come next when changed (round robin)
-    uint8_t edges_slot;          ///< the landmark whose pairs are being rebuilt, MAPS_NO_SLOT when none
-    uint16_t edges_cursor;       ///< the next relation to look at for edges_slot
-    nav_def_t nav;               ///< motion primitive settings (from def)
-    explorer_route_t route;      ///< travel: the plan being followed
-    uint8_t frontier_slot;       ///< frontier trip: the landmark whose grid it is planned in, MAPS_NO_SLOT when none
-    uint8_t frontier_dry;        ///< frontier trips in a row that found no new landmark
-    uint8_t frontier_known;      ///< landmarks known when the dry spell began
-    uint8_t frontier_tried_count; ///< goals of frontier trips tried, entries of frontier_tried
-    uint8_t frontier_tried_slot[EXPLORE_MAX_FRONTIER_TRIED]; ///< landmark frame of each tried goal
-    geom_point_t frontier_tried[EXPLORE_MAX_FRONTIER_TRIED]; ///< tried goals, in that frame, mm
-    explorer_travel_counters_t travel_counters; ///< planning and replanning, counted
-    explorer_landmark_t lm[EXPLORE_MAX_LANDMARKS]; ///< the landmark list, by slot
-    explore_maps_t maps;         ///< the world model: landmarks, local maps, places, relations
+    uint64_t storage[EXPLORER_STORAGE_WORDS]; ///< the core's, never read or written by the caller
 } explorer_t;
 
 /// Defaults: explore mode, no search target.

@@ -81,8 +81,8 @@
 #include <stdint.h>
 
 #include "explore/config.h"
-#include "explore/geom.h"
-#include "explore/polar_grid.h"
+#include "geom.h"
+#include "polar_grid.h"
 #include "explore/status.h"
 
 /// Bytes of a target-set bitset (the layout of a place's cells: bit c % 8 of byte c / 8).

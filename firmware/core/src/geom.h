@@ -17,7 +17,7 @@
 
 #include <stdint.h>
 
-#include "explore/interval.h"
+#include "interval.h"
 
 /// Largest error of geom_atan2_bam against the exact angle, BAM (measured: below 0.6).
 /// Worst case by construction: 0.5 (rounding to a whole BAM) + 0.02 (20 CORDIC rotations leave

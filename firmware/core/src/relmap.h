@@ -44,7 +44,7 @@
 #include <stdint.h>
 
 #include "explore/config.h"
-#include "explore/interval.h"
+#include "interval.h"
 #include "explore/status.h"
 
 /**

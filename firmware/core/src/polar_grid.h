@@ -54,8 +54,8 @@
 #include <stdint.h>
 
 #include "explore/config.h"
-#include "explore/geom.h"
-#include "explore/interval.h"
+#include "geom.h"
+#include "interval.h"
 #include "explore/status.h"
 
 /* ---- constants -------------------------------------------------------------------------- */

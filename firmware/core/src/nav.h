@@ -14,7 +14,7 @@
 #include <stdint.h>
 
 #include "explore/frame.h"
-#include "explore/interval.h"
+#include "interval.h"
 
 /// One BAM/s per rad/s is 65536 / 2π ≈ 10430.
 #define NAV_BAM_PER_RAD 10430

@@ -36,12 +36,12 @@
 #include <stdint.h>
 
 #include "explore/config.h"
-#include "explore/geom.h"
-#include "explore/graph_plan.h"
-#include "explore/interval.h"
-#include "explore/places.h"
-#include "explore/polar_grid.h"
-#include "explore/relmap.h"
+#include "geom.h"
+#include "graph_plan.h"
+#include "interval.h"
+#include "places.h"
+#include "polar_grid.h"
+#include "relmap.h"
 #include "explore/status.h"
 
 /// Smallest min_inside_pct the overlap rule accepts (a majority of the footprint).

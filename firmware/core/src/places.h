@@ -28,8 +28,8 @@
 #include <stdint.h>
 
 #include "explore/config.h"
-#include "explore/geom.h"
-#include "explore/polar_grid.h"
+#include "geom.h"
+#include "polar_grid.h"
 #include "explore/status.h"
 
 /// Landmark slot of an unused place.

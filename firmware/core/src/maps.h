@@ -19,12 +19,12 @@
 #include <stdint.h>
 
 #include "explore/config.h"
-#include "explore/graph_plan.h"
-#include "explore/grid_plan.h"
-#include "explore/place_graph.h"
-#include "explore/places.h"
-#include "explore/polar_grid.h"
-#include "explore/relmap.h"
+#include "graph_plan.h"
+#include "grid_plan.h"
+#include "place_graph.h"
+#include "places.h"
+#include "polar_grid.h"
+#include "relmap.h"
 #include "explore/status.h"
 
 /// Slot value meaning "no landmark".
