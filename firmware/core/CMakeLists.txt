@@ -23,6 +23,7 @@ set(EXPLORE_CORE_SOURCES
   src/explorer_views.c
   src/geom.c
   src/graph_plan.c
+  src/imath.c
   src/grid_plan.c
   src/interval.c
   src/maps.c

@@ -44,7 +44,7 @@ void script_see(sensor_frame_t *f, uint16_t id, int32_t x_mm, int32_t y_mm, int3
     landmark_obs_t *o = &f->obs[f->obs_count++];
     memset(o, 0, sizeof *o);
     o->id = id;
-    o->range_mm = (int32_t)geom_isqrt64((uint64_t)((int64_t)x_mm * x_mm + (int64_t)y_mm * y_mm));
+    o->range_mm = (int32_t)imath_isqrt64((uint64_t)((int64_t)x_mm * x_mm + (int64_t)y_mm * y_mm));
     o->range_bound_mm = 20;
     o->bearing_bam = (int16_t)geom_atan2_bam(y_mm, x_mm);
     o->bearing_bound_bam = 100;

@@ -169,8 +169,8 @@ static void digest_case(digest_t *d)
     fold_i32(d, trig_wrap_bam(ang));
     int64_t big = to_i64(next_u64(d));
     uint32_t sh = next_u32(d) % 63u;
-    fold_i64(d, interval_shr_floor(big, sh));
-    fold_i64(d, interval_shr_ceil(big, sh));
+    fold_i64(d, imath_shr_floor(big, sh));
+    fold_i64(d, imath_shr_ceil(big, sh));
     int64_t den = (int64_t)(next_u32(d) >> 1) + 1;
     fold_i64(d, interval_div_floor(big, den));
     fold_i64(d, interval_div_ceil(big, den));

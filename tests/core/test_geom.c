@@ -79,7 +79,7 @@ static long double ref_atan2(int64_t y, int64_t x)
 
 static void check_isqrt(uint64_t n)
 {
-    uint64_t r = geom_isqrt64(n);
+    uint64_t r = imath_isqrt64(n);
     assert_true(r * r <= n);
     if (r < UINT32_MAX) {
         assert_true((r + 1u) * (r + 1u) > n);
@@ -94,9 +94,9 @@ static void test_isqrt_exhaustive_small_and_edges(void **state)
     for (uint64_t n = 0u; n < (UINT64_C(1) << 18); ++n) {
         check_isqrt(n);
     }
-    assert_int_equal(geom_isqrt64(0u), 0u);
-    assert_int_equal(geom_isqrt64(UINT64_MAX), UINT32_MAX);
-    assert_int_equal(geom_isqrt64(UINT64_C(1) << 62), UINT32_C(1) << 31);
+    assert_int_equal(imath_isqrt64(0u), 0u);
+    assert_int_equal(imath_isqrt64(UINT64_MAX), UINT32_MAX);
+    assert_int_equal(imath_isqrt64(UINT64_C(1) << 62), UINT32_C(1) << 31);
     for (uint64_t r = UINT32_MAX - 1000u; r <= UINT32_MAX; ++r) {
         check_isqrt(r * r);
         check_isqrt(r * r - 1u);

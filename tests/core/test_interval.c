@@ -930,27 +930,27 @@ static void test_prop_invert(void **state)
 static void test_shift_rounding(void **state)
 {
     (void)state;
-    assert_int_equal(interval_shr_floor(-1, 1), -1);
-    assert_int_equal(interval_shr_ceil(-1, 1), 0);
-    assert_int_equal(interval_shr_floor(-3, 1), -2);
-    assert_int_equal(interval_shr_ceil(-3, 1), -1);
-    assert_int_equal(interval_shr_floor(3, 1), 1);
-    assert_int_equal(interval_shr_ceil(3, 1), 2);
-    assert_int_equal(interval_shr_floor(-32768, 15), -1);
-    assert_int_equal(interval_shr_floor(-32769, 15), -2);
-    assert_int_equal(interval_shr_ceil(-32769, 15), -1);
-    assert_int_equal(interval_shr_ceil(32769, 15), 2);
-    assert_true(interval_shr_floor(INT64_MIN, 62) == -2);
-    assert_true(interval_shr_ceil(INT64_MIN, 62) == -2);
-    assert_true(interval_shr_floor(INT64_MIN + 1, 62) == -2);
-    assert_true(interval_shr_ceil(INT64_MIN + 1, 62) == -1);
-    assert_true(interval_shr_floor(INT64_MAX, 62) == 1);
-    assert_true(interval_shr_ceil(INT64_MAX, 62) == 2);
-    assert_true(interval_shr_floor(INT64_MIN, 0) == INT64_MIN);
+    assert_int_equal(imath_shr_floor(-1, 1), -1);
+    assert_int_equal(imath_shr_ceil(-1, 1), 0);
+    assert_int_equal(imath_shr_floor(-3, 1), -2);
+    assert_int_equal(imath_shr_ceil(-3, 1), -1);
+    assert_int_equal(imath_shr_floor(3, 1), 1);
+    assert_int_equal(imath_shr_ceil(3, 1), 2);
+    assert_int_equal(imath_shr_floor(-32768, 15), -1);
+    assert_int_equal(imath_shr_floor(-32769, 15), -2);
+    assert_int_equal(imath_shr_ceil(-32769, 15), -1);
+    assert_int_equal(imath_shr_ceil(32769, 15), 2);
+    assert_true(imath_shr_floor(INT64_MIN, 62) == -2);
+    assert_true(imath_shr_ceil(INT64_MIN, 62) == -2);
+    assert_true(imath_shr_floor(INT64_MIN + 1, 62) == -2);
+    assert_true(imath_shr_ceil(INT64_MIN + 1, 62) == -1);
+    assert_true(imath_shr_floor(INT64_MAX, 62) == 1);
+    assert_true(imath_shr_ceil(INT64_MAX, 62) == 2);
+    assert_true(imath_shr_floor(INT64_MIN, 0) == INT64_MIN);
     for (int64_t x = -1000; x <= 1000; ++x) {
         for (uint32_t s = 0; s <= 12; ++s) {
-            int64_t f = interval_shr_floor(x, s);
-            int64_t c = interval_shr_ceil(x, s);
+            int64_t f = imath_shr_floor(x, s);
+            int64_t c = imath_shr_ceil(x, s);
             int64_t d = INT64_C(1) << s;
             assert_true(f * d <= x && x < (f + 1) * d);
             assert_true((c - 1) * d < x && x <= c * d);

@@ -231,7 +231,7 @@ static void test_update_pair_makes_edges_both_ways_with_their_cost(void **state)
         assert_int_equal(places_lookup(&places, e->from, &p), EXPLORE_OK);
         int64_t dx = e->region_centroid.x_mm - p->centroid.x_mm;
         int64_t dy = e->region_centroid.y_mm - p->centroid.y_mm;
-        assert_true(e->cost_mm >= PLACE_GRAPH_HANDOVER_MM + geom_isqrt64((uint64_t)(dx * dx + dy * dy)));
+        assert_true(e->cost_mm >= PLACE_GRAPH_HANDOVER_MM + imath_isqrt64((uint64_t)(dx * dx + dy * dy)));
         assert_true(e->region_cells > 0);
     }
     assert_int_equal(seen, 3u); /* one edge from each landmark */

@@ -121,8 +121,8 @@ static ipose_t pose_exact(int32_t x, int32_t y, int32_t theta)
 static geom_point_t polar_pt(int64_t r, int32_t b)
 {
     geom_point_t p;
-    p.x_mm = (int32_t)interval_shr_floor(r * trig_cos(b) + 16384, 15u);
-    p.y_mm = (int32_t)interval_shr_floor(r * trig_sin(b) + 16384, 15u);
+    p.x_mm = (int32_t)imath_shr_floor(r * trig_cos(b) + 16384, 15u);
+    p.y_mm = (int32_t)imath_shr_floor(r * trig_sin(b) + 16384, 15u);
     return p;
 }
 
@@ -543,8 +543,8 @@ static void test_beam_sample_counts_stay_small(void **state)
              * closest approach to 9 km after. */
             geom_point_t c = polar_pt(offsets[i], b);
             int32_t dir = b + 16384;
-            int64_t sx = c.x_mm - interval_shr_floor(9000000 * (int64_t)trig_cos(dir), 15u);
-            int64_t sy = c.y_mm - interval_shr_floor(9000000 * (int64_t)trig_sin(dir), 15u);
+            int64_t sx = c.x_mm - imath_shr_floor(9000000 * (int64_t)trig_cos(dir), 15u);
+            int64_t sy = c.y_mm - imath_shr_floor(9000000 * (int64_t)trig_sin(dir), 15u);
             ipose_t pose = pose_exact((int32_t)sx, (int32_t)sy, dir);
             assert_int_equal(polar_grid_update_beam(&g_grid, &g_geom, &pose, 0, 18000000, false, &res),
                              EXPLORE_OK);
@@ -595,8 +595,8 @@ static void test_beam_updates_a_cell_once(void **state)
     int32_t mid = POLAR_SECTOR_BAM / 2;
     geom_point_t t = polar_pt(3996, mid);
     int32_t dir = mid + 16384;
-    int32_t sx = t.x_mm - (int32_t)interval_shr_floor(190 * (int64_t)trig_cos(dir) + 16384, 15u);
-    int32_t sy = t.y_mm - (int32_t)interval_shr_floor(190 * (int64_t)trig_sin(dir) + 16384, 15u);
+    int32_t sx = t.x_mm - (int32_t)imath_shr_floor(190 * (int64_t)trig_cos(dir) + 16384, 15u);
+    int32_t sy = t.y_mm - (int32_t)imath_shr_floor(190 * (int64_t)trig_sin(dir) + 16384, 15u);
     geom_point_t start = {sx, sy};
     assert_int_equal(cell_of(start), polar_cell_make(10, 0));
     assert_int_equal(cell_of(t), polar_cell_make(9, 0));
@@ -1102,8 +1102,8 @@ static void test_random_beams_against_a_dense_walk(void **state)
         for (int64_t t = 0; t <= range + 1; ++t) {
             uint16_t c = POLAR_NO_CELL;
             if (t <= range) {
-                geom_point_t p = {(int32_t)(x + interval_shr_floor(t * ux + 16384, 15u)),
-                                  (int32_t)(y + interval_shr_floor(t * uy + 16384, 15u))};
+                geom_point_t p = {(int32_t)(x + imath_shr_floor(t * ux + 16384, 15u)),
+                                  (int32_t)(y + imath_shr_floor(t * uy + 16384, 15u))};
                 if (polar_point_to_cell(&g_geom, p, &c) != EXPLORE_OK) {
                     c = POLAR_NO_CELL;
                 }

@@ -12,6 +12,7 @@
  */
 #include "explore/explorer.h"
 #include "geom.h"
+#include "imath.h"
 #include "trig.h"
 #include "explorer_internal.h"
 
@@ -26,12 +27,13 @@ static int32_t obs_landmark_bearing(const landmark_obs_t *o)
 static void integrate_circuit_odometry(explorer_impl_t *ex, const sensor_frame_t *f)
 {
     const int32_t c = trig_cos(ex->circuit_th_bam), s = trig_sin(ex->circuit_th_bam);
-    ex->circuit_x_mm += (int32_t)interval_shr_floor((int64_t)c * f->odom_dx_mm - (int64_t)s * f->odom_dy_mm, TRIG_SHIFT);
-    ex->circuit_y_mm += (int32_t)interval_shr_floor((int64_t)s * f->odom_dx_mm + (int64_t)c * f->odom_dy_mm, TRIG_SHIFT);
+    int64_t dx, dy;
+    imath_rotate_q15(c, s, f->odom_dx_mm, f->odom_dy_mm, &dx, &dy);
+    ex->circuit_x_mm += (int32_t)dx;
+    ex->circuit_y_mm += (int32_t)dy;
     ex->circuit_th_bam = trig_wrap_bam(ex->circuit_th_bam + f->odom_dtheta_bam);
     ex->circuit_turn_bam += f->odom_dtheta_bam;
-    ex->circuit_path_mm += (int32_t)geom_isqrt64((uint64_t)((int64_t)f->odom_dx_mm * f->odom_dx_mm +
-                                                            (int64_t)f->odom_dy_mm * f->odom_dy_mm));
+    ex->circuit_path_mm += (int32_t)imath_hypot_mm(f->odom_dx_mm, f->odom_dy_mm);
 }
 
 nav_cmd_t explorer_approach(explorer_impl_t *ex, const sensor_frame_t *f)

@@ -93,7 +93,7 @@ static uint32_t frontier_cells(const explorer_impl_t *ex, uint8_t k, geom_point_
         if (dx * dx + dy * dy < near * near) {
             continue;
         }
-        goal[c >> 3] = (uint8_t)(goal[c >> 3] | (1u << (c & 7u)));
+        imath_bit_set(goal, c);
         n++;
     }
     return n;
@@ -211,12 +211,12 @@ nav_cmd_t explorer_frontier_step(explorer_impl_t *ex, const sensor_frame_t *f)
     uint16_t wp = r->waypoint;
     (void)grid_plan_next_waypoint(&r->path, r->waypoint, pt, (uint32_t)tu->waypoint_reach_mm, &wp);
     r->waypoint = wp;
-    if (wp >= r->path.count || (r->goal[cell >> 3] & (uint8_t)(1u << (cell & 7u))) != 0u) {
+    if (wp >= r->path.count || imath_bit_test(r->goal, cell)) {
         return end_trip(ex); /* there: what lies beyond is being mapped now */
     }
     const geom_point_t w = r->path.points[wp];
     const int64_t dx = (int64_t)w.x_mm - pt.x_mm, dy = (int64_t)w.y_mm - pt.y_mm;
-    const int32_t dist = (int32_t)geom_isqrt64((uint64_t)(dx * dx + dy * dy));
+    const int32_t dist = (int32_t)imath_hypot_mm(dx, dy);
     const int32_t bearing = trig_wrap_bam(geom_atan2_bam((int32_t)dy, (int32_t)dx) -
                                           interval_mid(ex->lm[k].track.pose.theta));
     const int32_t clear = nav_min_range(f, bearing - tu->blocked_half_angle_bam, bearing + tu->blocked_half_angle_bam);

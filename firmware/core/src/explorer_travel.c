@@ -13,14 +13,14 @@
 
 #include "explore/explorer.h"
 #include "geom.h"
+#include "imath.h"
 #include "trig.h"
 #include "explorer_internal.h"
 
 /* Distance from a place's centroid to its landmark, mm: the last walk of a plan ending there. */
 static uint64_t place_reach_mm(const place_t *q)
 {
-    return geom_isqrt64((uint64_t)((int64_t)q->centroid.x_mm * q->centroid.x_mm +
-                                   (int64_t)q->centroid.y_mm * q->centroid.y_mm));
+    return imath_hypot_mm(q->centroid.x_mm, q->centroid.y_mm);
 }
 
 /* Place-graph path costs (§4.3) from every place the robot is in to every landmark still to
@@ -236,9 +236,9 @@ nav_cmd_t ex_go_to_point(const explorer_impl_t *ex, uint8_t k, geom_point_t p)
     const int64_t vy = (int64_t)p.y_mm - interval_mid(pose->y);
     const int32_t th = interval_mid(pose->theta);
     const int64_t c = trig_cos(th), sn = trig_sin(th);
-    const int32_t dx = (int32_t)interval_shr_floor(c * vx + sn * vy, TRIG_SHIFT);
-    const int32_t dy = (int32_t)interval_shr_floor(c * vy - sn * vx, TRIG_SHIFT);
-    return nav_go_to(&ex->nav, dx, dy);
+    int64_t dx, dy;
+    imath_rotate_q15(c, -sn, vx, vy, &dx, &dy); /* into the robot's frame */
+    return nav_go_to(&ex->nav, (int32_t)dx, (int32_t)dy);
 }
 
 /* One step along the current stage of a PLANNED route: the local plan through the stage's grid
@@ -276,7 +276,7 @@ bool explorer_follow_route(explorer_impl_t *ex, const sensor_frame_t *f, nav_cmd
         const bool last = r->stage + 1u >= r->stage_count;
         const bool in_next = !last && ex_robot_place(ex, r->landmark[r->stage + 1u], &next) &&
                              next.index == r->place[r->stage + 1u].index;
-        if (at_end || in_next || (r->goal[cell >> 3] & (uint8_t)(1u << (cell & 7u))) != 0u) {
+        if (at_end || in_next || imath_bit_test(r->goal, cell)) {
             ex->travel_counters.stages_done++; /* at the hand-over: watch the next landmark */
             if (last) {
                 r->mode = EXPLORER_TRAVEL_DIRECT;
@@ -290,7 +290,7 @@ bool explorer_follow_route(explorer_impl_t *ex, const sensor_frame_t *f, nav_cmd
         if (r->have_path && r->waypoint < r->path.count) {
             const geom_point_t w = r->path.points[r->waypoint];
             const int64_t dx = (int64_t)w.x_mm - pt.x_mm, dy = (int64_t)w.y_mm - pt.y_mm;
-            const int32_t dist = (int32_t)geom_isqrt64((uint64_t)(dx * dx + dy * dy));
+            const int32_t dist = (int32_t)imath_hypot_mm(dx, dy);
             const int32_t bearing = trig_wrap_bam(geom_atan2_bam((int32_t)dy, (int32_t)dx) -
                                                   interval_mid(ex->lm[k].track.pose.theta));
             const int32_t clear = nav_min_range(f, bearing - tu->blocked_half_angle_bam, bearing + tu->blocked_half_angle_bam);
@@ -331,7 +331,7 @@ bool explorer_blind_goal(explorer_impl_t *ex, explorer_landmark_t *t, int32_t *d
     int32_t dx = 0, dy = 0;
     const int32_t out_mm = tu->lookout_mm + (int32_t)t->looks * tu->lookout_step_mm;
     (void)nav_track_estimate_to_robot(&t->track, out_mm, 0, &dx, &dy);
-    *dist_mm = (int32_t)geom_isqrt64((uint64_t)((int64_t)dx * dx + (int64_t)dy * dy));
+    *dist_mm = (int32_t)imath_hypot_mm(dx, dy);
     *bearing_bam = geom_atan2_bam(dy, dx);
     if (*dist_mm >= tu->lookout_reach_mm) {
         return true;

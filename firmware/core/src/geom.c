@@ -21,39 +21,10 @@
 #include <stdint.h>
 
 #include "geom.h"
+#include "imath.h"
 #include "interval.h"
 #include "explore/status.h"
 #include "trig.h"
-
-/* ---- square root ------------------------------------------------------------------------ */
-
-uint32_t geom_isqrt64(uint64_t n)
-{
-    /* Digit by digit, two bits of n per round: at most 32 rounds. */
-    uint64_t rem = n;
-    uint64_t root = 0u;
-    uint64_t bit = UINT64_C(1) << 62;
-    while (bit > rem) {
-        bit >>= 2;
-    }
-    while (bit != 0u) {
-        if (rem >= root + bit) {
-            rem -= root + bit;
-            root = (root >> 1) + bit;
-        } else {
-            root >>= 1;
-        }
-        bit >>= 2;
-    }
-    return (uint32_t)root; /* floor(sqrt(2^64 - 1)) = 2^32 - 1 fits */
-}
-
-/* ceil(sqrt(n)) as uint64_t (up to 2^32). */
-static uint64_t isqrt64_ceil(uint64_t n)
-{
-    uint64_t r = geom_isqrt64(n);
-    return (r * r < n) ? r + 1u : r; /* r <= 2^32 - 1, so r·r fits */
-}
 
 /* ---- atan2 ------------------------------------------------------------------------------ */
 
@@ -182,7 +153,7 @@ interval_t geom_box_range(ivec2_t box)
     uint64_t nx = axis_nearest(box.x);
     uint64_t ny = axis_nearest(box.y);
     interval_t r;
-    uint64_t lo = geom_isqrt64(nx * nx + ny * ny); /* below 2^31.5: narrowed with care */
+    uint64_t lo = imath_isqrt64(nx * nx + ny * ny); /* below 2^31.5: narrowed with care */
     r.lo = lo >= (uint64_t)INTERVAL_INF ? INTERVAL_INF - 1 : (int32_t)lo;
     if (!interval_is_bounded(box.x) || !interval_is_bounded(box.y)) {
         r.hi = INTERVAL_INF;
@@ -190,7 +161,7 @@ interval_t geom_box_range(ivec2_t box)
     }
     uint64_t fx = axis_farthest(box.x);
     uint64_t fy = axis_farthest(box.y);
-    uint64_t hi = isqrt64_ceil(fx * fx + fy * fy);
+    uint64_t hi = imath_isqrt64_ceil(fx * fx + fy * fy);
     r.hi = hi >= (uint64_t)INTERVAL_INF ? INTERVAL_INF : (int32_t)hi;
     return r;
 }

@@ -31,9 +31,6 @@ typedef struct geom_point {
     int32_t y_mm;                ///< y, mm
 } geom_point_t;
 
-/// floor(sqrt(n)) for any n (0 .. 2^64 - 1); 32 rounds of shifts and subtractions, no division.
-uint32_t geom_isqrt64(uint64_t n);
-
 /// Direction of the vector (x, y), BAM in [-32768, 32768): 0 along +x, 16384 along +y; any
 /// int32_t inputs (INT32_MIN too). |result - exact| <= GEOM_ATAN2_MAX_ERR_BAM, and the axis and
 /// diagonal directions are exact. (0, 0) gives 0. Octant reduction, then 20 CORDIC rotations.

@@ -34,6 +34,7 @@
 #include "explore/config.h"
 #include "geom.h"
 #include "grid_plan.h"
+#include "imath.h"
 #include "polar_grid.h"
 #include "explore/status.h"
 
@@ -64,7 +65,7 @@ grid_plan_def_t grid_plan_default_def(void)
 
 static bool target_has(const uint8_t *target, uint32_t cell)
 {
-    return (((uint32_t)target[cell >> 3] >> (cell & 7u)) & 1u) != 0u;
+    return imath_bit_test(target, cell);
 }
 
 static uint32_t get2(const uint8_t *bits, uint32_t cell)

@@ -9,7 +9,7 @@
  * interval.h; the reasoning behind each is next to the code below.
  *
  * Two portability rules keep host and Cortex-M bit-identical: no right shift of a negative value
- * (interval_shr_floor/ceil work on the magnitude in uint64_t), and no signed overflow (every sum
+ * (imath_shr_floor/ceil work on the magnitude in uint64_t), and no signed overflow (every sum
  * or product is formed in a type wide enough, and checked before narrowing). The only division is
  * in interval_scale_ratio (one __aeabi_ldivmod per end on Cortex-M); everything else uses shifts.
  */
@@ -18,42 +18,13 @@
 #include <stdint.h>
 
 #include "interval.h"
-#include "geom.h"
+#include "imath.h"
 #include "trig.h"
 
 #define INF ((int64_t)INTERVAL_INF)
 #define TURN ((int64_t)TRIG_TURN_BAM)
 
 /* ---- outward rounding ------------------------------------------------------------------- */
-
-int64_t interval_shr_floor(int64_t x, uint32_t shift)
-{
-    EXPLORE_ASSERT(shift <= 62u);
-    if (shift == 0u) {
-        return x;
-    }
-    if (x >= 0) {
-        return (int64_t)((uint64_t)x >> shift);
-    }
-    /* floor(x / 2^s) = -ceil(|x| / 2^s); |x| taken in uint64_t is exact even for INT64_MIN, and
-     * the quotient is below 2^62 for s >= 1, so negating it is safe. */
-    uint64_t mag = 0u - (uint64_t)x;
-    uint64_t q = (mag + ((UINT64_C(1) << shift) - 1u)) >> shift;
-    return -(int64_t)q;
-}
-
-int64_t interval_shr_ceil(int64_t x, uint32_t shift)
-{
-    EXPLORE_ASSERT(shift <= 62u);
-    if (shift == 0u) {
-        return x;
-    }
-    if (x >= 0) {
-        return (int64_t)(((uint64_t)x + ((UINT64_C(1) << shift) - 1u)) >> shift);
-    }
-    uint64_t mag = 0u - (uint64_t)x;
-    return -(int64_t)(mag >> shift); /* ceil(x / 2^s) = -floor(|x| / 2^s) */
-}
 
 int64_t interval_div_floor(int64_t num, int64_t den)
 {
@@ -152,7 +123,7 @@ uint32_t interval_width(interval_t a)
 
 int32_t interval_mid(interval_t a)
 {
-    return (int32_t)interval_shr_floor((int64_t)a.lo + a.hi, 1u);
+    return (int32_t)imath_shr_floor((int64_t)a.lo + a.hi, 1u);
 }
 
 bool interval_contains(interval_t a, int32_t v)
@@ -261,7 +232,7 @@ interval_t interval_scale_q15(interval_t a, interval_t s_q15)
     int64_t lo;
     int64_t hi;
     mul_range(a, s_q15, &lo, &hi);
-    return iv(sat_lo(interval_shr_floor(lo, TRIG_SHIFT)), sat_hi(interval_shr_ceil(hi, TRIG_SHIFT)));
+    return iv(sat_lo(imath_shr_floor(lo, TRIG_SHIFT)), sat_hi(imath_shr_ceil(hi, TRIG_SHIFT)));
 }
 
 explore_status_t interval_scale_ratio(interval_t *out, interval_t a, int32_t num, int32_t den)
@@ -505,13 +476,6 @@ static uint64_t abs_max(interval_t a)
     return l > h ? l : h;
 }
 
-/* ceil(sqrt(n)), n < 2^64, from geom_isqrt64 (digit by digit, no division). */
-static uint64_t sqrt_ceil(uint64_t n)
-{
-    const uint64_t root = geom_isqrt64(n);
-    return root * root == n ? root : root + 1u;
-}
-
 /* Clamp x to [-r, r] where the true value is known to satisfy |x| <= r (the disc bound): both
  * sets hold the truth, so their intersection does and is never empty. */
 static interval_t clamp_abs(interval_t x, uint64_t r)
@@ -546,16 +510,16 @@ ivec2_t ivec2_rotate(ivec2_t v, interval_t theta_bam)
     mul_range(v.y, s, &ys_lo, &ys_hi);
     mul_range(v.x, s, &xs_lo, &xs_hi);
     mul_range(v.y, c, &yc_lo, &yc_hi);
-    interval_t x = iv(sat_lo(interval_shr_floor(xc_lo - ys_hi, TRIG_SHIFT)),
-                      sat_hi(interval_shr_ceil(xc_hi - ys_lo, TRIG_SHIFT)));
-    interval_t y = iv(sat_lo(interval_shr_floor(xs_lo + yc_lo, TRIG_SHIFT)),
-                      sat_hi(interval_shr_ceil(xs_hi + yc_hi, TRIG_SHIFT)));
+    interval_t x = iv(sat_lo(imath_shr_floor(xc_lo - ys_hi, TRIG_SHIFT)),
+                      sat_hi(imath_shr_ceil(xc_hi - ys_lo, TRIG_SHIFT)));
+    interval_t y = iv(sat_lo(imath_shr_floor(xs_lo + yc_lo, TRIG_SHIFT)),
+                      sat_hi(imath_shr_ceil(xs_hi + yc_hi, TRIG_SHIFT)));
     /* A rotation keeps length: |R·v| = |v| <= sqrt(Mx² + My²). For wide angle intervals this is
      * much tighter than the product box (a disc of radius |v| instead of a square of half-side
      * Mx + My). Mx, My <= 2^31, so the sum of squares fits a uint64_t. */
     uint64_t mx = abs_max(v.x);
     uint64_t my = abs_max(v.y);
-    uint64_t r = sqrt_ceil(mx * mx + my * my);
+    uint64_t r = imath_isqrt64_ceil(mx * mx + my * my);
     return ivec2_make(clamp_abs(x, r), clamp_abs(y, r));
 }
 

@@ -56,6 +56,7 @@
 #include <stdint.h>
 
 #include "explore/status.h"
+#include "imath.h"
 
 /// Endpoint value meaning "unbounded": lo = -INTERVAL_INF or hi = +INTERVAL_INF (not a number).
 #define INTERVAL_INF INT32_MAX
@@ -87,11 +88,7 @@ typedef struct ipose {
 
 /* ---- outward rounding ------------------------------------------------------------------- */
 
-/// floor(x / 2^shift) for any x and shift in 0..62 (never relies on >> of a negative value).
-int64_t interval_shr_floor(int64_t x, uint32_t shift);
-
-/// ceil(x / 2^shift) for any x and shift in 0..62.
-int64_t interval_shr_ceil(int64_t x, uint32_t shift);
+/* floor and ceil of x / 2^shift are imath_shr_floor and imath_shr_ceil (imath.h). */
 
 /// floor(num / den) for den > 0 (asserted); C's `/` truncates towards zero instead.
 int64_t interval_div_floor(int64_t num, int64_t den);

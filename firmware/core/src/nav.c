@@ -14,14 +14,10 @@
  */
 #include "nav.h"
 #include "geom.h"
+#include "imath.h"
 #include "trig.h"
 
 #define DEG(d) ((int32_t)((d) * 65536 / 360))
-
-static int32_t clamp32(int32_t v, int32_t lo, int32_t hi)
-{
-    return v < lo ? lo : (v > hi ? hi : v);
-}
 
 /* The beam's direction relative to the heading, wrapped into [-32768, 32768). */
 static int32_t beam_angle(uint32_t k, uint32_t n)
@@ -82,8 +78,8 @@ static bool closest_on_right(const sensor_frame_t *f, int32_t join_mm, int32_t *
             prev = false;
             continue;
         }
-        const int32_t x = (int32_t)interval_shr_floor((int64_t)trig_cos(a) * r, TRIG_SHIFT);
-        const int32_t y = (int32_t)interval_shr_floor((int64_t)trig_sin(a) * r, TRIG_SHIFT);
+        const int32_t x = (int32_t)imath_shr_floor((int64_t)trig_cos(a) * r, TRIG_SHIFT);
+        const int32_t y = (int32_t)imath_shr_floor((int64_t)trig_sin(a) * r, TRIG_SHIFT);
         int32_t cx = x, cy = y;
         if (prev) { /* the segment from the previous hit: its point closest to the robot */
             const int64_t ux = (int64_t)x - px, uy = (int64_t)y - py;
@@ -108,7 +104,7 @@ static bool closest_on_right(const sensor_frame_t *f, int32_t join_mm, int32_t *
     if (best < 0) {
         return false;
     }
-    *dist_mm = (int32_t)geom_isqrt64((uint64_t)best);
+    *dist_mm = (int32_t)imath_isqrt64((uint64_t)best);
     *bearing_bam = geom_atan2_bam(by, bx);
     return true;
 }
@@ -140,10 +136,10 @@ nav_cmd_t nav_follow_right(const nav_def_t *def, const sensor_frame_t *f)
     } else {
         /* hold the closest point abeam on the right (-90°) at `want`: too far, aim into it
          * (up to 60°), too near, away from it; 2 rad/s per rad of heading error */
-        const int32_t lean = clamp32(((d - want) * NAV_BAM_PER_RAD) / 200, -DEG(60), DEG(60)); /* 1 rad per 200 mm */
+        const int32_t lean = imath_clamp_i32(((d - want) * NAV_BAM_PER_RAD) / 200, -DEG(60), DEG(60)); /* 1 rad per 200 mm */
         const int32_t err = trig_wrap_bam(b + DEG(90) - lean); /* > 0: turn left */
         const int32_t aerr = err < 0 ? -err : err;
-        c.omega_bam_s = clamp32(2 * err, -NAV_BAM_PER_RAD, NAV_BAM_PER_RAD);
+        c.omega_bam_s = imath_clamp_i32(2 * err, -NAV_BAM_PER_RAD, NAV_BAM_PER_RAD);
         /* full follow speed while roughly on course, slower the more it has to turn */
         const int32_t top = def->cruise_mm_s * 8 / 10, low = def->cruise_mm_s * 2 / 10;
         c.v_mm_s = aerr <= DEG(20) ? top
@@ -157,11 +153,11 @@ nav_cmd_t nav_go_to(const nav_def_t *def, int32_t dx_mm, int32_t dy_mm)
     nav_cmd_t c;
     const int32_t b = geom_atan2_bam(dy_mm, dx_mm);
     const int32_t ab = b < 0 ? -b : b;
-    c.omega_bam_s = clamp32(b * 2, -NAV_BAM_PER_RAD, NAV_BAM_PER_RAD); /* 2 rad/s per rad */
+    c.omega_bam_s = imath_clamp_i32(b * 2, -NAV_BAM_PER_RAD, NAV_BAM_PER_RAD); /* 2 rad/s per rad */
     if (ab > DEG(60)) {
         c.v_mm_s = 0;
     } else {
-        const uint32_t d = geom_isqrt64((uint64_t)((int64_t)dx_mm * dx_mm + (int64_t)dy_mm * dy_mm));
+        const uint32_t d = imath_hypot_mm(dx_mm, dy_mm);
         int32_t v = def->cruise_mm_s;
         if (d < 600u) {
             v = v / 2;
@@ -174,8 +170,8 @@ nav_cmd_t nav_go_to(const nav_def_t *def, int32_t dx_mm, int32_t dy_mm)
 nav_cmd_t nav_go_toward(const nav_def_t *def, int32_t dist_mm, int32_t bearing_bam)
 {
     const int64_t c = trig_cos(bearing_bam), s = trig_sin(bearing_bam);
-    return nav_go_to(def, (int32_t)interval_shr_floor(c * dist_mm, TRIG_SHIFT),
-                     (int32_t)interval_shr_floor(s * dist_mm, TRIG_SHIFT));
+    return nav_go_to(def, (int32_t)imath_shr_floor(c * dist_mm, TRIG_SHIFT),
+                     (int32_t)imath_shr_floor(s * dist_mm, TRIG_SHIFT));
 }
 
 /* Odometry bounds: 3 % of the translation + 5 mm; 3 % of the rotation + 0.01 rad per metre
@@ -184,8 +180,10 @@ nav_cmd_t nav_go_toward(const nav_def_t *def, int32_t dist_mm, int32_t bearing_b
 static void estimate_odometry(nav_estimate_t *e, int32_t dx_mm, int32_t dy_mm, int32_t dtheta_bam)
 {
     const int64_t c = trig_cos(e->theta_bam), s = trig_sin(e->theta_bam);
-    e->x_mm += (int32_t)interval_shr_floor(c * dx_mm - s * dy_mm, TRIG_SHIFT);
-    e->y_mm += (int32_t)interval_shr_floor(s * dx_mm + c * dy_mm, TRIG_SHIFT);
+    int64_t dx, dy;
+    imath_rotate_q15(c, s, dx_mm, dy_mm, &dx, &dy);
+    e->x_mm += (int32_t)dx;
+    e->y_mm += (int32_t)dy;
     e->theta_bam = trig_wrap_bam(e->theta_bam + dtheta_bam);
 }
 
@@ -197,7 +195,7 @@ void nav_track_odometry(nav_track_t *t, int32_t dx_mm, int32_t dy_mm, int32_t dt
     if (!t->valid) {
         return;
     }
-    const uint32_t d = geom_isqrt64((uint64_t)((int64_t)dx_mm * dx_mm + (int64_t)dy_mm * dy_mm));
+    const uint32_t d = imath_hypot_mm(dx_mm, dy_mm);
     const uint32_t e_t = d * 3u / 100u + 5u;
     const uint32_t adt = (uint32_t)(dtheta_bam < 0 ? -dtheta_bam : dtheta_bam);
     const uint32_t e_r = adt * 3u / 100u + d / 10u + 20u;
@@ -237,7 +235,7 @@ bool nav_track_estimate_landmark(const nav_track_t *t, int32_t *dist_mm, int32_t
         return false;
     }
     const int32_t x = t->est.x_mm, y = t->est.y_mm;
-    *dist_mm = (int32_t)geom_isqrt64((uint64_t)((int64_t)x * x + (int64_t)y * y));
+    *dist_mm = (int32_t)imath_hypot_mm(x, y);
     *bearing_bam = trig_wrap_bam(geom_atan2_bam(-y, -x) - t->est.theta_bam);
     return true;
 }
@@ -250,8 +248,10 @@ bool nav_track_estimate_to_robot(const nav_track_t *t, int32_t x_mm, int32_t y_m
     }
     const int64_t vx = (int64_t)x_mm - t->est.x_mm, vy = (int64_t)y_mm - t->est.y_mm;
     const int64_t c = trig_cos(t->est.theta_bam), s = trig_sin(t->est.theta_bam);
-    *dx_mm = (int32_t)interval_shr_floor(c * vx + s * vy, TRIG_SHIFT);
-    *dy_mm = (int32_t)interval_shr_floor(c * vy - s * vx, TRIG_SHIFT);
+    int64_t dx, dy;
+    imath_rotate_q15(c, -s, vx, vy, &dx, &dy); /* back by the estimate's heading */
+    *dx_mm = (int32_t)dx;
+    *dy_mm = (int32_t)dy;
     return true;
 }
 
@@ -260,6 +260,6 @@ void nav_track_landmark(const nav_track_t *t, int32_t *dist_mm, int32_t *bearing
     const int32_t x = interval_mid(t->pose.x);
     const int32_t y = interval_mid(t->pose.y);
     const int32_t th = interval_mid(t->pose.theta);
-    *dist_mm = (int32_t)geom_isqrt64((uint64_t)((int64_t)x * x + (int64_t)y * y));
+    *dist_mm = (int32_t)imath_hypot_mm(x, y);
     *bearing_bam = trig_wrap_bam(geom_atan2_bam(-y, -x) - th);
 }

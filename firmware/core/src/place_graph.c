@@ -10,17 +10,8 @@
  */
 #include <string.h>
 
+#include "imath.h"
 #include "place_graph.h"
-
-static bool bit_get(const uint8_t *bits, uint32_t i)
-{
-    return (bits[i >> 3] & (uint8_t)(1u << (i & 7u))) != 0u;
-}
-
-static void bit_set(uint8_t *bits, uint32_t i)
-{
-    bits[i >> 3] = (uint8_t)(bits[i >> 3] | (uint8_t)(1u << (i & 7u)));
-}
 
 /* Nearest integer to num / den for den > 0, halves away from zero (deterministic on every
  * platform: no implementation-defined division of negatives). */
@@ -50,7 +41,7 @@ static bool range_inside_place(const polar_cell_range_t *rg, uint32_t span, cons
     for (uint32_t ring = rg->ring_lo; ring <= rg->ring_hi; ++ring) {
         for (uint32_t k = 0; k < rg->sector_count; ++k) {
             uint32_t sector = (rg->sector_first + k) & (uint32_t)(EXPLORE_GRID_SECTORS - 1);
-            if (!bit_get(q->cells, polar_cell_make(ring, sector)) && ++missed > may_miss) {
+            if (!imath_bit_test(q->cells, polar_cell_make(ring, sector)) && ++missed > may_miss) {
                 return false;
             }
         }
@@ -85,7 +76,7 @@ explore_status_t place_graph_overlap_pct(const polar_geometry_t *geom, const pla
         }
         for (uint32_t bit = 0; bit < 8u; ++bit) {
             const uint32_t c = byte * 8u + bit;
-            if (c >= EXPLORE_GRID_CELLS || !bit_get(p->cells, c)) {
+            if (c >= EXPLORE_GRID_CELLS || !imath_bit_test(p->cells, c)) {
                 continue;
             }
             ivec2_t box;
@@ -98,7 +89,7 @@ explore_status_t place_graph_overlap_pct(const polar_geometry_t *geom, const pla
                  * turns away most cells (those that land nowhere near q) before the full one */
                 const geom_point_t mid = {interval_mid(footprint.x), interval_mid(footprint.y)};
                 uint16_t mc;
-                if (polar_point_to_cell(geom, mid, &mc) != EXPLORE_OK || !bit_get(q->cells, mc)) {
+                if (polar_point_to_cell(geom, mid, &mc) != EXPLORE_OK || !imath_bit_test(q->cells, mc)) {
                     continue;
                 }
             }
@@ -122,7 +113,7 @@ explore_status_t place_graph_overlap_pct(const polar_geometry_t *geom, const pla
                 continue;
             }
             if (region != NULL) {
-                bit_set(region, c);
+                imath_bit_set(region, c);
             }
             out->region_cells++;
             sum_x += centre.x_mm;
@@ -165,7 +156,7 @@ static uint64_t edge_cost_mm(const place_t *p, const place_overlap_t *ov, const 
 {
     const int64_t dx = (int64_t)ov->region_centroid.x_mm - p->centroid.x_mm;
     const int64_t dy = (int64_t)ov->region_centroid.y_mm - p->centroid.y_mm;
-    uint64_t cost = geom_isqrt64((uint64_t)(dx * dx + dy * dy));
+    uint64_t cost = imath_hypot_mm(dx, dy);
     cost += ((uint64_t)interval_width(j_from_i->x) + interval_width(j_from_i->y)) / 2u;
     cost += PLACE_GRAPH_HANDOVER_MM;
     return cost;

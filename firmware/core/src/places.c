@@ -22,6 +22,7 @@
 
 #include "explore/config.h"
 #include "geom.h"
+#include "imath.h"
 #include "interval.h"
 #include "places.h"
 #include "polar_grid.h"
@@ -38,16 +39,6 @@
 #define WALK_PARENT_SHIFT 4u     /* bits 4-5: polar_dir_t from the cell back to its parent */
 #define WALK_PARENT_MASK 0x30u
 #define WALK_NEXT_MASK 0x07u     /* bits 0-2: next neighbour direction to try, 0..4 */
-
-static bool bit_get(const uint8_t *bits, uint32_t i)
-{
-    return (bits[i >> 3] & (uint8_t)(1u << (i & 7u))) != 0u;
-}
-
-static void bit_set(uint8_t *bits, uint32_t i)
-{
-    bits[i >> 3] = (uint8_t)(bits[i >> 3] | (1u << (i & 7u)));
-}
 
 static void slot_release(place_t *p)
 {
@@ -134,7 +125,7 @@ explore_status_t places_list(const places_t *places, uint8_t landmark_slot, plac
 
 bool place_has_cell(const place_t *place, uint16_t cell)
 {
-    return place != NULL && cell < CELLS && bit_get(place->cells, cell);
+    return place != NULL && cell < CELLS && imath_bit_test(place->cells, cell);
 }
 
 explore_status_t places_find_cell(const places_t *places, uint8_t landmark_slot, uint16_t cell,
@@ -145,7 +136,7 @@ explore_status_t places_find_cell(const places_t *places, uint8_t landmark_slot,
     }
     for (uint32_t i = 0u; i < POOL; ++i) {
         const place_t *p = &places->place[i];
-        if (p->landmark == landmark_slot && bit_get(p->cells, cell)) {
+        if (p->landmark == landmark_slot && imath_bit_test(p->cells, cell)) {
             *out = handle_of(places, i);
             return EXPLORE_OK;
         }
@@ -189,7 +180,7 @@ static uint32_t flood(places_t *places, const polar_grid_t *grid, uint32_t seed,
     f->size = 1u;
     f->byte_lo = seed >> 3;
     f->byte_hi = seed >> 3;
-    bit_set(places->comp, seed);
+    imath_bit_set(places->comp, seed);
     walk[seed] = (uint8_t)(WALK_VISITED | WALK_ROOT);
     uint32_t cur = seed;
     while (*steps < (uint32_t)PLACES_RECOMPUTE_BUDGET) {
@@ -203,7 +194,7 @@ static uint32_t flood(places_t *places, const polar_grid_t *grid, uint32_t seed,
                 (walk[nb] & WALK_VISITED) == 0u && in_place(grid, nb)) {
                 /* Enter nb; the way back is the opposite direction ((next + 2) mod 4). */
                 walk[nb] = (uint8_t)(WALK_VISITED | (((next + 2u) & 3u) << WALK_PARENT_SHIFT));
-                bit_set(places->comp, nb);
+                imath_bit_set(places->comp, nb);
                 uint32_t b = (uint32_t)nb >> 3;
                 f->byte_lo = b < f->byte_lo ? b : f->byte_lo;
                 f->byte_hi = b > f->byte_hi ? b : f->byte_hi;
@@ -271,7 +262,7 @@ static void slot_centroid(place_t *p, const polar_geometry_t *geom)
     for (uint32_t s = 0u; s < (uint32_t)EXPLORE_GRID_SECTORS; ++s) {
         int64_t a = 0;
         for (uint32_t k = 0u; k < (uint32_t)EXPLORE_GRID_RINGS; ++k) {
-            if (bit_get(p->cells, polar_cell_make(k, s))) {
+            if (imath_bit_test(p->cells, polar_cell_make(k, s))) {
                 a += (int64_t)geom->edge_mm[k] + geom->edge_mm[k + 1u];
                 ++n;
             }

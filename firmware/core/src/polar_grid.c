@@ -26,7 +26,7 @@
  * away.)
  *
  * Portability: every product is formed in int64_t / uint64_t, no negative value is ever shifted
- * right (interval_shr_floor or the local shr15_floor), and the only divisions are by constant
+ * right (imath_shr_floor or the local shr15_floor), and the only divisions are by constant
  * powers of two, plus one 32-bit division per ring in polar_geometry_init.
  */
 #include <stdbool.h>
@@ -36,6 +36,7 @@
 
 #include "explore/config.h"
 #include "geom.h"
+#include "imath.h"
 #include "interval.h"
 #include "polar_grid.h"
 #include "explore/status.h"
@@ -281,8 +282,8 @@ explore_status_t polar_cell_center(const polar_geometry_t *geom, uint16_t cell, 
     int32_t bearing = (int32_t)(polar_cell_sector(cell) * (uint32_t)POLAR_SECTOR_BAM) +
                       POLAR_SECTOR_BAM / 2;
     /* (sum/2)·cos / 2^15, rounded to nearest: (sum·cos + 2^15) >> 16, floor. */
-    out->x_mm = (int32_t)interval_shr_floor(sum * trig_cos(bearing) + 32768, 16u);
-    out->y_mm = (int32_t)interval_shr_floor(sum * trig_sin(bearing) + 32768, 16u);
+    out->x_mm = (int32_t)imath_shr_floor(sum * trig_cos(bearing) + 32768, 16u);
+    out->y_mm = (int32_t)imath_shr_floor(sum * trig_sin(bearing) + 32768, 16u);
     return EXPLORE_OK;
 }
 
@@ -447,7 +448,7 @@ static explore_status_t pose_prepare(const ipose_t *pose, rule_t *rule, int32_t 
 
 static int64_t shr15_floor(int64_t v)
 {
-    /* floor(v / 2^15) without shifting a negative value (interval_shr_floor, inlined here:
+    /* floor(v / 2^15) without shifting a negative value (imath_shr_floor, inlined here:
      * the walk calls it twice per sample). |v| < 2^48. */
     return v >= 0 ? (int64_t)((uint64_t)v >> 15) : -(int64_t)(((0u - (uint64_t)v) + 32767u) >> 15);
 }
@@ -461,16 +462,6 @@ static void beam_point(int32_t ox, int32_t oy, int32_t ux, int32_t uy, int64_t t
     *y = oy + shr15_floor(t * uy + 16384);
 }
 
-static bool bit_get(const uint8_t *bits, uint32_t i)
-{
-    return (bits[i >> 3] & (uint8_t)(1u << (i & 7u))) != 0u;
-}
-
-static void bit_set(uint8_t *bits, uint32_t i)
-{
-    bits[i >> 3] = (uint8_t)(bits[i >> 3] | (1u << (i & 7u)));
-}
-
 /* How far the walk may jump from sample (x, y), which lies at or beyond the outer radius R,
  * without passing a sample inside the grid: with r = floor|p| and d = r - R, every point within d
  * of p is outside; a jump of j moves the sample by at most j·(1 + 2^-14) + 1.5 mm (the Q15
@@ -479,7 +470,7 @@ static void bit_set(uint8_t *bits, uint32_t i)
  * squares fits a uint64_t. */
 static int64_t outside_jump(const polar_geometry_t *geom, int64_t x, int64_t y)
 {
-    int64_t d = (int64_t)geom_isqrt64(sq(x) + sq(y)) - geom->edge_mm[RINGS];
+    int64_t d = (int64_t)imath_isqrt64(sq(x) + sq(y)) - geom->edge_mm[RINGS];
     if (d < 2) {
         return geom->min_step_mm;
     }
@@ -492,10 +483,10 @@ static void free_cell(polar_grid_t *grid, const polar_geometry_t *geom, const ru
                       uint8_t *done, uint16_t cell, uint16_t end_cell, int64_t d_mm,
                       polar_update_result_t *res)
 {
-    if (cell == end_cell || bit_get(done, cell)) {
+    if (cell == end_cell || imath_bit_test(done, cell)) {
         return;
     }
-    bit_set(done, cell);
+    imath_bit_set(done, cell);
     apply_rule(geom, rule, polar_cell_ring(cell), d_mm, &grid->occ[cell], POLAR_OCC_MISS, res);
 }
 

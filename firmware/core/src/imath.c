@@ -1,0 +1,85 @@
+/*
+ * imath.c — the bottom layer of integer math (imath.h): square roots, lengths, rounding shifts
+ * and the Q15 rotation.
+ */
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "explore/status.h"
+#include "imath.h"
+
+/* ---- square roots and lengths ----------------------------------------------------------- */
+
+uint32_t imath_isqrt64(uint64_t n)
+{
+    /* Digit by digit, two bits of n per round: at most 32 rounds. */
+    uint64_t rem = n;
+    uint64_t root = 0u;
+    uint64_t bit = UINT64_C(1) << 62;
+    while (bit > rem) {
+        bit >>= 2;
+    }
+    while (bit != 0u) {
+        if (rem >= root + bit) {
+            rem -= root + bit;
+            root = (root >> 1) + bit;
+        } else {
+            root >>= 1;
+        }
+        bit >>= 2;
+    }
+    return (uint32_t)root; /* floor(sqrt(2^64 - 1)) = 2^32 - 1 fits */
+}
+
+uint64_t imath_isqrt64_ceil(uint64_t n)
+{
+    const uint64_t r = imath_isqrt64(n);
+    return (r * r < n) ? r + 1u : r; /* r <= 2^32 - 1, so r·r fits */
+}
+
+uint32_t imath_hypot_mm(int64_t dx, int64_t dy)
+{
+    /* magnitudes in uint64_t (exact for any int64_t), squares below 2^62 each */
+    const uint64_t ax = dx < 0 ? 0u - (uint64_t)dx : (uint64_t)dx;
+    const uint64_t ay = dy < 0 ? 0u - (uint64_t)dy : (uint64_t)dy;
+    return imath_isqrt64(ax * ax + ay * ay);
+}
+
+/* ---- shifts ------------------------------------------------------------------------------ */
+
+int64_t imath_shr_floor(int64_t x, uint32_t shift)
+{
+    EXPLORE_ASSERT(shift <= 62u);
+    if (shift == 0u) {
+        return x;
+    }
+    if (x >= 0) {
+        return (int64_t)((uint64_t)x >> shift);
+    }
+    /* floor(x / 2^s) = -ceil(|x| / 2^s); |x| taken in uint64_t is exact even for INT64_MIN, and
+     * the quotient is below 2^62 for s >= 1, so negating it is safe. */
+    uint64_t mag = 0u - (uint64_t)x;
+    uint64_t q = (mag + ((UINT64_C(1) << shift) - 1u)) >> shift;
+    return -(int64_t)q;
+}
+
+int64_t imath_shr_ceil(int64_t x, uint32_t shift)
+{
+    EXPLORE_ASSERT(shift <= 62u);
+    if (shift == 0u) {
+        return x;
+    }
+    if (x >= 0) {
+        return (int64_t)(((uint64_t)x + ((UINT64_C(1) << shift) - 1u)) >> shift);
+    }
+    uint64_t mag = 0u - (uint64_t)x;
+    return -(int64_t)(mag >> shift); /* ceil(x / 2^s) = -floor(|x| / 2^s) */
+}
+
+/* ---- rotation ----------------------------------------------------------------------------- */
+
+void imath_rotate_q15(int64_t c, int64_t s, int64_t x, int64_t y, int64_t *out_x, int64_t *out_y)
+{
+    *out_x = imath_shr_floor(c * x - s * y, 15u);
+    *out_y = imath_shr_floor(s * x + c * y, 15u);
+}
