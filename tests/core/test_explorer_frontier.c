@@ -70,15 +70,32 @@ static void test_trip_to_the_edge_of_the_map(void **state)
     assert_int_equal(tr.target_id, -1);
 }
 
-static void test_no_frontier_far_enough(void **state)
+static void test_no_frontier_near_makes_a_wander_trip(void **state)
 {
     (void)state;
     explorer_def_t def = explorer_default_def();
-    def.tuning.frontier_min_mm = 10000; /* farther than the grid reaches from the robot */
+    def.tuning.frontier_min_mm = 10000;      /* farther than the grid reaches from the robot */
+    def.tuning.frontier_trip_max_frames = 3;
     explorer_t *ex = mapped_scene(&def, SCRIPT_RANGE_MAX_MM);
-    assert_false(explorer_frontier_begin(explorer_impl(ex)));
-    assert_int_equal(explorer_impl(ex)->travel_counters.frontier_trips, 0);
-    assert_int_equal(explorer_impl(ex)->route.mode, EXPLORER_TRAVEL_NONE);
+    explorer_impl_t *im = explorer_impl(ex);
+    assert_true(explorer_frontier_begin(im));
+    assert_int_equal(im->state, EXPLORER_STATE_TRAVEL);
+    assert_int_equal(im->route.mode, EXPLORER_TRAVEL_FRONTIER);
+    assert_int_equal(im->frontier_slot, MAPS_NO_SLOT); /* no grid to plan in: wander */
+    assert_false(im->route.have_path);
+    assert_int_equal(im->travel_counters.frontier_trips, 1);
+    /* open ground: straight ahead, for frontier_trip_max_frames */
+    for (uint32_t k = 0; k < 3u; ++k) {
+        sensor_frame_t f = script_frame(40 + k, SCRIPT_RANGE_MAX_MM);
+        const nav_cmd_t c = explorer_frontier_step(im, &f);
+        assert_true(c.v_mm_s > 0);
+        assert_int_equal(c.omega_bam_s, 0);
+        assert_int_equal(im->state, EXPLORER_STATE_TRAVEL);
+    }
+    sensor_frame_t f = script_frame(50, SCRIPT_RANGE_MAX_MM);
+    (void)explorer_frontier_step(im, &f);
+    assert_int_equal(im->state, EXPLORER_STATE_SELECT);
+    assert_int_equal(im->frontier_tried_count, 0); /* no goal to remember */
 }
 
 static void test_trips_off(void **state)
@@ -182,7 +199,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_trip_to_the_edge_of_the_map),
-        cmocka_unit_test(test_no_frontier_far_enough),
+        cmocka_unit_test(test_no_frontier_near_makes_a_wander_trip),
         cmocka_unit_test(test_trips_off),
         cmocka_unit_test(test_dry_spell_ends_exploration_and_a_new_landmark_restarts_it),
         cmocka_unit_test(test_a_landmark_to_visit_ends_the_trip_and_its_goal_is_not_tried_again),

@@ -8,12 +8,16 @@
  * map (§4.1) of a landmark whose pose it knows, the frontier is the unknown cells (the range ring
  * never said free or occupied) next to free ones, within frontier_range_mm of the landmark and at
  * least frontier_min_mm from the robot: the edge of the mapped free space, where vision gets
- * views it never had from the path so far, and the range ring maps further. The local planner (§4.3) finds the
- * cheapest path to one of them through that grid, and the robot follows it while the range ring
- * goes into that grid. A trip ends when the robot gets
- * there, when a landmark to visit shows up (back to selection), or when it cannot go on (local
- * replans, time); its goal is remembered so that it is not tried again. Exploration ends after
- * frontier_max_trips trips in a row found no new landmark, or when no frontier is left.
+ * views it never had from the path so far, and the range ring maps further. The local planner
+ * (§4.3) finds the cheapest path to one of them through that grid, and the robot follows it
+ * while the range ring goes into that grid. A trip ends when the robot gets there, when a
+ * landmark to visit shows up (back to selection), or when it cannot go on (local replans,
+ * time); its goal is remembered so that it is not tried again. When no grid near has a way to
+ * a frontier (the landmarks known are far, or their grids are mapped out), the trip is a wander
+ * trip instead: straight ahead until blocked, then along that boundary, for
+ * frontier_trip_max_frames; in open ground it leads to the walls and along them, past what the
+ * grids never reached. Exploration ends after frontier_max_trips trips in a row found no new
+ * landmark.
  *
  * Work: choosing a trip scans at most FRONTIER_GRIDS grids (EXPLORE_GRID_CELLS cells each, four
  * neighbours) and plans in one; a step of a trip is a waypoint update and, on a blocked way, one
@@ -122,6 +126,18 @@ static bool plan_to_frontier(explorer_impl_t *ex, uint8_t k)
     return true;
 }
 
+/* Enter TRAVEL on a frontier trip planned in slot k's grid, or a wander trip (k MAPS_NO_SLOT). */
+static void begin_trip(explorer_impl_t *ex, uint8_t k)
+{
+    ex->route.mode = EXPLORER_TRAVEL_FRONTIER;
+    ex->frontier_slot = k;
+    ex->frontier_dry++;
+    ex->travel_counters.frontier_trips++;
+    ex->target = MAPS_NO_SLOT;
+    ex->travel_frames = 0;
+    explorer_set_state(ex, EXPLORER_STATE_TRAVEL);
+}
+
 bool explorer_frontier_begin(explorer_impl_t *ex)
 {
     const explorer_tuning_t *tu = &ex->def.tuning;
@@ -164,18 +180,17 @@ bool explorer_frontier_begin(explorer_impl_t *ex)
         count[best] = 0;
         memset(&ex->route, 0, sizeof ex->route);
         if (plan_to_frontier(ex, cand[best])) {
-            ex->route.mode = EXPLORER_TRAVEL_FRONTIER;
-            ex->frontier_slot = cand[best];
-            ex->frontier_dry++;
-            ex->travel_counters.frontier_trips++;
-            ex->target = MAPS_NO_SLOT;
-            ex->travel_frames = 0;
-            explorer_set_state(ex, EXPLORER_STATE_TRAVEL);
+            begin_trip(ex, cand[best]);
             return true;
         }
     }
+    /* no way to a frontier in any grid near (or none left there): a wander trip, straight ahead
+     * until blocked and then along that boundary, which in open ground leads to the walls and
+     * along them past what the grids never reached */
     memset(&ex->route, 0, sizeof ex->route);
-    return false;
+    ex->bug_following = 0;
+    begin_trip(ex, MAPS_NO_SLOT);
+    return true;
 }
 
 /* End the trip: remember its goal, back to selection. */
@@ -200,6 +215,12 @@ nav_cmd_t explorer_frontier_step(explorer_impl_t *ex, const sensor_frame_t *f)
         }
     }
     const uint8_t k = ex->frontier_slot;
+    if (k == MAPS_NO_SLOT) { /* a wander trip, for frontier_trip_max_frames */
+        if (++ex->travel_frames > (uint32_t)tu->frontier_trip_max_frames) {
+            return end_trip(ex);
+        }
+        return explorer_wander(ex, f);
+    }
     if (!ex->lm[k].track.valid) {
         ex_carry_track(ex, k);
     }

@@ -137,8 +137,9 @@ nav_cmd_t explorer_wander(explorer_impl_t *ex, const sensor_frame_t *f);
 
 /* ---- explorer_frontier.c (looking for landmarks not seen yet) ----------------------------- */
 /// No landmark is left to visit: plan a frontier trip (a local path to the unknown edge of the
-/// known map of a landmark whose pose is known) and enter TRAVEL with the FRONTIER travel mode.
-/// False when frontier_max_trips trips in a row found no new landmark, or no frontier is left:
+/// known map of a landmark whose pose is known; when no grid near has a way to one, a wander
+/// trip: straight ahead, then along what blocks the way) and enter TRAVEL with the FRONTIER
+/// travel mode. False when frontier_max_trips trips in a row found no new landmark:
 /// exploration is over.
 bool explorer_frontier_begin(explorer_impl_t *ex);
 
