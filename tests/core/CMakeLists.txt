@@ -1,4 +1,4 @@
-# One cmocka executable per core module (STYLE §10).
+# One cmocka executable per core module.
 #
 # explore_core_test(NAME [SMALL] [INTERNAL] sources...) builds NAME from the sources and
 # test_support.c against the default core, or with SMALL against the core built with

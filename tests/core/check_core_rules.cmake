@@ -1,5 +1,6 @@
-# The core's fixed rules (DESIGN §1-2): no heap, no floating point, no headers beyond
-# <stdint.h> <stddef.h> <stdbool.h> <string.h> and its own, in any file under firmware/core.
+# The core's fixed rules (docs/DESIGN.md, Parts and Units and numbers): no heap, no floating point,
+# no headers beyond <stdint.h> <stddef.h> <stdbool.h> <string.h> and its own, in any file under
+# firmware/core.
 #   cmake -DCORE_DIR=firmware/core -P check_core_rules.cmake
 file(GLOB_RECURSE files "${CORE_DIR}/*.c" "${CORE_DIR}/*.h" "${CORE_DIR}/*.inc")
 set(problems "")

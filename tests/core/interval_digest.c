@@ -1,13 +1,14 @@
 /*
  * interval_digest.c — a fingerprint of the interval and trig arithmetic (see interval_digest.h).
  *
- * Why: the core promises bit-identical results on x86-64 and Cortex-M (DESIGN §2). Rather than
- * trust that, the same fixed sequence of operations runs on both and the two 32-bit digests are
- * compared. Inputs span every size class, from a few mm to the edge of int32_t, unbounded ends
- * and angle intervals that straddle ±180° or wrap more than a turn, so the saturation and
- * wrap-around paths are fingerprinted too. Every conversion between signed and unsigned is
- * spelled out, and no expression draws from the generator twice (C leaves the order of function
- * arguments unspecified), so this file itself is as deterministic as the code it fingerprints.
+ * Why: the core promises bit-identical results on x86-64 and Cortex-M (docs/DESIGN.md, Units and
+ * numbers). Rather than trust that, the same fixed sequence of operations runs on both and the two
+ * 32-bit digests are compared. Inputs span every size class, from a few mm to the edge of int32_t,
+ * unbounded ends and angle intervals that straddle ±180° or wrap more than a turn, so the
+ * saturation and wrap-around paths are fingerprinted too. Every conversion between signed and
+ * unsigned is spelled out, and no expression draws from the generator twice (C leaves the order of
+ * function arguments unspecified), so this file itself is as deterministic as the code it
+ * fingerprints.
  */
 #include <stdint.h>
 

@@ -5,7 +5,7 @@
  * Property tests draw random true configurations — landmark frames and robot poses — from
  * splitmix64 (seed printed; set EXPLORE_TEST_SEED to replay another), compute the robot's true
  * range, bearing and heading in each landmark frame in long double (ref_sincos_bam; the polar
- * angle by Newton steps on it, no libm), add vision noise drawn WITHIN the DESIGN §3 bounds
+ * angle by Newton steps on it, no libm), add vision noise drawn WITHIN the bounds vision reports
  * (|e_r| <= k_r·r², |e_β|, |e_φ| <= k_a·r, k_r = 0.01 /m, k_a = 2°/m, often at the bound itself),
  * round the readings to integer mm and BAM, and round each bound UP to cover that rounding too:
  * so every reading's interval holds the truth, as the sensor contract promises. Then the fused
@@ -173,7 +173,7 @@ static tpose_t rnd_robot_seeing(const tpose_t *lm, int n)
     return none;
 }
 
-/* ---- the sensor: a reading within the DESIGN §3 bounds ---------------------------------- */
+/* ---- the sensor: a reading within the bounds it reports ---------------------------------- */
 
 static int32_t wrap_bam(long long v)
 {

@@ -1,7 +1,7 @@
 /*
  * geom.c — integer square root, atan2 in BAM, and the range / bearing intervals of a box
- * (DESIGN §2; Taylor & Kriegman 1993, §4.1: the polar local map asks "how far" and "which way"
- * of every point and box in a landmark's frame).
+ * (docs/DESIGN.md, Units and numbers; Taylor & Kriegman 1993, §4.1: the polar local map asks "how
+ * far" and "which way" of every point and box in a landmark's frame).
  *
  * atan2 by CORDIC, not by a ratio table: a table needs the ratio y/x, i.e. a division (64-bit to
  * keep the precision of large coordinates), where CORDIC needs only shifts and additions. The

@@ -5,7 +5,8 @@
  * The local maps of the paper (Taylor & Kriegman 1993, §4.1) are polar grids centred on a
  * landmark, so the core keeps asking two questions of a point or a box of points in a landmark's
  * frame: how far from the landmark, and in which direction. This module answers them in integers
- * (DESIGN §2): no floating point, bit-identical on x86-64 and Cortex-M, no division.
+ * (docs/DESIGN.md, Units and numbers): no floating point, bit-identical on x86-64 and Cortex-M, no
+ * division.
  *
  * Units: lengths in mm (int32_t), angles in BAM (65536 = one turn, counter-clockwise positive,
  * results in [-32768, 32768)). Boxes and intervals are those of interval.h: an interval stands for

@@ -1,6 +1,5 @@
 /*
- * graph_plan.c — bounded Dijkstra for the global plan (Taylor & Kriegman 1993, §4.3;
- * DESIGN §4.7).
+ * graph_plan.c — bounded Dijkstra for the global plan (Taylor & Kriegman 1993, §4.3).
  *
  * The place graph is small (n <= EXPLORE_MAX_PLACES <= 255 nodes, e <= EXPLORE_MAX_EDGES edges),
  * so the plain array form of Dijkstra's algorithm is the right one: picking the next node is a

@@ -1,6 +1,5 @@
 /*
- * graph_plan.h — global planning: bounded Dijkstra over an abstract directed graph (paper §4.3,
- * DESIGN §4.7).
+ * graph_plan.h — global planning: bounded Dijkstra over an abstract directed graph (paper §4.3).
  *
  * "At the global level, Dijkstra's algorithm is used to compute a path between the place that the
  * robot is currently in and the place it wants to get to." This module knows nothing of places:

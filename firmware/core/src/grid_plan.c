@@ -1,6 +1,6 @@
 /*
  * grid_plan.c — the local planner: Dijkstra through one landmark's polar grid to a set of cells
- * (Taylor & Kriegman 1993, §4.3 and §5; DESIGN §4.7). The contract and the cost model are in
+ * (Taylor & Kriegman 1993, §4.3 and §5). The contract and the cost model are in
  * grid_plan.h; the reasoning is here.
  *
  * Why Dijkstra with a binary heap, and not A*: the goal is a set of cells (an intersection

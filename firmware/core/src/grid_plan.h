@@ -1,6 +1,6 @@
 /*
  * grid_plan.h — the local planner: the cheapest path through one landmark's polar grid from the
- * robot's cell to any cell of a target set (Taylor & Kriegman 1993, §4.3 and §5; DESIGN §4.7).
+ * robot's cell to any cell of a target set (Taylor & Kriegman 1993, §4.3 and §5).
  *
  * "The local planner is responsible for getting the robot between consecutive places in the
  * global plan. It does this by planning a path through the occupancy grid of the current landmark
@@ -94,7 +94,8 @@
 /// Default cost of a step into a cell near an obstacle, percent of the free step (2×).
 #define GRID_PLAN_DEFAULT_CLEARANCE_COST_PCT 200
 
-/// Default clearance radius: the robot's radius, mm (DESIGN §6: 0.2 m).
+/// Default clearance radius: the robot's radius, mm (explorer_def_t.robot_radius_mm, 0.2 m by
+/// default).
 #define GRID_PLAN_DEFAULT_CLEARANCE_MM 200
 
 /// Smallest cost percentage a definition accepts (a penalty never makes a step cheaper).

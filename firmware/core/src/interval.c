@@ -1,5 +1,6 @@
 /*
- * interval.c — sound integer interval arithmetic (DESIGN §2; Taylor & Kriegman 1993, §2, §4).
+ * interval.c — sound integer interval arithmetic (docs/DESIGN.md, Units and numbers; Taylor &
+ * Kriegman 1993, §2, §4).
  *
  * The paper models every sensing and motion error as a bounding interval and propagates those
  * bounds through the geometry of landmark frames. This file makes that propagation sound in

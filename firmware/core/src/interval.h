@@ -2,10 +2,11 @@
  * interval.h — sound integer interval arithmetic: numbers, angles, vectors and poses.
  *
  * The paper (Taylor & Kriegman 1993, §2 and §4) bounds every sensed quantity by an interval and
- * carries the bounds through the geometry. Here that model is made sound in integers (DESIGN §2):
- * an interval_t {lo, hi} stands for the set of REAL numbers lo <= v <= hi, and every operation
- * rounds outward, so for every choice of true values inside the inputs the exact (real) result
- * lies inside the output. No floating point, no heap, bit-identical on x86-64 and Cortex-M.
+ * carries the bounds through the geometry. Here that model is made sound in integers
+ * (docs/DESIGN.md, Units and numbers): an interval_t {lo, hi} stands for the set of REAL numbers lo
+ * <= v <= hi, and every operation rounds outward, so for every choice of true values inside the
+ * inputs the exact (real) result lies inside the output. No floating point, no heap, bit-identical
+ * on x86-64 and Cortex-M.
  *
  * Numbers (lengths in mm, or Q15 factors with 32768 = 1.0 as in trig.h):
  *   valid intervals have lo <= hi. The endpoint values ±INTERVAL_INF are not numbers: an endpoint

@@ -1,6 +1,6 @@
 /*
  * maps.h — everything the explorer knows of the world, in one caller-owned struct
- * (Taylor & Kriegman 1993, §4; DESIGN §4 items 1 and 3–7).
+ * (Taylor & Kriegman 1993, §4; docs/DESIGN.md, Parts).
  *
  *   the landmark list     vision ids mapped onto EXPLORE_MAX_LANDMARKS slots, in order of first
  *                         sighting; a new id when every slot is taken is counted and ignored

@@ -1,5 +1,5 @@
 /*
- * place_graph.h — the directed graph of places (Taylor & Kriegman 1993, §4.2; DESIGN §4.6).
+ * place_graph.h — the directed graph of places (Taylor & Kriegman 1993, §4.2).
  *
  * "If the robot determines that a place in the local map of landmark 1 overlaps a place in the
  * local map of landmark 2, it records the cells in the local map of landmark 1 that lie in the

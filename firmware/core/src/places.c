@@ -1,6 +1,6 @@
 /*
  * places.c — places as connected free-and-visible components of a landmark's polar grid, in a
- * fixed pool shared by all landmarks (Taylor & Kriegman 1993, §4.1 and Figure 4; DESIGN §4.4).
+ * fixed pool shared by all landmarks (Taylor & Kriegman 1993, §4.1 and Figure 4).
  *
  * The flood fill is a depth-first search that keeps its whole state in one byte per cell
  * (places_t.walk): visited, "root of this search", the direction back to the parent and the next

@@ -1,6 +1,6 @@
 /*
  * places.h — places: connected regions of a landmark's local map that are free and from which
- * the landmark is visible (Taylor & Kriegman 1993, §4.1 and Figure 4; DESIGN §4.4).
+ * the landmark is visible (Taylor & Kriegman 1993, §4.1 and Figure 4).
  *
  * "A place is defined as a set of connected cells that are both in freespace and in the
  * visibility region of a particular landmark": the robot can go from any point of a place to any
@@ -38,9 +38,7 @@
 /// Bytes of one place's cell bitset.
 #define PLACES_CELL_BYTES (EXPLORE_GRID_CELLS / 8)
 
-/// Flood-fill steps of one places_recompute at most: each free-and-visible cell tries its four
-/// neighbours and steps back once, after one scan of all cells.
-#define PLACES_RECOMPUTE_BUDGET (6 * EXPLORE_GRID_CELLS)
+/* PLACES_RECOMPUTE_BUDGET, the flood-fill steps of one places_recompute, is in config.h. */
 
 /// One place: a connected free-and-visible region of one landmark's grid.
 typedef struct place {

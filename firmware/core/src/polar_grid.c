@@ -1,13 +1,13 @@
 /*
  * polar_grid.c — the local map of one landmark: polar geometry, cell lookups, and the beam and
- * visibility updates (Taylor & Kriegman 1993, §4.1 and Figure 4; DESIGN §4.3).
+ * visibility updates (Taylor & Kriegman 1993, §4.1 and Figure 4).
  *
  * The paper holds, per cell, "a real number which represents the probability that the cell is
  * occupied" and "a second number that represents the probability that the landmark is visible
  * from that cell", after Elfes' inference grids. Here both are saturating int8_t log-odds
- * (DESIGN §2), and the grid is polar "because it reflects the structure of the visibility region
- * of the landmark". The contracts, the ring edges and the update rule are in polar_grid.h; the
- * reasoning is next to the code.
+ * (docs/DESIGN.md, Units and numbers), and the grid is polar "because it reflects the structure of
+ * the visibility region of the landmark". The contracts, the ring edges and the update rule are in
+ * polar_grid.h; the reasoning is next to the code.
  *
  * Why the beam is sampled rather than walked boundary by boundary: an exact walk needs, per
  * sector crossing, the parameter where the beam meets a ray from the landmark, a division of

@@ -1,6 +1,6 @@
 /*
  * polar_grid.h — the local map of one landmark: a polar occupancy / visibility grid centred on
- * the landmark (Taylor & Kriegman 1993, §4.1 and Figure 4; DESIGN §4.3).
+ * the landmark (Taylor & Kriegman 1993, §4.1 and Figure 4).
  *
  * Frame: the landmark's own. The origin is the landmark, the x axis its facing, bearings are
  * counter-clockwise in BAM (65536 = one turn). Lengths in mm.
@@ -63,7 +63,7 @@
 /// Width of one sector, BAM (a power of two: the sector of a bearing is a shift).
 #define POLAR_SECTOR_BAM (65536 / EXPLORE_GRID_SECTORS)
 
-/// Default outer radius of the grid, mm (DESIGN §3: vision reaches 6 m by default).
+/// Default outer radius of the grid, mm (vision recognises landmarks up to 6 m away by default).
 #define POLAR_DEFAULT_OUTER_RADIUS_MM 8000
 
 /// Default width of the innermost ring, mm.
@@ -75,8 +75,8 @@
 /// Largest outer radius polar_geometry_init accepts, mm (2^20 mm = 1048 m).
 #define POLAR_MAX_OUTER_RADIUS_MM (INT32_C(1) << 20)
 
-/// Samples a beam takes at most (see polar_grid_update_beam for the step that ensures it).
-#define POLAR_BEAM_MAX_SAMPLES 1024
+/* POLAR_BEAM_MAX_SAMPLES, the samples a beam takes at most (polar_geometry_init chooses the
+ * step that ensures it), is in config.h. */
 
 /// Smallest beam sampling step, mm.
 #define POLAR_BEAM_MIN_STEP_MM 16
@@ -330,12 +330,12 @@ explore_status_t polar_grid_mark_visibility(polar_grid_t *grid, const polar_geom
 
 /// Record a recognition along the whole sight line: every cell of the robot's sector from ring 0
 /// out to the robot's cell gets POLAR_VIS_SEEN (in place of polar_grid_mark_visibility's one cell).
-///   Sound under the sensor model (DESIGN §3): a point between the robot and the landmark sees it
-///   along a part of the same unoccluded line, from the same direction (the half-angle holds) and
-///   nearer (the range limit holds). The weight of every cell is the update rule's for the robot's
-///   cell (d = 0): towards the landmark the sight line's lateral uncertainty and the sector's arc
-///   shrink in the same proportion. Non-recognitions stay with polar_grid_mark_visibility: a miss
-///   says nothing of the cells in between.
+///   Sound under the sensor model (vision's bounds hold the true pose): a point between the robot
+///   and the landmark sees it along a part of the same unoccluded line, from the same direction
+///   (the half-angle holds) and nearer (the range limit holds). The weight of every cell is the
+///   update rule's for the robot's cell (d = 0): towards the landmark the sight line's lateral
+///   uncertainty and the sector's arc shrink in the same proportion. Non-recognitions stay with
+///   polar_grid_mark_visibility: a miss says nothing of the cells in between.
 /// `out` (may be NULL) receives the counts (ring + 1 cells). Errors as polar_grid_mark_visibility.
 explore_status_t polar_grid_mark_sightline(polar_grid_t *grid, const polar_geometry_t *geom,
                                            const ipose_t *robot_in_landmark, polar_update_result_t *out);

@@ -1,6 +1,5 @@
 /*
- * relmap.c — the relational map between landmark frames (Taylor & Kriegman 1993, §4.2;
- * DESIGN §4.5).
+ * relmap.c — the relational map between landmark frames (Taylor & Kriegman 1993, §4.2).
  *
  * The paper keeps, for every pair of landmarks seen together, bounding intervals on the transform
  * (t_x, t_y, θ) between their frames. Because every measurement box holds the truth (interval.h is

@@ -1,6 +1,5 @@
 /*
- * relmap.h — the relational map: interval transforms between landmark frames (paper §4.2,
- * DESIGN §4.5).
+ * relmap.h — the relational map: interval transforms between landmark frames (paper §4.2).
  *
  * "Whenever the robot has two or more landmarks in view, it can update its estimates for the
  * relationships between them ... a translation vector (t_x, t_y) and an angle θ ... bounding
@@ -47,18 +46,8 @@
 #include "interval.h"
 #include "explore/status.h"
 
-/**
- * \brief Longest chain of relations relmap_find and relmap_best_chain consider, links.
- * \par Description: a composition widens with every link, so long chains are rarely useful;
- *      the bound keeps the search O(RELMAP_MAX_CHAIN_LINKS · EXPLORE_MAX_RELATIONS).
- * \par Limits: 1 to 254; a chain never has more than EXPLORE_MAX_LANDMARKS - 1 links anyway.
- */
-#ifndef RELMAP_MAX_CHAIN_LINKS
-#define RELMAP_MAX_CHAIN_LINKS 8
-#endif
-#if RELMAP_MAX_CHAIN_LINKS < 1 || RELMAP_MAX_CHAIN_LINKS > 254
-#error "RELMAP_MAX_CHAIN_LINKS must be within 1..254"
-#endif
+/* RELMAP_MAX_CHAIN_LINKS, the longest chain relmap_find and relmap_best_chain consider, is in
+ * config.h. */
 
 /// Largest range relmap_robot_in_landmark accepts (range + bound), mm; beyond is bad input.
 #define RELMAP_MAX_RANGE_MM INTERVAL_SAFE_MM
@@ -101,12 +90,12 @@ typedef struct relmap {
 /// Empty the map and zero its counters. EXPLORE_ERR_ARG on NULL.
 explore_status_t relmap_init(relmap_t *map);
 
-/// The robot's pose in a landmark's frame from one vision observation (DESIGN §3): the robot at
-/// range `range_mm` ± `range_bound_mm` (mm) and bearing `bearing_bam` ± `bearing_bound_bam` (BAM)
-/// as seen from the landmark, with heading `heading_bam` ± `heading_bound_bam` (BAM) in its
-/// frame. The range interval is clipped at 0 (a distance). EXPLORE_ERR_BAD_INPUT (out untouched)
-/// when range_mm or range_bound_mm is negative or range_mm + range_bound_mm exceeds
-/// RELMAP_MAX_RANGE_MM; EXPLORE_ERR_ARG on NULL.
+/// The robot's pose in a landmark's frame from one vision observation (the sensor model: the bounds
+/// vision reports hold the truth): the robot at range `range_mm` ± `range_bound_mm` (mm) and
+/// bearing `bearing_bam` ± `bearing_bound_bam` (BAM) as seen from the landmark, with heading
+/// `heading_bam` ± `heading_bound_bam` (BAM) in its frame. The range interval is clipped at 0 (a
+/// distance). EXPLORE_ERR_BAD_INPUT (out untouched) when range_mm or range_bound_mm is negative or
+/// range_mm + range_bound_mm exceeds RELMAP_MAX_RANGE_MM; EXPLORE_ERR_ARG on NULL.
 explore_status_t relmap_robot_in_landmark(int32_t range_mm, int32_t range_bound_mm,
                                           int32_t bearing_bam, uint32_t bearing_bound_bam,
                                           int32_t heading_bam, uint32_t heading_bound_bam,

@@ -1,5 +1,5 @@
 /*
- * trig.c — Q15 sine and cosine of binary angles (DESIGN §2).
+ * trig.c — Q15 sine and cosine of binary angles (docs/DESIGN.md, Units and numbers).
  *
  * Why a quarter-wave table with interpolation: 1025 uint16_t entries (2 KB of flash) give an
  * error below one Q15 LSB everywhere, where a direct table of that accuracy would need one entry

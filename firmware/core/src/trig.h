@@ -1,9 +1,10 @@
 /*
  * trig.h — integer sine and cosine of binary angles, from a Q15 quarter-wave table.
  *
- * The core has no floating point (DESIGN §2), so trigonometry is a table: 1025 entries of
- * 32768·sin over a quarter turn, one every 16 BAM, with linear interpolation in between. The
- * table is committed (src/trig_table.inc) and reproduced exactly by tools/gen_trig_table.py.
+ * The core has no floating point (docs/DESIGN.md, Units and numbers), so trigonometry is a table:
+ * 1025 entries of 32768·sin over a quarter turn, one every 16 BAM, with linear interpolation in
+ * between. The table is committed (src/trig_table.inc) and reproduced exactly by
+ * tools/gen_trig_table.py.
  *
  * Units: angles in BAM (65536 = one turn, counter-clockwise positive; any int32_t is taken modulo
  * one turn). Results in Q15 held in an int32_t with TRIG_ONE = 32768 meaning exactly 1.0, so

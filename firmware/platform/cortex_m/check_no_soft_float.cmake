@@ -1,5 +1,6 @@
 # Fail when any of FILES references a floating-point helper of the ARM run-time ABI (soft-float
-# arithmetic, conversions, comparisons): the core must be integer-only (DESIGN §2).
+# arithmetic, conversions, comparisons): the core must be integer-only (docs/DESIGN.md, Units and
+# numbers).
 #   cmake -DNM=arm-none-eabi-nm -DFILES="a;b" -P check_no_soft_float.cmake
 set(pattern "__aeabi_[fd][a-z0-9]*|__aeabi_u?[il]2[fd]|__(add|sub|mul|div|neg|cmp|eq|ne|lt|le|gt|ge|unord)[sdt]f[23]|__float(un)?[sdt]i[sdt]f|__fix(uns)?[sdt]f[sdt]i|__extend[sd]f[dt]f2|__trunc[dt]f[sd]f2")
 foreach(f ${FILES})

@@ -1,7 +1,7 @@
 /*
  * selftest.c — the core on the emulated controller: a smoke run of the explorer and the
- * interval-arithmetic digest, whose value must equal the host's bit for bit (DESIGN §2:
- * integer arithmetic so that x86-64 and Cortex-M agree exactly).
+ * interval-arithmetic digest, whose value must equal the host's bit for bit (docs/DESIGN.md, Units
+ * and numbers: integer arithmetic so that x86-64 and Cortex-M agree exactly).
  *
  * Prints, through semihosting:
  *   explorer_t: <bytes> bytes

@@ -1,9 +1,9 @@
 /*
  * frame_codec.c — wire frame (LCM, SI doubles) ⇄ core frame (integers), with the checks that
- * keep bad outside data out of the core (STYLE §6). See frame_codec.h for the contract and the
- * rounding rules; DESIGN §2 for the core's units and why bounds must round outward (the
- * paper's bounding-interval uncertainty model only stays sound if no conversion shrinks an
- * interval).
+ * keep bad outside data out of the core. See frame_codec.h for the contract and the
+ * rounding rules; docs/DESIGN.md (Units and numbers) for the core's units and why bounds must round
+ * outward (the paper's bounding-interval uncertainty model only stays sound if no conversion
+ * shrinks an interval).
  *
  * Every check compares doubles against limits BEFORE converting to an integer type, so no
  * conversion is ever out of range (that would be undefined behaviour in C).

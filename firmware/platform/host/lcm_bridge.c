@@ -1,6 +1,7 @@
 /*
  * lcm_bridge.c — the host platform layer: LCM packets in, core steps, LCM commands out
- * (DESIGN §1, §5; STYLE §1, §6).
+ * (docs/DESIGN.md, Parts and Data flow of one frame; outside data is checked before it reaches
+ * the core, and the robot stops when its inputs fail).
  *
  * Lockstep contract: every packet on the sensor channel whose seq can be read is answered with
  * exactly one motion_cmd_t carrying that seq — the core's command when the frame was good, a

@@ -1,5 +1,6 @@
 /*
- * lcm_bridge.h — the firmware's host platform: LCM ⇄ core (DESIGN §1, §5).
+ * lcm_bridge.h — the firmware's host platform: LCM ⇄ core (docs/DESIGN.md, Parts and Data flow of
+ * one frame).
  *
  * One bridge owns one LCM connection and one explorer. Each packet on the sensor channel is
  * decoded, converted by frame_codec, stepped through explorer_step() and answered on the
@@ -30,7 +31,7 @@
 #include "frame_codec.h"
 #include "telemetry.h"
 
-/// Default channel names (DESIGN §5).
+/// Default channel names (docs/DESIGN.md, Data flow of one frame).
 #define LCM_BRIDGE_SENSOR_CHANNEL "EXPLORE_SENSOR"
 #define LCM_BRIDGE_CMD_CHANNEL "EXPLORE_CMD"
 #define LCM_BRIDGE_STATUS_CHANNEL "EXPLORE_STATUS"

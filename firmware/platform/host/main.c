@@ -1,5 +1,6 @@
 /*
- * main.c — explore-firmware: the exploration core as an LCM process on a host (DESIGN §1).
+ * main.c — explore-firmware: the exploration core as an LCM process on a host (docs/DESIGN.md,
+ * Parts).
  *
  * Parses the command line, runs the bridge until a signal, --max-frames or --exit-after-idle,
  * publishes telemetry (explorer_status_t, relation_set_t, and with every --map-every-th of
@@ -8,7 +9,7 @@
  * While frames arrive, nothing is published on a clock: a lockstep run's messages depend on its
  * frames alone, so the same run gives the same log. Supplies the core's assertion hook.
  *
- * Watchdog (STYLE §6: the robot stops safely when its inputs fail): once a frame has been
+ * Watchdog (the robot stops safely when its inputs fail): once a frame has been
  * answered, the robot moves on that answer until the next one. If no packet is answered for
  * --watchdog-ms, one stop goes out (lcm_bridge_publish_watchdog_stop) and a line says so; the
  * watchdog re-arms with the next answer. It stays far above a lockstep run's gaps (0.1 to

@@ -1,7 +1,8 @@
 /*
  * telemetry.c — explorer_status_t, relation_set_t, local_map_t and place_graph_t from an
- * explorer (DESIGN §5; paper §3 for the landmark list, §4.1 for the local maps and places, §4.2
- * for the relational map and the place graph). See telemetry.h for the contract.
+ * explorer (docs/DESIGN.md, Data flow of one frame; paper §3 for the landmark list, §4.1 for the
+ * local maps and places, §4.2 for the relational map and the place graph). See telemetry.h for the
+ * contract.
  *
  * Outward rounding of a relation's box. The core's box is exact in integers (mm, BAM) and
  * sound; converting it to doubles must not shrink it, or a consumer checking "does the box hold

@@ -1,8 +1,9 @@
 /*
- * telemetry.h — the firmware's telemetry messages filled from an explorer (DESIGN §5):
- * explorer_status_t (state, counters, the landmark list, the travel plan, §4.3), relation_set_t
- * (the relational map, paper §4.2), local_map_t (one landmark's polar grid and its places, §4.1)
- * and place_graph_t (the places of every landmark and the edges between them, §4.2).
+ * telemetry.h — the firmware's telemetry messages filled from an explorer (docs/DESIGN.md, Data
+ * flow of one frame): explorer_status_t (state, counters, the landmark list, the travel plan,
+ * §4.3), relation_set_t (the relational map, paper §4.2), local_map_t (one landmark's polar grid
+ * and its places, §4.1) and place_graph_t (the places of every landmark and the edges between them,
+ * §4.2).
  *
  * Pure functions, no I/O, no allocation: the bridge (lcm_bridge.c) encodes and publishes what
  * they fill, and tests/host/test_telemetry.c decodes it back. Everything is read through the

@@ -141,9 +141,45 @@
 #endif
 
 /**
- * \brief Largest size of one explorer_t, bytes.
- * \par Description: the RAM a Labmate-class controller gives the exploration core; a
- *      configuration whose explorer_t is larger does not compile (explorer.c).
+ * \brief Flood-fill steps of one place recomputation at most.
+ * \par Description: the places of a landmark are the connected free-and-visible regions of its
+ *      grid, found by a walk that tries each cell's four neighbours and steps back once, after
+ *      one scan of all cells: 6 steps a cell fill every region of any grid. A smaller budget
+ *      stops the walk early and keeps fewer places.
+ * \par Limits: 6 * EXPLORE_GRID_CELLS to 2^31.
+ */
+#ifndef PLACES_RECOMPUTE_BUDGET
+#define PLACES_RECOMPUTE_BUDGET (6 * EXPLORE_GRID_CELLS)
+#endif
+
+/**
+ * \brief Samples one range beam takes at most when it is traced through a local map.
+ * \par Description: the sampling step of the grid's geometry is chosen so that a chord of the
+ *      whole grid (twice the outer radius) takes fewer samples than this; the bound keeps one
+ *      beam's work fixed whatever the grid's size.
+ * \par Limits: 16 to 65535 (the sample count of one update is a uint16_t).
+ */
+#ifndef POLAR_BEAM_MAX_SAMPLES
+#define POLAR_BEAM_MAX_SAMPLES 1024
+#endif
+
+/**
+ * \brief Longest chain of relations the relational map composes, links.
+ * \par Description: the pose of one landmark's frame in another's is found along a chain of
+ *      pairwise relations; a composition widens with every link, so long chains are rarely
+ *      useful, and the bound keeps the search O(RELMAP_MAX_CHAIN_LINKS * EXPLORE_MAX_RELATIONS).
+ * \par Limits: 1 to 254; a chain never has more than EXPLORE_MAX_LANDMARKS - 1 links anyway.
+ */
+#ifndef RELMAP_MAX_CHAIN_LINKS
+#define RELMAP_MAX_CHAIN_LINKS 8
+#endif
+
+/**
+ * \brief Size of one explorer_t, bytes.
+ * \par Description: the RAM a Labmate-class controller gives the exploration core. explorer_t
+ *      is storage of this size (rounded up to whole 8-byte words); a configuration whose state
+ *      does not fit it does not compile (explorer_impl.h). explore-sizes prints how much of it
+ *      the state uses.
  * \par Limits: any; the default capacities need about 110 KiB.
  */
 #ifndef EXPLORE_STATE_BUDGET_BYTES

@@ -1,10 +1,10 @@
 /*
  * frame.h — the core's input (one sensor frame) and output (one motion command).
  *
- * Integer units throughout (DESIGN §2): millimetres, binary angle units (65536 = one turn),
- * microseconds. The platform layer converts the wire format into these structs and checks it
- * (see firmware/platform/host/frame_codec.h); the core checks them again and counts what it
- * rejects, so a bad frame never corrupts its state.
+ * Integer units throughout (docs/DESIGN.md, Units and numbers): millimetres, binary angle units
+ * (65536 = one turn), microseconds. The platform layer converts the wire format into these structs
+ * and checks it (see firmware/platform/host/frame_codec.h); the core checks them again and counts
+ * what it rejects, so a bad frame never corrupts its state.
  */
 #ifndef EXPLORE_FRAME_H
 #define EXPLORE_FRAME_H
