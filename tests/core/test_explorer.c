@@ -357,6 +357,7 @@ static void test_lost_rule(void **state)
     (void)state;
     explorer_t *ex = &ex_static;
     explorer_def_t def = explorer_default_def();
+    def.tuning.frontier_max_trips = 0; /* the paper's loop alone: no frontier trips before the end */
     assert_int_equal(explorer_init(ex, &def), EXPLORE_OK);
     sensor_frame_t f = script_frame(1, 3500);
     script_see(&f, 7, 3000, 0, SCRIPT_DEG(180));
@@ -395,6 +396,7 @@ static void test_search_confirm_and_absent(void **state)
     (void)state;
     explorer_t *ex = &ex_static;
     explorer_def_t def = explorer_default_def();
+    def.tuning.frontier_max_trips = 0; /* the paper's loop alone: no frontier trips before the end */
     def.mode = EXPLORER_MODE_SEARCH;
     def.search_target = 9;
     def.tuning.search_confirm = 4;

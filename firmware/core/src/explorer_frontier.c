@@ -236,12 +236,7 @@ nav_cmd_t explorer_frontier_step(explorer_impl_t *ex, const sensor_frame_t *f)
         return end_trip(ex); /* there: what lies beyond is being mapped now */
     }
     const geom_point_t w = r->path.points[wp];
-    const int64_t dx = (int64_t)w.x_mm - pt.x_mm, dy = (int64_t)w.y_mm - pt.y_mm;
-    const int32_t dist = (int32_t)imath_hypot_mm(dx, dy);
-    const int32_t bearing = trig_wrap_bam(geom_atan2_bam((int32_t)dy, (int32_t)dx) -
-                                          interval_mid(ex->lm[k].track.pose.theta));
-    const int32_t clear = nav_min_range(f, bearing - tu->blocked_half_angle_bam, bearing + tu->blocked_half_angle_bam);
-    if (f->bumper || (clear < ex->def.robot_radius_mm + tu->blocked_gap_mm && clear < dist)) {
+    if (ex_waypoint_blocked(ex, f, k, pt, w)) {
         /* something in the way that the grid did not know: it is in the grid now; plan again */
         ex->travel_counters.local_replans++;
         ex_map_ring(ex, f, k);

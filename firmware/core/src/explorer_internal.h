@@ -82,6 +82,12 @@ void explorer_plan_route(explorer_impl_t *ex);
 /// stage_max_frames frames. False (nothing written) when the route left PLANNED.
 bool explorer_follow_route(explorer_impl_t *ex, const sensor_frame_t *f, nav_cmd_t *out);
 
+/// True when the way from the robot at `pt` to waypoint `w` (both slot k's frame, mm) is
+/// blocked: a bump, or a beam within blocked_half_angle_bam of the waypoint's bearing reading
+/// less than robot_radius_mm + blocked_gap_mm and less than the waypoint's distance.
+bool ex_waypoint_blocked(const explorer_impl_t *ex, const sensor_frame_t *f, uint8_t k, geom_point_t pt,
+                         geom_point_t w);
+
 /// Head for point `p` (slot k's frame, mm) from the middle of the robot's pose box there.
 nav_cmd_t ex_go_to_point(const explorer_impl_t *ex, uint8_t k, geom_point_t p);
 

@@ -229,6 +229,18 @@ static void replan_global(explorer_impl_t *ex)
 }
 
 /* Head for point `p` (slot k's frame, mm) from the robot's pose there. */
+bool ex_waypoint_blocked(const explorer_impl_t *ex, const sensor_frame_t *f, uint8_t k, geom_point_t pt,
+                         geom_point_t w)
+{
+    const explorer_tuning_t *tu = &ex->def.tuning;
+    const int64_t dx = (int64_t)w.x_mm - pt.x_mm, dy = (int64_t)w.y_mm - pt.y_mm;
+    const int32_t dist = (int32_t)imath_hypot_mm(dx, dy);
+    const int32_t bearing = trig_wrap_bam(geom_atan2_bam((int32_t)dy, (int32_t)dx) -
+                                          interval_mid(ex->lm[k].track.pose.theta));
+    const int32_t clear = nav_min_range(f, bearing - tu->blocked_half_angle_bam, bearing + tu->blocked_half_angle_bam);
+    return f->bumper || (clear < ex->def.robot_radius_mm + tu->blocked_gap_mm && clear < dist);
+}
+
 nav_cmd_t ex_go_to_point(const explorer_impl_t *ex, uint8_t k, geom_point_t p)
 {
     const ipose_t *pose = &ex->lm[k].track.pose;
@@ -289,12 +301,7 @@ bool explorer_follow_route(explorer_impl_t *ex, const sensor_frame_t *f, nav_cmd
         }
         if (r->have_path && r->waypoint < r->path.count) {
             const geom_point_t w = r->path.points[r->waypoint];
-            const int64_t dx = (int64_t)w.x_mm - pt.x_mm, dy = (int64_t)w.y_mm - pt.y_mm;
-            const int32_t dist = (int32_t)imath_hypot_mm(dx, dy);
-            const int32_t bearing = trig_wrap_bam(geom_atan2_bam((int32_t)dy, (int32_t)dx) -
-                                                  interval_mid(ex->lm[k].track.pose.theta));
-            const int32_t clear = nav_min_range(f, bearing - tu->blocked_half_angle_bam, bearing + tu->blocked_half_angle_bam);
-            if (f->bumper || (clear < ex->def.robot_radius_mm + tu->blocked_gap_mm && clear < dist)) {
+            if (ex_waypoint_blocked(ex, f, k, pt, w)) {
                 r->have_path = 0; /* a new obstacle on the way: replan locally */
                 ex->travel_counters.local_replans++;
                 ex_map_ring(ex, f, k); /* the obstacle must be in the grid the planner searches */
