@@ -41,7 +41,8 @@ On Slurm, start the cluster with dask-jobqueue (not a dependency of this package
 ``--serial`` runs the same grid one run after another in this process, without Dask: the
 reference a cluster's results must equal (runs are deterministic). One progress line per
 finished run goes to stderr; a run that fails (no summary, a launcher error, a lost worker) is
-a row with its ``error``, never dropped.
+a row with its ``error``, never dropped (the exit status is then 1; 2 for a sweep refused
+before it starts: a bad option, world or parameter, or an --out that holds results).
 
 Results in OUT (which must not exist or be empty): results.csv (and results.parquet when
 pyarrow is installed), one row per run: index, world, family, gen_seed, seed, every parameter,
@@ -325,12 +326,13 @@ def run_serial(specs: List[Dict[str, Any]], params: Sequence[str]) -> List[Dict[
 
 
 def run_dask(specs: List[Dict[str, Any]], params: Sequence[str], workers: Optional[int],
-             scheduler: Optional[str]) -> Tuple[List[Dict[str, Any]], str]:
+             scheduler: Optional[str]) -> Tuple[List[Dict[str, Any]], str, float]:
     """Every spec as one Dask task, on an embedded LocalCluster or the cluster at ``scheduler``;
-    the rows in grid order and a description of the engine."""
+    the rows in grid order, a description of the engine and the seconds it took to start."""
     import logging
     from distributed import Client, LocalCluster, as_completed
     cluster = None
+    t0 = time.monotonic()
     if scheduler:
         client = Client(scheduler)
         n = len(client.scheduler_info().get("workers", {}))
@@ -341,7 +343,8 @@ def run_dask(specs: List[Dict[str, Any]], params: Sequence[str], workers: Option
                                dashboard_address=None, silence_logs=logging.ERROR)
         client = Client(cluster)
         engine = f"Dask LocalCluster, {n} worker processes × 1 thread"
-    print(f"sweep: {len(specs)} runs on {engine}", file=sys.stderr, flush=True)
+    started = time.monotonic() - t0
+    print(f"sweep: {len(specs)} runs on {engine} (started in {started:.1f} s)", file=sys.stderr, flush=True)
     rows: Dict[int, Dict[str, Any]] = {}
     try:
         futs = {client.submit(run_task, spec, key=f"explore-run-{spec['index']:04d}-{spec['world']}",
@@ -359,7 +362,7 @@ def run_dask(specs: List[Dict[str, Any]], params: Sequence[str], workers: Option
         client.close()
         if cluster is not None:
             cluster.close()
-    return [rows[s["index"]] for s in specs], engine
+    return [rows[s["index"]] for s in specs], engine, started
 
 
 # ---------------------------------------------------------------------------------------------
@@ -415,7 +418,7 @@ def plot(rows: List[Dict[str, Any]], params: Sequence[str], out: Path) -> List[P
                 else:
                     mean = sum(ys) / len(ys)
                 ax.plot([x - 0.3, x + 0.3], [mean, mean], color="tab:red", lw=2)
-                ax.annotate(f"{mean:.2f}" if what == "success" else f"{mean:.0f}", (x + 0.32, mean),
+                ax.annotate(f"{mean:.2f}" if what == "success" else f"{mean:.1f}", (x + 0.32, mean),
                             fontsize=8, va="center")
             ax.set_xticks(xs)
             ax.set_xticklabels([_fmt(v) if isinstance(v, float) else str(v) for v, _ in groups],
@@ -541,12 +544,13 @@ def main(argv: Optional[List[str]] = None) -> int:
         g["firmware"] = str(args.firmware.resolve()) if args.firmware else None
         g["hostsim"] = str(args.hostsim.resolve()) if args.hostsim else None
     t0 = time.monotonic()
+    started = 0.0
     if args.serial:
         engine_text = "serial, in this process"
         print(f"sweep: {len(grid)} runs, serial", file=sys.stderr, flush=True)
         rows = run_serial(grid, keys)
     else:
-        rows, engine_text = run_dask(grid, keys, args.workers, args.scheduler)
+        rows, engine_text, started = run_dask(grid, keys, args.workers, args.scheduler)
     wall = time.monotonic() - t0
     cols = columns(keys)
     files = write_table(rows, cols, out)
@@ -557,7 +561,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     failed = [r for r in rows if r.get("error")]
     (out / "sweep.json").write_text(json.dumps({
         "format": "explore-sweep/1", "engine": engine_text, "runs": len(rows), "failed": len(failed),
-        "wall_time_s": round(wall, 3), "worlds": [w[0] for w in worlds], "seeds": seeds,
+        "wall_time_s": round(wall, 3), "engine_start_s": round(started, 3), "worlds": [w[0] for w in worlds], "seeds": seeds,
         "params": {k: v for k, v in params}, "max_sim_time": args.max_sim_time,
         "base_port": args.base_port, "argv": argv}, indent=2) + "\n")
     total = sum(r["landmarks"] or 0 for r in rows)
@@ -568,7 +572,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         print(f"  run {r['index']} {r['world']} seed {r['seed']}: {r['error']}  ({r['run_dir']})")
     for f in files:
         print(f"wrote {f}")
-    return 0
+    return 1 if failed else 0
 
 
 if __name__ == "__main__":
