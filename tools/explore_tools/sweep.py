@@ -340,7 +340,7 @@ def run_dask(specs: List[Dict[str, Any]], params: Sequence[str], workers: Option
     else:
         n = workers or os.cpu_count() or 1
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=logging.ERROR)
+                               dashboard_address=":0", silence_logs=logging.ERROR)
         client = Client(cluster)
         engine = f"Dask LocalCluster, {n} worker processes × 1 thread"
     started = time.monotonic() - t0
