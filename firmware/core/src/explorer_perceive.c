@@ -53,7 +53,7 @@ void ex_map_ring(explorer_impl_t *ex, const sensor_frame_t *f, uint8_t k)
     for (uint32_t b = 0; b < f->range_count; ++b) {
         const int32_t angle = (int32_t)((b * 65536u) / f->range_count);
         const int32_t r = f->range_mm[b] > f->range_max_mm ? f->range_max_mm : f->range_mm[b];
-        polar_update_result_t res;
+        polar_update_result_t res = {0u, 0u, 0u, 0u}; /* left as is when the update is refused */
         (void)polar_grid_update_beam(&m->grid[k], &m->geom, &ex->lm[k].track.pose, angle, r,
                                      r < f->range_max_mm, &res);
         if (res.full + res.half > 0u) {
@@ -126,7 +126,7 @@ void explorer_perceive(explorer_impl_t *ex, const sensor_frame_t *f)
     /* visibility: recognised here, or not recognised where the pose is known (§4.1) */
     for (uint32_t k = 0; k < n; ++k) {
         if (ex->lm[k].track.valid) {
-            polar_update_result_t res;
+            polar_update_result_t res = {0u, 0u, 0u, 0u}; /* left as is when the update is refused (off the grid) */
             if (ex->lm[k].in_view) {
                 (void)polar_grid_mark_sightline(&m->grid[k], &m->geom, &ex->lm[k].track.pose, &res);
             } else {
