@@ -168,7 +168,7 @@ def test_state_mode_and_travel_constants_match_the_core():
     for name, value in modes.items():
         assert getattr(lcmtypes.explorer_status_t, f"MODE_{name}") == value
     travel = _c_enum(CORE_INCLUDE / "explorer.h", "EXPLORER_TRAVEL_")
-    assert set(travel) == {"NONE", "PLANNED", "DIRECT", "REACTIVE"}
+    assert set(travel) == {"NONE", "PLANNED", "DIRECT", "REACTIVE", "FRONTIER"}
     for name, value in travel.items():
         assert getattr(lcmtypes.explorer_status_t, f"TRAVEL_{name}") == value
 
