@@ -1,19 +1,23 @@
 /*
  * test_scene.c — the two-landmark room of scene.c builds: both grids mapped, places found,
- * the relation contains the true pose of B in A, the place graph has edges both ways and
- * the digest is stable.
+ * the relation contains the true pose of B in A, the place graph has edges both ways, and the
+ * digest is a function of the scene alone: a second scene built from scratch, in an explorer
+ * whose storage held garbage before explorer_init, gives the same digest, and one changed cell
+ * of that copy changes it.
  */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <string.h>
 #include <cmocka.h>
 
 #include "explorer_impl.h"
 #include "scene.h"
 
 static explorer_t ex;
+static explorer_t ex_again;
 
 static void test_scene_builds_maps_places_relation_and_edges(void **state)
 {
@@ -44,9 +48,20 @@ static void test_scene_builds_maps_places_relation_and_edges(void **state)
         }
     }
     assert_true(from_a >= 1 && from_b >= 1);
-    uint32_t d1 = scene_digest(&ex);
-    uint32_t d2 = scene_digest(&ex);
+    const uint32_t d1 = scene_digest(&ex);
+
+    /* the expectation, computed independently: the same scene built again from scratch in
+     * storage that held garbage (a read of state the core never wrote would show here) */
+    memset(&ex_again, 0xA5, sizeof ex_again);
+    assert_int_equal(explorer_init(&ex_again, &def), EXPLORE_OK);
+    assert_int_equal(scene_build(&ex_again), EXPLORE_OK);
+    const uint32_t d2 = scene_digest(&ex_again);
     assert_int_equal(d1, d2);
+    /* and the digest sees the maps: one cell of A's grid changed in the copy changes it */
+    explore_maps_t *m2 = &explorer_impl(&ex_again)->maps;
+    uint8_t *cell = (uint8_t *)&m2->grid[0];
+    cell[sizeof m2->grid[0] / 2] ^= 0x01u;
+    assert_true(scene_digest(&ex_again) != d1);
     printf("scene: %u free, %u occupied cells in A; %u + %u places; %u edges; relation x [%d, %d] mm;"
            " digest %08x\n", free_cells, occupied, places_count(&m->places, 0),
            places_count(&m->places, 1), m->graph.count, rel.x.lo, rel.x.hi, d1);

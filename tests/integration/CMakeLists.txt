@@ -18,8 +18,12 @@ set_tests_properties(integration_lockstep PROPERTIES TIMEOUT 180 LABELS integrat
 add_test(NAME integration_firmware_help COMMAND explore-firmware --help)
 set_tests_properties(integration_firmware_help PROPERTIES
   PASS_REGULAR_EXPRESSION "--exit-after-idle" LABELS integration)
-add_test(NAME integration_firmware_bad_option COMMAND explore-firmware --no-such-option)
-set_tests_properties(integration_firmware_bad_option PROPERTIES WILL_FAIL TRUE LABELS integration)
+# Every bad option (unknown, missing value, out of range, not a number, conflicting) must exit
+# with status 2 and one message naming it; a failure of any other kind does not pass.
+add_test(NAME integration_firmware_bad_option
+  COMMAND ${EXPLORE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/firmware_options_test.py
+          --firmware $<TARGET_FILE:explore-firmware>)
+set_tests_properties(integration_firmware_bad_option PROPERTIES TIMEOUT 120 LABELS integration)
 
 # hostsim and explore-firmware over real LCM in a private namespace (tools/netns-run): lockstep,
 # determinism of the whole run's log, SIGINT, a missing firmware, a bad world.
