@@ -9,6 +9,10 @@
 #   explore_lcmtypes_py   the Python package in ${CMAKE_CURRENT_BINARY_DIR}/python
 #                         (`import explore` with that directory on sys.path; see
 #                         tools/explore_tools/lcmtypes.py)
+#   explore_channels      the channel constants generated from channels.json (the registry):
+#                         <explore_channels.h> (C, through explore::lcmtypes_c),
+#                         <explore/channels.hpp> (C++, through explore::lcmtypes_cpp) and
+#                         python/explore_channels.py (explore_tools.lcmtypes.CHANNELS)
 #   explore_lcmtypes_jar  ${CMAKE_CURRENT_BINARY_DIR}/explore_types.jar for lcm-spy
 #                         (when a JDK is found)
 #
@@ -35,6 +39,23 @@ set(EXPLORE_LCM_FILES "${EXPLORE_LCM_FILES}" PARENT_SCOPE)
 
 set(_gen "${CMAKE_CURRENT_BINARY_DIR}")
 
+# The channel registry: channels.json is the one list of the LCM channels (name, type, from,
+# to, meaning); gen_channels.py turns it into <explore_channels.h> (C), <explore/channels.hpp>
+# (C++), both beside the type headers, and explore_channels.py beside the Python package
+# (re-exported by explore_tools.lcmtypes as CHANNELS).
+set(EXPLORE_CHANNEL_REGISTRY "${CMAKE_CURRENT_SOURCE_DIR}/channels.json")
+set(_channels_h "${_gen}/include/explore_channels.h")
+set(_channels_hpp "${_gen}/include/explore/channels.hpp")
+set(_channels_py "${_gen}/python/explore_channels.py")
+add_custom_command(
+  OUTPUT "${_channels_h}" "${_channels_hpp}" "${_channels_py}"
+  COMMAND "${EXPLORE_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/gen_channels.py" "${EXPLORE_CHANNEL_REGISTRY}"
+          --c "${_channels_h}" --cpp "${_channels_hpp}" --python "${_channels_py}"
+  DEPENDS "${EXPLORE_CHANNEL_REGISTRY}" "${CMAKE_CURRENT_SOURCE_DIR}/gen_channels.py"
+  COMMENT "Generating the channel constants from channels.json"
+  VERBATIM)
+add_custom_target(explore_channels ALL DEPENDS "${_channels_h}" "${_channels_hpp}" "${_channels_py}")
+
 # C and C++ share one include directory: C headers are explore_<type>.h, C++ headers
 # explore/<type>.hpp. The C bindings are built without the publish/subscribe helpers
 # (C_NOPUBSUB): they are pure encode/decode over caller-owned buffers and need only
@@ -52,7 +73,10 @@ target_include_directories(explore_lcmtypes_c PUBLIC "$<INSTALL_INTERFACE:${CMAK
 target_link_libraries(explore_lcmtypes_c PUBLIC lcm-coretypes)
 set_target_properties(explore_lcmtypes_c PROPERTIES EXPORT_NAME lcmtypes_c)
 
+add_dependencies(explore_lcmtypes_c explore_channels)
+
 add_custom_target(explore_lcmtypes_cpp_sources DEPENDS ${_cpp_headers})
+add_dependencies(explore_lcmtypes_cpp_sources explore_channels)
 add_library(explore_lcmtypes_cpp INTERFACE)
 add_library(explore::lcmtypes_cpp ALIAS explore_lcmtypes_cpp)
 target_include_directories(explore_lcmtypes_cpp SYSTEM INTERFACE "$<BUILD_INTERFACE:${_gen}/include>")
@@ -63,8 +87,8 @@ set_target_properties(explore_lcmtypes_cpp PROPERTIES EXPORT_NAME lcmtypes_cpp)
 
 install(TARGETS explore_lcmtypes_c explore_lcmtypes_cpp EXPORT exploreLcmTypesTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(FILES ${_c_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES ${_cpp_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/explore)
+install(FILES ${_c_headers} "${_channels_h}" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${_cpp_headers} "${_channels_hpp}" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/explore)
 install(EXPORT exploreLcmTypesTargets NAMESPACE explore:: DESTINATION ${EXPLORE_CMAKE_INSTALL_DIR})
 
 # Python: part of ALL, so that the tools and the integration tests find it after a build.
@@ -75,6 +99,7 @@ lcm_wrap_types(
   DESTINATION "${EXPLORE_LCMTYPES_PYTHON_DIR}"
   ${EXPLORE_LCM_FILES})
 add_custom_target(explore_lcmtypes_py ALL DEPENDS ${_py_sources})
+add_dependencies(explore_lcmtypes_py explore_channels)
 install(DIRECTORY "${EXPLORE_LCMTYPES_PYTHON_DIR}/" DESTINATION ${CMAKE_INSTALL_DATADIR}/explore/python)
 
 # Java: a jar of the types for lcm-spy (lcm-spy -l <jar>), built against the wheel's lcm.jar.

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <string>
 
+#include <explore/channels.hpp>
+
 #include "world.hpp"
 
 namespace hostsim {
@@ -22,12 +24,13 @@ struct RunOptions {
     std::string mode = "explore";     ///< explore or search (for the summary)
     int search_target = -1;           ///< landmark id searched for, -1 = none
     bool progress = true;             ///< one-line progress on stderr
-    std::string sensor_channel = "EXPLORE_SENSOR";
-    std::string cmd_channel = "EXPLORE_CMD";
-    std::string status_channel = "EXPLORE_STATUS";
-    std::string truth_channel = "EXPLORE_TRUTH";
+    std::string sensor_channel = explore::channels::SENSOR;
+    std::string cmd_channel = explore::channels::CMD;
+    std::string status_channel = explore::channels::STATUS;
+    std::string truth_channel = explore::channels::TRUTH;
     /// Channels of the core's other telemetry, logged as they come.
-    std::string telemetry_regex = "EXPLORE_(MAP|GRAPH|RELATIONS).*";
+    std::string telemetry_regex = std::string("(") + explore::channels::MAP + "|" + explore::channels::GRAPH + "|" +
+                                  explore::channels::RELATIONS + ").*";
 };
 
 /// Run `world` with `opt`; writes log.lcm and summary.json into opt.out_dir. Returns the

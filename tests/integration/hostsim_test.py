@@ -75,12 +75,13 @@ def read_log(args: argparse.Namespace, log: Path):
     sys.path.insert(0, str(args.types_python))
     import lcm
     import explore
+    import explore_channels
     frames: List[int] = []
     cmds: List[int] = []
     for ev in lcm.EventLog(str(log), "r"):
-        if ev.channel == "EXPLORE_SENSOR":
+        if ev.channel == explore_channels.SENSOR:
             frames.append(explore.sensor_frame_t.decode(ev.data).seq)
-        elif ev.channel == "EXPLORE_CMD":
+        elif ev.channel == explore_channels.CMD:
             cmds.append(explore.motion_cmd_t.decode(ev.data).seq)
     return frames, cmds
 

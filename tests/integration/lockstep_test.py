@@ -144,7 +144,7 @@ def main() -> int:
         # Our own listener for the firmware's final status message.
         lc = lcm.LCM(URL)
         statuses: List[object] = []
-        lc.subscribe("EXPLORE_STATUS",
+        lc.subscribe(lcmtypes.channels.STATUS,
                      lambda ch, data: statuses.append(lcmtypes.explorer_status_t.decode(data)))
 
         report_path = work / "framesource.json"

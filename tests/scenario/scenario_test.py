@@ -52,10 +52,11 @@ def run(args: argparse.Namespace, out: Path) -> dict:
 def command_hash(args: argparse.Namespace, log: Path) -> tuple:
     sys.path.insert(0, str(args.types_python))
     import lcm
+    import explore_channels
     h = hashlib.sha256()
     n = 0
     for ev in lcm.EventLog(str(log), "r"):
-        if ev.channel == "EXPLORE_CMD":
+        if ev.channel == explore_channels.CMD:
             h.update(ev.data)
             n += 1
     return h.hexdigest(), n

@@ -7,14 +7,16 @@ from __future__ import annotations
 
 import hashlib
 from pathlib import Path
-from typing import Tuple
-
-COMMAND_CHANNEL = "EXPLORE_CMD"
+from typing import Optional, Tuple
 
 
-def command_hash(log: Path, channel: str = COMMAND_CHANNEL) -> Tuple[str, int]:
-    """(hex SHA-256 over the payloads of ``channel`` in ``log``, number of those messages)."""
+def command_hash(log: Path, channel: Optional[str] = None) -> Tuple[str, int]:
+    """(hex SHA-256 over the payloads of ``channel`` (default: the command channel,
+    ``lcmtypes.channels.CMD``) in ``log``, number of those messages)."""
     import lcm
+    if channel is None:
+        from explore_tools import lcmtypes
+        channel = lcmtypes.channels.CMD
     h = hashlib.sha256()
     n = 0
     for ev in lcm.EventLog(str(log), "r"):

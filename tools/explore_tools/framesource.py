@@ -29,9 +29,9 @@ import lcm
 
 from explore_tools import lcmtypes
 
-SENSOR_CHANNEL = "EXPLORE_SENSOR"
-CMD_CHANNEL = "EXPLORE_CMD"
-STATUS_CHANNEL = "EXPLORE_STATUS"
+SENSOR_CHANNEL = lcmtypes.channels.SENSOR
+CMD_CHANNEL = lcmtypes.channels.CMD
+STATUS_CHANNEL = lcmtypes.channels.STATUS
 
 PERIOD_US = 100_000                   #: control period, µs (10 Hz, the simulator's default)
 RANGE_BEAMS = 16                      #: beams of the synthetic ring (capacity: 32)

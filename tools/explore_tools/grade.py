@@ -34,13 +34,15 @@ from explore_tools import cspace
 from explore_tools import world as worldmod
 
 REPO = Path(__file__).resolve().parents[2]
-STATUS_CHANNEL = "EXPLORE_STATUS"
-RELATIONS_MARK = "RELATIONS"
+
+
+def _lcmtypes():
+    from explore_tools import lcmtypes
+    return lcmtypes
 
 
 def _types():
-    from explore_tools import lcmtypes
-    return lcmtypes.explore
+    return _lcmtypes().explore
 
 
 def last_messages(log: Path) -> Dict[str, object]:
@@ -48,12 +50,13 @@ def last_messages(log: Path) -> Dict[str, object]:
     ``relations``; absent when the log has none)."""
     import lcm
     ex = _types()
+    channels = _lcmtypes().channels
     out: Dict[str, object] = {}
     for ev in lcm.EventLog(str(log), "r"):
         try:
-            if ev.channel == STATUS_CHANNEL:
+            if ev.channel == channels.STATUS:
                 out["status"] = ex.explorer_status_t.decode(ev.data)
-            elif RELATIONS_MARK in ev.channel:
+            elif ev.channel.startswith(channels.RELATIONS):
                 out["relations"] = ex.relation_set_t.decode(ev.data)
         except Exception:  # an undecodable message is no fact
             continue

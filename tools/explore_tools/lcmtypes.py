@@ -8,6 +8,11 @@ the types::
     frame = lcmtypes.sensor_frame_t()
     data = frame.encode()
     lcmtypes.explore.sensor_frame_t.decode(data)
+    lcmtypes.channels.SENSOR                      # the sensor channel's name
+    lcmtypes.CHANNELS[lcmtypes.channels.SENSOR].type   # its type name, sensor_frame_t
+
+The channel constants come from ``explore_channels.py``, which the build generates beside the
+package from ``lcm_types/channels.json``, the one registry of the channels.
 
 The directory is ``$EXPLORE_TYPES_PYTHON`` when set, else the first of
 ``<repo>/build/<preset>/lcm_types/python`` that holds them, for the presets ``host-release``
@@ -85,6 +90,21 @@ def _load() -> ModuleType:
 
 explore: ModuleType = _load()
 
+
+def _load_channels() -> ModuleType:
+    where = types_dir()
+    if not (where / "explore_channels.py").is_file():
+        raise LcmTypesNotBuilt(
+            f"the generated channel constants (explore_channels.py) are missing in {where}; "
+            "rebuild the LCM types (cmake --build <build> --target explore_channels)")
+    return importlib.import_module("explore_channels")
+
+
+#: The generated channel constants (channels.SENSOR, channels.CMD, ...: the channel names).
+channels: ModuleType = _load_channels()
+#: Channel name -> Channel(constant, name, type, source, sink, meaning), in registry order.
+CHANNELS = channels.CHANNELS
+
 landmark_observation_t = explore.landmark_observation_t
 sensor_frame_t = explore.sensor_frame_t
 motion_cmd_t = explore.motion_cmd_t
@@ -107,4 +127,5 @@ REJECT_NAMES: Dict[int, str] = {
 }
 
 __all__ = ["ENV_VAR", "DEFAULT_TYPES_DIR", "DEFAULT_TYPES_DIRS", "TYPE_NAMES", "ALL_TYPES", "REJECT_NAMES",
+           "CHANNELS", "channels",
            "LcmTypesNotBuilt", "types_dir", "explore", *TYPE_NAMES]

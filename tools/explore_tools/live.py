@@ -31,9 +31,9 @@ from explore_tools import plot
 from explore_tools import world as worldmod
 
 DEFAULT_URL = "udpm://239.255.76.67:7667?ttl=0"
-TRUTH_CHANNEL = "EXPLORE_TRUTH"
-CMD_CHANNEL = "EXPLORE_CMD"
-SENSOR_CHANNEL = "EXPLORE_SENSOR"
+TRUTH_CHANNEL = lcmtypes.channels.TRUTH
+CMD_CHANNEL = lcmtypes.channels.CMD
+SENSOR_CHANNEL = lcmtypes.channels.SENSOR
 
 #: motion_cmd_t.STATE_* value → lower-case name ("travel", "circumnavigate"...).
 STATE_NAMES: Dict[int, str] = {
@@ -149,7 +149,7 @@ class LiveView:
         self.lm_rays.set_data(rx, ry)
         self.lm_axes.set_data(ax_x, ax_y)
         state = s.state_name or "no command yet"
-        t = f"t = {s.sim_time_s:.1f} s" if s.sim_time_s is not None else "waiting for EXPLORE_TRUTH"
+        t = f"t = {s.sim_time_s:.1f} s" if s.sim_time_s is not None else f"waiting for {TRUTH_CHANNEL}"
         lms = ", ".join(str(i) for i in s.landmarks) if s.landmarks else "none"
         self.ax.set_title(f"{self.w.name} — state: {state.upper()} — {t} — landmark: {lms}")
 
@@ -231,8 +231,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap = argparse.ArgumentParser(
         prog="python -m explore_tools.live",
         description="Live view of a run on the LCM bus: world, true pose and trail "
-                    "(EXPLORE_TRUTH), explorer state (EXPLORE_CMD), recognised landmark "
-                    "(EXPLORE_SENSOR). Interactive, or headless PNG frames with --frames-dir.")
+                    f"({TRUTH_CHANNEL}), explorer state ({CMD_CHANNEL}), recognised landmark "
+                    f"({SENSOR_CHANNEL}). Interactive, or headless PNG frames with --frames-dir.")
     ap.add_argument("--world", type=Path, required=True, help="the run's world file (explore-world/1)")
     ap.add_argument("--lcm-url", default=os.environ.get("EXPLORE_LCM_URL", DEFAULT_URL),
                     help=f"LCM URL (default $EXPLORE_LCM_URL or {DEFAULT_URL})")

@@ -20,8 +20,8 @@ import lcm
 
 from explore_tools import lcmtypes
 
-SENSOR_CHANNEL = "EXPLORE_SENSOR"
-CMD_CHANNEL = "EXPLORE_CMD"
+SENSOR_CHANNEL = lcmtypes.channels.SENSOR
+CMD_CHANNEL = lcmtypes.channels.CMD
 
 
 @dataclass

@@ -41,12 +41,12 @@ def read_log(run_dir: Path):
     graph = rels = None
     for ev in lcm.EventLog(str(log), "r"):
         try:
-            if ev.channel == "EXPLORE_MAP":
+            if ev.channel == lcmtypes.channels.MAP:
                 m = e.local_map_t.decode(ev.data)
                 maps[int(m.landmark_id)] = m
-            elif ev.channel == "EXPLORE_GRAPH":
+            elif ev.channel == lcmtypes.channels.GRAPH:
                 graph = e.place_graph_t.decode(ev.data)
-            elif ev.channel == "EXPLORE_RELATIONS":
+            elif ev.channel == lcmtypes.channels.RELATIONS:
                 rels = e.relation_set_t.decode(ev.data)
         except Exception:
             continue
@@ -210,7 +210,7 @@ def draw(run_dir: Path, landmark: Optional[int] = None, out: Optional[Path] = No
     out = Path(out) if out else run_dir
     maps, graph, rels = read_log(run_dir)
     if not maps:
-        raise MapPlotError(f"{run_dir / 'log.lcm'} has no EXPLORE_MAP messages: the robot built no maps")
+        raise MapPlotError(f"{run_dir / 'log.lcm'} has no {lcmtypes.channels.MAP} messages: the robot built no maps")
     if landmark is not None and landmark not in maps:
         raise MapPlotError(f"landmark {landmark} has no map in this run (maps: {sorted(maps)})")
     out.mkdir(parents=True, exist_ok=True)

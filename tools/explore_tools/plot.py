@@ -28,7 +28,7 @@ STATE_COLOURS = {"visited": "tab:green", "unreachable": "tab:orange", "lost": "t
                  "unseen": "tab:gray", "seen": "tab:blue"}
 
 
-def true_path(log: Path, channel: str = "EXPLORE_TRUTH") -> List[Tuple[float, float, float]]:
+def true_path(log: Path, channel: str = lcmtypes.channels.TRUTH) -> List[Tuple[float, float, float]]:
     """(x, y, theta) of every truth message in the log, in order."""
     truth_t = lcmtypes.explore.truth_t
     out: List[Tuple[float, float, float]] = []
@@ -75,8 +75,8 @@ def _inside(poly: List[Tuple[float, float]], x: float, y: float) -> bool:
 STATE_ORDER = ["visited", "seen", "unreachable", "lost", "unseen"]
 
 #: motion_cmd_t states: travelling between obstacles vs following a boundary
-TRAVEL_STATES = (3, 4)
-CIRCUMNAVIGATE_STATE = 5
+TRAVEL_STATES = (lcmtypes.motion_cmd_t.STATE_TRAVEL, lcmtypes.motion_cmd_t.STATE_APPROACH)
+CIRCUMNAVIGATE_STATE = lcmtypes.motion_cmd_t.STATE_CIRCUMNAVIGATE
 
 
 def _events(log: Path, channels) -> List[Tuple[str, bytes]]:
@@ -87,7 +87,7 @@ def true_positions(run_dir: Path) -> Dict[int, Tuple[float, float, float]]:
     """seq -> (x, y, theta) of the robot's true pose, from EXPLORE_TRUTH."""
     truth_t = lcmtypes.explore.truth_t
     out: Dict[int, Tuple[float, float, float]] = {}
-    for _, data in _events(Path(run_dir) / "log.lcm", {"EXPLORE_TRUTH"}):
+    for _, data in _events(Path(run_dir) / "log.lcm", {lcmtypes.channels.TRUTH}):
         try:
             t = truth_t.decode(data)
         except Exception:
@@ -103,7 +103,7 @@ def believed_positions(run_dir: Path, w: worldmod.World) -> List[Tuple[int, floa
     (smallest range, so tightest bounds) is used."""
     frame_t = lcmtypes.explore.sensor_frame_t
     out: List[Tuple[int, float, float]] = []
-    for _, data in _events(Path(run_dir) / "log.lcm", {"EXPLORE_SENSOR"}):
+    for _, data in _events(Path(run_dir) / "log.lcm", {lcmtypes.channels.SENSOR}):
         try:
             f = frame_t.decode(data)
         except Exception:
@@ -125,10 +125,10 @@ def believed_positions(run_dir: Path, w: worldmod.World) -> List[Tuple[int, floa
 
 
 def commanded_states(run_dir: Path) -> Dict[int, int]:
-    """seq -> the explorer state of the motion command answering that frame (EXPLORE_CMD)."""
+    """seq -> the explorer state of the motion command answering that frame (the command channel)."""
     cmd_t = lcmtypes.explore.motion_cmd_t
     out: Dict[int, int] = {}
-    for _, data in _events(Path(run_dir) / "log.lcm", {"EXPLORE_CMD"}):
+    for _, data in _events(Path(run_dir) / "log.lcm", {lcmtypes.channels.CMD}):
         try:
             c = cmd_t.decode(data)
         except Exception:

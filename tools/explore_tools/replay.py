@@ -34,8 +34,6 @@ NETNS_RUN = REPO / "tools" / "netns-run"
 DEFAULT_FIRMWARE = Path(os.environ.get(
     "EXPLORE_FIRMWARE", REPO / "build" / "host" / "firmware" / "platform" / "host" / "explore-firmware"))
 DEFAULT_URL = "udpm://239.255.76.67:7667?ttl=0"
-SENSOR_CHANNEL = "EXPLORE_SENSOR"
-CMD_CHANNEL = "EXPLORE_CMD"
 FIELDS = ("seq", "v_m_s", "omega_rad_s", "state")   #: compared, exactly, in this order
 READY_LINE = "explore-firmware: ready"
 
@@ -87,20 +85,21 @@ def load_recording(run_dir: Path) -> Recording:
         target = summary.get("search_target")
     frames: List[Tuple[int, bytes]] = []
     commands: Dict[int, object] = {}
+    sensor_channel, cmd_channel = lcmtypes.channels.SENSOR, lcmtypes.channels.CMD
     for ev in lcm.EventLog(str(log_path), "r"):
-        if ev.channel == SENSOR_CHANNEL:
+        if ev.channel == sensor_channel:
             try:
                 frames.append((lcmtypes.sensor_frame_t.decode(ev.data).seq, bytes(ev.data)))
             except Exception:   # a bad packet recorded on the channel: replay it anyway
                 frames.append((-1, bytes(ev.data)))
-        elif ev.channel == CMD_CHANNEL:
+        elif ev.channel == cmd_channel:
             try:
                 cmd = lcmtypes.motion_cmd_t.decode(ev.data)
             except Exception:
                 continue
             commands.setdefault(cmd.seq, cmd)
     if not frames:
-        raise UsageError(f"{log_path}: no {SENSOR_CHANNEL} frames recorded")
+        raise UsageError(f"{log_path}: no {sensor_channel} frames recorded")
     return Recording(frames, commands, mode, target)
 
 
@@ -172,7 +171,7 @@ def replay(rec: Recording, firmware: Path, url: str, timeout_s: float,
         if msg.seq == waiting[0] and msg.seq not in answers:
             answers[msg.seq] = msg
 
-    sub = lc.subscribe(CMD_CHANNEL, on_cmd)
+    sub = lc.subscribe(lcmtypes.channels.CMD, on_cmd)
     fw = Firmware(firmware, url, firmware_args(rec))
     result = Result()
     try:
@@ -180,7 +179,7 @@ def replay(rec: Recording, firmware: Path, url: str, timeout_s: float,
         for i, (seq, data) in enumerate(rec.frames):
             answers.clear()
             waiting[0] = seq
-            lc.publish(SENSOR_CHANNEL, data)
+            lc.publish(lcmtypes.channels.SENSOR, data)
             deadline = time.monotonic() + timeout_s
             while seq not in answers:
                 left = deadline - time.monotonic()

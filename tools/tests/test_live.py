@@ -57,7 +57,7 @@ def _inside(frames: Path, run_out: Path) -> None:
     states = {s["state_name"] for s in snaps if s["state_name"] is not None}
     assert states, "no explorer state was ever shown"
     assert states <= set(live.STATE_NAMES.values()), states
-    assert snaps[-1]["counts"]["EXPLORE_TRUTH"] > 10 and snaps[-1]["counts"]["EXPLORE_CMD"] > 10
+    assert snaps[-1]["counts"][live.TRUTH_CHANNEL] > 10 and snaps[-1]["counts"][live.CMD_CHANNEL] > 10
 
 
 def test_live_frames_of_a_realtime_run(tmp_path):

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from explore_tools import mapplot
+from explore_tools import lcmtypes, mapplot
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
@@ -45,9 +45,9 @@ def test_no_log_gives_clear_error_and_exit_2(tmp_path):
 def test_log_without_maps_is_an_error(tmp_path):
     import lcm
     log = lcm.EventLog(str(tmp_path / "log.lcm"), "w", overwrite=True)
-    log.write_event(0, "EXPLORE_STATUS", b"")
+    log.write_event(0, lcmtypes.channels.STATUS, b"")
     log.close()
-    with pytest.raises(mapplot.MapPlotError, match="no EXPLORE_MAP"):
+    with pytest.raises(mapplot.MapPlotError, match=f"no {lcmtypes.channels.MAP}"):
         mapplot.draw(tmp_path)
     assert mapplot.main([str(tmp_path)]) == 2
 

@@ -38,7 +38,7 @@ def test_replay_tampered_log_reports_seq(recorded_run: Path, tmp_path: Path) -> 
     changed = 0
     for ev in src:
         data = ev.data
-        if ev.channel == "EXPLORE_CMD":
+        if ev.channel == lcmtypes.channels.CMD:
             cmd = lcmtypes.motion_cmd_t.decode(data)
             if cmd.seq == TAMPERED_SEQ and not changed:
                 cmd.v_m_s = cmd.v_m_s + 0.125

@@ -24,7 +24,7 @@ from typing import Dict, Tuple
 
 import pytest
 
-from explore_tools import spy
+from explore_tools import lcmtypes, spy
 
 REPO = Path(__file__).resolve().parents[2]
 URL = "udpm://239.255.76.67:7667?ttl=0"
@@ -34,15 +34,7 @@ PROBE_SRC = Path(__file__).resolve().with_name("SpyTableProbe.java")
 #: Every channel a run carries and the type on it: hostsim publishes the frames and the truth,
 #: explore-firmware the commands and its telemetry (the defaults of hostsim's run options and
 #: of explore-firmware's --*-channel options).
-RUN_CHANNELS = {
-    "EXPLORE_SENSOR": "sensor_frame_t",
-    "EXPLORE_CMD": "motion_cmd_t",
-    "EXPLORE_STATUS": "explorer_status_t",
-    "EXPLORE_RELATIONS": "relation_set_t",
-    "EXPLORE_MAP": "local_map_t",
-    "EXPLORE_GRAPH": "place_graph_t",
-    "EXPLORE_TRUTH": "truth_t",
-}
+RUN_CHANNELS = dict(lcmtypes.channels.CHANNEL_TYPES)
 
 
 def _stop(proc: subprocess.Popen) -> None:
@@ -110,9 +102,9 @@ def _messages(i: int):
     g.edge_region_cells = [3]; g.plan_count = 2; g.plan_nodes = [0, 1]
     tr = t.truth_t(); tr.seq = i; tr.utime = utime; tr.x_m = 0.05 * i; tr.y_m = 1.0
     tr.visible_count = 1; tr.visible_ids = [3]
-    return [("EXPLORE_SENSOR", f), ("EXPLORE_CMD", c), ("EXPLORE_STATUS", s),
-            ("EXPLORE_RELATIONS", rs), ("EXPLORE_MAP", m), ("EXPLORE_GRAPH", g),
-            ("EXPLORE_TRUTH", tr)]
+    ch = lcmtypes.channels
+    return [(ch.SENSOR, f), (ch.CMD, c), (ch.STATUS, s), (ch.RELATIONS, rs), (ch.MAP, m),
+            (ch.GRAPH, g), (ch.TRUTH, tr)]
 
 
 def _publish(seconds: float) -> None:

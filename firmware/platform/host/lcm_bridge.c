@@ -74,12 +74,12 @@ lcm_bridge_def_t lcm_bridge_default_def(void)
     lcm_bridge_def_t def;
     memset(&def, 0, sizeof def);
     def.lcm_url = NULL;
-    def.sensor_channel = LCM_BRIDGE_SENSOR_CHANNEL;
-    def.cmd_channel = LCM_BRIDGE_CMD_CHANNEL;
-    def.status_channel = LCM_BRIDGE_STATUS_CHANNEL;
-    def.relations_channel = LCM_BRIDGE_RELATIONS_CHANNEL;
-    def.map_channel = LCM_BRIDGE_MAP_CHANNEL;
-    def.graph_channel = LCM_BRIDGE_GRAPH_CHANNEL;
+    def.sensor_channel = EXPLORE_CHANNEL_SENSOR;
+    def.cmd_channel = EXPLORE_CHANNEL_CMD;
+    def.status_channel = EXPLORE_CHANNEL_STATUS;
+    def.relations_channel = EXPLORE_CHANNEL_RELATIONS;
+    def.map_channel = EXPLORE_CHANNEL_MAP;
+    def.graph_channel = EXPLORE_CHANNEL_GRAPH;
     def.status_every_frames = 10;
     def.map_every = 1;
     def.reject_log_limit = 20;

@@ -27,17 +27,11 @@
 #include <lcm/lcm.h>
 
 #include "explore/explorer.h"
+#include "explore_channels.h"
 #include "explore_relation_t.h"
 #include "frame_codec.h"
 #include "telemetry.h"
 
-/// Default channel names (docs/DESIGN.md, Data flow of one frame).
-#define LCM_BRIDGE_SENSOR_CHANNEL "EXPLORE_SENSOR"
-#define LCM_BRIDGE_CMD_CHANNEL "EXPLORE_CMD"
-#define LCM_BRIDGE_STATUS_CHANNEL "EXPLORE_STATUS"
-#define LCM_BRIDGE_RELATIONS_CHANNEL "EXPLORE_RELATIONS"
-#define LCM_BRIDGE_MAP_CHANNEL "EXPLORE_MAP"
-#define LCM_BRIDGE_GRAPH_CHANNEL "EXPLORE_GRAPH"
 
 /// Settings of a bridge; start from lcm_bridge_default_def().
 typedef struct lcm_bridge_def {
@@ -86,8 +80,8 @@ typedef struct lcm_bridge {
     telemetry_graph_storage_t graph_storage; ///< place_graph_t's arrays, filled per publish
 } lcm_bridge_t;
 
-/// Defaults: LCM's default URL, the DESIGN's channel names (relations on EXPLORE_RELATIONS,
-/// local maps on EXPLORE_MAP, the place graph on EXPLORE_GRAPH), telemetry every 10 frames (1 s
+/// Defaults: LCM's default URL, the channels of the registry (explore_channels.h, generated
+/// from lcm_types/channels.json), telemetry every 10 frames (1 s
 /// at the default 10 Hz) with the map and graph in each, 20 reject reports,
 /// explorer_default_def().
 lcm_bridge_def_t lcm_bridge_default_def(void);
