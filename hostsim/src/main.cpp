@@ -37,6 +37,14 @@ void usage(FILE *to)
         "  --wait-firmware S     resend the first frame until answered, at most S s (default 10)\n"
         "  --mode explore|search what the firmware was told to do (for the summary)\n"
         "  --search ID           the searched landmark id (implies --mode search)\n"
+        "  --odom-bound-trans-permille N, --odom-bound-trans-mm MM, --odom-bound-rot-permille N,\n"
+        "  --odom-bound-rot-bam-per-m N, --odom-bound-rot-bam N\n"
+        "                        the odometry bounds explore-firmware was given (its --odom-*\n"
+        "                        options, same units and ranges; default the core's 30, 5, 30,\n"
+        "                        100, 20). A world whose odometry noise they do not cover is\n"
+        "                        refused (exit 2): noise.odom_trans_frac <= trans/1000,\n"
+        "                        odom_rot_frac <= rot/1000, odom_rot_per_m_deg within\n"
+        "                        rot-bam-per-m plus what rot-bam - 1 covers over one frame\n"
         "  --quiet               no progress line\n"
         "  --bench-physics N     no LCM: time N periods of physics and sensing under a scripted\n"
         "                        drive (back off and turn on bumps) and print periods per second\n"
@@ -106,6 +114,7 @@ int main(int argc, char **argv)
 {
     hostsim::RunOptions opt;
     long long bench_periods = 0;
+    hostsim::OdometryBounds bounds;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto value = [&]() -> const char * {
@@ -128,6 +137,16 @@ int main(int argc, char **argv)
             opt.search_target = static_cast<int>(parse_int("--search", value(), 0, 65535));
             opt.mode = "search";
         } else if (a == "--quiet") opt.progress = false;
+        else if (a == "--odom-bound-trans-permille")
+            bounds.trans_permille = static_cast<int>(parse_int("--odom-bound-trans-permille", value(), 0, 990));
+        else if (a == "--odom-bound-trans-mm")
+            bounds.trans_mm = static_cast<int>(parse_int("--odom-bound-trans-mm", value(), 1, 1000));
+        else if (a == "--odom-bound-rot-permille")
+            bounds.rot_permille = static_cast<int>(parse_int("--odom-bound-rot-permille", value(), 0, 990));
+        else if (a == "--odom-bound-rot-bam-per-m")
+            bounds.rot_bam_per_m = static_cast<int>(parse_int("--odom-bound-rot-bam-per-m", value(), 0, 65536));
+        else if (a == "--odom-bound-rot-bam")
+            bounds.rot_bam = static_cast<int>(parse_int("--odom-bound-rot-bam", value(), 1, 16384));
         else if (a == "--bench-physics") bench_periods = parse_int("--bench-physics", value(), 1, 100000000);
         else bad("unknown option '" + a + "'");
     }
@@ -140,6 +159,13 @@ int main(int argc, char **argv)
         world = hostsim::load_world(opt.world_file);
     } catch (const hostsim::WorldError &e) {
         std::fprintf(stderr, "hostsim: %s\n", e.what());
+        return 2;
+    }
+    const std::string uncovered = hostsim::check_odometry_bounds(world, bounds);
+    if (!uncovered.empty()) {
+        std::fprintf(stderr, "hostsim: %s: the explorer could not bound this odometry; give both programs "
+                             "bounds that cover it (tools/explore derives them from the world)\n",
+                     uncovered.c_str());
         return 2;
     }
     if (bench_periods > 0) {

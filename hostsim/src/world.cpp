@@ -966,3 +966,45 @@ World parse_world(const std::string &json_text, const std::string &source) {
 }
 
 }  // namespace hostsim
+
+namespace hostsim {
+
+std::string check_odometry_bounds(const World &world, const OdometryBounds &b)
+{
+    constexpr double kBamToRad = 2.0 * kPi / 65536.0;
+    const NoiseSpec &n = world.noise;
+    const std::string where = (world.file.empty() ? world.name : world.file) + ": ";
+    char buf[512];
+    const double trans_bound = b.trans_permille / 1000.0;
+    if (n.odom_trans_frac > trans_bound) {
+        std::snprintf(buf, sizeof buf,
+                      "noise.odom_trans_frac %g exceeds the explorer's odometry bound %g "
+                      "(--odom-bound-trans-permille %d)",
+                      n.odom_trans_frac, trans_bound, b.trans_permille);
+        return where + buf;
+    }
+    const double rot_bound = b.rot_permille / 1000.0;
+    if (n.odom_rot_frac > rot_bound) {
+        std::snprintf(buf, sizeof buf,
+                      "noise.odom_rot_frac %g exceeds the explorer's odometry bound %g "
+                      "(--odom-bound-rot-permille %d)",
+                      n.odom_rot_frac, rot_bound, b.rot_permille);
+        return where + buf;
+    }
+    // The most one frame travels; the constant term, less one BAM for rounding, covers the
+    // part of the per-metre noise above the per-metre bound over that distance.
+    const double frame_m = world.robot.max_speed_m_s * (1.0 + n.control_v_frac) / world.sensors.control_rate_hz;
+    const double per_m_bound =
+        b.rot_bam_per_m * kBamToRad + (frame_m > 0.0 ? (b.rot_bam - 1) * kBamToRad / frame_m : 0.0);
+    if (n.odom_rot_per_m_rad > per_m_bound) {
+        std::snprintf(buf, sizeof buf,
+                      "noise.odom_rot_per_m_deg %g exceeds the explorer's odometry bound %g deg/m "
+                      "(--odom-bound-rot-bam-per-m %d with --odom-bound-rot-bam %d over at most %g m a frame)",
+                      n.odom_rot_per_m_rad * kRadToDeg, per_m_bound * kRadToDeg, b.rot_bam_per_m, b.rot_bam,
+                      frame_m);
+        return where + buf;
+    }
+    return "";
+}
+
+}  // namespace hostsim

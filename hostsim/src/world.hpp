@@ -86,6 +86,26 @@ struct World {
     int room_index() const;
 };
 
+/// The explorer's odometry error bounds, in the core's units (explorer_odometry_bounds_t of
+/// firmware/core/include/explore/explorer.h; the defaults are the core's): per frame, dx and dy
+/// may each be off by d·trans_permille/1000 + trans_mm mm, dθ by |dθ|·rot_permille/1000 +
+/// d·rot_bam_per_m/1000 + rot_bam BAM (d = |(dx, dy)| mm, 65536 BAM = one turn).
+struct OdometryBounds {
+    int trans_permille = 30;
+    int trans_mm = 5;
+    int rot_permille = 30;
+    int rot_bam_per_m = 100;
+    int rot_bam = 20;
+};
+
+/// Whether the explorer, configured with `b`, bounds the world's odometry noise on every
+/// frame: "" when it does, else one line naming the noise field, its value and the limit.
+/// The rule: odom_trans_frac <= trans_permille/1000; odom_rot_frac <= rot_permille/1000;
+/// odom_rot_per_m_rad·d <= (rot_bam_per_m·d/1000 + rot_bam - 1) BAM for every d up to the
+/// most one frame travels (max_speed·(1 + control_v_frac) / control_rate_hz): the constant
+/// terms keep one unit (1 mm, 1 BAM) for the rounding at the wire.
+std::string check_odometry_bounds(const World &world, const OdometryBounds &b);
+
 /// The format tag a world file must carry.
 inline constexpr const char *kWorldFormat = "explore-world/1";
 

@@ -37,7 +37,29 @@ static void test_init_rejects_bad_arguments(void **state)
     assert_int_equal(explorer_init(&ex, NULL), EXPLORE_ERR_ARG);
     def.mode = (explorer_mode_t)7;
     assert_int_equal(explorer_init(&ex, &def), EXPLORE_ERR_ARG);
+    /* the odometry bounds: each just outside its range is refused, its limits accepted */
+    int32_t *const fields[5] = {&def.odom.trans_permille, &def.odom.trans_mm, &def.odom.rot_permille,
+                                &def.odom.rot_bam_per_m, &def.odom.rot_bam};
+    const int32_t lo[5] = {0, 1, 0, 0, 1};
+    const int32_t hi[5] = {EXPLORER_ODOM_PERMILLE_MAX, EXPLORER_ODOM_TRANS_MM_MAX, EXPLORER_ODOM_PERMILLE_MAX,
+                           EXPLORER_ODOM_ROT_BAM_PER_M_MAX, EXPLORER_ODOM_ROT_BAM_MAX};
+    for (int k = 0; k < 5; ++k) {
+        def = explorer_default_def();
+        *fields[k] = lo[k] - 1;
+        assert_int_equal(explorer_init(&ex, &def), EXPLORE_ERR_ARG);
+        *fields[k] = hi[k] + 1;
+        assert_int_equal(explorer_init(&ex, &def), EXPLORE_ERR_ARG);
+        *fields[k] = lo[k];
+        assert_int_equal(explorer_init(&ex, &def), EXPLORE_OK);
+        *fields[k] = hi[k];
+        assert_int_equal(explorer_init(&ex, &def), EXPLORE_OK);
+    }
     def = explorer_default_def();
+    assert_int_equal(def.odom.trans_permille, 30);
+    assert_int_equal(def.odom.trans_mm, 5);
+    assert_int_equal(def.odom.rot_permille, 30);
+    assert_int_equal(def.odom.rot_bam_per_m, 100);
+    assert_int_equal(def.odom.rot_bam, 20);
     assert_int_equal(explorer_init(&ex, &def), EXPLORE_OK);
     assert_int_equal(explorer_impl(&ex)->state, EXPLORER_STATE_IDLE);
 }

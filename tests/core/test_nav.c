@@ -13,6 +13,13 @@
 #include "trig.h"
 #include "explorer_script.h"
 
+/* the explorer's default odometry bounds (set in main from explorer_default_def) */
+static explorer_odometry_bounds_t odom_default;
+
+/* an interval end within one unit of outward rounding of the exact value */
+#define assert_lo(got, want) assert_true((got) <= (want) && (got) >= (want) - 1)
+#define assert_hi(got, want) assert_true((got) >= (want) && (got) <= (want) + 1)
+
 static const nav_def_t nav = {350, 350};
 
 static ipose_t box(int32_t x, int32_t y, int32_t th, uint32_t r_mm, uint32_t r_bam)
@@ -180,7 +187,7 @@ static void test_track_odometry_grows_and_drops(void **state)
     (void)state;
     nav_track_t t;
     memset(&t, 0, sizeof t);
-    nav_track_odometry(&t, 100, 0, 0); /* not valid: untouched */
+    nav_track_odometry(&t, &odom_default, 100, 0, 0); /* not valid: untouched */
     assert_int_equal(t.valid, 0);
     assert_int_equal(interval_width(t.pose.x), 0);
     const ipose_t meas = box(1000, 0, 0, 10, 50);
@@ -189,23 +196,90 @@ static void test_track_odometry_grows_and_drops(void **state)
     assert_int_equal(t.seen_frame, 7);
     const uint32_t w0 = interval_width(t.pose.x);
     /* 100 mm forward: moved, and wider by at least 2 × (3 % + 5 mm) */
-    nav_track_odometry(&t, 100, 0, 0);
+    nav_track_odometry(&t, &odom_default, 100, 0, 0);
     assert_true(interval_mid(t.pose.x) >= 1095 && interval_mid(t.pose.x) <= 1105);
     assert_true(interval_width(t.pose.x) >= w0 + 16u);
     const uint32_t w1 = interval_width(t.pose.x), th1 = interval_width(t.pose.theta);
-    nav_track_odometry(&t, 0, 0, SCRIPT_DEG(90)); /* a turn widens the heading */
+    nav_track_odometry(&t, &odom_default, 0, 0, SCRIPT_DEG(90)); /* a turn widens the heading */
     assert_true(interval_width(t.pose.theta) > th1);
     assert_true(interval_width(t.pose.x) >= w1);
     /* bounds keep growing until the box is too wide to act on: dropped */
     int steps = 0;
     while (t.valid && steps < 1000) {
-        nav_track_odometry(&t, 1000, 0, 0);
+        nav_track_odometry(&t, &odom_default, 1000, 0, 0);
         ++steps;
     }
     assert_int_equal(t.valid, 0);
     assert_true(steps > 3);
     assert_true(interval_width(t.pose.x) > NAV_TRACK_MAX_WIDTH_MM || interval_width(t.pose.y) > NAV_TRACK_MAX_WIDTH_MM ||
                 interval_angle_is_full(t.pose.theta));
+}
+
+/* The default bounds, written out: 3 % of the translation + 5 mm; 3 % of the rotation
+ * + 0.1 BAM per mm travelled + 20 BAM (each term rounded down). */
+static void test_track_odometry_default_bounds_exact(void **state)
+{
+    (void)state;
+    nav_track_t t;
+    memset(&t, 0, sizeof t);
+    const ipose_t meas = box(1000, 0, 0, 0, 0);
+    nav_track_sighting(&t, &meas, 1);
+    /* 1234 mm forward, 1000 BAM left: e_t = 37 + 5 = 42 mm, e_r = 30 + 123 + 20 = 173 BAM */
+    nav_track_odometry(&t, &odom_default, 1234, 0, 1000);
+    assert_lo(t.pose.x.lo, 1000 + 1234 - 42);
+    assert_hi(t.pose.x.hi, 1000 + 1234 + 42);
+    assert_lo(t.pose.y.lo, -42);
+    assert_hi(t.pose.y.hi, 42);
+    assert_lo(t.pose.theta.lo, 1000 - 173);
+    assert_hi(t.pose.theta.hi, 1000 + 173);
+}
+
+/* Custom bounds: the same formula with other coefficients, and wider bounds grow the box
+ * faster, so it is dropped after fewer steps. */
+static void test_track_odometry_custom_bounds(void **state)
+{
+    (void)state;
+    explorer_odometry_bounds_t wide = odom_default;
+    wide.trans_permille = 100;  /* 10 % */
+    wide.trans_mm = 8;
+    wide.rot_permille = 50;
+    wide.rot_bam_per_m = 400;
+    wide.rot_bam = 30;
+    nav_track_t t;
+    memset(&t, 0, sizeof t);
+    const ipose_t meas = box(1000, 0, 0, 0, 0);
+    nav_track_sighting(&t, &meas, 1);
+    /* e_t = 123 + 8 = 131 mm; e_r = 50 + 493 + 30 = 573 BAM */
+    nav_track_odometry(&t, &wide, 1234, 0, 1000);
+    assert_lo(t.pose.x.lo, 1000 + 1234 - 131);
+    assert_hi(t.pose.x.hi, 1000 + 1234 + 131);
+    assert_hi(t.pose.y.hi, 131);
+    assert_lo(t.pose.theta.lo, 1000 - 573);
+    assert_hi(t.pose.theta.hi, 1000 + 573);
+
+    int steps[2];
+    const explorer_odometry_bounds_t *bounds[2] = {&odom_default, &wide};
+    for (int k = 0; k < 2; ++k) {
+        memset(&t, 0, sizeof t);
+        nav_track_sighting(&t, &meas, 1);
+        steps[k] = 0;
+        while (t.valid && steps[k] < 1000) {
+            nav_track_odometry(&t, bounds[k], 500, 0, 100);
+            ++steps[k];
+        }
+        assert_int_equal(t.valid, 0);
+    }
+    assert_true(steps[1] < steps[0]);
+    /* zero proportional terms: only the constants remain */
+    explorer_odometry_bounds_t flat = odom_default;
+    flat.trans_permille = 0;
+    flat.rot_permille = 0;
+    flat.rot_bam_per_m = 0;
+    memset(&t, 0, sizeof t);
+    nav_track_sighting(&t, &meas, 1);
+    nav_track_odometry(&t, &flat, 1234, 0, 1000);
+    assert_true(interval_width(t.pose.y) >= 2 * 5 && interval_width(t.pose.y) <= 2 * 5 + 2);
+    assert_true(interval_width(t.pose.theta) >= 2 * 20 && interval_width(t.pose.theta) <= 2 * 20 + 2);
 }
 
 static void test_track_sighting_intersects(void **state)
@@ -262,7 +336,7 @@ static void test_track_landmark_and_estimate(void **state)
     assert_true(dy >= -1002 && dy <= -998);
     /* the estimate survives a dropped box, carried without bounds */
     for (int k = 0; k < 50 && t.valid; ++k) {
-        nav_track_odometry(&t, 1000, 0, 0);
+        nav_track_odometry(&t, &odom_default, 1000, 0, 0);
     }
     assert_int_equal(t.valid, 0);
     assert_true(nav_track_estimate_landmark(&t, &d, &b));
@@ -277,12 +351,15 @@ static void test_track_landmark_and_estimate(void **state)
 
 int main(void)
 {
+    odom_default = explorer_default_def().odom;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_min_range_and_range_toward),
         cmocka_unit_test(test_blocked_ahead),
         cmocka_unit_test(test_go_to_and_go_toward),
         cmocka_unit_test(test_follow_right),
         cmocka_unit_test(test_track_odometry_grows_and_drops),
+        cmocka_unit_test(test_track_odometry_default_bounds_exact),
+        cmocka_unit_test(test_track_odometry_custom_bounds),
         cmocka_unit_test(test_track_sighting_intersects),
         cmocka_unit_test(test_track_landmark_and_estimate),
     };

@@ -926,6 +926,49 @@ static int validate(int argc, char **argv) {
     return (refused == 0 && loaded > 0) ? 0 : 1;
 }
 
+/// The odometry contract: every suite world's noise is within the core's default bounds; noise
+/// beyond a bound is refused with a message naming the field and the limit; bounds that cover
+/// it (what tools/explore hands both programs) accept it.
+void test_odometry_bounds_cover_the_noise(void **) {
+    const hostsim::OdometryBounds core;  // the core's defaults
+    for (const fs::path &f : suite_files()) {
+        const World w = hostsim::load_world(f.string());
+        const std::string why = hostsim::check_odometry_bounds(w, core);
+        if (!why.empty()) fail_msg("suite world refused: %s", why.c_str());
+    }
+    World w = hostsim::load_world(suite_files().front().string());
+    w.noise.odom_trans_frac = 0.05;
+    std::string why = hostsim::check_odometry_bounds(w, core);
+    assert_true(why.find("noise.odom_trans_frac 0.05 exceeds the explorer's odometry bound 0.03") !=
+                std::string::npos);
+    assert_true(why.find("--odom-bound-trans-permille 30") != std::string::npos);
+    hostsim::OdometryBounds wide = core;
+    wide.trans_permille = 50;
+    assert_string_equal(hostsim::check_odometry_bounds(w, wide).c_str(), "");
+    wide.trans_permille = 49;
+    assert_false(hostsim::check_odometry_bounds(w, wide).empty());
+
+    w = hostsim::load_world(suite_files().front().string());
+    w.noise.odom_rot_frac = 0.031;
+    why = hostsim::check_odometry_bounds(w, core);
+    assert_true(why.find("noise.odom_rot_frac 0.031") != std::string::npos);
+    wide = core;
+    wide.rot_permille = 31;
+    assert_string_equal(hostsim::check_odometry_bounds(w, wide).c_str(), "");
+
+    // per metre: the core's 100 BAM/m (0.0096 rad/m) is below the default 0.01 rad/m, the 19 BAM
+    // of the constant term left after rounding cover the difference over one frame (at most
+    // 0.5 m/s · 1.05 / 10 Hz); 1 rad/m is far beyond them
+    w = hostsim::load_world(suite_files().front().string());
+    assert_string_equal(hostsim::check_odometry_bounds(w, core).c_str(), "");
+    w.noise.odom_rot_per_m_rad = 1.0;
+    why = hostsim::check_odometry_bounds(w, core);
+    assert_true(why.find("noise.odom_rot_per_m_deg") != std::string::npos);
+    wide = core;
+    wide.rot_bam_per_m = 10431;  // >= 1 rad/m
+    assert_string_equal(hostsim::check_odometry_bounds(w, wide).c_str(), "");
+}
+
 int main(int argc, char **argv) {
     if (argc >= 2 && std::strcmp(argv[1], "--validate") == 0) {
         return validate(argc, argv);
@@ -957,6 +1000,7 @@ int main(int argc, char **argv) {
         cmocka_unit_test(test_defaults_when_absent),
         cmocka_unit_test(test_overrides_and_units),
         cmocka_unit_test(test_geometry_helpers),
+        cmocka_unit_test(test_odometry_bounds_cover_the_noise),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -26,7 +26,8 @@ VALUE_OPTIONS = (
     "--lcm-url", "--sensor-channel", "--cmd-channel", "--status-channel", "--relations-channel",
     "--map-channel", "--graph-channel", "--mode", "--search", "--robot-radius-mm",
     "--standoff-mm", "--cruise-mm-s", "--status-every", "--map-every", "--watchdog-ms",
-    "--max-frames", "--exit-after-idle",
+    "--max-frames", "--exit-after-idle", "--odom-trans-permille", "--odom-trans-mm",
+    "--odom-rot-permille", "--odom-rot-bam-per-m", "--odom-rot-bam",
 )
 
 
@@ -45,6 +46,14 @@ def _cases() -> List[Tuple[str, Sequence[str], str]]:
         ("--standoff-mm", "49", r"50\.\.2000 mm"), ("--standoff-mm", "2001", r"50\.\.2000 mm"),
         ("--cruise-mm-s", "49", r"50\.\.3000 mm/s"), ("--cruise-mm-s", "3001", r"50\.\.3000 mm/s"),
         ("--watchdog-ms", "-1", r"0\.\.600000 ms"), ("--watchdog-ms", "600001", r"0\.\.600000 ms"),
+        ("--odom-trans-permille", "-1", r"0\.\.990 per mille"),
+        ("--odom-trans-permille", "991", r"0\.\.990 per mille"),
+        ("--odom-trans-mm", "0", r"1\.\.1000 mm"), ("--odom-trans-mm", "1001", r"1\.\.1000 mm"),
+        ("--odom-rot-permille", "-1", r"0\.\.990 per mille"),
+        ("--odom-rot-permille", "991", r"0\.\.990 per mille"),
+        ("--odom-rot-bam-per-m", "-1", r"0\.\.65536 BAM/m"),
+        ("--odom-rot-bam-per-m", "65537", r"0\.\.65536 BAM/m"),
+        ("--odom-rot-bam", "0", r"1\.\.16384 BAM"), ("--odom-rot-bam", "16385", r"1\.\.16384 BAM"),
     ]
     for opt, value, limits in out_of_range:
         cases.append((f"{opt} {value} out of range", [opt, value],
@@ -52,7 +61,8 @@ def _cases() -> List[Tuple[str, Sequence[str], str]]:
         cases.append((f"{opt}={value} out of range", [f"{opt}={value}"],
                       re.escape(f"{opt} {value} is out of range")))
     not_numbers = [("--robot-radius-mm", "0.3"), ("--standoff-mm", "abc"),
-                   ("--cruise-mm-s", ""), ("--watchdog-ms", "5s")]
+                   ("--cruise-mm-s", ""), ("--watchdog-ms", "5s"),
+                   ("--odom-trans-permille", "3%"), ("--odom-rot-bam-per-m", "0.5")]
     for opt, value in not_numbers:
         cases.append((f"{opt} {value!r} not a whole number", [f"{opt}={value}"],
                       re.escape(f"bad value '{value}' for {opt}: want a whole number")))

@@ -29,7 +29,7 @@ import time
 from pathlib import Path
 from typing import List, Optional
 
-from explore_tools import grade, loopreport
+from explore_tools import grade, loopreport, odombounds
 from explore_tools import world as worldmod
 from explore_tools.report import tried_text
 
@@ -140,8 +140,16 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
     """One exploration run of ``world``; returns 0 when it ended normally."""
     out.mkdir(parents=True, exist_ok=False)
     fw_args = ["--mode", "search", "--search", str(search)] if search is not None else ["--mode", "explore"]
+    # odometry bounds that cover the world's noise, for the core and (so that it checks them) hostsim
+    try:
+        bounds = odombounds.load_bounds(world)
+    except (OSError, ValueError) as e:
+        print(f"explore: {world}: cannot read its noise block ({e})", file=sys.stderr)
+        return 2
+    fw_args += odombounds.firmware_args(bounds)
     fw = start_firmware(firmware, url, out / "firmware.log", fw_args)
-    cmd = [str(hostsim), "--world", str(world), "--seed", str(seed), "--out", str(out), "--lcm-url", url]
+    cmd = [str(hostsim), "--world", str(world), "--seed", str(seed), "--out", str(out), "--lcm-url", url,
+           *odombounds.hostsim_args(bounds)]
     if search is not None:
         cmd += ["--search", str(search)]
     if max_sim_time is not None:
@@ -160,6 +168,7 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
         return 1
     summary = json.loads(summary_path.read_text())
     summary["firmware_exit_status"] = fw_rc
+    summary["odometry_bounds"] = bounds
     summary["firmware_last_line"] = _last_line(out / "firmware.log")
     try:  # the judgement against the truth: C-space classification, relation containment
         summary = grade.grade_summary(summary, worldmod.load(world), out / "log.lcm")

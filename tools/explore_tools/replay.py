@@ -48,6 +48,7 @@ class Recording:
     commands: Dict[int, object]                # seq → first recorded motion_cmd_t
     mode: str = "explore"
     search_target: Optional[int] = None
+    odometry_bounds: Optional[Dict[str, int]] = None   # what the run's firmware was given
 
 
 @dataclass
@@ -74,7 +75,7 @@ def load_recording(run_dir: Path) -> Recording:
     log_path = run_dir / "log.lcm"
     if not log_path.is_file():
         raise UsageError(f"no log.lcm in {run_dir}")
-    mode, target = "explore", None
+    mode, target, bounds = "explore", None, None
     summary_path = run_dir / "summary.json"
     if summary_path.is_file():
         try:
@@ -83,6 +84,7 @@ def load_recording(run_dir: Path) -> Recording:
             raise UsageError(f"{summary_path}: not readable JSON ({e})") from e
         mode = summary.get("mode") or "explore"
         target = summary.get("search_target")
+        bounds = summary.get("odometry_bounds")
     frames: List[Tuple[int, bytes]] = []
     commands: Dict[int, object] = {}
     sensor_channel, cmd_channel = lcmtypes.channels.SENSOR, lcmtypes.channels.CMD
@@ -100,13 +102,15 @@ def load_recording(run_dir: Path) -> Recording:
             commands.setdefault(cmd.seq, cmd)
     if not frames:
         raise UsageError(f"{log_path}: no {sensor_channel} frames recorded")
-    return Recording(frames, commands, mode, target)
+    return Recording(frames, commands, mode, target, bounds)
 
 
 def firmware_args(rec: Recording) -> List[str]:
+    from explore_tools import odombounds
+    extra = odombounds.firmware_args(rec.odometry_bounds) if rec.odometry_bounds else []
     if rec.search_target is not None:
-        return ["--mode", "search", "--search", str(rec.search_target)]
-    return ["--mode", rec.mode]
+        return ["--mode", "search", "--search", str(rec.search_target), *extra]
+    return ["--mode", rec.mode, *extra]
 
 
 class Firmware:

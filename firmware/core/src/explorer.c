@@ -110,6 +110,11 @@ explorer_def_t explorer_default_def(void)
     t->inside_beam_margin_mm = 300;
     t->inside_beam_follow_pct = 200;
     t->search_confirm = 3;
+    def.odom.trans_permille = 30;
+    def.odom.trans_mm = 5;
+    def.odom.rot_permille = 30;
+    def.odom.rot_bam_per_m = 100;
+    def.odom.rot_bam = 20;
     return def;
 }
 
@@ -175,6 +180,16 @@ static const tuning_range_t tuning_ranges[] = {
 };
 #undef RANGE
 
+/* Every odometry bound within its range (explorer.h). */
+static bool odometry_bounds_ok(const explorer_odometry_bounds_t *o)
+{
+    return o->trans_permille >= 0 && o->trans_permille <= EXPLORER_ODOM_PERMILLE_MAX && o->trans_mm >= 1 &&
+           o->trans_mm <= EXPLORER_ODOM_TRANS_MM_MAX && o->rot_permille >= 0 &&
+           o->rot_permille <= EXPLORER_ODOM_PERMILLE_MAX && o->rot_bam_per_m >= 0 &&
+           o->rot_bam_per_m <= EXPLORER_ODOM_ROT_BAM_PER_M_MAX && o->rot_bam >= 1 &&
+           o->rot_bam <= EXPLORER_ODOM_ROT_BAM_MAX;
+}
+
 /* Every tunable within its range, and the pairs that bound each other in order. */
 static bool tuning_ok(const explorer_tuning_t *t)
 {
@@ -203,7 +218,7 @@ explore_status_t explorer_init(explorer_t *handle, const explorer_def_t *def)
     if (!ex_landmark_id_ok(def->search_target) || def->robot_radius_mm < 50 || def->robot_radius_mm > 2000 ||
         def->standoff_mm < 50 || def->standoff_mm > 2000 || def->cruise_mm_s < 50 ||
         def->cruise_mm_s > 3000 || def->period_us < 1000u || def->period_us > 1000000u ||
-        !tuning_ok(&def->tuning)) {
+        !tuning_ok(&def->tuning) || !odometry_bounds_ok(&def->odom)) {
         return EXPLORE_ERR_ARG;
     }
     memset(ex, 0, sizeof *ex);

@@ -68,7 +68,8 @@ void explorer_perceive(explorer_impl_t *ex, const sensor_frame_t *f)
     const uint32_t frame = ex->counters.frames;
     for (uint32_t k = 0; k < m->landmark_count; ++k) {
         ex->lm[k].in_view = 0;
-        nav_track_odometry(&ex->lm[k].track, f->odom_dx_mm, f->odom_dy_mm, f->odom_dtheta_bam);
+        nav_track_odometry(&ex->lm[k].track, &ex->def.odom, f->odom_dx_mm, f->odom_dy_mm,
+                           f->odom_dtheta_bam);
     }
     uint8_t seen_slot[EXPLORE_MAX_OBSERVATIONS];
     ipose_t seen_pose[EXPLORE_MAX_OBSERVATIONS];

@@ -174,8 +174,6 @@ nav_cmd_t nav_go_toward(const nav_def_t *def, int32_t dist_mm, int32_t bearing_b
                      (int32_t)imath_shr_floor(s * dist_mm, TRIG_SHIFT));
 }
 
-/* Odometry bounds: 3 % of the translation + 5 mm; 3 % of the rotation + 0.01 rad per metre
- * travelled + 20 BAM. */
 /* The point estimate composed with one increment, exactly (rounded down): it has no bound. */
 static void estimate_odometry(nav_estimate_t *e, int32_t dx_mm, int32_t dy_mm, int32_t dtheta_bam)
 {
@@ -187,7 +185,12 @@ static void estimate_odometry(nav_estimate_t *e, int32_t dx_mm, int32_t dy_mm, i
     e->theta_bam = trig_wrap_bam(e->theta_bam + dtheta_bam);
 }
 
-void nav_track_odometry(nav_track_t *t, int32_t dx_mm, int32_t dy_mm, int32_t dtheta_bam)
+/* The odometry bounds of explorer_odometry_bounds_t, each term rounded down (the defaults, 30 ‰
+ * + 5 mm and 30 ‰ + 100 BAM/m + 20 BAM, give 3 % of the translation + 5 mm and 3 % of the
+ * rotation + 0.1 BAM per mm travelled + 20 BAM). Worked in 64 bits: no term overflows within
+ * the ranges explorer_init accepts. */
+void nav_track_odometry(nav_track_t *t, const explorer_odometry_bounds_t *b, int32_t dx_mm, int32_t dy_mm,
+                        int32_t dtheta_bam)
 {
     if (t->est.valid) {
         estimate_odometry(&t->est, dx_mm, dy_mm, dtheta_bam);
@@ -195,10 +198,13 @@ void nav_track_odometry(nav_track_t *t, int32_t dx_mm, int32_t dy_mm, int32_t dt
     if (!t->valid) {
         return;
     }
-    const uint32_t d = imath_hypot_mm(dx_mm, dy_mm);
-    const uint32_t e_t = d * 3u / 100u + 5u;
-    const uint32_t adt = (uint32_t)(dtheta_bam < 0 ? -dtheta_bam : dtheta_bam);
-    const uint32_t e_r = adt * 3u / 100u + d / 10u + 20u;
+    const uint64_t d = imath_hypot_mm(dx_mm, dy_mm);
+    const uint64_t adt = (uint64_t)(dtheta_bam < 0 ? -(int64_t)dtheta_bam : (int64_t)dtheta_bam);
+    const uint64_t e_t64 = d * (uint64_t)b->trans_permille / 1000u + (uint64_t)b->trans_mm;
+    const uint64_t e_r64 = adt * (uint64_t)b->rot_permille / 1000u + d * (uint64_t)b->rot_bam_per_m / 1000u +
+                           (uint64_t)b->rot_bam;
+    const uint32_t e_t = e_t64 > UINT32_MAX ? UINT32_MAX : (uint32_t)e_t64;
+    const uint32_t e_r = e_r64 > UINT32_MAX ? UINT32_MAX : (uint32_t)e_r64;
     const ipose_t step = ipose_make(interval_around(dx_mm, e_t), interval_around(dy_mm, e_t),
                                     interval_angle_around(dtheta_bam, e_r));
     t->pose = ipose_compose(t->pose, step);

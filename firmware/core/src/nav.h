@@ -13,6 +13,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "explore/explorer.h"
 #include "explore/frame.h"
 #include "interval.h"
 
@@ -81,9 +82,12 @@ typedef struct nav_track {
 #define NAV_TRACK_MAX_WIDTH_MM 6000
 
 /// Carry `t` over one odometry increment (dx, dy mm in the robot frame at the period's start,
-/// dtheta BAM) with the odometry bounds of nav.c; drops it when it grew too wide. The point
+/// dtheta BAM) with the odometry bounds `b` (explorer_odometry_bounds_t: each of dx, dy within
+/// d·trans_permille/1000 + trans_mm, dtheta within |dtheta|·rot_permille/1000 +
+/// d·rot_bam_per_m/1000 + rot_bam, d = |(dx, dy)|); drops it when it grew too wide. The point
 /// estimate is carried too (exactly, without bounds), also when the box is no longer valid.
-void nav_track_odometry(nav_track_t *t, int32_t dx_mm, int32_t dy_mm, int32_t dtheta_bam);
+void nav_track_odometry(nav_track_t *t, const explorer_odometry_bounds_t *b, int32_t dx_mm, int32_t dy_mm,
+                        int32_t dtheta_bam);
 
 /// Take a sighting: `meas` (relmap_robot_in_landmark) intersected with the carried pose, or
 /// `meas` alone when they do not meet or the track was not valid. The point estimate becomes

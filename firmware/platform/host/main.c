@@ -109,6 +109,23 @@ static void usage(FILE *out)
         "                          (default %" PRId32 ")\n"
         "  --cruise-mm-s MM_S      travelling speed, " STR(CRUISE_MIN_MM_S) ".." STR(CRUISE_MAX_MM_S)
         " mm/s (default %" PRId32 ")\n"
+        "  --odom-trans-permille N odometry bounds (the error one frame's odometry may have; the\n"
+        "                          core's pose boxes are sound only within them): translation,\n"
+        "                          per distance travelled, 0.." STR(EXPLORER_ODOM_PERMILLE_MAX)
+        " per mille (default %" PRId32 ")\n"
+        "  --odom-trans-mm MM      ... translation on top, per frame, 1.." STR(EXPLORER_ODOM_TRANS_MM_MAX)
+        " mm (default %" PRId32 ")\n"
+        "  --odom-rot-permille N   ... rotation, per angle turned, 0.." STR(EXPLORER_ODOM_PERMILLE_MAX)
+        " per mille (default %" PRId32 ")\n"
+        "  --odom-rot-bam-per-m N  ... rotation, per metre travelled, 0.."
+        STR(EXPLORER_ODOM_ROT_BAM_PER_M_MAX) " BAM/m\n"
+        "                          (65536 BAM = one turn; default %" PRId32 ", about 0.0096 rad/m)\n"
+        "  --odom-rot-bam N        ... rotation on top, per frame, 1.." STR(EXPLORER_ODOM_ROT_BAM_MAX)
+        " BAM (default %" PRId32 ")\n"
+        "                          A frame's dx and dy may each be off by d*trans/1000 + trans-mm,\n"
+        "                          its dtheta by |dtheta|*rot/1000 + d*rot-bam-per-m/1000 + rot-bam\n"
+        "                          (d = |(dx, dy)| in mm); tools/explore derives them from the\n"
+        "                          world's noise block.\n"
         "  --status-every N        publish status and relations every N frames stepped and on\n"
         "                          every change of state, before that frame's command (default\n"
         "                          10; 0: only on changes, once a second while no frame arrives,\n"
@@ -132,7 +149,8 @@ static void usage(FILE *out)
         "(commands: answers to packets; watchdog: stops sent by the watchdog).\n"
         "Exit status: 0 on a clean end, 1 if LCM fails, 2 on bad usage (also a setting the core\n"
         "refuses).\n",
-        d.robot_radius_mm, d.standoff_mm, d.cruise_mm_s, b.map_every);
+        d.robot_radius_mm, d.standoff_mm, d.cruise_mm_s, d.odom.trans_permille, d.odom.trans_mm,
+        d.odom.rot_permille, d.odom.rot_bam_per_m, d.odom.rot_bam, b.map_every);
 }
 
 /* Parse a whole non-negative decimal number no larger than `max`. */
@@ -268,6 +286,21 @@ static options_t parse_options(int argc, char **argv)
         } else if ((v = option_value(argc, argv, &i, "--cruise-mm-s")) != NULL) {
             o.bridge.explorer.cruise_mm_s =
                 parse_setting("--cruise-mm-s", v, CRUISE_MIN_MM_S, CRUISE_MAX_MM_S, "mm/s");
+        } else if ((v = option_value(argc, argv, &i, "--odom-trans-permille")) != NULL) {
+            o.bridge.explorer.odom.trans_permille = parse_setting(
+                "--odom-trans-permille", v, 0, EXPLORER_ODOM_PERMILLE_MAX, "per mille");
+        } else if ((v = option_value(argc, argv, &i, "--odom-trans-mm")) != NULL) {
+            o.bridge.explorer.odom.trans_mm =
+                parse_setting("--odom-trans-mm", v, 1, EXPLORER_ODOM_TRANS_MM_MAX, "mm");
+        } else if ((v = option_value(argc, argv, &i, "--odom-rot-permille")) != NULL) {
+            o.bridge.explorer.odom.rot_permille = parse_setting(
+                "--odom-rot-permille", v, 0, EXPLORER_ODOM_PERMILLE_MAX, "per mille");
+        } else if ((v = option_value(argc, argv, &i, "--odom-rot-bam-per-m")) != NULL) {
+            o.bridge.explorer.odom.rot_bam_per_m = parse_setting(
+                "--odom-rot-bam-per-m", v, 0, EXPLORER_ODOM_ROT_BAM_PER_M_MAX, "BAM/m");
+        } else if ((v = option_value(argc, argv, &i, "--odom-rot-bam")) != NULL) {
+            o.bridge.explorer.odom.rot_bam =
+                parse_setting("--odom-rot-bam", v, 1, EXPLORER_ODOM_ROT_BAM_MAX, "BAM");
         } else if ((v = option_value(argc, argv, &i, "--watchdog-ms")) != NULL) {
             o.watchdog_ms = (uint32_t)parse_setting("--watchdog-ms", v, 0, WATCHDOG_MAX_MS, "ms");
         } else if ((v = option_value(argc, argv, &i, "--mode")) != NULL) {
@@ -346,11 +379,14 @@ int main(int argc, char **argv)
     }
     if (!opt.quiet) {
         printf("explore-firmware: ready url=%s sensor=%s cmd=%s status=%s relations=%s map=%s "
-               "graph=%s mode=%s watchdog_ms=%" PRIu32 "\n",
+               "graph=%s mode=%s watchdog_ms=%" PRIu32 " odom=%" PRId32 "pm+%" PRId32 "mm,%" PRId32
+               "pm+%" PRId32 "bam/m+%" PRId32 "bam\n",
                opt.bridge.lcm_url != NULL ? opt.bridge.lcm_url : "(default)",
                opt.bridge.sensor_channel, opt.bridge.cmd_channel, opt.bridge.status_channel,
                opt.bridge.relations_channel, opt.bridge.map_channel, opt.bridge.graph_channel,
-               mode_name(opt.bridge.explorer.mode), opt.watchdog_ms);
+               mode_name(opt.bridge.explorer.mode), opt.watchdog_ms, opt.bridge.explorer.odom.trans_permille,
+               opt.bridge.explorer.odom.trans_mm, opt.bridge.explorer.odom.rot_permille,
+               opt.bridge.explorer.odom.rot_bam_per_m, opt.bridge.explorer.odom.rot_bam);
     }
     (void)lcm_bridge_publish_telemetry(&bridge);
 

@@ -106,6 +106,29 @@ typedef struct explorer_maps_def {
     explorer_geometry_def_t geometry; ///< ring layout of every local map
 } explorer_maps_def_t;
 
+/// Odometry error bounds: how far one frame's odometry increment (dx, dy mm, dθ BAM, with
+/// d = |(dx, dy)|) may lie from the true motion. Pose boxes carried by odometry grow by
+///   dx and dy each:  ± (d · trans_permille / 1000 + trans_mm) mm,
+///   dθ:              ± (|dθ| · rot_permille / 1000 + d · rot_bam_per_m / 1000 + rot_bam) BAM
+/// (each term rounded down). The core's boxes are sound only while the real odometry error
+/// stays within these bounds for every frame: they are the contract with the robot (the
+/// simulator refuses a world whose odometry noise they do not cover). Ranges are inclusive;
+/// explorer_init answers EXPLORE_ERR_ARG outside them.
+typedef struct explorer_odometry_bounds {
+    int32_t trans_permille;      ///< translation error per distance travelled, ‰ (default 30 = 3 %, 0..EXPLORER_ODOM_PERMILLE_MAX)
+    int32_t trans_mm;            ///< translation error on top, per frame, mm (default 5, 1..EXPLORER_ODOM_TRANS_MM_MAX)
+    int32_t rot_permille;        ///< rotation error per angle turned, ‰ (default 30 = 3 %, 0..EXPLORER_ODOM_PERMILLE_MAX)
+    int32_t rot_bam_per_m;       ///< rotation error per metre travelled, BAM/m (default 100 ≈ 0.0096 rad/m, 0..EXPLORER_ODOM_ROT_BAM_PER_M_MAX)
+    int32_t rot_bam;             ///< rotation error on top, per frame, BAM (default 20 ≈ 0.0019 rad, 1..EXPLORER_ODOM_ROT_BAM_MAX)
+} explorer_odometry_bounds_t;
+
+/// Upper limits of explorer_odometry_bounds_t's fields (the lower ones are 0 for the
+/// proportional terms, 1 for the constant terms, which also cover the rounding to mm and BAM).
+#define EXPLORER_ODOM_PERMILLE_MAX 990
+#define EXPLORER_ODOM_TRANS_MM_MAX 1000
+#define EXPLORER_ODOM_ROT_BAM_PER_M_MAX 65536
+#define EXPLORER_ODOM_ROT_BAM_MAX 16384
+
 /// Settings of an explorer; start from explorer_default_def().
 typedef struct explorer_def {
     explorer_mode_t mode;        ///< what to do
@@ -116,6 +139,7 @@ typedef struct explorer_def {
     int32_t cruise_mm_s;         ///< travelling speed, mm/s (default 350, 50..3000)
     uint32_t period_us;          ///< control period, µs (default 100000: 10 Hz; 1000..1000000)
     explorer_tuning_t tuning;    ///< behavioural tunables (explorer_tuning_t)
+    explorer_odometry_bounds_t odom; ///< the odometry error bounds (explorer_odometry_bounds_t)
 } explorer_def_t;
 
 /// A landmark's state in the explorer's list (paper §3), as reported in telemetry.
