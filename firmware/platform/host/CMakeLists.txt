@@ -1,4 +1,4 @@
-# firmware/platform/host — the core as an LCM process on a host (DESIGN §1).
+# firmware/platform/host — the core as an LCM process on a host (docs/DESIGN.md#parts).
 #
 #   explore_host_codec  frame_codec.c: wire (LCM C bindings) ⇄ core structs, pure; also used by
 #                       the cmocka test tests/host/test_frame_codec.c
