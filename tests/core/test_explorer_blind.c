@@ -86,6 +86,12 @@ static void test_blind_goal_is_a_lookout_in_front_and_looks_make_it_lost(void **
     assert_int_equal(t->looks, 2);
     assert_int_equal(t->state, EXPLORER_LANDMARK_LOST);
     assert_int_equal(t->reason, EXPLORER_REASON_NOT_REACQUIRED);
+    /* seen again after all: to visit once more, and its lookouts start again in front of it */
+    sensor_frame_t f = script_frame(7, 3500);
+    script_see(&f, 5, 3000, 0, SCRIPT_DEG(180));
+    explorer_perceive(explorer_impl(ex), &f);
+    assert_int_equal(t->state, EXPLORER_LANDMARK_SEEN);
+    assert_int_equal(t->looks, 0);
 }
 
 static void test_travel_heads_for_the_lookout_and_a_sighting_ends_blindness(void **state)

@@ -68,7 +68,7 @@ def test_failures_and_family_table() -> None:
     good = _run(visited=2)
     assert suite.failures(good) == []
     bad = _run(visited=1, outcome="time_limit")
-    bad["landmarks"][1].update(reason="no path through the place graph", obstacle="box")
+    bad["landmarks"][1].update(reason="no way there: the travels to it ran out of tries or time", obstacle="box")
     why = suite.failures(bad)
     assert why[0] == "outcome time_limit" and "landmark 1 on box: seen (no path" in why[1]
     wrong = _run(visited=2)

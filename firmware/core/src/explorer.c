@@ -23,9 +23,8 @@
 #include "explore/explorer.h"
 #include "explorer_internal.h"
 
-/* The whole state of an explorer must fit the controller's budget (config.h); explorer_impl.h
+/* The whole state of an explorer must fit the controller's budget (config.h): explorer_impl.h
  * checks it against explorer_t's storage, which is that budget. */
-typedef char explorer_fits_state_budget[(sizeof(explorer_impl_t) <= EXPLORE_STATE_BUDGET_BYTES) ? 1 : -1];
 
 /* The public layout of the local maps is the polar geometry's. */
 static polar_geometry_def_t geometry_def(const explorer_geometry_def_t *g)

@@ -20,8 +20,10 @@
  * landmark.
  *
  * Work: choosing a trip scans at most FRONTIER_GRIDS grids (EXPLORE_GRID_CELLS cells each, four
- * neighbours) and plans in one; a step of a trip is a waypoint update and, on a blocked way, one
- * local replan.
+ * neighbours, and the tried goals) and plans in the one with the most frontier cells, then, when
+ * there is no way there, in the next (at most FRONTIER_GRIDS local plans, in the step that
+ * chooses); a step of a trip is a waypoint update and, on a blocked way or at the end of a path
+ * cut short, one local replan.
  */
 #include <string.h>
 
@@ -232,14 +234,21 @@ nav_cmd_t explorer_frontier_step(explorer_impl_t *ex, const sensor_frame_t *f)
     uint16_t wp = r->waypoint;
     (void)grid_plan_next_waypoint(&r->path, r->waypoint, pt, (uint32_t)tu->waypoint_reach_mm, &wp);
     r->waypoint = wp;
-    if (wp >= r->path.count || imath_bit_test(r->goal, cell)) {
+    if (imath_bit_test(r->goal, cell) || (wp >= r->path.count && r->path.count == r->path.path_cells)) {
         return end_trip(ex); /* there: what lies beyond is being mapped now */
+    }
+    if (wp >= r->path.count) {
+        /* the end of a path cut short at EXPLORE_MAX_WAYPOINTS: the rest from here */
+        if (!plan_to_frontier(ex, k) || r->waypoint >= r->path.count) {
+            return end_trip(ex);
+        }
+        wp = r->waypoint;
     }
     const geom_point_t w = r->path.points[wp];
     if (ex_waypoint_blocked(ex, f, k, pt, w)) {
-        /* something in the way that the grid did not know: it is in the grid now; plan again */
+        /* something in the way that the grid did not know: perception put this frame's ring
+         * into this grid already; plan again */
         ex->travel_counters.local_replans++;
-        ex_map_ring(ex, f, k);
         if ((int32_t)++r->local_tries > tu->local_tries_max || !plan_to_frontier(ex, k)) {
             return end_trip(ex);
         }

@@ -61,7 +61,7 @@ bool ex_robot_place(const explorer_impl_t *ex, uint8_t k, place_handle_t *out);
 /// The SEEN landmark nearest by place-graph path cost (unreached ones by their straight
 /// distance × unplanned_scale_pct / 100 + unplanned_charge_mm); counts the selection and the
 /// landmark's travels. Marks SEEN landmarks travelled to travel_max_tries times UNREACHABLE
-/// (no path). MAPS_NO_SLOT when none is left.
+/// (no way there). MAPS_NO_SLOT when none is left.
 uint8_t explorer_select_target(explorer_impl_t *ex);
 
 /// Blind travel to `t`, a landmark known by its point estimate alone: distance (mm) and bearing

@@ -88,6 +88,7 @@ void explorer_perceive(explorer_impl_t *ex, const sensor_frame_t *f)
             l->state = EXPLORER_LANDMARK_SEEN;
             l->reason = EXPLORER_REASON_NONE;
         }
+        l->looks = 0; /* seen: its point estimate is fresh, lookouts start again in front of it */
         l->in_view = 1;
         if (l->sightings < UINT16_MAX) {
             l->sightings++;

@@ -228,7 +228,8 @@ static void replan_global(explorer_impl_t *ex)
     explorer_plan_route(ex);
 }
 
-/* Head for point `p` (slot k's frame, mm) from the robot's pose there. */
+/* The way to a waypoint is blocked: a bump, or a beam towards it shorter than the robot's
+ * radius + blocked_gap_mm and than the waypoint's distance. */
 bool ex_waypoint_blocked(const explorer_impl_t *ex, const sensor_frame_t *f, uint8_t k, geom_point_t pt,
                          geom_point_t w)
 {
@@ -241,6 +242,7 @@ bool ex_waypoint_blocked(const explorer_impl_t *ex, const sensor_frame_t *f, uin
     return f->bumper || (clear < ex->def.robot_radius_mm + tu->blocked_gap_mm && clear < dist);
 }
 
+/* Head for point `p` (slot k's frame, mm) from the robot's pose there. */
 nav_cmd_t ex_go_to_point(const explorer_impl_t *ex, uint8_t k, geom_point_t p)
 {
     const ipose_t *pose = &ex->lm[k].track.pose;

@@ -40,7 +40,7 @@ typedef struct explorer_tuning {
     /* target selection (§3) */
     int32_t unplanned_scale_pct;     ///< selection: straight distance to a landmark the graph does not reach, weighed by this, % (default 150, 100..1000)
     int32_t unplanned_charge_mm;     ///< selection: added to that weighed distance, mm (default 1000, 0..100000)
-    int32_t travel_max_tries;        ///< travels to one landmark before it is unreachable (no path), count (default 6, 1..255)
+    int32_t travel_max_tries;        ///< travels to one landmark before it is unreachable (no way there), count (default 6, 1..255)
     int32_t travel_max_frames;       ///< frames of one travel before it is broken off (the landmark stays to visit), frames (default 3000, 1..60000)
     int32_t travel_total_max_frames; ///< frames travelling to one landmark over all its travels before it is unreachable, frames (default 9000, 1..60000)
     /* planned travel (§4.3) */
@@ -154,7 +154,7 @@ typedef enum explorer_landmark_state {
 /// Why a landmark is in the state it is (values as landmark_report_t's REASON_*).
 typedef enum explorer_reason {
     EXPLORER_REASON_NONE = 0,
-    EXPLORER_REASON_NO_PATH = 1,      ///< the robot could not get to its obstacle
+    EXPLORER_REASON_NO_PATH = 1,      ///< no way there: the travels to it ran out of tries or time
     EXPLORER_REASON_BLOCKED = 2,      ///< boundary following could not close the circuit
     EXPLORER_REASON_NOT_REACQUIRED = 3,///< not recognised again from where it was expected
     EXPLORER_REASON_CAPACITY = 4,     ///< a fixed pool of the core ran out
