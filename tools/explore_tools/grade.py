@@ -163,22 +163,25 @@ def is_graded(summary: dict) -> bool:
 
 def ensure_graded(summary: dict, run_dir: Optional[Path] = None) -> dict:
     """The summary as graded: itself when it is, else graded against its ``world_file`` (and
-    the run's log when ``run_dir`` is given); unchanged when the world file cannot be read."""
+    the run's log when ``run_dir`` is given). When the world file cannot be read the summary
+    comes back ungraded, with ``grading_error`` saying why (never silently)."""
     if is_graded(summary):
         return summary
     wf = summary.get("world_file")
     candidates = [Path(wf)] if wf else []
     if wf and not Path(wf).is_absolute():
         candidates.append(REPO / wf)
+    if run_dir is not None:
+        candidates.append(Path(run_dir) / "world.json")  # a sweep keeps each run's world there
     for c in candidates:
         if c.is_file():
             try:
                 w = worldmod.load(c)
-            except (OSError, ValueError, KeyError):
-                return summary
+            except (OSError, ValueError, KeyError) as e:
+                return dict(summary, grading_error=f"world file {c}: {e}")
             log = Path(run_dir) / "log.lcm" if run_dir is not None else None
             return grade_summary(summary, w, log)
-    return summary
+    return dict(summary, grading_error=f"no world file found (world_file {wf!r})")
 
 
 def grade_run(run_dir: Path, world_file: Optional[Path] = None, write: bool = True) -> dict:

@@ -73,7 +73,11 @@ def run_one(world: Path, seed: int, out: Path, max_sim_time: Optional[float], ur
     if not summary_path.is_file():
         return {"error": f"no summary (exit {res.returncode}): {res.stderr.strip()[-300:]}",
                 "wall_time_s": time.monotonic() - t0, "run_dir": str(out), "launch_exit_status": res.returncode}
-    s = json.loads(summary_path.read_text())
+    try:
+        s = json.loads(summary_path.read_text())
+    except (OSError, ValueError) as e:  # one unreadable summary must not cost the whole suite
+        return {"error": f"unreadable summary.json (exit {res.returncode}): {e}",
+                "wall_time_s": time.monotonic() - t0, "run_dir": str(out), "launch_exit_status": res.returncode}
     s["run_dir"] = str(out)
     s["launch_exit_status"] = res.returncode
     return s
@@ -88,6 +92,8 @@ def failures(r: dict) -> List[str]:
     if r.get("launch_exit_status", 0) != 0 or r.get("firmware_exit_status", 0) not in (0, None):
         why.append(f"crash: launcher exit {r.get('launch_exit_status')}, firmware exit "
                    f"{r.get('firmware_exit_status')} ({r.get('firmware_last_line', '')})")
+    if r.get("grading_error"):
+        why.append(f"not graded: {r['grading_error']}")
     want = "complete" if r.get("mode", "explore") == "explore" else None
     if want and r.get("outcome") != want:
         why.append(f"outcome {r.get('outcome')}")
@@ -355,6 +361,10 @@ def main(argv: Optional[List[str]] = None) -> int:
         args.markdown.write_text(text + "\n")
     (args.out / "suite.json").write_text(json.dumps(results, indent=2) + "\n")
     print(f"report: {args.out / 'report.md'}")
+    crashed = [f"{name} seed {seed}" for name, seed, r in ordered if "error" in r]
+    if crashed:
+        print(f"suite: {len(crashed)} run(s) left no usable summary: {', '.join(crashed)}", file=sys.stderr)
+        return 1
     return 0
 
 

@@ -70,7 +70,7 @@ def test_failures_and_family_table() -> None:
     bad = _run(visited=1, outcome="time_limit")
     bad["landmarks"][1].update(reason="no way there: the travels to it ran out of tries or time", obstacle="box")
     why = suite.failures(bad)
-    assert why[0] == "outcome time_limit" and "landmark 1 on box: seen (no path" in why[1]
+    assert why[0] == "outcome time_limit" and "landmark 1 on box: seen (no way there" in why[1]
     wrong = _run(visited=2)
     wrong["landmarks"][0].update(classification_correct=False, inside_obstacle="far", component=["a", "b"])
     assert "named far, its C-space obstacle a+b" in suite.failures(wrong)[0]
