@@ -17,7 +17,6 @@ search:  search mode ends with outcome target_found or target_absent, as expecte
 from __future__ import annotations
 
 import argparse
-import hashlib
 import json
 import os
 import subprocess
@@ -50,16 +49,12 @@ def run(args: argparse.Namespace, out: Path) -> dict:
 
 
 def command_hash(args: argparse.Namespace, log: Path) -> tuple:
-    sys.path.insert(0, str(args.types_python))
-    import lcm
-    import explore_channels
-    h = hashlib.sha256()
-    n = 0
-    for ev in lcm.EventLog(str(log), "r"):
-        if ev.channel == explore_channels.CMD:
-            h.update(ev.data)
-            n += 1
-    return h.hexdigest(), n
+    """(hex SHA-256, count) of the run's command payloads (explore_tools.cmdlog), with this
+    build's generated types."""
+    os.environ["EXPLORE_TYPES_PYTHON"] = str(args.types_python)
+    sys.path.insert(0, str(REPO / "tools"))
+    from explore_tools.cmdlog import command_hash as log_command_hash
+    return log_command_hash(log)
 
 
 def main(argv: Optional[List[str]] = None) -> int:
