@@ -309,6 +309,7 @@ static nav_cmd_t think(explorer_impl_t *ex, const sensor_frame_t *f)
     case EXPLORER_STATE_STOPPED:
     case EXPLORER_STATE_SELECT: {
         ex->target = explorer_select_target(ex);
+        ex->work |= EXPLORER_WORK_SELECT;
         ex->bug_following = 0;
         ex->bug_hits = 0;
         ex->travel_frames = 0;
@@ -419,6 +420,7 @@ explore_status_t explorer_step(explorer_t *handle, const sensor_frame_t *frame, 
     out->seq = frame->seq;
     out->v_mm_s = 0;
     out->omega_bam_s = 0;
+    ex->work = 0u;
     if (!frame_is_sane(ex, frame)) {
         ex->counters.frames_rejected++;
         out->state = (uint8_t)ex->state;
@@ -439,6 +441,12 @@ explore_status_t explorer_step(explorer_t *handle, const sensor_frame_t *frame, 
     out->omega_bam_s = c.omega_bam_s;
     out->state = (uint8_t)ex->state;
     return EXPLORE_OK;
+}
+
+uint32_t explorer_step_work(const explorer_t *handle)
+{
+    const explorer_impl_t *ex = explorer_impl_const(handle);
+    return ex == NULL ? 0u : ex->work;
 }
 
 const explorer_counters_t *explorer_counters(const explorer_t *handle)

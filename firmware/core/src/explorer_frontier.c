@@ -120,6 +120,7 @@ static bool plan_to_frontier(explorer_impl_t *ex, uint8_t k)
     const explore_status_t st = grid_plan_shortest(&ex->maps.scratch.local, &def, &ex->maps.geom, &ex->maps.grid[k],
                                                    cell, r->goal, 0u, &r->path);
     ex->travel_counters.local_plans++;
+    ex->work |= EXPLORER_WORK_GRID_PLAN;
     if (st != EXPLORE_OK && st != EXPLORE_ERR_FULL) {
         return false;
     }
@@ -143,6 +144,7 @@ static void begin_trip(explorer_impl_t *ex, uint8_t k)
 bool explorer_frontier_begin(explorer_impl_t *ex)
 {
     const explorer_tuning_t *tu = &ex->def.tuning;
+    ex->work |= EXPLORER_WORK_FRONTIER;
     if (ex->maps.landmark_count != ex->frontier_known) {
         ex->frontier_known = (uint8_t)ex->maps.landmark_count; /* something new since: a new dry spell */
         ex->frontier_dry = 0;

@@ -57,6 +57,7 @@ typedef struct explorer_impl {
     explorer_state_t state;
     explorer_counters_t counters;
     uint32_t last_seq;
+    uint32_t work;               ///< explorer_work_t bits of the current (last) step
     uint8_t have_frame;
     uint8_t search_result;       ///< explorer_search_result_t
     uint8_t target;              ///< slot travelled to / circled for, MAPS_NO_SLOT when none

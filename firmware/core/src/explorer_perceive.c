@@ -34,6 +34,7 @@ static void update_one_pair(explorer_impl_t *ex)
             const relmap_relation_t *r = relmap_relation_at(&m->relmap, ex->edges_cursor++);
             if (r != NULL && (r->slot_lo == ex->edges_slot || r->slot_hi == ex->edges_slot)) {
                 (void)place_graph_update_pair(&m->graph, &m->places, &m->geom, &m->relmap, r->slot_lo, r->slot_hi);
+                ex->work |= EXPLORER_WORK_PAIRS;
                 return;
             }
         }
@@ -42,6 +43,7 @@ static void update_one_pair(explorer_impl_t *ex)
     const relmap_relation_t *r = relmap_relation_at(&m->relmap, (uint16_t)(ex->pair_cursor++ % count));
     if (r != NULL) {
         (void)place_graph_update_pair(&m->graph, &m->places, &m->geom, &m->relmap, r->slot_lo, r->slot_hi);
+        ex->work |= EXPLORER_WORK_PAIRS;
     }
 }
 
@@ -59,6 +61,7 @@ void ex_map_ring(explorer_impl_t *ex, const sensor_frame_t *f, uint8_t k)
         if (res.full + res.half > 0u) {
             ex->grid_dirty[k] = 1;
         }
+        ex->work |= EXPLORER_WORK_GRID;
     }
 }
 
@@ -103,6 +106,7 @@ void explorer_perceive(explorer_impl_t *ex, const sensor_frame_t *f)
         for (uint32_t b = a + 1u; b < seen; ++b) {
             if (seen_slot[a] != seen_slot[b]) {
                 (void)relmap_observe_pair(&m->relmap, seen_slot[a], &seen_pose[a], seen_slot[b], &seen_pose[b]);
+                ex->work |= EXPLORER_WORK_RELATIONS;
             }
         }
     }
@@ -150,6 +154,7 @@ void explorer_perceive(explorer_impl_t *ex, const sensor_frame_t *f)
                 ex->grid_dirty[k] = 0;
                 (void)places_recompute(&m->places, k, &m->grid[k], &m->geom);
                 (void)place_graph_prune(&m->graph, &m->places);
+                ex->work |= EXPLORER_WORK_PLACES;
                 ex->edges_todo[k] = 1;
                 break;
             }
@@ -167,6 +172,7 @@ void ex_carry_track(explorer_impl_t *ex, uint32_t k)
     bool renewed = false;
     for (uint32_t j = 0; j < ex->maps.landmark_count && !l->track.valid; ++j) {
         ipose_t carried;
+        ex->work |= EXPLORER_WORK_CARRY;
         if (j == k || !ex->lm[j].track.valid ||
             relmap_carry_pose(&ex->maps.relmap, (uint8_t)j, &ex->lm[j].track.pose, (uint8_t)k, &carried) != EXPLORE_OK) {
             continue;

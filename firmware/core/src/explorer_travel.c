@@ -190,6 +190,7 @@ void explorer_plan_route(explorer_impl_t *ex)
     if (graph_costs(ex, cost, t, &hs, &hg) &&
         place_graph_plan(&m->graph, &m->places, &m->scratch.global, hs, hg, &path, edges) == EXPLORE_OK) {
         ex->travel_counters.global_plans++;
+        ex->work |= EXPLORER_WORK_GRAPH_PLAN;
         if (path.count < 2u) {
             r->mode = EXPLORER_TRAVEL_DIRECT;
             return;
@@ -324,6 +325,7 @@ bool explorer_follow_route(explorer_impl_t *ex, const sensor_frame_t *f, nav_cmd
         const explore_status_t st = grid_plan_shortest(&m->scratch.local, &def, &m->geom, &m->grid[k], cell,
                                                        r->goal, 0u, &r->path);
         ex->travel_counters.local_plans++;
+        ex->work |= EXPLORER_WORK_GRID_PLAN;
         if (st != EXPLORE_OK && st != EXPLORE_ERR_FULL) {
             replan_global(ex); /* no way through this grid to the hand-over */
             continue;

@@ -271,4 +271,22 @@ const explorer_travel_counters_t *explorer_travel_counters(const explorer_t *ex)
 /// The current travel plan into *out. EXPLORE_ERR_ARG on NULL.
 explore_status_t explorer_travel(const explorer_t *ex, explorer_travel_report_t *out);
 
+/// What one explorer_step did of the costly work (bits of explorer_step_work): for the
+/// instruction-count report (tools: explore-stepcost), which names the work of the costliest
+/// steps.
+typedef enum explorer_work {
+    EXPLORER_WORK_GRID = 1u << 0,       ///< the range ring went into the local maps in view
+    EXPLORER_WORK_RELATIONS = 1u << 1,  ///< a pair of landmarks seen together was fused into the relational map
+    EXPLORER_WORK_PLACES = 1u << 2,     ///< a landmark's places were recomputed (and the graph pruned)
+    EXPLORER_WORK_PAIRS = 1u << 3,      ///< the place-graph edges of a related pair were updated
+    EXPLORER_WORK_CARRY = 1u << 4,      ///< a pose was carried through the relational map
+    EXPLORER_WORK_SELECT = 1u << 5,     ///< the next target was selected (place-graph costs to every landmark)
+    EXPLORER_WORK_GRAPH_PLAN = 1u << 6, ///< a global plan was made through the place graph
+    EXPLORER_WORK_GRID_PLAN = 1u << 7,  ///< a local plan was made through a polar grid
+    EXPLORER_WORK_FRONTIER = 1u << 8,   ///< frontier cells were searched for a trip to the edge of the map
+} explorer_work_t;
+
+/// The explorer_work_t bits of the last explorer_step (0 before any, and after a refused frame).
+uint32_t explorer_step_work(const explorer_t *ex);
+
 #endif /* EXPLORE_EXPLORER_H */
