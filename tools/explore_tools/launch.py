@@ -10,6 +10,19 @@ on the world until the run ends, stops the firmware, and leaves in the run direc
     firmware.log     the firmware process' output, with its closing statistics line
     trajectory.png   the world and the robot's path (explore_tools.plot)
 
+With ``--target qemu-m4f`` (or ``qemu-m3``) the core runs on the emulated controller instead,
+firmware in the loop: hostsim ⇄ LCM ⇄ ``explore-link`` ⇄ the emulated UART ⇄ the controller
+firmware (explore-controller.elf) under QEMU, in lockstep (docs/LINK.md). QEMU counts
+instructions (``-icount shift=0``), so the controller's clock around each step gives its
+instruction count; the run directory then also holds
+
+    controller.log   the controller's own output (semihosting: fault reports)
+    link.log         explore-link's output, with its closing statistics line
+    stepcost.csv     seq, state, result, work and clock ticks of every step (explore-stepcost)
+
+summary.json gains ``target`` (host, qemu-m4f or qemu-m3), ``commands_sha256`` (the command
+stream, explore_tools.cmdlog) and, on a target, ``step_instructions`` (median, p99, maximum).
+
 With ``--frame-source N`` it runs the bring-up loop instead: ``lcm-logger``, the firmware and
 the synthetic frame source (explore_tools.framesource) for N frames, leaving log.lcm,
 framesource.json, summary.json (format explore-loop/1) and loop.png (round-trip times).
@@ -27,9 +40,9 @@ import subprocess
 import sys
 import time
 from pathlib import Path
-from typing import List, Optional
+from typing import Dict, List, Optional
 
-from explore_tools import grade, loopreport, odombounds
+from explore_tools import cmdlog, grade, loopreport, odombounds, stepcost
 from explore_tools import world as worldmod
 from explore_tools.report import tried_text
 
@@ -52,6 +65,105 @@ def _stop(proc: subprocess.Popen, sig: int, what: str, timeout_s: float = 5.0) -
 
 DEFAULT_WORLD = REPO / "hostsim" / "worlds" / "fig5_room.json"
 DEFAULT_HOSTSIM = REPO / "build" / "host-release" / "hostsim" / "hostsim"
+
+
+#: Emulated controllers: QEMU machine, CPU, and the cross-build preset that makes the image.
+TARGETS = {
+    "qemu-m4f": ("mps2-an386", "cortex-m4", "cortex-m4f"),
+    "qemu-m3": ("mps2-an385", "cortex-m3", "cortex-m3"),
+}
+IMAGE_NAME = "explore-controller.elf"
+DEFAULT_LINK = REPO / "build" / "host-release" / "firmware" / "platform" / "host" / "explore-link"
+QEMU_TIME_LIMIT_S = 4 * 3600   #: every emulator run is bounded (timeout), whatever happens
+
+
+def default_image(target: str) -> Path:
+    """The controller image of ``target``: $EXPLORE_IMAGE_M4F / $EXPLORE_IMAGE_M3, else the
+    plain cross preset's build."""
+    env = os.environ.get("EXPLORE_IMAGE_" + target.split("-")[1].upper())
+    if env:
+        return Path(env)
+    return REPO / "build" / TARGETS[target][2] / "firmware" / "platform" / "cortex_m" / IMAGE_NAME
+
+
+def qemu_command(target: str, image: Path, socket_path: Path, console: Path, icount: bool = True,
+                 time_limit_s: int = QEMU_TIME_LIMIT_S) -> List[str]:
+    """The emulator's command line: UART0 on a unix socket QEMU listens on (explore-link
+    connects), semihosting output into ``console``, bounded by ``timeout``."""
+    machine, cpu, _ = TARGETS[target]
+    cmd = ["timeout", "--kill-after=5", str(time_limit_s), "qemu-system-arm", "-M", machine, "-cpu", cpu,
+           "-display", "none", "-monitor", "none", "-nodefaults",
+           "-chardev", f"socket,id=link,path={socket_path},server=on,wait=off", "-serial", "chardev:link",
+           "-chardev", f"file,id=console,path={console}",
+           "-semihosting-config", "enable=on,target=native,chardev=console"]
+    if icount:
+        cmd += ["-icount", "shift=0"]
+    return cmd + ["-kernel", str(image)]
+
+
+def _wait_line(proc: subprocess.Popen, log_path: Path, what: str, line: str, wait_s: float) -> None:
+    deadline = time.monotonic() + wait_s
+    while time.monotonic() < deadline:
+        if proc.poll() is not None:
+            raise RuntimeError(f"{what} exited at start (status {proc.returncode}); see {log_path}")
+        if line in log_path.read_text(errors="replace"):
+            return
+        time.sleep(0.02)
+    _stop(proc, signal.SIGTERM, what)
+    raise RuntimeError(f"{what} did not get ready within {wait_s} s; see {log_path}")
+
+
+class Controller:
+    """The emulated controller and its bridge: QEMU running the image, explore-link between its
+    UART and LCM."""
+
+    def __init__(self, target: str, image: Path, link: Path, url: str, out: Path, fw_args: List[str],
+                 icount: bool = True) -> None:
+        import tempfile
+        if not image.is_file():
+            raise RuntimeError(f"no controller image at {image}; build it with "
+                               f"'cmake --preset {TARGETS[target][2]} && cmake --build --preset {TARGETS[target][2]}'")
+        if not link.is_file():
+            raise RuntimeError(f"no explore-link at {link}; build the host-release preset")
+        self.target = target
+        self._dir = tempfile.TemporaryDirectory(prefix="explore-link-")
+        sock = Path(self._dir.name) / "uart0.sock"   # short: unix socket paths are limited
+        self.qemu_log = out / "qemu.log"
+        with open(self.qemu_log, "w") as log:
+            self.qemu = subprocess.Popen(qemu_command(target, image, sock, out / "controller.log", icount),
+                                         stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+        deadline = time.monotonic() + 10
+        while not sock.exists():
+            if self.qemu.poll() is not None or time.monotonic() > deadline:
+                self.close()
+                raise RuntimeError(f"QEMU did not start its UART socket; see {self.qemu_log}")
+            time.sleep(0.02)
+        self.link_log = out / "link.log"
+        with open(self.link_log, "w") as log:
+            self.link = subprocess.Popen([str(link), "--socket", f"unix:{sock}", "--lcm-url", url,
+                                          "--costs", str(out / "stepcost.csv"), *fw_args],
+                                         stdout=log, stderr=subprocess.STDOUT)
+        try:
+            _wait_line(self.link, self.link_log, "explore-link", "explore-link: ready", 30.0)
+        except RuntimeError:
+            self.close()
+            raise
+
+    def clock_hz(self) -> Optional[int]:
+        """The controller's clock rate, as its HELLO told explore-link."""
+        import re
+        m = re.search(r"clock_hz[= ](\d+)", self.link_log.read_text(errors="replace"))
+        return int(m.group(1)) if m else None
+
+    def close(self) -> Dict[str, Optional[int]]:
+        """Stop the bridge, then the emulator; their exit statuses."""
+        rc: Dict[str, Optional[int]] = {"link": None, "qemu": None}
+        if getattr(self, "link", None) is not None:
+            rc["link"] = _stop(self.link, signal.SIGTERM, "explore-link")
+        if self.qemu is not None:
+            rc["qemu"] = _stop(self.qemu, signal.SIGTERM, "qemu-system-arm")
+        self._dir.cleanup()
+        return rc
 
 
 def _default_out(tag: str, seed: int) -> Path:
@@ -131,13 +243,22 @@ def print_summary(out: Path, summary: dict, picture: Optional[Path]) -> None:
     print(f"time               {summary.get('sim_time_s', 0):.1f} s simulated in {summary.get('wall_time_s', 0):.2f} s "
           f"({summary.get('real_time_factor', 0):.0f}x real time), {summary.get('lockstep_misses', 0)} lockstep misses")
     print(f"planning           {_planning_line(summary.get('travel'))}")
+    target = summary.get("target", "host")
+    print(f"core               on {target}, command stream sha256 {str(summary.get('commands_sha256'))[:16]}... "
+          f"({summary.get('commands', 0)} commands)")
+    si = summary.get("step_instructions")
+    if si:
+        print(f"step cost          median {si['median']:,}, p99 {si['p99']:,}, max {si['max']:,} instructions "
+              f"per explorer_step ({'within' if si['within_targets'] else 'OUTSIDE'} the 1e5 / 1e6 targets)")
     if picture is not None:
         print(f"picture            {picture}")
 
 
 def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, url: str,
-            search: Optional[int], max_sim_time: Optional[float], realtime: bool) -> int:
-    """One exploration run of ``world``; returns 0 when it ended normally."""
+            search: Optional[int], max_sim_time: Optional[float], realtime: bool,
+            target: str = "host", image: Optional[Path] = None, link: Path = DEFAULT_LINK) -> int:
+    """One exploration run of ``world``, the core on ``target``; returns 0 when it ended
+    normally."""
     out.mkdir(parents=True, exist_ok=False)
     fw_args = ["--mode", "search", "--search", str(search)] if search is not None else ["--mode", "explore"]
     # odometry bounds that cover the world's noise, for the core and (so that it checks them) hostsim
@@ -147,7 +268,11 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
         print(f"explore: {world}: cannot read its noise block ({e})", file=sys.stderr)
         return 2
     fw_args += odombounds.firmware_args(bounds)
-    fw = start_firmware(firmware, url, out / "firmware.log", fw_args)
+    controller: Optional[Controller] = None
+    if target == "host":
+        fw = start_firmware(firmware, url, out / "firmware.log", fw_args)
+    else:
+        controller = Controller(target, image or default_image(target), link, url, out, fw_args)
     cmd = [str(hostsim), "--world", str(world), "--seed", str(seed), "--out", str(out), "--lcm-url", url,
            *odombounds.hostsim_args(bounds)]
     if search is not None:
@@ -161,15 +286,39 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
     except KeyboardInterrupt:  # hostsim got the SIGINT too and wrote its summary
         sim = subprocess.CompletedProcess(cmd, 130)
     finally:
-        fw_rc = _stop(fw, signal.SIGTERM, "explore-firmware")
+        if controller is None:
+            fw_rc = _stop(fw, signal.SIGTERM, "explore-firmware")
+        else:
+            clock_hz = controller.clock_hz()
+            rcs = controller.close()
+            fw_rc = rcs["link"]
+            # QEMU ends on the signal (its status then says so); anything else is a controller fault
+            qemu_rc = rcs["qemu"]
     summary_path = out / "summary.json"
     if not summary_path.is_file():
         print(f"explore: hostsim left no summary (exit status {sim.returncode})", file=sys.stderr)
         return 1
     summary = json.loads(summary_path.read_text())
+    summary["target"] = target
+    try:
+        summary["commands_sha256"], summary["commands"] = cmdlog.command_hash(out / "log.lcm")
+    except Exception as e:  # no log, or unreadable: the run says so
+        summary["commands_sha256"] = None
+        print(f"explore: could not hash the command stream: {e}", file=sys.stderr)
     summary["firmware_exit_status"] = fw_rc
     summary["odometry_bounds"] = bounds
-    summary["firmware_last_line"] = _last_line(out / "firmware.log")
+    if controller is None:
+        summary["firmware_last_line"] = _last_line(out / "firmware.log")
+    else:
+        summary["firmware_last_line"] = _last_line(out / "link.log")
+        summary["controller_clock_hz"] = clock_hz
+        summary["qemu_exit_status"] = qemu_rc
+        summary["controller_last_line"] = _last_line(out / "controller.log") if (out / "controller.log").exists() else ""
+        try:
+            summary["step_instructions"] = stepcost.summarise(out / "stepcost.csv", clock_hz)
+        except (stepcost.UsageError, OSError) as e:
+            summary["step_instructions"] = None
+            print(f"explore: no step costs: {e}", file=sys.stderr)
     try:  # the judgement against the truth: C-space classification, relation containment
         summary = grade.grade_summary(summary, worldmod.load(world), out / "log.lcm")
     except Exception as e:  # the run stands ungraded; say so rather than guess
@@ -271,12 +420,22 @@ def main(argv: Optional[List[str]] = None) -> int:
                     help="the explore-firmware binary (default: the host-release build)")
     ap.add_argument("--hostsim", type=Path, default=DEFAULT_HOSTSIM,
                     help="the hostsim binary (default: the host-release build)")
+    ap.add_argument("--target", choices=["host", *TARGETS], default="host",
+                    help="where the core runs: host (explore-firmware, the default), or the emulated "
+                         "controller: qemu-m4f (Cortex-M4F, mps2-an386) or qemu-m3 (Cortex-M3, mps2-an385), "
+                         "through explore-link")
+    ap.add_argument("--image", type=Path, help="the controller image for --target qemu-* "
+                    "(default: build/cortex-m4f or build/cortex-m3)")
+    ap.add_argument("--link", type=Path, default=DEFAULT_LINK,
+                    help="the explore-link binary (default: the host-release build)")
     ap.add_argument("--frame-source", type=int, metavar="N",
                     help="bring-up: N synthetic frames from explore_tools.framesource instead of the simulator")
     ap.add_argument("--bad-packets", type=int, default=4,
                     help="with --frame-source: malformed packets to inject (default 4)")
     args = ap.parse_args(argv)
-    if not args.firmware.is_file():
+    if args.target != "host" and args.frame_source is not None:
+        ap.error("--frame-source runs on the host firmware only")
+    if args.target == "host" and not args.firmware.is_file():
         ap.error(f"no firmware binary at {args.firmware}; build it with "
                  "'cmake --preset host-release && cmake --build --preset host-release'")
     if args.frame_source is not None:
@@ -295,7 +454,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         ap.error(f"run directory {out} exists already; give another --out")
     try:
         return run_sim(args.firmware, args.hostsim, args.world, out, args.seed, args.lcm_url,
-                       args.search, args.max_sim_time, args.realtime)
+                       args.search, args.max_sim_time, args.realtime, args.target, args.image, args.link)
     except RuntimeError as e:
         print(f"explore: {e}", file=sys.stderr)
         return 1
