@@ -79,7 +79,7 @@ typedef enum link_error {
     LINK_ERR_TYPE = 5,           ///< an unknown packet type
     LINK_ERR_LENGTH = 6,         ///< the length field disagrees with the packet's size, or > LINK_MAX_PAYLOAD
     LINK_ERR_OVERRUN = 7,        ///< no 0x00 within LINK_MAX_WIRE bytes: dropped up to the next 0x00
-    LINK_ERR_PAYLOAD = 8,        ///< the payload does not decode as its type (size, counts beyond capacity)
+    LINK_ERR_PAYLOAD = 8,        ///< the payload does not decode as its type (size, counts beyond capacity, a code outside its values)
     LINK_ERR_COUNT = 9,          ///< number of codes (not a code)
 } link_error_t;
 
@@ -97,8 +97,8 @@ uint32_t link_crc32(uint32_t crc, const uint8_t *data, size_t n);
 size_t link_cobs_encode(const uint8_t *in, size_t n, uint8_t *out, size_t cap);
 
 /// COBS-decode `n` bytes (without the 0x00) into `out`. Returns the decoded length, or -1 when
-/// the input is not a valid encoding (a zero byte inside, a code running past the end) or the
-/// result would not fit `cap`.
+/// the input is not a valid encoding (a zero byte inside, a code running past the end, no byte
+/// at all) or the result would not fit `cap`. `out` may be `in` (decoding in place).
 long link_cobs_decode(const uint8_t *in, size_t n, uint8_t *out, size_t cap);
 
 /// One packet, decoded.
@@ -122,7 +122,8 @@ typedef struct link_rx_stats {
     uint32_t refused;            ///< packets refused, all reasons
     uint32_t refused_by[LINK_ERR_COUNT]; ///< by link_error_t (index 0 unused)
     uint32_t gaps;               ///< times a good packet's seq was not the one expected
-    uint32_t lost;               ///< packets missing by those gaps (forward jumps, mod 2^32)
+    uint32_t lost;               ///< packets missing by those gaps (forward jumps, mod 2^32, of less than
+                                 ///< 2^31; a jump back is a gap that loses nothing)
 } link_rx_stats_t;
 
 /// A receiver: turns a byte stream into packets. Fixed storage, no allocation.
@@ -139,9 +140,11 @@ typedef struct link_rx {
 void link_rx_init(link_rx_t *rx);
 
 /// Feed one byte. Returns LINK_OK with *pkt filled when `byte` completed a good packet;
-/// a link_error_t (counted in rx->stats) when it completed a packet that was refused; and -1
-/// when no packet ended with this byte (the usual case). An empty packet (0x00 0x00) is not
-/// counted: senders may send a lone 0x00 to mark a boundary.
+/// a link_error_t (counted in rx->stats) when it completed a packet that was refused, or, for
+/// LINK_ERR_OVERRUN, when it was the byte too many (the rest up to the next 0x00 is dropped
+/// uncounted); and -1 when no packet ended with this byte (the usual case). An empty packet
+/// (0x00 0x00) is not counted: senders may send a lone 0x00 to mark a boundary. With pkt NULL a
+/// good packet is counted but not copied.
 int link_rx_byte(link_rx_t *rx, uint8_t byte, link_packet_t *pkt);
 
 /* ---- payloads --------------------------------------------------------------------------- */
@@ -214,17 +217,19 @@ size_t link_cmd_put(const link_cmd_t *c, uint8_t *out, size_t cap);
 size_t link_status_put(const link_status_t *s, uint8_t *out, size_t cap);
 size_t link_hello_put(const link_hello_t *h, uint8_t *out, size_t cap);
 /// CONFIG: every field of explorer_def_t (mode, search target, geometry, sizes and speeds,
-/// odometry bounds, every tunable in declaration order), int32 each.
+/// odometry bounds, every tunable in declaration order), int32 each (period_us as uint32).
 size_t link_config_put(const explorer_def_t *d, uint8_t *out, size_t cap);
 
 /// Decoders: read one payload of `n` bytes. LINK_OK with *out filled (entries beyond a count
-/// zeroed), or LINK_ERR_PAYLOAD when the size is not exactly the message's or a count exceeds
-/// its capacity (then *out is zeroed).
+/// zeroed), or LINK_ERR_PAYLOAD when the size is not exactly the message's, a count exceeds
+/// its capacity, or a field with a fixed set of values (a bool, an enum, the HELLO's cpu) holds
+/// another (then *out is zeroed).
 link_error_t link_frame_get(const uint8_t *in, size_t n, sensor_frame_t *out);
 link_error_t link_cmd_get(const uint8_t *in, size_t n, link_cmd_t *out);
 link_error_t link_status_get(const uint8_t *in, size_t n, link_status_t *out);
 link_error_t link_hello_get(const uint8_t *in, size_t n, link_hello_t *out);
-/// CONFIG's decoder checks the size only; explorer_init judges the values.
+/// CONFIG's decoder checks the size, and that mode is an explorer_mode_t and search_target
+/// 0..65535 (explorer_def_t could hold no other); explorer_init judges the values.
 link_error_t link_config_get(const uint8_t *in, size_t n, explorer_def_t *out);
 
 #endif /* EXPLORE_LINK_H */
