@@ -3,7 +3,11 @@
 #   explore_host_codec  frame_codec.c: wire (LCM C bindings) ⇄ core structs, pure; also used by
 #                       the cmocka test tests/host/test_frame_codec.c
 #   explore_host_telemetry  telemetry.c: explorer_status_t and relation_set_t filled from an
-#                       explorer, pure; also used by tests/host/test_telemetry.c
+#                       explorer (through link_status_t, as explore-link fills them from a
+#                       controller's STATUS), pure; also used by tests/host/test_telemetry.c
+#   explore_host_intake intake.c: a sensor-channel packet decoded, checked, counted and, when
+#                       refused, answered with a stop; shared by explore-firmware and explore-link
+#   explore_host_options  options.c: the explorer's command-line options, shared likewise
 #   explore-firmware    main.c + lcm_bridge.c: joins LCM, steps the core, publishes commands
 #                       and the telemetry, runs the watchdog
 
@@ -18,13 +22,26 @@ add_library(explore_host_telemetry STATIC telemetry.c)
 add_library(explore::host_telemetry ALIAS explore_host_telemetry)
 target_include_directories(explore_host_telemetry PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(explore_host_telemetry
-  PUBLIC explore::host_codec explore::core explore::lcmtypes_c m
+  PUBLIC explore::host_codec explore::link explore::core explore::lcmtypes_c m
   PRIVATE explore::warnings)
+
+add_library(explore_host_intake STATIC intake.c)
+add_library(explore::host_intake ALIAS explore_host_intake)
+target_include_directories(explore_host_intake PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(explore_host_intake
+  PUBLIC explore::host_telemetry explore::host_codec explore::core explore::lcmtypes_c
+  PRIVATE explore::warnings)
+
+add_library(explore_host_options STATIC options.c)
+add_library(explore::host_options ALIAS explore_host_options)
+target_include_directories(explore_host_options PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(explore_host_options PUBLIC explore::core PRIVATE explore::warnings)
 
 add_executable(explore-firmware main.c lcm_bridge.c)
 # The wheel's shared liblcm (lcm-static would need a GLib2::glib target).
 target_link_libraries(explore-firmware
-  PRIVATE explore::host_telemetry explore::host_codec explore::core lcm m explore::warnings)
+  PRIVATE explore::host_intake explore::host_options explore::host_telemetry explore::host_codec
+          explore::core lcm m explore::warnings)
 install(TARGETS explore-firmware RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 #   explore-sizes       prints sizeof(explorer_t) part by part; run after every build

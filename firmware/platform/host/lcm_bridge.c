@@ -87,15 +87,10 @@ lcm_bridge_def_t lcm_bridge_default_def(void)
     return def;
 }
 
-static int32_t saturate_i32(uint64_t v)
-{
-    return v > (uint64_t)INT32_MAX ? INT32_MAX : (int32_t)v;
-}
-
 /* Encode and send a command; 0 when sent, -1 (counted) when LCM refused it. */
 static int send_cmd(lcm_bridge_t *b, explore_motion_cmd_t *cmd)
 {
-    cmd->packets_rejected = saturate_i32(b->stats.rejected);
+    cmd->packets_rejected = intake_packets_rejected(&b->intake);
     int n = explore_motion_cmd_t_encode(tx_buffer, 0, TX_BUFFER_BYTES, cmd);
     EXPLORE_ASSERT(n > 0); /* a fixed 47-byte message always fits */
     if (lcm_publish(b->lcm, b->def.cmd_channel, tx_buffer, (unsigned int)n) != 0) {
@@ -120,52 +115,21 @@ static uint8_t current_state(const lcm_bridge_t *b)
     return (uint8_t)explorer_state(&b->explorer);
 }
 
-static void reject(lcm_bridge_t *b, frame_codec_result_t reason, bool seq_readable, int64_t seq,
-                   int64_t utime, uint32_t size)
-{
-    b->stats.rejected++;
-    b->stats.rejected_by_reason[reason]++;
-    if (b->stats.rejected <= b->def.reject_log_limit) {
-        if (seq_readable) {
-            fprintf(stderr, "explore-firmware: refused packet on %s: %s (seq %" PRId64
-                            ", %" PRIu32 " bytes); answered with a stop\n",
-                    b->def.sensor_channel, frame_codec_result_name(reason), seq, size);
-        } else {
-            fprintf(stderr, "explore-firmware: refused packet on %s: %s (%" PRIu32
-                            " bytes, seq unreadable); dropped\n",
-                    b->def.sensor_channel, frame_codec_result_name(reason), size);
-        }
-        if (b->stats.rejected == b->def.reject_log_limit) {
-            fprintf(stderr, "explore-firmware: further refused packets are only counted\n");
-        }
-    }
-    if (seq_readable) {
-        explore_motion_cmd_t cmd;
-        frame_codec_stop_cmd(seq, utime, current_state(b), reason, &cmd);
-        publish_cmd(b, &cmd);
-    }
-}
-
 static void on_sensor_packet(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
     lcm_bridge_t *b = (lcm_bridge_t *)user;
     (void)channel;
-    b->stats.packets++;
-
-    explore_sensor_frame_t wire;
-    if (explore_sensor_frame_t_decode(rbuf->data, 0, (int)rbuf->data_size, &wire) < 0) {
-        int64_t seq = -1;
-        int64_t utime = 0;
-        bool readable = frame_codec_peek_seq(rbuf->data, rbuf->data_size, &seq, &utime);
-        reject(b, FRAME_CODEC_DECODE, readable, seq, utime, rbuf->data_size);
-        return;
-    }
 
     sensor_frame_t frame;
-    frame_codec_result_t r = frame_codec_to_core(&wire, &frame);
-    explore_sensor_frame_t_decode_cleanup(&wire); /* fixed arrays: frees nothing */
-    if (r != FRAME_CODEC_OK) {
-        reject(b, r, true, wire.seq, wire.utime, rbuf->data_size);
+    explore_motion_cmd_t cmd;
+    switch (intake_packet(&b->intake, rbuf->data, rbuf->data_size, current_state(b), &frame,
+                          &cmd)) {
+    case INTAKE_FRAME:
+        break;
+    case INTAKE_STOP:
+        publish_cmd(b, &cmd); /* refused, its seq readable: a stop */
+        return;
+    case INTAKE_DROP:
         return;
     }
 
@@ -174,7 +138,6 @@ static void on_sensor_packet(const lcm_recv_buf_t *rbuf, const char *channel, vo
     explore_status_t st = explorer_step(&b->explorer, &frame, &out);
     EXPLORE_ASSERT(st == EXPLORE_OK || st == EXPLORE_ERR_BAD_INPUT);
 
-    explore_motion_cmd_t cmd;
     frame_codec_cmd_to_wire(&out, frame.utime, &cmd);
     if (st == EXPLORE_OK) {
         b->stats.frames++;
@@ -201,6 +164,7 @@ int lcm_bridge_init(lcm_bridge_t *b, const lcm_bridge_def_t *def)
     memset(b, 0, sizeof *b);
     b->def = *def;
     b->last_seq = -1;
+    intake_init(&b->intake, "explore-firmware", b->def.sensor_channel, def->reject_log_limit);
     if (explorer_init(&b->explorer, &def->explorer) != EXPLORE_OK) {
         fprintf(stderr, "explore-firmware: the core refused its settings (mode %d, search "
                         "target %u, robot radius %" PRId32 " mm, standoff %" PRId32
@@ -242,10 +206,8 @@ static int publish_status(lcm_bridge_t *b)
     host.search_target = b->def.explorer.mode == EXPLORER_MODE_SEARCH
                              ? (int32_t)b->def.explorer.search_target
                              : -1;
-    host.packets = b->stats.packets;
     host.commands = b->stats.commands;
-    host.rejected = b->stats.rejected;
-    memcpy(host.rejected_by_reason, b->stats.rejected_by_reason, sizeof host.rejected_by_reason);
+    intake_fill_host(&b->intake, &host);
 
     explore_explorer_status_t s;
     telemetry_fill_status(&b->explorer, &host, &s);
@@ -372,21 +334,13 @@ int lcm_bridge_publish_watchdog_stop(lcm_bridge_t *b)
 void lcm_bridge_format_stats(const lcm_bridge_t *b, char *buf, size_t size)
 {
     const lcm_bridge_stats_t *st = &b->stats;
-    int used = snprintf(buf, size,
-                        "packets=%" PRIu64 " frames=%" PRIu64 " commands=%" PRIu64
-                        " watchdog=%" PRIu64 " rejected=%" PRIu64 " core_rejected=%" PRIu64
-                        " publish_errors=%" PRIu64,
-                        st->packets, st->frames, st->commands, st->watchdog_stops, st->rejected,
-                        st->core_rejected, st->publish_errors);
-    for (int i = 1; i < FRAME_CODEC_RESULT_COUNT && used >= 0 && (size_t)used < size; ++i) {
-        int n = snprintf(buf + used, size - (size_t)used, " rejected_%s=%" PRIu64,
-                         frame_codec_result_name((frame_codec_result_t)i),
-                         st->rejected_by_reason[i]);
-        if (n < 0) {
-            break;
-        }
-        used += n;
-    }
+    (void)snprintf(buf, size,
+                   "packets=%" PRIu64 " frames=%" PRIu64 " commands=%" PRIu64
+                   " watchdog=%" PRIu64 " rejected=%" PRIu64 " core_rejected=%" PRIu64
+                   " publish_errors=%" PRIu64,
+                   b->intake.stats.packets, st->frames, st->commands, st->watchdog_stops,
+                   b->intake.stats.rejected, st->core_rejected, st->publish_errors);
+    intake_format_reasons(&b->intake, buf, size);
 }
 
 void lcm_bridge_close(lcm_bridge_t *b)

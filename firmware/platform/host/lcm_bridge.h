@@ -30,6 +30,7 @@
 #include "explore_channels.h"
 #include "explore_relation_t.h"
 #include "frame_codec.h"
+#include "intake.h"
 #include "telemetry.h"
 
 
@@ -51,24 +52,23 @@ typedef struct lcm_bridge_def {
     explorer_def_t explorer;     ///< what the explorer does
 } lcm_bridge_def_t;
 
-/// What the bridge saw and did, since init.
+/// What the bridge did, since init (what it received and refused: lcm_bridge_t.intake.stats).
 typedef struct lcm_bridge_stats {
-    uint64_t packets;            ///< packets received on the sensor channel
     uint64_t frames;             ///< frames the core stepped (explorer_step returned EXPLORE_OK)
     uint64_t core_rejected;      ///< frames the core refused (EXPLORE_ERR_BAD_INPUT)
     uint64_t commands;           ///< commands published in answer to packets (watchdog stops not included)
     uint64_t watchdog_stops;     ///< stops published by lcm_bridge_publish_watchdog_stop
     uint64_t publish_errors;     ///< lcm_publish failures (commands or telemetry)
-    uint64_t rejected;           ///< packets refused at the bridge (all reasons)
-    uint64_t rejected_by_reason[FRAME_CODEC_RESULT_COUNT]; ///< by frame_codec_result_t
 } lcm_bridge_stats_t;
 
-/// One bridge. Treat as opaque apart from `stats`.
+/// One bridge. Treat as opaque apart from `stats` and `intake.stats` (packets received, refused
+/// by reason).
 typedef struct lcm_bridge {
     lcm_bridge_def_t def;
     lcm_t *lcm;
     lcm_subscription_t *sub;
     explorer_t explorer;
+    intake_t intake;             ///< the sensor channel's packets: decoded, checked, refused
     lcm_bridge_stats_t stats;
     int64_t last_seq;            ///< seq of the last frame stepped, -1 before any
     int64_t last_utime;          ///< utime of the last frame stepped, µs

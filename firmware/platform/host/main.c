@@ -29,6 +29,7 @@
 
 #include "explore/status.h"
 #include "lcm_bridge.h"
+#include "options.h"
 
 /* Time between status messages while no frame arrives, s. */
 #define STATUS_PERIOD_S 1.0
@@ -37,17 +38,7 @@
 /* Watchdog default and limits, ms; 0 switches it off. */
 #define WATCHDOG_DEFAULT_MS 500
 #define WATCHDOG_MAX_MS 600000
-/* Explorer settings accepted on the command line: the ranges explorer_init accepts. */
-#define ROBOT_RADIUS_MIN_MM 50
-#define ROBOT_RADIUS_MAX_MM 2000
-#define STANDOFF_MIN_MM 50
-#define STANDOFF_MAX_MM 2000
-#define CRUISE_MIN_MM_S 50
-#define CRUISE_MAX_MM_S 3000
-
-/* Two-level stringification, for limits in the --help text. */
-#define STR_(x) #x
-#define STR(x) STR_(x)
+#define STR(x) OPTIONS_STR(x)
 
 static volatile sig_atomic_t stop_signal = 0;
 
@@ -74,7 +65,6 @@ static double monotonic_s(void)
 
 static void usage(FILE *out)
 {
-    const explorer_def_t d = explorer_default_def();
     const lcm_bridge_def_t b = lcm_bridge_default_def();
     fprintf(out,
         "Usage: explore-firmware [OPTIONS]\n"
@@ -99,33 +89,9 @@ static void usage(FILE *out)
         "                          publication, the landmarks in turn (default "
         EXPLORE_CHANNEL_MAP ")\n"
         "  --graph-channel NAME    place graph out, explore.place_graph_t, with each local map\n"
-        "                          (default " EXPLORE_CHANNEL_GRAPH ")\n"
-        "  --mode MODE             explore | search | hold (default explore)\n"
-        "  --search ID             search for landmark ID (implies --mode search)\n"
-        "  --robot-radius-mm MM    the robot's radius, " STR(ROBOT_RADIUS_MIN_MM) ".."
-        STR(ROBOT_RADIUS_MAX_MM) " mm (default %" PRId32 ")\n"
-        "  --standoff-mm MM        clearance kept from an obstacle's boundary, "
-        STR(STANDOFF_MIN_MM) ".." STR(STANDOFF_MAX_MM) " mm\n"
-        "                          (default %" PRId32 ")\n"
-        "  --cruise-mm-s MM_S      travelling speed, " STR(CRUISE_MIN_MM_S) ".." STR(CRUISE_MAX_MM_S)
-        " mm/s (default %" PRId32 ")\n"
-        "  --odom-trans-permille N odometry bounds (the error one frame's odometry may have; the\n"
-        "                          core's pose boxes are sound only within them): translation,\n"
-        "                          per distance travelled, 0.." STR(EXPLORER_ODOM_PERMILLE_MAX)
-        " per mille (default %" PRId32 ")\n"
-        "  --odom-trans-mm MM      ... translation on top, per frame, 1.." STR(EXPLORER_ODOM_TRANS_MM_MAX)
-        " mm (default %" PRId32 ")\n"
-        "  --odom-rot-permille N   ... rotation, per angle turned, 0.." STR(EXPLORER_ODOM_PERMILLE_MAX)
-        " per mille (default %" PRId32 ")\n"
-        "  --odom-rot-bam-per-m N  ... rotation, per metre travelled, 0.."
-        STR(EXPLORER_ODOM_ROT_BAM_PER_M_MAX) " BAM/m\n"
-        "                          (65536 BAM = one turn; default %" PRId32 ", about 0.0096 rad/m)\n"
-        "  --odom-rot-bam N        ... rotation on top, per frame, 1.." STR(EXPLORER_ODOM_ROT_BAM_MAX)
-        " BAM (default %" PRId32 ")\n"
-        "                          A frame's dx and dy may each be off by d*trans/1000 + trans-mm,\n"
-        "                          its dtheta by |dtheta|*rot/1000 + d*rot-bam-per-m/1000 + rot-bam\n"
-        "                          (d = |(dx, dy)| in mm); tools/explore derives them from the\n"
-        "                          world's noise block.\n"
+        "                          (default " EXPLORE_CHANNEL_GRAPH ")\n");
+    options_explorer_usage(out);
+    fprintf(out,
         "  --status-every N        publish status and relations every N frames stepped and on\n"
         "                          every change of state, before that frame's command (default\n"
         "                          10; 0: only on changes, once a second while no frame arrives,\n"
@@ -149,60 +115,7 @@ static void usage(FILE *out)
         "(commands: answers to packets; watchdog: stops sent by the watchdog).\n"
         "Exit status: 0 on a clean end, 1 if LCM fails, 2 on bad usage (also a setting the core\n"
         "refuses).\n",
-        d.robot_radius_mm, d.standoff_mm, d.cruise_mm_s, d.odom.trans_permille, d.odom.trans_mm,
-        d.odom.rot_permille, d.odom.rot_bam_per_m, d.odom.rot_bam, b.map_every);
-}
-
-/* Parse a whole non-negative decimal number no larger than `max`. */
-static int parse_count(const char *text, unsigned long long max, unsigned long long *out)
-{
-    if (text == NULL || *text == '\0' || *text == '-') {
-        return -1;
-    }
-    char *end = NULL;
-    errno = 0;
-    unsigned long long v = strtoull(text, &end, 10);
-    if (errno != 0 || end == NULL || *end != '\0' || v > max) {
-        return -1;
-    }
-    *out = v;
-    return 0;
-}
-
-static int parse_seconds(const char *text, double *out)
-{
-    if (text == NULL || *text == '\0') {
-        return -1;
-    }
-    char *end = NULL;
-    errno = 0;
-    double v = strtod(text, &end);
-    if (errno != 0 || end == NULL || *end != '\0' || !(v >= 0.0) || v > 1e9) {
-        return -1;
-    }
-    *out = v;
-    return 0;
-}
-
-/* Parse a whole decimal number within [min, max] for option `name`, or exit 2 naming the
- * range and the unit. */
-static int32_t parse_setting(const char *name, const char *text, long min, long max,
-                             const char *unit)
-{
-    char *end = NULL;
-    errno = 0;
-    long v = (text != NULL && *text != '\0') ? strtol(text, &end, 10) : 0;
-    if (text == NULL || *text == '\0' || errno != 0 || end == NULL || *end != '\0') {
-        fprintf(stderr, "explore-firmware: bad value '%s' for %s: want a whole number of %s "
-                        "(see --help)\n", text != NULL ? text : "", name, unit);
-        exit(2);
-    }
-    if (v < min || v > max) {
-        fprintf(stderr, "explore-firmware: %s %ld is out of range: want %ld..%ld %s\n", name, v,
-                min, max, unit);
-        exit(2);
-    }
-    return (int32_t)v;
+        b.map_every);
 }
 
 typedef struct options {
@@ -211,36 +124,15 @@ typedef struct options {
     uint32_t watchdog_ms;
     double exit_after_idle_s;
     int quiet;
-    int mode_given;
-    int search_given;
 } options_t;
 
-/* Take the value of option `name` from "--name VALUE" or "--name=VALUE". */
-static const char *option_value(int argc, char **argv, int *i, const char *name)
+/* A channel name: any non-empty text. */
+static const char *channel_value(options_parser_t *p, const char *name, const char *v)
 {
-    const char *arg = argv[*i];
-    size_t len = strlen(name);
-    if (strncmp(arg, name, len) != 0) {
-        return NULL;
+    if (*v == '\0') {
+        options_bad_value(p, name, v);
     }
-    if (arg[len] == '=') {
-        return arg + len + 1;
-    }
-    if (arg[len] == '\0') {
-        if (*i + 1 >= argc) {
-            fprintf(stderr, "explore-firmware: %s needs a value (see --help)\n", name);
-            exit(2);
-        }
-        *i += 1;
-        return argv[*i];
-    }
-    return NULL;
-}
-
-static void bad_value(const char *name, const char *value)
-{
-    fprintf(stderr, "explore-firmware: bad value '%s' for %s (see --help)\n", value, name);
-    exit(2);
+    return v;
 }
 
 static options_t parse_options(int argc, char **argv)
@@ -249,115 +141,53 @@ static options_t parse_options(int argc, char **argv)
     memset(&o, 0, sizeof o);
     o.bridge = lcm_bridge_default_def();
     o.watchdog_ms = WATCHDOG_DEFAULT_MS;
-    for (int i = 1; i < argc; ++i) {
+    options_explorer_t ex = options_explorer_default();
+    options_parser_t p = options_parser("explore-firmware", argc, argv);
+    for (p.i = 1; p.i < argc; ++p.i) {
         const char *v;
-        unsigned long long n;
-        if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
+        if (strcmp(argv[p.i], "-h") == 0 || strcmp(argv[p.i], "--help") == 0) {
             usage(stdout);
             exit(0);
-        } else if (strcmp(argv[i], "--quiet") == 0) {
+        } else if (strcmp(argv[p.i], "--quiet") == 0) {
             o.quiet = 1;
-        } else if ((v = option_value(argc, argv, &i, "--lcm-url")) != NULL) {
+        } else if (options_explorer_arg(&p, &ex)) {
+            continue;
+        } else if ((v = options_value(&p, "--lcm-url")) != NULL) {
             o.bridge.lcm_url = v;
-        } else if ((v = option_value(argc, argv, &i, "--sensor-channel")) != NULL) {
-            if (*v == '\0') bad_value("--sensor-channel", v);
-            o.bridge.sensor_channel = v;
-        } else if ((v = option_value(argc, argv, &i, "--cmd-channel")) != NULL) {
-            if (*v == '\0') bad_value("--cmd-channel", v);
-            o.bridge.cmd_channel = v;
-        } else if ((v = option_value(argc, argv, &i, "--status-channel")) != NULL) {
-            if (*v == '\0') bad_value("--status-channel", v);
-            o.bridge.status_channel = v;
-        } else if ((v = option_value(argc, argv, &i, "--relations-channel")) != NULL) {
-            if (*v == '\0') bad_value("--relations-channel", v);
-            o.bridge.relations_channel = v;
-        } else if ((v = option_value(argc, argv, &i, "--map-channel")) != NULL) {
-            if (*v == '\0') bad_value("--map-channel", v);
-            o.bridge.map_channel = v;
-        } else if ((v = option_value(argc, argv, &i, "--graph-channel")) != NULL) {
-            if (*v == '\0') bad_value("--graph-channel", v);
-            o.bridge.graph_channel = v;
-        } else if ((v = option_value(argc, argv, &i, "--robot-radius-mm")) != NULL) {
-            o.bridge.explorer.robot_radius_mm = parse_setting(
-                "--robot-radius-mm", v, ROBOT_RADIUS_MIN_MM, ROBOT_RADIUS_MAX_MM, "mm");
-        } else if ((v = option_value(argc, argv, &i, "--standoff-mm")) != NULL) {
-            o.bridge.explorer.standoff_mm =
-                parse_setting("--standoff-mm", v, STANDOFF_MIN_MM, STANDOFF_MAX_MM, "mm");
-        } else if ((v = option_value(argc, argv, &i, "--cruise-mm-s")) != NULL) {
-            o.bridge.explorer.cruise_mm_s =
-                parse_setting("--cruise-mm-s", v, CRUISE_MIN_MM_S, CRUISE_MAX_MM_S, "mm/s");
-        } else if ((v = option_value(argc, argv, &i, "--odom-trans-permille")) != NULL) {
-            o.bridge.explorer.odom.trans_permille = parse_setting(
-                "--odom-trans-permille", v, 0, EXPLORER_ODOM_PERMILLE_MAX, "per mille");
-        } else if ((v = option_value(argc, argv, &i, "--odom-trans-mm")) != NULL) {
-            o.bridge.explorer.odom.trans_mm =
-                parse_setting("--odom-trans-mm", v, 1, EXPLORER_ODOM_TRANS_MM_MAX, "mm");
-        } else if ((v = option_value(argc, argv, &i, "--odom-rot-permille")) != NULL) {
-            o.bridge.explorer.odom.rot_permille = parse_setting(
-                "--odom-rot-permille", v, 0, EXPLORER_ODOM_PERMILLE_MAX, "per mille");
-        } else if ((v = option_value(argc, argv, &i, "--odom-rot-bam-per-m")) != NULL) {
-            o.bridge.explorer.odom.rot_bam_per_m = parse_setting(
-                "--odom-rot-bam-per-m", v, 0, EXPLORER_ODOM_ROT_BAM_PER_M_MAX, "BAM/m");
-        } else if ((v = option_value(argc, argv, &i, "--odom-rot-bam")) != NULL) {
-            o.bridge.explorer.odom.rot_bam =
-                parse_setting("--odom-rot-bam", v, 1, EXPLORER_ODOM_ROT_BAM_MAX, "BAM");
-        } else if ((v = option_value(argc, argv, &i, "--watchdog-ms")) != NULL) {
-            o.watchdog_ms = (uint32_t)parse_setting("--watchdog-ms", v, 0, WATCHDOG_MAX_MS, "ms");
-        } else if ((v = option_value(argc, argv, &i, "--mode")) != NULL) {
-            if (strcmp(v, "explore") == 0) {
-                o.bridge.explorer.mode = EXPLORER_MODE_EXPLORE;
-            } else if (strcmp(v, "search") == 0) {
-                o.bridge.explorer.mode = EXPLORER_MODE_SEARCH;
-            } else if (strcmp(v, "hold") == 0) {
-                o.bridge.explorer.mode = EXPLORER_MODE_HOLD;
-            } else {
-                bad_value("--mode", v);
-            }
-            o.mode_given = 1;
-        } else if ((v = option_value(argc, argv, &i, "--search")) != NULL) {
-            if (parse_count(v, EXPLORE_MAX_LANDMARK_ID, &n) != 0) bad_value("--search", v);
-            o.bridge.explorer.search_target = (uint16_t)n;
-            o.search_given = 1;
-        } else if ((v = option_value(argc, argv, &i, "--status-every")) != NULL) {
-            if (parse_count(v, UINT32_MAX, &n) != 0) bad_value("--status-every", v);
-            o.bridge.status_every_frames = (uint32_t)n;
-        } else if ((v = option_value(argc, argv, &i, "--map-every")) != NULL) {
-            if (parse_count(v, UINT32_MAX, &n) != 0) bad_value("--map-every", v);
-            o.bridge.map_every = (uint32_t)n;
-        } else if ((v = option_value(argc, argv, &i, "--max-frames")) != NULL) {
-            if (parse_count(v, UINT64_MAX, &n) != 0) bad_value("--max-frames", v);
-            o.max_frames = n;
-        } else if ((v = option_value(argc, argv, &i, "--exit-after-idle")) != NULL) {
-            if (parse_seconds(v, &o.exit_after_idle_s) != 0) bad_value("--exit-after-idle", v);
+        } else if ((v = options_value(&p, "--sensor-channel")) != NULL) {
+            o.bridge.sensor_channel = channel_value(&p, "--sensor-channel", v);
+        } else if ((v = options_value(&p, "--cmd-channel")) != NULL) {
+            o.bridge.cmd_channel = channel_value(&p, "--cmd-channel", v);
+        } else if ((v = options_value(&p, "--status-channel")) != NULL) {
+            o.bridge.status_channel = channel_value(&p, "--status-channel", v);
+        } else if ((v = options_value(&p, "--relations-channel")) != NULL) {
+            o.bridge.relations_channel = channel_value(&p, "--relations-channel", v);
+        } else if ((v = options_value(&p, "--map-channel")) != NULL) {
+            o.bridge.map_channel = channel_value(&p, "--map-channel", v);
+        } else if ((v = options_value(&p, "--graph-channel")) != NULL) {
+            o.bridge.graph_channel = channel_value(&p, "--graph-channel", v);
+        } else if ((v = options_value(&p, "--watchdog-ms")) != NULL) {
+            o.watchdog_ms =
+                (uint32_t)options_setting(&p, "--watchdog-ms", v, 0, WATCHDOG_MAX_MS, "ms");
+        } else if ((v = options_value(&p, "--status-every")) != NULL) {
+            o.bridge.status_every_frames =
+                (uint32_t)options_count(&p, "--status-every", v, UINT32_MAX);
+        } else if ((v = options_value(&p, "--map-every")) != NULL) {
+            o.bridge.map_every = (uint32_t)options_count(&p, "--map-every", v, UINT32_MAX);
+        } else if ((v = options_value(&p, "--max-frames")) != NULL) {
+            o.max_frames = options_count(&p, "--max-frames", v, UINT64_MAX);
+        } else if ((v = options_value(&p, "--exit-after-idle")) != NULL) {
+            o.exit_after_idle_s = options_seconds(&p, "--exit-after-idle", v);
         } else {
-            fprintf(stderr, "explore-firmware: unknown argument '%s' (see --help)\n", argv[i]);
-            exit(2);
+            options_unknown(&p);
         }
     }
-    if (o.search_given) {
-        if (o.mode_given && o.bridge.explorer.mode != EXPLORER_MODE_SEARCH) {
-            fprintf(stderr, "explore-firmware: --search needs --mode search (or no --mode)\n");
-            exit(2);
-        }
-        o.bridge.explorer.mode = EXPLORER_MODE_SEARCH;
-    } else if (o.bridge.explorer.mode == EXPLORER_MODE_SEARCH) {
-        fprintf(stderr, "explore-firmware: --mode search needs --search ID\n");
-        exit(2);
-    }
+    options_explorer_finish(&p, &ex);
+    o.bridge.explorer = ex.def;
     if (o.quiet) {
         o.bridge.reject_log_limit = 0;
     }
     return o;
-}
-
-static const char *mode_name(explorer_mode_t mode)
-{
-    switch (mode) {
-    case EXPLORER_MODE_EXPLORE: return "explore";
-    case EXPLORER_MODE_SEARCH: return "search";
-    case EXPLORER_MODE_HOLD: return "hold";
-    }
-    return "unknown";
 }
 
 int main(int argc, char **argv)
@@ -384,7 +214,7 @@ int main(int argc, char **argv)
                opt.bridge.lcm_url != NULL ? opt.bridge.lcm_url : "(default)",
                opt.bridge.sensor_channel, opt.bridge.cmd_channel, opt.bridge.status_channel,
                opt.bridge.relations_channel, opt.bridge.map_channel, opt.bridge.graph_channel,
-               mode_name(opt.bridge.explorer.mode), opt.watchdog_ms, opt.bridge.explorer.odom.trans_permille,
+               options_mode_name(opt.bridge.explorer.mode), opt.watchdog_ms, opt.bridge.explorer.odom.trans_permille,
                opt.bridge.explorer.odom.trans_mm, opt.bridge.explorer.odom.rot_permille,
                opt.bridge.explorer.odom.rot_bam_per_m, opt.bridge.explorer.odom.rot_bam);
     }
@@ -416,8 +246,8 @@ int main(int argc, char **argv)
             break;
         }
         now = monotonic_s();
-        if (bridge.stats.packets != seen_packets) {
-            seen_packets = bridge.stats.packets;
+        if (bridge.intake.stats.packets != seen_packets) {
+            seen_packets = bridge.intake.stats.packets;
             last_packet_s = now;
         }
         if (bridge.stats.commands != seen_commands) {

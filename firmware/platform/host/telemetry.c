@@ -28,6 +28,7 @@
 #include <string.h>
 
 #include "explore/explorer_views.h"
+#include "explore/link.h"
 
 /* Telemetry capacity: the status message carries the whole landmark list. */
 typedef char telemetry_check_landmarks[(EXPLORE_MAX_LANDMARKS <=
@@ -165,28 +166,16 @@ double telemetry_bam_to_rad_hi(int32_t bam)
     return mul_up(b, bam >= 0 ? pi_above : PI_BELOW) / BAM_PER_HALF_TURN;
 }
 
-/* Every "a fixed pool was full" counter of the maps, summed (full is a status, counted where
- * it happens). */
-static uint64_t pool_full_total(const explorer_map_counters_t *mc)
-{
-    uint64_t n = 0;
-    n += mc->relations_full;
-    n += mc->landmarks_refused;
-    n += mc->places_dropped_full;
-    n += mc->edges_dropped_full;
-    return n;
-}
-
-void telemetry_fill_status(const explorer_t *ex, const telemetry_host_t *host,
-                           explore_explorer_status_t *msg)
+void telemetry_status_from_link(const link_status_t *st, const telemetry_host_t *host,
+                                explore_explorer_status_t *msg)
 {
     memset(msg, 0, sizeof *msg);
-    msg->utime = host->utime;
-    msg->seq = host->seq;
-    msg->state = (int8_t)explorer_state(ex);
-    msg->mode = (int8_t)host->mode;
-    msg->search_target = host->search_target;
-    msg->search_result = (int8_t)explorer_search_result(ex);
+    msg->utime = st->utime;
+    msg->seq = st->seq;
+    msg->state = (int8_t)st->state;
+    msg->mode = (int8_t)st->mode;
+    msg->search_target = st->search_target;
+    msg->search_result = (int8_t)st->search_result;
 
     msg->packets = saturate_i64(host->packets);
     msg->commands = saturate_i64(host->commands);
@@ -195,64 +184,51 @@ void telemetry_fill_status(const explorer_t *ex, const telemetry_host_t *host,
         msg->packets_rejected_by_reason[i] = saturate_i64(host->rejected_by_reason[i]);
     }
 
-    const explorer_counters_t *c = explorer_counters(ex);
-    msg->frames = (int64_t)c->frames;
-    msg->frames_rejected = (int64_t)c->frames_rejected;
-    msg->obs_rejected = (int64_t)c->obs_rejected;
-    msg->beams_rejected = (int64_t)c->beams_rejected;
-    explorer_map_counters_t mc;
-    if (explorer_map_counters(ex, &mc) == EXPLORE_OK) {
-        msg->inconsistencies = (int64_t)mc.inconsistencies;
-        msg->pool_full = saturate_i64(pool_full_total(&mc));
-    }
+    msg->frames = (int64_t)st->counters.frames;
+    msg->frames_rejected = (int64_t)st->counters.frames_rejected;
+    msg->obs_rejected = (int64_t)st->counters.obs_rejected;
+    msg->beams_rejected = (int64_t)st->counters.beams_rejected;
+    msg->inconsistencies = (int64_t)st->inconsistencies;
+    msg->pool_full = (int64_t)st->pool_full;
 
-    const explorer_def_t *def = explorer_definition(ex);
-    const double period_us = def != NULL ? (double)def->period_us : 0.0;
-    uint32_t count = explorer_landmark_count(ex);
-    if (count > (uint32_t)EXPLORE_EXPLORER_STATUS_T_MAX_LANDMARKS) {
-        count = (uint32_t)EXPLORE_EXPLORER_STATUS_T_MAX_LANDMARKS; /* not at these capacities */
+    const double period_us = (double)host->period_us;
+    uint32_t count = st->landmark_count;
+    if (count > (uint32_t)EXPLORE_MAX_LANDMARKS) {
+        count = (uint32_t)EXPLORE_MAX_LANDMARKS; /* a decoded status never says more */
     }
-    int16_t used = 0;
     for (uint32_t k = 0; k < count; ++k) {
-        explorer_landmark_report_t r;
-        if (explorer_landmark(ex, k, &r) != EXPLORE_OK) {
-            break; /* the list is shorter than its count said: report what there is */
-        }
-        explore_landmark_report_t *w = &msg->landmarks[used];
-        w->id = (int32_t)r.id;
-        w->state = (int8_t)r.state;
-        w->reason = (int8_t)r.reason;
-        w->inside_obstacle_landmark = r.inside_of;
+        const explorer_landmark_report_t *r = &st->landmarks[k];
+        explore_landmark_report_t *w = &msg->landmarks[k];
+        w->id = (int32_t)r->id;
+        w->state = (int8_t)r->state;
+        w->reason = (int8_t)r->reason;
+        w->inside_obstacle_landmark = r->inside_of;
         w->closest_approach_m =
-            r.closest_mm >= 0 ? (float)((double)r.closest_mm / MM_PER_M) : -1.0f;
-        w->travels = (int16_t)r.travels;
-        w->travel_s = (float)((double)r.travel_frames * period_us / 1e6);
-        w->looks = (int16_t)r.looks;
-        w->circuits = (int16_t)r.circuits;
-        used++;
+            r->closest_mm >= 0 ? (float)((double)r->closest_mm / MM_PER_M) : -1.0f;
+        w->travels = (int16_t)r->travels;
+        w->travel_s = (float)((double)r->travel_frames * period_us / 1e6);
+        w->looks = (int16_t)r->looks;
+        w->circuits = (int16_t)r->circuits;
     }
-    msg->landmark_count = used;
+    msg->landmark_count = (int16_t)count;
 
-    explorer_travel_report_t t;
-    if (explorer_travel(ex, &t) == EXPLORE_OK) {
-        uint32_t stages = t.stage_count;
-        if (stages > (uint32_t)EXPLORE_EXPLORER_STATUS_T_MAX_PLAN_STEPS) {
-            stages = (uint32_t)EXPLORE_EXPLORER_STATUS_T_MAX_PLAN_STEPS; /* not at these capacities */
-        }
-        msg->travel_mode = (int8_t)t.mode;
-        msg->travel_target = t.target_id;
-        msg->plan_stage = (int8_t)t.stage;
-        msg->plan_count = (int8_t)stages;
-        for (uint32_t k = 0; k < stages; ++k) {
-            msg->plan_landmarks[k] = (int32_t)t.landmark_id[k];
-        }
-        msg->plan_cost_mm = saturate_i32(t.plan_cost_mm);
-        msg->waypoint = (int16_t)t.waypoint;
-        msg->waypoint_count = (int16_t)t.waypoint_count;
-    } else {
-        msg->travel_target = -1; /* not at a valid explorer: report no travel */
+    const explorer_travel_report_t *t = &st->travel;
+    uint32_t stages = t->stage_count;
+    if (stages > (uint32_t)EXPLORE_EXPLORER_STATUS_T_MAX_PLAN_STEPS) {
+        stages = (uint32_t)EXPLORE_EXPLORER_STATUS_T_MAX_PLAN_STEPS; /* not at these capacities */
     }
-    const explorer_travel_counters_t *tc = explorer_travel_counters(ex);
+    msg->travel_mode = (int8_t)t->mode;
+    msg->travel_target = t->target_id;
+    msg->plan_stage = (int8_t)t->stage;
+    msg->plan_count = (int8_t)stages;
+    for (uint32_t k = 0; k < stages; ++k) {
+        msg->plan_landmarks[k] = (int32_t)t->landmark_id[k];
+    }
+    msg->plan_cost_mm = saturate_i32(t->plan_cost_mm);
+    msg->waypoint = (int16_t)t->waypoint;
+    msg->waypoint_count = (int16_t)t->waypoint_count;
+
+    const explorer_travel_counters_t *tc = &st->travel_counters;
     msg->selections = (int64_t)tc->selections;
     msg->selected_by_graph = (int64_t)tc->selected_by_graph;
     msg->global_plans = (int64_t)tc->global_plans;
@@ -265,6 +241,24 @@ void telemetry_fill_status(const explorer_t *ex, const telemetry_host_t *host,
     msg->out_of_view_planned = (int64_t)tc->out_of_view_planned;
     msg->blind_travels = (int64_t)tc->blind_travels;
     msg->frontier_trips = (int64_t)tc->frontier_trips;
+}
+
+void telemetry_fill_status(const explorer_t *ex, const telemetry_host_t *host,
+                           explore_explorer_status_t *msg)
+{
+    /* One conversion for both programs: explore-firmware's status goes through the same
+     * link_status_t that a controller sends explore-link. */
+    link_status_t st;
+    memset(&st, 0, sizeof st);
+    link_status_from_explorer(ex, &st);
+    st.utime = host->utime;
+    st.seq = host->seq;
+    st.mode = (uint8_t)host->mode;
+    st.search_target = host->search_target;
+    telemetry_host_t h = *host;
+    const explorer_def_t *def = explorer_definition(ex);
+    h.period_us = def != NULL ? def->period_us : 0u;
+    telemetry_status_from_link(&st, &h, msg);
 }
 
 void telemetry_fill_relations(const explorer_t *ex, int64_t utime, explore_relation_t *storage,

@@ -25,6 +25,7 @@
 
 #include "explore/explorer.h"
 #include "explore/explorer_views.h"
+#include "explore/link.h"
 #include "explore/status.h"
 #include "explore_explorer_status_t.h"
 #include "explore_local_map_t.h"
@@ -33,7 +34,7 @@
 #include "frame_codec.h"
 
 /// What the host side adds to explorer_status_t: the last frame, the configured mode and the
-/// bridge's packet counters (lcm_bridge_stats_t).
+/// bridge's packet counters (intake_stats_t, lcm_bridge_stats_t or link_bridge_stats_t).
 typedef struct telemetry_host {
     int64_t utime;               ///< utime of the last frame stepped, µs; 0 before any
     int64_t seq;                 ///< seq of the last frame stepped; -1 before any
@@ -43,6 +44,10 @@ typedef struct telemetry_host {
     uint64_t commands;           ///< commands published in answer to packets
     uint64_t rejected;           ///< packets refused at the bridge (all reasons)
     uint64_t rejected_by_reason[FRAME_CODEC_RESULT_COUNT]; ///< by frame_codec_result_t
+    /// The explorer's control period, µs (explorer_def_t.period_us): turns a landmark's travel
+    /// frames into seconds. Read by telemetry_status_from_link only; telemetry_fill_status
+    /// takes it from the explorer's own definition.
+    uint32_t period_us;
 } telemetry_host_t;
 
 /// Fill *msg (every field) from the explorer and the host's counters: state from
@@ -55,6 +60,17 @@ typedef struct telemetry_host {
 /// wire type's maximum.
 void telemetry_fill_status(const explorer_t *ex, const telemetry_host_t *host,
                            explore_explorer_status_t *msg);
+
+/// Fill *msg (every field) from a controller's link_status_t and the host's counters: the
+/// conversion telemetry_fill_status makes, on the core's figures as the link carries them.
+/// utime, seq, state, mode, search target and result, the core's counters, inconsistencies,
+/// pool_full, the landmark list, the travel plan and its counters come from *st; packets,
+/// commands and the refusals from *host, and host->period_us turns travel frames into seconds.
+/// telemetry_fill_status is link_status_from_explorer (with utime, seq, mode and search
+/// target from *host) followed by this, so explore-firmware and explore-link fill
+/// explorer_status_t by the same code.
+void telemetry_status_from_link(const link_status_t *st, const telemetry_host_t *host,
+                                explore_explorer_status_t *msg);
 
 /// Fill *msg with the relational map: one relation_t per relation in relmap order, from_id /
 /// to_id the vision ids of slot_lo / slot_hi, the box of slot_lo←slot_hi in m and rad with
