@@ -4,9 +4,9 @@
  *           the bitwise algorithm;
  *   COBS:   the standard examples (with the 254-byte block rule made explicit), runs around the
  *           254 boundary, random round trips (encoded output never holds 0x00), malformed input;
- *   packets and the receiver: every type round-trips byte by byte, every refusal reason is
- *           produced and counted, resynchronisation after garbage and after an overrun, seq gaps
- *           and the wrap of seq;
+ *   packets and the receiver: the example of docs/LINK.md byte for byte, every type
+ *           round-trips byte by byte, every refusal reason is produced and counted,
+ *           resynchronisation after garbage and after an overrun, seq gaps and the wrap of seq;
  *   payloads: FRAME empty and full field for field, counts above capacity, truncated and
  *           over-long payloads, CMD, HELLO, STATUS from a real explorer, CONFIG accepted by
  *           explorer_init after the round trip.
@@ -481,6 +481,25 @@ static void test_packet_sizes(void **state)
     feed_one(&rx, wire, e, &pkt, LINK_OK);
     assert_int_equal(pkt.length, 0);
     assert_int_equal(pkt.type, LINK_TYPE_HELLO);
+}
+
+/* The example of docs/LINK.md (Packets, Example), byte for byte. */
+static void test_packet_spec_example(void **state)
+{
+    (void)state;
+    const link_hello_t h = {LINK_VERSION, LINK_CPU_CORTEX_M4F, 168000000u, 131072u, 2000u};
+    uint8_t payload[32];
+    const size_t n = link_hello_put(&h, payload, sizeof payload);
+    assert_int_equal(n, 14);
+    const uint8_t want[] = {0x03, 0x01, 0x04, 0x01, 0x01, 0x01, 0x02, 0x0E, 0x03, 0x01, 0x01, 0x04,
+                            0x7A, 0x03, 0x0A, 0x01, 0x02, 0x02, 0x03, 0xD0, 0x07, 0x01, 0x05, 0x3E,
+                            0x2A, 0xA4, 0xC1, 0x00};
+    const size_t w = link_packet_encode(LINK_TYPE_HELLO, 0, payload, (uint16_t)n, wire, sizeof wire);
+    assert_int_equal(w, sizeof want);
+    assert_memory_equal(wire, want, sizeof want);
+    const uint8_t body[] = {0x01, 0x04, 0x00, 0x00, 0x00, 0x00, 0x0E, 0x00, 0x01, 0x01, 0x00,
+                            0x7A, 0x03, 0x0A, 0x00, 0x00, 0x02, 0x00, 0xD0, 0x07, 0x00, 0x00};
+    assert_int_equal(link_crc32(0, body, sizeof body), 0xC1A42A3Eu);
 }
 
 static void expect_refusal(const uint8_t *w, size_t n, link_error_t why)
@@ -1482,6 +1501,7 @@ int main(void)
         cmocka_unit_test(test_cobs_encode_room),
         cmocka_unit_test(test_packet_every_type_round_trip),
         cmocka_unit_test(test_packet_sizes),
+        cmocka_unit_test(test_packet_spec_example),
         cmocka_unit_test(test_rx_every_refusal),
         cmocka_unit_test(test_rx_overrun_then_resync),
         cmocka_unit_test(test_rx_garbage_resync),
