@@ -44,6 +44,41 @@ target_link_libraries(explore-firmware
           explore::core lcm m explore::warnings)
 install(TARGETS explore-firmware RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+#   explore_host_device link_device.c: the host's end of the serial link (tty, pty, unix and
+#                       loopback TCP sockets), for explore-link and explore-controller
+#   explore_host_link   link_bridge.c (LCM packets ⇄ the serial link's FRAME, CMD, STATUS) and
+#                       link_replay.c (a recorded run's frames and commands); also used by
+#                       tests/host/test_link_bridge.c
+#   explore-link        explore_link_main.c: LCM ⇄ a controller on the serial link (docs/LINK.md),
+#                       or --replay of a recorded run into it
+#   explore-controller  explore_controller_main.c + port_host.c: the controller firmware
+#                       (firmware/app's app_run) on this host, its link a tty, pty or socket
+add_library(explore_host_device STATIC link_device.c)
+add_library(explore::host_device ALIAS explore_host_device)
+target_include_directories(explore_host_device PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(explore_host_device PRIVATE explore::warnings)
+
+add_library(explore_host_link STATIC link_bridge.c link_replay.c)
+add_library(explore::host_link ALIAS explore_host_link)
+target_include_directories(explore_host_link PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(explore_host_link
+  PUBLIC explore::host_intake explore::host_telemetry explore::host_codec explore::link
+         explore::core explore::lcmtypes_c lcm
+  PRIVATE explore::warnings)
+
+add_executable(explore-link explore_link_main.c)
+target_link_libraries(explore-link
+  PRIVATE explore::host_link explore::host_device explore::host_options explore::host_intake
+          explore::host_telemetry explore::host_codec explore::link explore::core lcm m
+          explore::warnings)
+install(TARGETS explore-link RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+add_executable(explore-controller explore_controller_main.c port_host.c)
+target_link_libraries(explore-controller
+  PRIVATE explore::app explore::host_device explore::host_options explore::link explore::core
+          explore::warnings)
+install(TARGETS explore-controller RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
 #   explore-sizes       prints sizeof(explorer_t) part by part; run after every build
 add_executable(explore-sizes sizes.c)
 target_link_libraries(explore-sizes PRIVATE explore::core explore::warnings)
