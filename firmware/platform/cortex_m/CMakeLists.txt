@@ -1,47 +1,67 @@
-# firmware/platform/cortex_m — the core on a bare-metal Cortex-M, run under QEMU (semihosting).
-set(_tests_core ${PROJECT_SOURCE_DIR}/tests/core)
+# firmware/platform/cortex_m — the controller firmware on a bare-metal Cortex-M (QEMU's MPS2
+# boards: mps2-an386 for the Cortex-M4F, mps2-an385 for the Cortex-M3).
+#
+#   explore_cortex_m_port   the platform (OBJECT library): startup and fault handlers, SysTick
+#                           clock, CMSDK UART, semihosting, the port.h hooks; linked by the
+#                           firmware and by the target test images (tests/target)
+#   explore_controller      explore-controller.elf: explore::app on the port (main.c)
+#   controller.ld           the reference part's memory (1 MiB flash, 192 KiB RAM), 4 KiB stack,
+#                           no heap
+#
+# Every build prints arm-none-eabi-size of the image and its memory budgets
+# (tools/explore_tools/budget.py: RAM, flash, worst-case stack from GCC's call graph, no heap).
+string(REPLACE "-" "_" _cpu_macro "EXPLORE_CPU_${EXPLORE_CPU}")
+string(TOUPPER "${_cpu_macro}" _cpu_macro)
 
-add_executable(explore_m_image startup.c semihost.c selftest.c ${_tests_core}/interval_digest.c
-  ${_tests_core}/scene.c)
-set_target_properties(explore_m_image PROPERTIES SUFFIX ".elf")
-target_include_directories(explore_m_image PRIVATE . ${_tests_core})
-target_link_libraries(explore_m_image PRIVATE explore::core explore::warnings)
-target_link_options(explore_m_image PRIVATE
-  -T${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld -nostartfiles --specs=nano.specs --specs=nosys.specs
-  -Wl,-Map=$<TARGET_FILE_DIR:explore_m_image>/explore_m_image.map)
-set_target_properties(explore_m_image PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld)
-add_custom_command(TARGET explore_m_image POST_BUILD
-  COMMAND ${CMAKE_SIZE} $<TARGET_FILE:explore_m_image>
-  COMMENT "arm-none-eabi-size of the self-test image (${EXPLORE_CPU}):" VERBATIM)
+add_library(explore_cortex_m_port OBJECT startup.c clock.c uart.c semihost.c port_cortex_m.c)
+target_include_directories(explore_cortex_m_port PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# port.h only (the app's headers), without linking the app itself.
+target_include_directories(explore_cortex_m_port PUBLIC ${PROJECT_SOURCE_DIR}/firmware/app/include)
+target_link_libraries(explore_cortex_m_port PRIVATE explore::warnings)
+target_compile_options(explore_cortex_m_port PRIVATE -ffreestanding -Wdouble-promotion -Wfloat-equal)
+
+# The link options of every image on this platform: the controller's memory map, no start files
+# (startup.c is the start), newlib's stubs for the system calls nothing makes, and a map file.
+set(EXPLORE_CONTROLLER_LD ${CMAKE_CURRENT_SOURCE_DIR}/controller.ld CACHE INTERNAL "")
+function(explore_cortex_m_image target)
+  set_target_properties(${target} PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${EXPLORE_CONTROLLER_LD})
+  target_link_libraries(${target} PRIVATE explore_cortex_m_port)
+  target_link_options(${target} PRIVATE
+    -T${EXPLORE_CONTROLLER_LD} -nostartfiles --specs=nosys.specs
+    -Wl,-Map=$<TARGET_FILE_DIR:${target}>/$<TARGET_FILE_BASE_NAME:${target}>.map)
+endfunction()
+
+add_executable(explore_controller main.c)
+set_target_properties(explore_controller PROPERTIES OUTPUT_NAME explore-controller)
+target_compile_definitions(explore_controller PRIVATE ${_cpu_macro})
+target_link_libraries(explore_controller PRIVATE explore::app explore::warnings)
+explore_cortex_m_image(explore_controller)
+
+add_custom_command(TARGET explore_controller POST_BUILD
+  COMMAND ${CMAKE_SIZE} $<TARGET_FILE:explore_controller>
+  COMMENT "arm-none-eabi-size of the controller firmware (${EXPLORE_CPU}):" VERBATIM)
+
+# Memory budgets of the firmware image (tools/explore_tools/budget.py): RAM <= 160 KiB of the
+# part's 192, flash <= 256 KiB, worst-case stack over GCC's call graph (-fcallgraph-info=su)
+# <= 4 KiB with no recursion, no heap. Printed after every link; the CTest <cpu>_budget fails
+# when one is over.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+set(_budget ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/explore_tools/budget.py
+    --elf $<TARGET_FILE:explore_controller> --ci-dir ${CMAKE_BINARY_DIR}/firmware
+    --size ${CMAKE_SIZE} --nm ${CMAKE_NM})
+if(EXPLORE_CPU STREQUAL "cortex-m4f")
+  list(APPEND _budget --fpu) # exception frames carry the FPU's context
+endif()
+add_custom_command(TARGET explore_controller POST_BUILD
+  COMMAND ${_budget} --json ${CMAKE_BINARY_DIR}/budget.json --no-fail VERBATIM)
 
 if(EXPLORE_BUILD_TESTS)
-  find_program(EXPLORE_QEMU qemu-system-arm REQUIRED)
-  find_program(EXPLORE_HOST_CC NAMES cc gcc REQUIRED)
-
-  # The same digest code built for the host, with the host compiler, to compare bit for bit.
-  set(_digest_host ${CMAKE_CURRENT_BINARY_DIR}/host_interval_digest)
-  # The core's own source list (relative names made absolute) and include directories.
-  get_target_property(_core_dir explore_core SOURCE_DIR)
-  get_target_property(_core_c explore_core SOURCES)
-  list(FILTER _core_c INCLUDE REGEX "\\.c$")
-  list(TRANSFORM _core_c PREPEND "${_core_dir}/" REGEX "^[^/]")
-  set(_digest_srcs ${_core_c} ${_tests_core}/interval_digest.c ${_tests_core}/scene.c
-      ${_tests_core}/digest_main.c)
-  add_custom_command(OUTPUT ${_digest_host}
-    COMMAND ${EXPLORE_HOST_CC} -std=c99 -O2
-            "-I$<JOIN:$<TARGET_PROPERTY:explore_core,INCLUDE_DIRECTORIES>,;-I>"
-            -I${_tests_core} ${_digest_srcs} -o ${_digest_host}
-    DEPENDS ${_digest_srcs}
-    COMMENT "Building the host interval digest (host compiler)" VERBATIM COMMAND_EXPAND_LISTS)
-  add_custom_target(explore_host_digest ALL DEPENDS ${_digest_host})
-
-  add_test(NAME ${EXPLORE_CPU}_selftest_qemu
-    COMMAND ${CMAKE_COMMAND}
-      -DQEMU=${EXPLORE_QEMU} -DMACHINE=${EXPLORE_QEMU_MACHINE} -DCPU=${EXPLORE_QEMU_CPU}
-      -DIMAGE=$<TARGET_FILE:explore_m_image> -DHOST_DIGEST=${_digest_host}
-      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_qemu_selftest.cmake)
   add_test(NAME ${EXPLORE_CPU}_core_no_soft_float
     COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
-      -DFILES=$<TARGET_FILE:explore_core>$<SEMICOLON>$<TARGET_FILE:explore_m_image>
+      "-DFILES=$<TARGET_FILE:explore_core>$<SEMICOLON>$<TARGET_FILE:explore_link>$<SEMICOLON>$<TARGET_FILE:explore_app>$<SEMICOLON>$<TARGET_FILE:explore_controller>"
       -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_soft_float.cmake)
+  add_test(NAME ${EXPLORE_CPU}_budget COMMAND ${_budget})
+  # The target tests: the core's self-test, the fault handlers, the clock, and the firmware's
+  # link session, each under QEMU (tests/target).
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/target ${CMAKE_BINARY_DIR}/tests/target)
 endif()

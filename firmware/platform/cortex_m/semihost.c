@@ -1,7 +1,8 @@
-/* semihost.c — Arm semihosting: SYS_WRITE0 and SYS_EXIT_EXTENDED through BKPT 0xAB. */
+/* semihost.c — Arm semihosting through BKPT 0xAB: SYS_WRITE0, SYS_GET_CMDLINE, SYS_TIME and
+ * SYS_EXIT_EXTENDED (Arm, "Semihosting for AArch32 and AArch64", 2.0). */
 #include "semihost.h"
 
-enum { SYS_WRITE0 = 0x04, SYS_EXIT_EXTENDED = 0x20 };
+enum { SYS_WRITE0 = 0x04, SYS_TIME = 0x11, SYS_GET_CMDLINE = 0x15, SYS_EXIT_EXTENDED = 0x20 };
 enum { ADP_STOPPED_APPLICATION_EXIT = 0x20026 };
 
 static uint32_t semihost_call(uint32_t op, const void *arg)
@@ -46,4 +47,24 @@ void semihost_exit(int status)
     (void)semihost_call(SYS_EXIT_EXTENDED, block);
     for (;;) {
     }
+}
+
+int semihost_cmdline(char *buf, size_t cap)
+{
+    if (cap < 2u || cap > 0x7FFFFFFFu) {
+        return -1;
+    }
+    /* The block: the buffer's address and its size; the host writes the line and sets the
+     * size to the line's length (without the NUL). */
+    uint32_t block[2] = {(uint32_t)(uintptr_t)buf, (uint32_t)cap};
+    if (semihost_call(SYS_GET_CMDLINE, block) != 0u || block[1] >= cap) {
+        return -1;
+    }
+    buf[block[1]] = '\0';
+    return (int)block[1];
+}
+
+uint32_t semihost_time_s(void)
+{
+    return semihost_call(SYS_TIME, NULL);
 }

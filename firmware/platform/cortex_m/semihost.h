@@ -1,10 +1,15 @@
 /*
  * semihost.h — the few Arm semihosting calls the Cortex-M images use (QEMU with
- * -semihosting-config enable=on,target=native): write a string, end with an exit status.
+ * -semihosting-config enable=on,target=native): write a string, end with an exit status, and,
+ * for the test images, read the command line (-append) and the host's time.
+ *
+ * Semihosting is the report channel of the emulated controller (and of a controller under a
+ * debugger): without a debugger attached, BKPT 0xAB is itself a fault.
  */
 #ifndef EXPLORE_SEMIHOST_H
 #define EXPLORE_SEMIHOST_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 /// Write a NUL-terminated string to the host's console.
@@ -18,5 +23,12 @@ void semihost_write_u32(uint32_t value);
 
 /// End the program with `status` (0 = success), passed through as QEMU's exit status.
 __attribute__((noreturn)) void semihost_exit(int status);
+
+/// The command line (under QEMU: the image's file name, a space, then -append's text) into
+/// `buf`, NUL-terminated. Its length, or -1 when the host gives none or it does not fit `cap`.
+int semihost_cmdline(char *buf, size_t cap);
+
+/// The host's clock: seconds since 1970.
+uint32_t semihost_time_s(void);
 
 #endif /* EXPLORE_SEMIHOST_H */

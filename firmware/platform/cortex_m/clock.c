@@ -1,0 +1,90 @@
+/*
+ * clock.c — the controller's clock: SysTick counting the core clock, its wraps counted by its
+ * interrupt, together a 64-bit tick count (port_clock_ticks).
+ *
+ * SysTick runs from the processor clock (CSR.CLKSOURCE = 1), which on QEMU's MPS2 boards
+ * (mps2-an385, mps2-an386) is the 25 MHz system clock: port_clock_hz() = EXPLORE_CORE_CLOCK_HZ,
+ * 25000000 unless the build says otherwise (168 MHz on the reference STM32F405-class part).
+ * The counter wraps once a millisecond (reload hz / 1000 - 1); the interrupt counts the wraps
+ * (a 64-bit count) and checks the stack guard. A millisecond tick also bounds how long the
+ * controller sleeps when the link is idle (port_link_read, WFI): the interrupt wakes it. Its cost
+ * is some 20 instructions a millisecond, 0.002 % of the time.
+ *
+ * Under QEMU's -icount shift=0 one instruction is 1 ns of virtual time, so one tick at 25 MHz is
+ * 40 instructions: ticks × (10^9 / hz) = instructions executed, to within one tick (40
+ * instructions). tests/target/clock_test.c checks this with a loop of known length, and checks
+ * the rate against the host's clock without -icount.
+ *
+ * Reading: with interrupts masked, the wrap count, then the counter, then whether a wrap is
+ * pending that the interrupt has not counted yet (ICSR.PENDSTSET); if one is, the counter is
+ * read again and the wrap added. The count so read never goes backwards.
+ */
+#include <stdint.h>
+
+#include "cortex_m.h"
+#include "explore/port.h"
+
+#ifndef EXPLORE_CORE_CLOCK_HZ
+#define EXPLORE_CORE_CLOCK_HZ 25000000u
+#endif
+
+#define SYST_CSR CORTEX_M_REG(0xE000E010u)
+#define SYST_RVR CORTEX_M_REG(0xE000E014u)
+#define SYST_CVR CORTEX_M_REG(0xE000E018u)
+#define SYST_CSR_ENABLE (1u << 0)
+#define SYST_CSR_TICKINT (1u << 1)
+#define SYST_CSR_CLKSOURCE (1u << 2)
+
+#define SYST_PERIOD (EXPLORE_CORE_CLOCK_HZ / 1000u)
+#define SYST_RELOAD (SYST_PERIOD - 1u)
+#if EXPLORE_CORE_CLOCK_HZ % 1000u != 0u || SYST_RELOAD > 0x00FFFFFFu || SYST_PERIOD < 100u
+#error "EXPLORE_CORE_CLOCK_HZ: a whole number of kHz, 100 kHz .. 16.7 GHz (SysTick's 24 bits a millisecond)"
+#endif
+
+void SysTick_Handler(void);
+
+static volatile uint64_t systick_wraps; /* written by the interrupt only */
+
+void SysTick_Handler(void)
+{
+    systick_wraps++;
+    if (!cortex_m_stack_guard_intact()) {
+        port_fault(PORT_FAULT_STACK, "stack guard overwritten: the stack outgrew its 4 KiB");
+    }
+}
+
+void cortex_m_clock_init(void)
+{
+    SYST_CSR = 0u;
+    SYST_RVR = SYST_RELOAD;
+    SYST_CVR = 0u; /* clears the counter: it reloads on the next tick */
+    SCB_SHPR3 = SCB_SHPR3 & 0x00FFFFFFu; /* SysTick at the highest configurable priority */
+    systick_wraps = 0u;
+    SYST_CSR = SYST_CSR_CLKSOURCE | SYST_CSR_TICKINT | SYST_CSR_ENABLE;
+    /* Wait for the first reload, so that the count starts from 0 and not from the reload's
+     * jump (bounded: one tick). */
+    for (uint32_t k = 0; k < 1000000u && SYST_CVR == 0u; ++k) {
+    }
+}
+
+uint64_t port_clock_ticks(void)
+{
+    uint32_t primask;
+    __asm volatile("mrs %0, primask\n\tcpsid i" : "=r"(primask)::"memory");
+    uint64_t wraps = systick_wraps;
+    uint32_t value = SYST_CVR;
+    if ((SCB_ICSR & SCB_ICSR_PENDSTSET) != 0u) {
+        value = SYST_CVR;
+        wraps++;
+    }
+    __asm volatile("msr primask, %0" ::"r"(primask) : "memory");
+    if (value > SYST_RELOAD) {
+        value = SYST_RELOAD;
+    }
+    return wraps * SYST_PERIOD + (uint64_t)(SYST_RELOAD - value);
+}
+
+uint32_t port_clock_hz(void)
+{
+    return EXPLORE_CORE_CLOCK_HZ;
+}
