@@ -681,6 +681,7 @@ static int run_replay(app_t *a, const char **reason)
     link_replay_t *r = &a->replay;
     const double start = link_device_now_s();
     uint64_t sent = 0;
+    bool limited = false;
     lcm_eventlog_event_t *ev;
     *reason = "replay";
     while (!stop_signal && a->fatal == NULL && (ev = link_replay_next_frame(r)) != NULL) {
@@ -697,6 +698,8 @@ static int run_replay(app_t *a, const char **reason)
         sent++;
         a->replay_index++;
         if (a->opt.max_frames != 0 && a->bridge.stats.commands >= a->opt.max_frames) {
+            limited = true;
+            *reason = "max-frames";
             break;
         }
     }
@@ -725,7 +728,7 @@ static int run_replay(app_t *a, const char **reason)
     if (sent < r->frames) {
         printf("explore-link: replay: stopped after %" PRIu64 " of %" PRIu64 " frames, no "
                "difference so far\n", sent, r->frames);
-        return a->fatal != NULL ? a->fatal_code : (stop_signal ? 0 : 1);
+        return a->fatal != NULL ? a->fatal_code : ((stop_signal || limited) ? 0 : 1);
     }
     if (a->bridge.stats.no_answer > 0) {
         printf("explore-link: replay: %" PRIu64 " frames, %" PRIu64 " without an answer\n", sent,
