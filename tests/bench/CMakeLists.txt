@@ -5,3 +5,12 @@ target_link_libraries(bench_core PRIVATE explore::core explore::warnings)
 # Every op runs and succeeds (the instruction counts themselves are a benchmark, not a test).
 add_test(NAME bench_core_ops_run COMMAND bench_core all)
 set_tests_properties(bench_core_ops_run PROPERTIES LABELS bench)
+
+# step_cost: explorer_step frame by frame over a recorded log.lcm, one callgrind dump per step
+# (tests/bench/step_cost.py reports the per-step instruction counts). Needs valgrind's headers.
+include(CheckIncludeFile)
+check_include_file(valgrind/callgrind.h EXPLORE_HAVE_CALLGRIND_H)
+if(EXPLORE_HAVE_CALLGRIND_H)
+  add_executable(step_cost step_cost.c)
+  target_link_libraries(step_cost PRIVATE explore::host_codec explore::core explore::lcmtypes_c lcm explore::warnings)
+endif()

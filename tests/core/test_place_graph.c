@@ -886,6 +886,227 @@ static void test_blocking_the_cheaper_route_takes_the_other(void **state)
     assert_true(costs[hb.index] == direct);
 }
 
+/* ---- pair jobs: the rebuild of a pair in slices ------------------------------------------ */
+
+/* Three places in each of A's and B's grids (discs far enough apart not to join), B at A's
+ * (6000, 0) turned by 180° (relate at 3000 mm from each): B's (x, y) is A's (6000 - x, -y). */
+static void build_three_places_each(void)
+{
+    polar_geometry_def_t gd = polar_geometry_default_def();
+    assert_int_equal(polar_geometry_init(&geom, &gd), EXPLORE_OK);
+    assert_int_equal(polar_grid_init(&grid_a), EXPLORE_OK);
+    assert_int_equal(polar_grid_init(&grid_b), EXPLORE_OK);
+    paint_disc(&grid_a, 3000, 0, 1000);
+    paint_disc(&grid_a, 3100, 2600, 900);
+    paint_disc(&grid_a, 2900, -2600, 900);
+    paint_disc(&grid_b, 3000, 0, 1200);
+    paint_disc(&grid_b, 3000, 2700, 1100);
+    paint_disc(&grid_b, 3000, -2700, 1100);
+    assert_int_equal(places_init(&places), EXPLORE_OK);
+    assert_int_equal(places_recompute(&places, 0, &grid_a, &geom), EXPLORE_OK);
+    assert_int_equal(places_recompute(&places, 1, &grid_b, &geom), EXPLORE_OK);
+    assert_int_equal(places_count(&places, 0), 3);
+    assert_int_equal(places_count(&places, 1), 3);
+    assert_int_equal(place_graph_init(&graph), EXPLORE_OK);
+    assert_int_equal(relmap_init(&relmap), EXPLORE_OK);
+    relate(0, 1, 3000, 3000);
+}
+
+/* Cells in the places of landmark `slot`. */
+static uint32_t places_cells_of(uint8_t slot)
+{
+    uint32_t n = 0;
+    for (uint32_t k = 0; k < EXPLORE_MAX_PLACES; ++k) {
+        n += places.place[k].landmark == slot ? places.place[k].cell_count : 0u;
+    }
+    return n;
+}
+
+/* The live edge from place `from` to place `to`, or NULL. */
+static const place_edge_t *find_edge(const place_graph_t *g, place_handle_t from, place_handle_t to)
+{
+    for (uint32_t k = 0; k < EXPLORE_MAX_EDGES; ++k) {
+        const place_edge_t *e = &g->edge[k];
+        if (e->used && e->from.index == from.index && e->from.generation == from.generation &&
+            e->to.index == to.index && e->to.generation == to.generation) {
+            return e;
+        }
+    }
+    return NULL;
+}
+
+/* A pair's rebuild tests each cell of p once against all of B's places; every edge it makes is
+ * the one an overlap test of that p and q alone gives (region, count, centroid), under either
+ * rule, and every pair of places that overlap gets its edge. */
+static void test_update_pair_gives_each_overlap_test(void **state)
+{
+    (void)state;
+    static const uint8_t rules[] = {100, 50};
+    for (size_t r = 0; r < sizeof rules / sizeof rules[0]; ++r) {
+        build_three_places_each();
+        graph.min_inside_pct = rules[r];
+        assert_int_equal(place_graph_update_pair(&graph, &places, &geom, &relmap, 0, 1), EXPLORE_OK);
+        place_handle_t h[2][EXPLORE_MAX_PLACES_PER_LANDMARK];
+        uint32_t n[2];
+        assert_int_equal(places_list(&places, 0, h[0], EXPLORE_MAX_PLACES_PER_LANDMARK, &n[0]), EXPLORE_OK);
+        assert_int_equal(places_list(&places, 1, h[1], EXPLORE_MAX_PLACES_PER_LANDMARK, &n[1]), EXPLORE_OK);
+        ipose_t rel[2];
+        assert_int_equal(relmap_find(&relmap, 1, 0, &rel[0]), EXPLORE_OK); /* B←A */
+        assert_int_equal(relmap_find(&relmap, 0, 1, &rel[1]), EXPLORE_OK); /* A←B */
+        uint32_t edges = 0, too_wide = 0;
+        for (uint32_t d = 0; d < 2; ++d) {
+            for (uint32_t i = 0; i < n[d]; ++i) {
+                for (uint32_t k = 0; k < n[1 - d]; ++k) {
+                    const place_t *p = NULL, *q = NULL;
+                    assert_int_equal(places_lookup(&places, h[d][i], &p), EXPLORE_OK);
+                    assert_int_equal(places_lookup(&places, h[1 - d][k], &q), EXPLORE_OK);
+                    uint8_t region[PLACES_CELL_BYTES];
+                    place_overlap_t ov;
+                    assert_int_equal(place_graph_overlap_pct(&geom, p, q, &rel[d], rules[r], region, &ov), EXPLORE_OK);
+                    too_wide += ov.too_wide;
+                    const place_edge_t *e = find_edge(&graph, h[d][i], h[1 - d][k]);
+                    if (ov.region_cells == 0) {
+                        assert_null(e);
+                        continue;
+                    }
+                    assert_non_null(e);
+                    edges++;
+                    assert_int_equal(e->region_cells, ov.region_cells);
+                    assert_memory_equal(e->region, region, PLACES_CELL_BYTES);
+                    assert_int_equal(e->region_centroid.x_mm, ov.region_centroid.x_mm);
+                    assert_int_equal(e->region_centroid.y_mm, ov.region_centroid.y_mm);
+                }
+            }
+        }
+        assert_int_equal(graph.count, edges);
+        assert_int_equal(graph.counters.footprints_too_wide, too_wide);
+        /* the middle discs meet both ways, and each of A's side discs meets its own of B (under
+         * the looser rule B's meet A's too) */
+        assert_true(edges >= (rules[r] == 100 ? 4u : 6u));
+    }
+}
+
+/* Edge pool and counters of two graphs, equal. */
+static void assert_same_edges(const place_graph_t *a, const place_graph_t *b)
+{
+    assert_int_equal(a->count, b->count);
+    assert_memory_equal(&a->counters, &b->counters, sizeof a->counters);
+    for (uint32_t k = 0; k < EXPLORE_MAX_EDGES; ++k) {
+        const place_edge_t *x = &a->edge[k], *y = &b->edge[k];
+        assert_int_equal(x->used, y->used);
+        assert_int_equal(x->generation, y->generation);
+        if (!x->used) {
+            continue;
+        }
+        assert_memory_equal(&x->from, &y->from, sizeof x->from);
+        assert_memory_equal(&x->to, &y->to, sizeof x->to);
+        assert_int_equal(x->blocked, y->blocked);
+        assert_int_equal(x->region_cells, y->region_cells);
+        assert_int_equal(x->cost_mm, y->cost_mm);
+        assert_int_equal(x->region_centroid.x_mm, y->region_centroid.x_mm);
+        assert_int_equal(x->region_centroid.y_mm, y->region_centroid.y_mm);
+        assert_memory_equal(x->region, y->region, PLACES_CELL_BYTES);
+    }
+}
+
+/* A job of many small slices: each slice makes at most its budget of cell tests, the graph stays
+ * as it was (old edges, a blocked one included) until the last slice, the slices test every cell
+ * of every place once per direction, and the edges it leaves are those of the one-shot rebuild,
+ * in the same pool slots. */
+static void test_pair_job_in_slices_gives_the_one_shot_edges(void **state)
+{
+    (void)state;
+    static place_graph_t one_shot, before;
+    static const uint32_t budgets[] = {1, 7, 64, 5000};
+    for (size_t b = 0; b < sizeof budgets / sizeof budgets[0]; ++b) {
+        for (uint32_t rule = 50; rule <= 100; rule += 50) {
+            build_three_places_each();
+            graph.min_inside_pct = (uint8_t)rule;
+            /* old edges of the pair, from a wider relation, one of them blocked */
+            ipose_t wide_in_a, wide_in_b;
+            assert_int_equal(place_graph_update_pair(&graph, &places, &geom, &relmap, 0, 1), EXPLORE_OK);
+            place_edge_handle_t blocked = {0, graph.edge[0].generation};
+            assert_true(graph.edge[0].used);
+            assert_int_equal(place_graph_block_edge(&graph, blocked), EXPLORE_OK);
+            assert_int_equal(relmap_robot_in_landmark(3000, 8, 0, 15, 0, 15, &wide_in_a), EXPLORE_OK);
+            assert_int_equal(relmap_robot_in_landmark(3000, 8, 0, 15, -32768, 15, &wide_in_b), EXPLORE_OK);
+            assert_int_equal(relmap_observe_pair(&relmap, 0, &wide_in_a, 1, &wide_in_b), EXPLORE_OK);
+
+            one_shot = graph;
+            assert_int_equal(place_graph_update_pair(&one_shot, &places, &geom, &relmap, 0, 1), EXPLORE_OK);
+
+            before = graph;
+            assert_false(place_graph_pair_busy(&graph));
+            assert_int_equal(place_graph_pair_begin(&graph, &places, &relmap, 0, 1), EXPLORE_OK);
+            assert_true(place_graph_pair_busy(&graph));
+            uint32_t tests = 0, slices = 0;
+            bool done = false;
+            while (!done) {
+                assert_true(slices < 10000u);
+                assert_int_equal(place_graph_pair_step(&graph, &places, &geom, budgets[b], &done), EXPLORE_OK);
+                assert_true(graph.job.last_cells <= budgets[b]);
+                tests += graph.job.last_cells;
+                slices++;
+                if (!done) {
+                    assert_true(place_graph_pair_busy(&graph));
+                    assert_int_equal(graph.job.last_cells, budgets[b]); /* a slice stops only at its budget */
+                    assert_same_edges(&graph, &before); /* nothing changes before the end */
+                }
+            }
+            assert_false(place_graph_pair_busy(&graph));
+            const uint32_t cells = 0u + places_cells_of(0) + places_cells_of(1);
+            assert_int_equal(tests, cells);
+            assert_int_equal(slices, (cells + budgets[b] - 1u) / budgets[b]);
+            assert_same_edges(&graph, &one_shot);
+            const place_edge_t *e = NULL;
+            assert_int_equal(place_graph_lookup(&graph, blocked, &e), EXPLORE_ERR_STALE); /* replaced */
+            assert_int_equal(place_graph_pair_step(&graph, &places, &geom, 1u, &done), EXPLORE_ERR_ARG); /* no job */
+        }
+    }
+}
+
+/* A place of the pair replaced while the job runs ends it (stale), without touching an edge; so
+ * does removing the landmark, and a new job replaces the one under way. A pair that is not
+ * related loses its edges, as with the one-shot rebuild. */
+static void test_pair_job_stops_on_stale_places(void **state)
+{
+    (void)state;
+    static place_graph_t before;
+    build_three_places_each();
+    assert_int_equal(place_graph_update_pair(&graph, &places, &geom, &relmap, 0, 1), EXPLORE_OK);
+    assert_int_equal(place_graph_pair_begin(&graph, &places, &relmap, 0, 1), EXPLORE_OK);
+    bool done = true;
+    assert_int_equal(place_graph_pair_step(&graph, &places, &geom, 5u, &done), EXPLORE_OK);
+    assert_false(done);
+    before = graph;
+    assert_int_equal(places_recompute(&places, 1, &grid_b, &geom), EXPLORE_OK);
+    assert_int_equal(place_graph_pair_step(&graph, &places, &geom, 5u, &done), EXPLORE_ERR_STALE);
+    assert_true(done);
+    assert_false(place_graph_pair_busy(&graph));
+    assert_same_edges(&graph, &before);
+
+    assert_int_equal(place_graph_pair_begin(&graph, &places, &relmap, 0, 1), EXPLORE_OK);
+    const uint32_t edges = graph.count; /* every edge joins A and B */
+    assert_true(edges > 0u);
+    assert_int_equal(place_graph_remove_landmark(&graph, 1), edges);
+    assert_false(place_graph_pair_busy(&graph));
+    assert_int_equal(place_graph_pair_begin(&graph, &places, &relmap, 0, 1), EXPLORE_OK);
+    place_graph_pair_cancel(&graph);
+    assert_false(place_graph_pair_busy(&graph));
+    place_graph_pair_cancel(NULL);
+    assert_false(place_graph_pair_busy(NULL));
+
+    assert_int_equal(place_graph_update_pair(&graph, &places, &geom, &relmap, 0, 1), EXPLORE_OK);
+    assert_true(graph.count > 0);
+    assert_int_equal(relmap_init(&relmap), EXPLORE_OK);
+    assert_int_equal(place_graph_pair_begin(&graph, &places, &relmap, 0, 1), EXPLORE_ERR_EMPTY);
+    assert_int_equal(graph.count, 0);
+    assert_false(place_graph_pair_busy(&graph));
+    assert_int_equal(place_graph_pair_begin(NULL, &places, &relmap, 0, 1), EXPLORE_ERR_ARG);
+    assert_int_equal(place_graph_pair_begin(&graph, &places, &relmap, 1, 1), EXPLORE_ERR_ARG);
+    assert_int_equal(place_graph_pair_step(&graph, &places, &geom, 1u, NULL), EXPLORE_ERR_ARG);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -899,6 +1120,9 @@ int main(void)
         cmocka_unit_test(test_graph_rule_starts_at_100_and_is_used),
         cmocka_unit_test(test_costs_and_a_blocked_edge),
         cmocka_unit_test(test_blocking_the_cheaper_route_takes_the_other),
+        cmocka_unit_test(test_update_pair_gives_each_overlap_test),
+        cmocka_unit_test(test_pair_job_in_slices_gives_the_one_shot_edges),
+        cmocka_unit_test(test_pair_job_stops_on_stale_places),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

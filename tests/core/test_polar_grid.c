@@ -425,6 +425,94 @@ static ipose_t radial_pose(int64_t r0, uint32_t sector, int32_t wx, int32_t wt)
     return pose_box(p.x_mm, p.y_mm, b, wx, wx, wt);
 }
 
+/* The sectors by the rule of polar_box_cells' contract, with geom_atan2_bam at every corner
+ * (geom_box_bearing), as a reference for its faster search of the sector edges. */
+static polar_cell_range_t box_cells_by_atan2(ivec2_t box)
+{
+    interval_t range = geom_box_range(box);
+    polar_cell_range_t r;
+    uint32_t lo = 0u;
+    while (lo + 1u < R && g_geom.edge_mm[lo + 1u] <= range.lo) {
+        ++lo;
+    }
+    uint32_t hi = lo;
+    while (hi + 1u < R && g_geom.edge_mm[hi + 1u] <= range.hi) {
+        ++hi;
+    }
+    r.ring_lo = (uint16_t)lo;
+    r.ring_hi = (uint16_t)hi;
+    r.sector_first = 0u;
+    r.sector_count = (uint16_t)S;
+    interval_t b = interval_angle_widen(geom_box_bearing(box), GEOM_ATAN2_MAX_ERR_BAM);
+    if (!interval_angle_is_full(b)) {
+        uint32_t f = (uint32_t)(b.lo + 65536) / (uint32_t)POLAR_SECTOR_BAM;
+        uint32_t l = (uint32_t)(b.hi + 65536) / (uint32_t)POLAR_SECTOR_BAM;
+        if (l - f + 1u < S) {
+            r.sector_first = (uint16_t)(f % S);
+            r.sector_count = (uint16_t)(l - f + 1u);
+        }
+    }
+    return r;
+}
+
+/* polar_box_cells finds the corners' sectors by cross products with the sector edges and falls
+ * back to geom_atan2_bam near an edge: the range must be the one geom_atan2_bam gives, bit for
+ * bit, for boxes anywhere (corners on and beside the edges included), and polar_point_to_cell
+ * the sector of geom_atan2_bam for every point. */
+static void test_box_cells_and_lookup_match_atan2(void **state)
+{
+    (void)state;
+    const int32_t outer = g_geom.edge_mm[R];
+    uint32_t compared = 0;
+    for (uint32_t i = 0; i < 200000u; ++i) {
+        ivec2_t box;
+        int64_t x0, y0;
+        if (i % 4u == 0u) {
+            /* a corner within a few BAM of a sector edge, anywhere from 20 mm to far out */
+            const int32_t edge = (int32_t)rnd_range(0, S - 1) * POLAR_SECTOR_BAM + (int32_t)rnd_range(-6, 6);
+            const long double r = (long double)rnd_range(20, 3 * outer);
+            long double sn, cs;
+            ref_sincos((long double)edge + (long double)rnd_range(-1000, 1000) / 1000.0L, &sn, &cs);
+            x0 = (int64_t)(r * cs);
+            y0 = (int64_t)(r * sn);
+        } else {
+            x0 = rnd_range(-outer - 500, outer + 500);
+            y0 = rnd_range(-outer - 500, outer + 500);
+        }
+        const int64_t wx = rnd_range(0, i % 3u == 0u ? 40 : 3000);
+        const int64_t wy = rnd_range(0, i % 3u == 0u ? 40 : 3000);
+        box.x = iv(x0, x0 + wx);
+        box.y = iv(y0, y0 + wy);
+        polar_cell_range_t got;
+        const explore_status_t st = polar_box_cells(&g_geom, box, &got);
+        if (geom_box_range(box).lo >= outer) {
+            assert_int_equal(st, EXPLORE_ERR_EMPTY);
+        } else {
+            assert_int_equal(st, EXPLORE_OK);
+            const polar_cell_range_t want = box_cells_by_atan2(box);
+            assert_int_equal(got.ring_lo, want.ring_lo);
+            assert_int_equal(got.ring_hi, want.ring_hi);
+            assert_int_equal(got.sector_first, want.sector_first);
+            assert_int_equal(got.sector_count, want.sector_count);
+            compared++;
+            polar_cell_range_t inside;
+            const explore_status_t si = polar_box_cells_inside(&g_geom, box, &inside);
+            if (geom_box_range(box).hi >= outer) {
+                assert_int_equal(si, EXPLORE_ERR_EMPTY);
+            } else {
+                assert_int_equal(si, EXPLORE_OK);
+                assert_memory_equal(&inside, &got, sizeof got);
+            }
+        }
+        const geom_point_t pt = {(int32_t)x0, (int32_t)y0};
+        uint16_t cell;
+        if (polar_point_to_cell(&g_geom, pt, &cell) == EXPLORE_OK) {
+            assert_int_equal(polar_cell_sector(cell), polar_sector_of_bearing(geom_atan2_bam(pt.y_mm, pt.x_mm)));
+        }
+    }
+    assert_true(compared > 100000u);
+}
+
 static void test_beam_along_a_sector_frees_then_hits(void **state)
 {
     (void)state;
@@ -1202,6 +1290,7 @@ int main(void)
         cmocka_unit_test_setup(test_center_round_trip, setup),
         cmocka_unit_test_setup(test_cell_box_holds_its_points, setup),
         cmocka_unit_test_setup(test_box_cells_cover_the_box, setup),
+        cmocka_unit_test_setup(test_box_cells_and_lookup_match_atan2, setup),
         cmocka_unit_test_setup(test_beam_along_a_sector_frees_then_hits, setup),
         cmocka_unit_test_setup(test_beam_without_hit_frees_to_its_range, setup),
         cmocka_unit_test_setup(test_beam_from_outside_the_grid, setup),

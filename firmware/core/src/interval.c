@@ -502,8 +502,14 @@ ivec2_t ivec2_rotate(ivec2_t v, interval_t theta_bam)
     if (!interval_is_bounded(v.x) || !interval_is_bounded(v.y)) {
         return ivec2_whole();
     }
-    interval_t c = interval_cos(theta_bam);
-    interval_t s = interval_sin(theta_bam);
+    return ivec2_rotate_cs(v, interval_cos(theta_bam), interval_sin(theta_bam));
+}
+
+ivec2_t ivec2_rotate_cs(ivec2_t v, interval_t c, interval_t s)
+{
+    if (!interval_is_bounded(v.x) || !interval_is_bounded(v.y)) {
+        return ivec2_whole();
+    }
     /* Exact in mm·Q15: each product is below 2^31·2^15 = 2^46, each sum below 2^47. Treating the
      * four products as independent only loosens the box (it is a superset), never the truth. */
     int64_t xc_lo, xc_hi, ys_lo, ys_hi, xs_lo, xs_hi, yc_lo, yc_hi;

@@ -230,6 +230,10 @@ explore_status_t ivec2_intersect(ivec2_t *out, ivec2_t a, ivec2_t b);
 /// (W / 32768 is the angle width in radians, π·w/32768, plus the table term 4·E/32768.)
 ivec2_t ivec2_rotate(ivec2_t v, interval_t theta_bam);
 
+/// ivec2_rotate(v, theta) given interval_cos(theta) and interval_sin(theta) (Q15), the same box
+/// bit for bit: for many vectors turned by one angle, its sine and cosine are taken once.
+ivec2_t ivec2_rotate_cs(ivec2_t v, interval_t cos_q15, interval_t sin_q15);
+
 /// The box holding (r·cos b, r·sin b) for every range r in `range_mm` and bearing b in
 /// `bearing_bam` (a polar observation), mm. Width bound per component, with Mr = max|range|
 /// and W as for ivec2_rotate:   w <= w(range) + Mr·W / 32768 + 2,   and   w <= 2·Mr.

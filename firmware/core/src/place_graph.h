@@ -25,9 +25,19 @@
  * so plans prefer short walks, well-known relations and few changes of the landmark watched.
  *
  * Work: one overlap test p→q visits every cell of p once (at most EXPLORE_GRID_CELLS) and at most
- * PLACE_GRAPH_MAX_FOOTPRINT_CELLS cells of q per cell of p. Edges live in a fixed pool of
- * EXPLORE_MAX_EDGES; each refers to its places by handle, so an edge whose place was recomputed
- * is detected (EXPLORE_ERR_STALE) and removed by place_graph_prune.
+ * PLACE_GRAPH_MAX_FOOTPRINT_CELLS cells of q per cell of p. Rebuilding a pair's edges computes the
+ * footprint of each cell of p once and tests it against every place q of the other landmark, so
+ * the work of a pair is one cell test per cell in a place of either landmark: places of one
+ * landmark are disjoint, so at most 2 · EXPLORE_GRID_CELLS cell tests, each at most one footprint
+ * and PLACE_GRAPH_MAX_FOOTPRINT_CELLS bit tests per place q (one place q under the looser rule).
+ * A pair job (place_graph_pair_begin, place_graph_pair_step) does that work in slices of at most
+ * a given number of cell tests, resuming where the last slice stopped, and replaces the pair's
+ * edges in one go when it completes: until then the old edges stand, so the graph is whole at
+ * every step, and the new edges are exactly those place_graph_update_pair would have made at
+ * the job's start (the relation is taken then; a place replaced meanwhile ends the job).
+ * Edges live in a fixed pool of EXPLORE_MAX_EDGES; each refers to its places by handle, so an
+ * edge whose place was recomputed is detected (EXPLORE_ERR_STALE) and removed by
+ * place_graph_prune.
  */
 #ifndef EXPLORE_PLACE_GRAPH_H
 #define EXPLORE_PLACE_GRAPH_H
@@ -82,10 +92,35 @@ typedef struct place_graph_counters {
     uint32_t edges_blocked;      ///< edges marked blocked by place_graph_block_edge
 } place_graph_counters_t;
 
+/// One edge a pair job is building: its intersection region so far.
+typedef struct place_pair_region {
+    uint8_t region[PLACES_CELL_BYTES]; ///< cells of the source grid found inside (bit c % 8 of [c / 8])
+    uint16_t cells;              ///< cells in region
+    uint16_t too_wide;           ///< cells whose footprint spanned too many cells of the destination place
+    int64_t sum_x_mm;            ///< sum of the region's cell centres, mm, source landmark's frame
+    int64_t sum_y_mm;
+} place_pair_region_t;
+
+/// A rebuild of one pair's edges, done in slices (place_graph_pair_step). Treat as opaque.
+typedef struct place_graph_job {
+    uint8_t busy;                ///< 1 while a job is under way
+    uint8_t slot[2];             ///< the pair: landmark a, landmark b
+    uint8_t count[2];            ///< places of a, of b, when the job began
+    uint8_t dir;                 ///< cursor: 0 tests a's places against b's, 1 b's against a's
+    uint8_t src;                 ///< cursor: the source place (index into place[dir])
+    uint16_t cell;               ///< cursor: the next cell of the source place to test
+    uint32_t last_cells;         ///< cell tests made by the last place_graph_pair_step
+    place_handle_t place[2][EXPLORE_MAX_PLACES_PER_LANDMARK]; ///< places of a, of b
+    ipose_t rel[2];              ///< b←a, a←b (mm, BAM), from the relational map at the start
+    place_pair_region_t region[2][EXPLORE_MAX_PLACES_PER_LANDMARK][EXPLORE_MAX_PLACES_PER_LANDMARK];
+                                 ///< [dir][source place][destination place]
+} place_graph_job_t;
+
 /// The place graph: the edge pool and the arrays the global planner reads.
 typedef struct place_graph {
     place_edge_t edge[EXPLORE_MAX_EDGES];          ///< the pool; unused slots have used = 0
     place_graph_counters_t counters;               ///< what was dropped, and why
+    place_graph_job_t job;                         ///< the pair rebuild under way, if any
     graph_plan_edge_t plan_edge[EXPLORE_MAX_EDGES];///< scratch: the edges as graph_plan reads them
     uint16_t plan_edge_slot[EXPLORE_MAX_EDGES];    ///< scratch: pool slot of each plan_edge
     uint16_t count;                                ///< edges in use
@@ -123,16 +158,44 @@ explore_status_t place_graph_overlap_pct(const polar_geometry_t *geom, const pla
 /// their current places and relmap_find's relation: old edges between them are removed first.
 /// EXPLORE_ERR_EMPTY when the landmarks are not related (no edges then); EXPLORE_ERR_FULL when
 /// the pool ran out (the edges that fit are stored, the rest counted); EXPLORE_ERR_ARG on NULL,
-/// equal slots or a slot out of range.
+/// equal slots or a slot out of range. It is a pair job run to its end in one call (it ends any
+/// job under way). Work: at most 2 · EXPLORE_GRID_CELLS cell tests (see the file comment).
 explore_status_t place_graph_update_pair(place_graph_t *graph, const places_t *places,
                                          const polar_geometry_t *geom, const relmap_t *relmap,
                                          uint8_t slot_a, uint8_t slot_b);
+
+/// Begin a pair job: the rebuild of place_graph_update_pair(slot_a, slot_b), done by
+/// place_graph_pair_step in slices. The relation (relmap_find, both ways) and the landmarks'
+/// places are taken now; the old edges stay until the job completes. Any job under way is
+/// dropped. EXPLORE_ERR_EMPTY when the landmarks are not related (their old edges are removed,
+/// as place_graph_update_pair does, and no job begins); EXPLORE_ERR_ARG as place_graph_update_pair.
+explore_status_t place_graph_pair_begin(place_graph_t *graph, const places_t *places, const relmap_t *relmap,
+                                        uint8_t slot_a, uint8_t slot_b);
+
+/// One slice of the job under way: at most `max_cells` cell tests (0: no limit), each one cell of
+/// a source place against every place of the other landmark, in the order place_graph_update_pair
+/// makes them, resuming where the last slice stopped (job.last_cells gets the tests made). When
+/// the last cell is tested the pair's old edges are replaced by the new ones, in the pool slots
+/// place_graph_update_pair would have used, and *done is set. EXPLORE_OK (done or not), or
+/// EXPLORE_ERR_FULL (done; the pool ran out, as place_graph_update_pair); EXPLORE_ERR_STALE when
+/// a place of the pair was replaced since the job began: the job is dropped (*done set) and no
+/// edge changes (place_graph_prune removes those of the replaced place); EXPLORE_ERR_ARG on NULL
+/// or when no job is under way.
+explore_status_t place_graph_pair_step(place_graph_t *graph, const places_t *places, const polar_geometry_t *geom,
+                                       uint32_t max_cells, bool *done);
+
+/// True while a pair job is under way (false on NULL).
+bool place_graph_pair_busy(const place_graph_t *graph);
+
+/// Drop the job under way, if any (no edge changes).
+void place_graph_pair_cancel(place_graph_t *graph);
 
 /// Remove every edge whose place was released or replaced since the edge was made (counted).
 /// Returns the number of edges removed.
 uint32_t place_graph_prune(place_graph_t *graph, const places_t *places);
 
-/// Remove every edge to or from landmark `slot`'s places. Returns the number removed.
+/// Remove every edge to or from landmark `slot`'s places (and drop a pair job of it). Returns the
+/// number removed.
 uint32_t place_graph_remove_landmark(place_graph_t *graph, uint8_t slot);
 
 /// The edge `handle` refers to, into *out. EXPLORE_ERR_STALE when its slot was emptied or reused

@@ -18,8 +18,8 @@
  * at most once per beam (a bitset of the cells done), so a beam that leaves a cell and comes back
  * (a chord across a ring's inner circle) does not count it twice. Two things keep the walk
  * cheap: a sample's lookup reuses the previous cell while it provably still holds the sample
- * (walk_cache_t: bit-identical to polar_point_to_cell, one geom_atan2_bam per sector change
- * instead of per sample), and outside the grid the walk jumps by the distance to the outer
+ * (walk_cache_t: bit-identical to polar_point_to_cell, one search of the sector edges per sector
+ * change instead of a geom_atan2_bam per sample), and outside the grid the walk jumps by the distance to the outer
  * circle (outside_jump), so a robot far from the landmark costs a few dozen samples, not
  * thousands. (Clipping the beam to the circle analytically would be cheaper still, but its
  * parameters inherit the Q15 direction's 2^-15 error times the robot's distance: unsound far
@@ -118,6 +118,15 @@ explore_status_t polar_geometry_init(polar_geometry_t *geom, const polar_geometr
         }
         g.step_mm[k] = max_i32(m / 2, floor_step);
     }
+    for (uint32_t k = 0u; k < SECTORS; ++k) {
+        const int32_t b0 = (int32_t)(k * (uint32_t)POLAR_SECTOR_BAM);
+        const interval_t b = interval_make(b0 - GEOM_ATAN2_MAX_ERR_BAM,
+                                           b0 + POLAR_SECTOR_BAM + GEOM_ATAN2_MAX_ERR_BAM);
+        g.sector_cos[k] = interval_cos(b);
+        g.sector_sin[k] = interval_sin(b);
+        g.edge_cos[k] = trig_cos(b0);
+        g.edge_sin[k] = trig_sin(b0);
+    }
     *geom = g;
     return EXPLORE_OK;
 }
@@ -187,6 +196,46 @@ static uint64_t sq(int64_t v)
     return m * m;
 }
 
+/* The sector of the bearing of (x, y) as geom_atan2_bam gives it, and also of that bearing
+ * less and plus GEOM_ATAN2_MAX_ERR_BAM + 1 BAM, without geom_atan2_bam: a binary search of the
+ * sector edges by the sign of the cross product with their Q15 directions, confirmed by the
+ * margin test of walk_cache_t with 11 for 8. With d within 1 LSB of 32768·(cos a, sin a),
+ * d.x·y - d.y·x > 11·(|x| + |y|) gives sin(bearing - a) > 10/32768, so the bearing lies more
+ * than 3.1 BAM past the edge a; geom_atan2_bam (within GEOM_ATAN2_MAX_ERR_BAM = 1) then gives
+ * at least a + 3, and a value 2 BAM less is still in the sector; the same at its other edge.
+ * False when (x, y) is that near an edge (or the origin): the caller asks geom_atan2_bam. */
+static bool sector_of_direction(const polar_geometry_t *geom, int64_t x, int64_t y, uint32_t *sector)
+{
+    if (x == 0 && y == 0) {
+        return false;
+    }
+    /* the search: lo is an edge at or before the bearing, lo + n after it (counter-clockwise) */
+    uint32_t lo = 0u;
+    uint32_t n = SECTORS;
+    if (y < 0 || (y == 0 && x < 0)) {
+        lo = SECTORS / 2u; /* the lower half turn */
+    }
+    n = SECTORS / 2u;
+    while (n > 1u) {
+        const uint32_t half = n / 2u;
+        const uint32_t mid = (lo + half) & (SECTORS - 1u);
+        if ((int64_t)geom->edge_cos[mid] * y - (int64_t)geom->edge_sin[mid] * x >= 0) {
+            lo = mid;
+            n -= half;
+        } else {
+            n = half;
+        }
+    }
+    const int64_t margin = 11 * ((x < 0 ? -x : x) + (y < 0 ? -y : y));
+    const uint32_t next = (lo + 1u) & (SECTORS - 1u);
+    if ((int64_t)geom->edge_cos[lo] * y - (int64_t)geom->edge_sin[lo] * x > margin &&
+        (int64_t)geom->edge_sin[next] * x - (int64_t)geom->edge_cos[next] * y > margin) {
+        *sector = lo;
+        return true;
+    }
+    return false;
+}
+
 /* Cell of (x, y) (mm, any int64_t), or POLAR_NO_CELL at or beyond the outer radius. A point
  * with a coordinate beyond the outer radius is out at once; otherwise both magnitudes are below
  * 2^20, so the squares, the sum and the narrowing to int32_t are exact. */
@@ -200,7 +249,11 @@ static uint16_t cell_of_point(const polar_geometry_t *geom, int64_t x, int64_t y
     if (ring >= RINGS) {
         return POLAR_NO_CELL;
     }
-    return polar_cell_make(ring, polar_sector_of_bearing(geom_atan2_bam((int32_t)y, (int32_t)x)));
+    uint32_t sector;
+    if (!sector_of_direction(geom, x, y, &sector)) {
+        sector = polar_sector_of_bearing(geom_atan2_bam((int32_t)y, (int32_t)x)); /* near an edge */
+    }
+    return polar_cell_make(ring, sector);
 }
 
 /* The lookup of the beam walk: cell_of_point, bit for bit, but cheap while the samples stay in
@@ -210,7 +263,7 @@ static uint16_t cell_of_point(const polar_geometry_t *geom, int64_t x, int64_t y
  * c·y - s·x > 8·(|x| + |y|) gives 32768·|p|·sin(bearing - a) > 7·(|x| + |y|) >= 7·|p|: the
  * bearing is more than 7/32768 rad = 2.2 BAM past the edge, and geom_atan2_bam (within
  * GEOM_ATAN2_MAX_ERR_BAM = 1) puts the point in the same sector. Otherwise (near an edge, or a
- * new sector) it falls back to geom_atan2_bam. */
+ * new sector) it asks sector_of_direction, and geom_atan2_bam near an edge. */
 typedef struct walk_cache {
     bool ring_ok;                /* ring and r2_lo / r2_hi are valid */
     bool sector_ok;              /* sector and the edge directions are valid */
@@ -244,15 +297,17 @@ static uint16_t cell_of_point_cached(const polar_geometry_t *geom, walk_cache_t 
     bool inside = wc->sector_ok && (int64_t)wc->d0x * y - (int64_t)wc->d0y * x > margin &&
                   (int64_t)wc->d1y * x - (int64_t)wc->d1x * y > margin;
     if (!inside) {
-        uint32_t sector = polar_sector_of_bearing(geom_atan2_bam((int32_t)y, (int32_t)x));
+        uint32_t sector;
+        if (!sector_of_direction(geom, x, y, &sector)) {
+            sector = polar_sector_of_bearing(geom_atan2_bam((int32_t)y, (int32_t)x)); /* near an edge */
+        }
         if (!wc->sector_ok || sector != wc->sector) {
-            int32_t a0 = (int32_t)(sector * (uint32_t)POLAR_SECTOR_BAM);
-            int32_t a1 = a0 + POLAR_SECTOR_BAM;
+            const uint32_t next = (sector + 1u) & (SECTORS - 1u);
             wc->sector = sector;
-            wc->d0x = trig_cos(a0);
-            wc->d0y = trig_sin(a0);
-            wc->d1x = trig_cos(a1);
-            wc->d1y = trig_sin(a1);
+            wc->d0x = geom->edge_cos[sector];
+            wc->d0y = geom->edge_sin[sector];
+            wc->d1x = geom->edge_cos[next];
+            wc->d1y = geom->edge_sin[next];
             wc->sector_ok = true;
         }
     }
@@ -293,14 +348,87 @@ explore_status_t polar_cell_box(const polar_geometry_t *geom, uint16_t cell, ive
         return EXPLORE_ERR_ARG;
     }
     uint32_t ring = polar_cell_ring(cell);
-    int32_t b0 = (int32_t)(polar_cell_sector(cell) * (uint32_t)POLAR_SECTOR_BAM);
+    uint32_t sector = polar_cell_sector(cell);
     interval_t r = interval_make(geom->edge_mm[ring], geom->edge_mm[ring + 1u]);
-    interval_t b = interval_make(b0 - GEOM_ATAN2_MAX_ERR_BAM,
-                                 b0 + POLAR_SECTOR_BAM + GEOM_ATAN2_MAX_ERR_BAM);
-    /* x = r·cos b and y = r·sin b with r and b independent: the projections of an annular
-     * sector are exactly the products of these intervals, which ivec2_from_polar rounds outward. */
-    *out = ivec2_from_polar(r, b);
+    /* x = r·cos b and y = r·sin b with r and b independent (b the sector's bearings widened by
+     * GEOM_ATAN2_MAX_ERR_BAM): the projections of an annular sector are exactly the products of
+     * these intervals, rounded outward as ivec2_from_polar does, with the sector's cos b and
+     * sin b taken once in polar_geometry_init. */
+    out->x = interval_scale_q15(r, geom->sector_cos[sector]);
+    out->y = interval_scale_q15(r, geom->sector_sin[sector]);
     return EXPLORE_OK;
+}
+
+/* polar_box_cells from the box's range: the rings from it, the sectors from the bearings of the
+ * corners (geom_box_bearing's rule, widened by one more GEOM_ATAN2_MAX_ERR_BAM). */
+static void box_cells(const polar_geometry_t *geom, ivec2_t box, interval_t range, polar_cell_range_t *out)
+{
+    polar_cell_range_t r;
+    r.ring_lo = (uint16_t)ring_of_distance(geom, range.lo);
+    uint32_t hi = range.hi >= geom->edge_mm[RINGS] ? RINGS - 1u : ring_of_distance(geom, range.hi);
+    r.ring_hi = (uint16_t)hi;
+    r.sector_first = 0u;
+    r.sector_count = (uint16_t)SECTORS;
+    const bool origin = box.x.lo <= 0 && box.x.hi >= 0 && box.y.lo <= 0 && box.y.hi >= 0;
+    if (!origin && interval_is_bounded(box.x) && interval_is_bounded(box.y)) {
+        /* geom_box_bearing measures the corners' bearings from the axis direction c of the
+         * half-plane holding the box; the sectors, counted from c's sector in that unwrapped
+         * frame (offsets within a quarter turn and a little), are monotone in the bearings, so
+         * the first sector touched is the least of the corners' sectors of bearing - 2 and the
+         * last the greatest of bearing + 2 (every corner's sector, when it is well inside one) */
+        int32_t cs; /* c / POLAR_SECTOR_BAM, as a sector of the unwrapped frame */
+        if (box.x.lo > 0) {
+            cs = 0;
+        } else if (box.x.hi < 0) {
+            cs = -(int32_t)(SECTORS / 2u);
+        } else if (box.y.lo > 0) {
+            cs = (int32_t)(SECTORS / 4u);
+        } else {
+            cs = -(int32_t)(SECTORS / 4u);
+        }
+        const int32_t xs[2] = {box.x.lo, box.x.hi};
+        const int32_t ys[2] = {box.y.lo, box.y.hi};
+        int32_t first = 0;
+        int32_t last = 0;
+        bool fast = true;
+        for (uint32_t i = 0u; i < 4u && fast; ++i) {
+            uint32_t s;
+            fast = sector_of_direction(geom, xs[i & 1u], ys[i >> 1], &s);
+            if (fast) {
+                /* the sector's offset from c's, in (-SECTORS / 2, SECTORS / 2] */
+                int32_t off = (int32_t)((s + SECTORS - ((uint32_t)cs & (SECTORS - 1u))) & (SECTORS - 1u));
+                if (off > (int32_t)(SECTORS / 2u)) {
+                    off -= (int32_t)SECTORS;
+                }
+                const int32_t u = cs + off;
+                first = (i == 0u || u < first) ? u : first;
+                last = (i == 0u || u > last) ? u : last;
+            }
+        }
+        if (fast) {
+            const uint32_t count = (uint32_t)(last - first + 1);
+            if (count < SECTORS) {
+                r.sector_first = (uint16_t)((uint32_t)first & (SECTORS - 1u));
+                r.sector_count = (uint16_t)count;
+            }
+        } else {
+            /* geom_box_bearing holds every true bearing; one more GEOM_ATAN2_MAX_ERR_BAM covers
+             * the sector rounding of polar_point_to_cell. */
+            interval_t b = interval_angle_widen(geom_box_bearing(box), GEOM_ATAN2_MAX_ERR_BAM);
+            if (!interval_angle_is_full(b)) {
+                /* Normalised: lo in [-32768, 32768), hi < lo + 65536; shifted by a turn both are
+                 * non-negative and the sector arithmetic is unsigned. */
+                uint32_t f = (uint32_t)(b.lo + 65536) / (uint32_t)POLAR_SECTOR_BAM;
+                uint32_t l = (uint32_t)(b.hi + 65536) / (uint32_t)POLAR_SECTOR_BAM;
+                uint32_t count = l - f + 1u;
+                if (count < SECTORS) {
+                    r.sector_first = (uint16_t)(f % SECTORS);
+                    r.sector_count = (uint16_t)count;
+                }
+            }
+        }
+    }
+    *out = r;
 }
 
 explore_status_t polar_box_cells(const polar_geometry_t *geom, ivec2_t box, polar_cell_range_t *out)
@@ -312,27 +440,20 @@ explore_status_t polar_box_cells(const polar_geometry_t *geom, ivec2_t box, pola
     if (range.lo >= geom->edge_mm[RINGS]) {
         return EXPLORE_ERR_EMPTY;
     }
-    polar_cell_range_t r;
-    r.ring_lo = (uint16_t)ring_of_distance(geom, range.lo);
-    uint32_t hi = range.hi >= geom->edge_mm[RINGS] ? RINGS - 1u : ring_of_distance(geom, range.hi);
-    r.ring_hi = (uint16_t)hi;
-    /* geom_box_bearing holds every true bearing; one more GEOM_ATAN2_MAX_ERR_BAM covers the
-     * sector rounding of polar_point_to_cell. */
-    interval_t b = interval_angle_widen(geom_box_bearing(box), GEOM_ATAN2_MAX_ERR_BAM);
-    r.sector_first = 0u;
-    r.sector_count = (uint16_t)SECTORS;
-    if (!interval_angle_is_full(b)) {
-        /* Normalised: lo in [-32768, 32768), hi < lo + 65536; shifted by a turn both are
-         * non-negative and the sector arithmetic is unsigned. */
-        uint32_t first = (uint32_t)(b.lo + 65536) / (uint32_t)POLAR_SECTOR_BAM;
-        uint32_t last = (uint32_t)(b.hi + 65536) / (uint32_t)POLAR_SECTOR_BAM;
-        uint32_t count = last - first + 1u;
-        if (count < SECTORS) {
-            r.sector_first = (uint16_t)(first % SECTORS);
-            r.sector_count = (uint16_t)count;
-        }
+    box_cells(geom, box, range, out);
+    return EXPLORE_OK;
+}
+
+explore_status_t polar_box_cells_inside(const polar_geometry_t *geom, ivec2_t box, polar_cell_range_t *out)
+{
+    if (geom == NULL || out == NULL) {
+        return EXPLORE_ERR_ARG;
     }
-    *out = r;
+    interval_t range = geom_box_range(box);
+    if (range.hi >= geom->edge_mm[RINGS]) {
+        return EXPLORE_ERR_EMPTY;
+    }
+    box_cells(geom, box, range, out);
     return EXPLORE_OK;
 }
 

@@ -131,6 +131,13 @@ typedef struct polar_geometry {
     int32_t step_mm[EXPLORE_GRID_RINGS];
     /// Smallest sampling step, also used outside the grid, mm.
     int32_t min_step_mm;
+    /// interval_cos / interval_sin (Q15) of each sector's bearings widened by
+    /// GEOM_ATAN2_MAX_ERR_BAM either side (polar_cell_box), and the direction of each sector's
+    /// first edge, trig_cos / trig_sin (Q15; the sector tests of polar_box_cells).
+    interval_t sector_cos[EXPLORE_GRID_SECTORS];
+    interval_t sector_sin[EXPLORE_GRID_SECTORS];
+    int32_t edge_cos[EXPLORE_GRID_SECTORS];
+    int32_t edge_sin[EXPLORE_GRID_SECTORS];
 } polar_geometry_t;
 
 /// The default definition: outer radius 8000 mm, first ring 250 mm.
@@ -223,7 +230,8 @@ static inline bool polar_cell_neighbor(uint16_t cell, polar_dir_t dir, uint16_t 
 
 /// Cell holding point `p` (mm) into *cell: ring by exact comparison of squared distances, sector
 /// from geom_atan2_bam (a point within GEOM_ATAN2_MAX_ERR_BAM of a sector edge may land in either
-/// neighbour). EXPLORE_ERR_EMPTY (cell untouched) when |p| >= the outer radius; EXPLORE_ERR_ARG
+/// neighbour; away from the edges the sector is found by cross products with the sector edges,
+/// the same one). EXPLORE_ERR_EMPTY (cell untouched) when |p| >= the outer radius; EXPLORE_ERR_ARG
 /// on NULL.
 explore_status_t polar_point_to_cell(const polar_geometry_t *geom, geom_point_t p, uint16_t *cell);
 
@@ -248,8 +256,19 @@ typedef struct polar_cell_range {
 /// one, lies within *out (from geom_box_range and geom_box_bearing, the bearings widened by one
 /// more GEOM_ATAN2_MAX_ERR_BAM). EXPLORE_ERR_EMPTY (out untouched) when the whole box lies at or
 /// beyond the outer radius; EXPLORE_ERR_ARG on NULL.
+///   Work: the sector of each corner's bearing is found by a binary search of the sector edges
+///   (cross products with their Q15 directions) and confirmed with a margin that makes it the
+///   sector geom_atan2_bam would give, with and without GEOM_ATAN2_MAX_ERR_BAM + 1 BAM either
+///   way; only a corner that close to an edge costs geom_atan2_bam (the result is the same bit
+///   for bit).
 explore_status_t polar_box_cells(const polar_geometry_t *geom, ivec2_t box,
                                  polar_cell_range_t *out);
+
+/// polar_box_cells for a box wholly inside the grid: EXPLORE_ERR_EMPTY (out untouched) when part
+/// of the box may lie at or beyond the outer radius (the upper end of geom_box_range is not
+/// below it), else the same as polar_box_cells. EXPLORE_ERR_ARG on NULL.
+explore_status_t polar_box_cells_inside(const polar_geometry_t *geom, ivec2_t box,
+                                        polar_cell_range_t *out);
 
 /// True when cell `cell` is in the range `range`.
 bool polar_cell_range_contains(const polar_cell_range_t *range, uint16_t cell);
@@ -306,7 +325,8 @@ bool polar_grid_is_not_visible(const polar_grid_t *grid, uint16_t cell);
 ///   less than a step may be missed; a cell it does not touch is never updated (up to that
 ///   lookup's sector rounding).
 ///   Work: at most POLAR_BEAM_MAX_SAMPLES samples, each a cell lookup (a few comparisons while
-///   the cell stays the same, one geom_atan2_bam when it may change). A chord through the whole
+///   the cell stays the same, a search of the sector edges when it may change, geom_atan2_bam
+///   only within a few BAM of an edge). A chord through the whole
 ///   default grid takes about 250 samples, the approach and departure outside it a few dozen;
 ///   a beam that would need more than the budget stops there.
 /// `out` (may be NULL) receives the counts. EXPLORE_ERR_ARG (grid untouched) on a NULL grid, geom
