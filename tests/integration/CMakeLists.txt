@@ -37,3 +37,25 @@ foreach(case lockstep determinism sigint no_firmware bad_world)
 endforeach()
 add_test(NAME integration_hostsim_help COMMAND hostsim --help)
 set_tests_properties(integration_hostsim_help PROPERTIES PASS_REGULAR_EXPRESSION "--max-sim-time" LABELS integration)
+
+# The serial link on the host (tests/integration/link_test.py): explore-controller (firmware/app
+# on this host) ⇄ explore-link ⇄ LCM. options: explore-link takes explore-firmware's explorer
+# options alike, and refuses its own bad ones; lockstep: a 30 s hostsim run gives explore-
+# firmware's commands and statuses, byte for byte, and the replay of its log is identical; pty:
+# the replay over a pty; faults: a scripted controller's foreign version, refusal, silence,
+# closing and restart, each with its message and exit status.
+foreach(case options lockstep pty faults)
+  set(_link_cmd ${EXPLORE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/link_test.py ${case}
+      --link $<TARGET_FILE:explore-link> --controller $<TARGET_FILE:explore-controller>
+      --firmware $<TARGET_FILE:explore-firmware> --hostsim $<TARGET_FILE:hostsim>
+      --worlds ${PROJECT_SOURCE_DIR}/hostsim/worlds --types-python ${EXPLORE_LCMTYPES_PYTHON_DIR}
+      --tools ${PROJECT_SOURCE_DIR}/tools)
+  if(NOT case STREQUAL "options")
+    list(PREPEND _link_cmd ${PROJECT_SOURCE_DIR}/tools/netns-run --)
+  endif()
+  add_test(NAME integration_link_${case} COMMAND ${_link_cmd})
+  set_tests_properties(integration_link_${case} PROPERTIES TIMEOUT 300 LABELS integration)
+endforeach()
+add_test(NAME integration_link_help COMMAND explore-link --help)
+set_tests_properties(integration_link_help PROPERTIES
+  PASS_REGULAR_EXPRESSION "--reply-timeout-ms" LABELS integration)
