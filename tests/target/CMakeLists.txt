@@ -75,3 +75,54 @@ foreach(_case IN LISTS _fault_cases)
       -DCASE=${_name} -DCODE=${_code} "-DPATTERN=${_pattern}" -DCFSR=${_cfsr} -DHFSR=${_hfsr}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fault_test.cmake)
 endforeach()
+
+# ---- the clock ------------------------------------------------------------------------------
+add_executable(explore_clock_test clock_test.c)
+target_link_libraries(explore_clock_test PRIVATE explore::app explore::warnings)
+explore_cortex_m_image(explore_clock_test)
+add_test(NAME ${EXPLORE_CPU}_clock_icount
+  COMMAND ${CMAKE_COMMAND} ${_qemu_args} -DIMAGE=$<TARGET_FILE:explore_clock_test> -DARG=icount
+    "-DEXTRA=-icount;shift=0" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_qemu_image.cmake)
+add_test(NAME ${EXPLORE_CPU}_clock_rate
+  COMMAND ${CMAKE_COMMAND} ${_qemu_args} -DIMAGE=$<TARGET_FILE:explore_clock_test> -DARG=rate
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_qemu_image.cmake)
+
+# ---- the firmware over its UART -------------------------------------------------------------
+# link_session: the host side of the session, from the link library's and the core's sources
+# (the firmware's own), built with the host compiler.
+get_target_property(_link_c explore_link SOURCES)
+list(FILTER _link_c INCLUDE REGEX "\\.c$")
+get_target_property(_link_dir explore_link SOURCE_DIR)
+list(TRANSFORM _link_c PREPEND "${_link_dir}/" REGEX "^[^/]")
+set(_link_session ${CMAKE_CURRENT_BINARY_DIR}/link_session)
+set(_session_srcs ${CMAKE_CURRENT_SOURCE_DIR}/link_session.c ${_link_c} ${_core_c})
+set(_host_warnings -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes)
+if(EXPLORE_WERROR)
+  list(APPEND _host_warnings -Werror)
+endif()
+add_custom_command(OUTPUT ${_link_session}
+  COMMAND ${EXPLORE_HOST_CC} -std=c99 -O2 ${_host_warnings}
+          "-I$<JOIN:$<TARGET_PROPERTY:explore_link,INCLUDE_DIRECTORIES>,;-I>"
+          "-I$<JOIN:$<TARGET_PROPERTY:explore_core,INCLUDE_DIRECTORIES>,;-I>"
+          ${_session_srcs} -o ${_link_session}
+  DEPENDS ${_session_srcs}
+  COMMENT "Building the link session driver (host compiler)" VERBATIM COMMAND_EXPAND_LISTS)
+add_custom_target(explore_link_session ALL DEPENDS ${_link_session})
+
+if(EXPLORE_CPU STREQUAL "cortex-m4f")
+  set(_link_cpu 1) # LINK_CPU_CORTEX_M4F
+else()
+  set(_link_cpu 2) # LINK_CPU_CORTEX_M3
+endif()
+set(_session_args --qemu ${EXPLORE_QEMU} --machine ${EXPLORE_QEMU_MACHINE} --cpu ${EXPLORE_QEMU_CPU}
+    --expect-cpu ${_link_cpu} --expect-hz 25000000)
+add_test(NAME ${EXPLORE_CPU}_link_session
+  COMMAND ${_link_session} ${_session_args} --image $<TARGET_FILE:explore_controller> --scenario session)
+add_test(NAME ${EXPLORE_CPU}_link_watchdog
+  COMMAND ${_link_session} ${_session_args} --image $<TARGET_FILE:explore_controller> --scenario watchdog)
+# The assertion hook's TEXT on the link, from the fault test image with the application started.
+add_test(NAME ${EXPLORE_CPU}_fault_assert_notice
+  COMMAND ${_link_session} ${_session_args} --expect-cpu 0 --image $<TARGET_FILE:explore_fault_test>
+    --append assert_notice --scenario assert)
+set_tests_properties(${EXPLORE_CPU}_link_session ${EXPLORE_CPU}_link_watchdog
+  ${EXPLORE_CPU}_fault_assert_notice PROPERTIES TIMEOUT 180)

@@ -14,11 +14,14 @@
  *   stack_guard      the stack guard overwritten          SysTick's check           18
  *   stack_overflow   a stack that runs past the bottom  MemManage, sp outside     18
  *   assert           a core assertion                   explore_assert_fail       15
+ *   assert_notice    the same with the application started: its TEXT goes out on the UART
+ *                    first (checked by link_session --scenario assert)
  */
 #include <stdint.h>
 #include <string.h>
 
 #include "cortex_m.h"
+#include "explore/app.h"
 #include "explore/port.h"
 #include "explore/status.h"
 #include "semihost.h"
@@ -108,7 +111,7 @@ static void do_irq(void)
 static void do_stack_guard(void)
 {
     CORTEX_M_STACK_GUARD_WORD = 0u;
-    for (uint32_t k = 0; k < 100000000u; ++k) { /* the next millisecond tick sees it */
+    for (uint32_t k = 0; k < 100000000u; ++k) { /* the next clock tick sees it */
         __asm volatile("" ::: "memory");
     }
 }
@@ -135,6 +138,16 @@ static void do_assert(void)
     EXPLORE_ASSERT(one == 2);
 }
 
+static app_t notice_app; /* the application, only started by assert_notice */
+
+static void do_assert_notice(void)
+{
+    app_def_t d = app_default_def();
+    app_init(&notice_app, &d); /* sends its HELLO */
+    volatile int one = 1;
+    EXPLORE_ASSERT(one == 3);
+}
+
 static const struct {
     const char *name;
     void (*run)(void);
@@ -142,7 +155,7 @@ static const struct {
     {"usage_udf", do_udf},     {"usage_div0", do_div0},       {"bus", do_bus},
     {"memmanage", do_memmanage}, {"hard", do_hard},           {"nmi", do_nmi},
     {"irq", do_irq},           {"stack_guard", do_stack_guard}, {"stack_overflow", do_stack_overflow},
-    {"assert", do_assert},
+    {"assert", do_assert},     {"assert_notice", do_assert_notice},
 };
 
 int main(void)

@@ -5,10 +5,15 @@
  * SysTick runs from the processor clock (CSR.CLKSOURCE = 1), which on QEMU's MPS2 boards
  * (mps2-an385, mps2-an386) is the 25 MHz system clock: port_clock_hz() = EXPLORE_CORE_CLOCK_HZ,
  * 25000000 unless the build says otherwise (168 MHz on the reference STM32F405-class part).
- * The counter wraps once a millisecond (reload hz / 1000 - 1); the interrupt counts the wraps
- * (a 64-bit count) and checks the stack guard. A millisecond tick also bounds how long the
- * controller sleeps when the link is idle (port_link_read, WFI): the interrupt wakes it. Its cost
- * is some 20 instructions a millisecond, 0.002 % of the time.
+ * The counter wraps 100 times a second (reload hz / 100 - 1); the interrupt counts the wraps (a
+ * 64-bit count) and checks the stack guard. The tick also bounds how long the controller sleeps
+ * when the link is idle (port_link_read, WFI; a received byte wakes it at once), so the HELLO
+ * and the watchdog are served within 10 ms. Its cost is some 30 instructions every 10 ms.
+ *
+ * Without -icount QEMU's virtual time follows the host's clock, and a host that stalls QEMU for
+ * more than a tick period can make it merge two wraps into one interrupt: the count then falls
+ * behind (it never goes backwards). Under -icount the timers run in step with the instructions
+ * and the count is exact.
  *
  * Under QEMU's -icount shift=0 one instruction is 1 ns of virtual time, so one tick at 25 MHz is
  * 40 instructions: ticks × (10^9 / hz) = instructions executed, to within one tick (40
@@ -35,10 +40,12 @@
 #define SYST_CSR_TICKINT (1u << 1)
 #define SYST_CSR_CLKSOURCE (1u << 2)
 
-#define SYST_PERIOD (EXPLORE_CORE_CLOCK_HZ / 1000u)
+/// Interrupts a second.
+#define SYST_TICK_HZ 100u
+#define SYST_PERIOD (EXPLORE_CORE_CLOCK_HZ / SYST_TICK_HZ)
 #define SYST_RELOAD (SYST_PERIOD - 1u)
-#if EXPLORE_CORE_CLOCK_HZ % 1000u != 0u || SYST_RELOAD > 0x00FFFFFFu || SYST_PERIOD < 100u
-#error "EXPLORE_CORE_CLOCK_HZ: a whole number of kHz, 100 kHz .. 16.7 GHz (SysTick's 24 bits a millisecond)"
+#if EXPLORE_CORE_CLOCK_HZ % SYST_TICK_HZ != 0u || SYST_RELOAD > 0x00FFFFFFu || SYST_PERIOD < 1000u
+#error "EXPLORE_CORE_CLOCK_HZ: a multiple of 100 Hz, 100 kHz .. 1.67 GHz (SysTick's 24 bits every 10 ms)"
 #endif
 
 void SysTick_Handler(void);

@@ -5,7 +5,7 @@
  * passes through as its own.
  *
  * port_link_read never blocks for long: with nothing pending it sleeps (WFI) until a byte comes
- * or the next millisecond tick, then returns what it has.
+ * or the next clock tick (10 ms), then returns what it has.
  *
  * The report is one line on the semihosting console:
  *     FAULT <code> <name>: <what>        (a fault, code = port_fault_code_t)
@@ -35,7 +35,7 @@ int port_link_read(uint8_t *buf, size_t max)
     const size_t cap = max < (size_t)INT32_MAX ? max : (size_t)INT32_MAX;
     size_t n = uart_read(buf, cap);
     if (n == 0u && cap > 0u) {
-        /* Nothing pending: sleep until a byte or the next millisecond tick instead of spinning
+        /* Nothing pending: sleep until a byte or the next clock tick (10 ms) instead of spinning
          * (an idle emulator then leaves the host's processor alone). */
         uart_idle();
         n = uart_read(buf, cap);
