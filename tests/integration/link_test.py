@@ -21,7 +21,7 @@ Cases:
   faults    against a scripted controller on a unix socket: another protocol version (exit 1,
             named), a refused CONFIG (its TEXT printed, exit 2), frames never answered (a
             FRAME_LINK_FAILED stop each after --reply-timeout-ms, the replay names the field,
-            exit 1), a link that closes (exit 1), a controller that starts again (exit 1), no
+            exit 1), a link that closes (exit 1; also over loopback TCP), a controller that starts again (exit 1), no
             HELLO (exit 1), nothing to connect to (exit 1)
 
 lockstep needs a private network namespace (run it through tools/netns-run); the others use
@@ -335,10 +335,15 @@ def cobs_decode(data: bytes) -> bytes:
 class Scripted:
     """A controller that says what a test tells it to, on a unix socket explore-link connects to."""
 
-    def __init__(self, path: Path, script: Callable[["Scripted"], None]) -> None:
-        self.path = path
-        self.srv = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
-        self.srv.bind(str(path))
+    def __init__(self, path: Optional[Path], script: Callable[["Scripted"], None]) -> None:
+        """On the unix socket `path`, or (None) on a free TCP port of 127.0.0.1 (self.port)."""
+        if path is None:
+            self.srv = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+            self.srv.bind(("127.0.0.1", 0))
+            self.port = self.srv.getsockname()[1]
+        else:
+            self.srv = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+            self.srv.bind(str(path))
         self.srv.listen(1)
         self.seq = 0
         self.received: List[Tuple[int, bytes]] = []
@@ -481,13 +486,23 @@ def case_faults(args: argparse.Namespace, work: Path) -> None:
     check(res.returncode == 1 and "no HELLO from the controller within 0.5 s" in res.stderr,
           f"mute: exit {res.returncode}: {res.stderr}")
 
+    # The same session over loopback TCP (QEMU's -chardev socket,host=127.0.0.1,port=N).
+    tcp = Scripted(None, close_early)
+    res = run([args.link, "--socket", f"tcp:127.0.0.1:{tcp.port}", "--replay", log])
+    tcp.finish()
+    check(tcp.error is None and len(tcp.received) == 2, f"tcp: {tcp.error}, {tcp.received[:2]}")
+    check(res.returncode == 1 and "the link closed" in res.stderr and
+          f"ready link=tcp:127.0.0.1:{tcp.port}" in res.stdout,
+          f"tcp: exit {res.returncode}: {res.stdout}{res.stderr}")
+
     # Nothing to connect to.
     res = run([args.link, "--socket", f"unix:{work}/nobody.sock", "--replay", log,
                "--connect-timeout", "0.3"])
     check(res.returncode == 1 and "cannot connect to unix:" in res.stderr,
           f"nobody: exit {res.returncode}: {res.stderr}")
-    print("faults: foreign version, refused CONFIG, unanswered frames, closed link, restarted "
-          "controller, no HELLO, no socket: each a clear message and its exit status")
+    print("faults: foreign version, refused CONFIG, unanswered frames, closed link (unix and "
+          "tcp), restarted controller, no HELLO, no socket: each a clear message and its exit "
+          "status")
 
 
 def case_record(args: argparse.Namespace, work: Path) -> None:

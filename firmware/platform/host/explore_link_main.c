@@ -248,7 +248,7 @@ static options_t parse_options(int argc, char **argv)
 
 /* ---- the program's state ---------------------------------------------------------------- */
 
-typedef struct app {
+typedef struct link_main {
     options_t opt;
     int fd;                      ///< the link
     bool link_closed;            ///< the link is gone (EOF, EIO)
@@ -273,9 +273,9 @@ typedef struct app {
     link_replay_diff_t replay_first;
     uint64_t replay_first_index;
     int64_t replay_first_seq;
-} app_t;
+} link_main_t;
 
-static app_t app;
+static link_main_t link_main;
 
 static const char *link_name(const options_t *o, char *buf, size_t size)
 {
@@ -291,7 +291,7 @@ static const char *link_name(const options_t *o, char *buf, size_t size)
 
 static int io_write(void *user, const uint8_t *bytes, size_t n)
 {
-    app_t *a = user;
+    link_main_t *a = user;
     if (a->link_closed) {
         return -1;
     }
@@ -304,7 +304,7 @@ static int io_write(void *user, const uint8_t *bytes, size_t n)
     return 0;
 }
 
-static int publish(app_t *a, const char *channel, const uint8_t *bytes, int n)
+static int publish(link_main_t *a, const char *channel, const uint8_t *bytes, int n)
 {
     if (a->lcm == NULL || n <= 0) {
         return -1;
@@ -312,7 +312,7 @@ static int publish(app_t *a, const char *channel, const uint8_t *bytes, int n)
     return lcm_publish(a->lcm, channel, bytes, (unsigned int)n) == 0 ? 0 : -1;
 }
 
-static void replay_compare(app_t *a, const explore_motion_cmd_t *cmd)
+static void replay_compare(link_main_t *a, const explore_motion_cmd_t *cmd)
 {
     const link_replay_cmd_t *rec = link_replay_find(&a->replay, cmd->seq);
     if (rec == NULL) {
@@ -334,7 +334,7 @@ static void replay_compare(app_t *a, const explore_motion_cmd_t *cmd)
 
 static int io_publish_cmd(void *user, link_bridge_cmd_kind_t kind, const explore_motion_cmd_t *cmd)
 {
-    app_t *a = user;
+    link_main_t *a = user;
     if (kind == LINK_BRIDGE_CMD_WATCHDOG && !a->watchdog_reported) {
         a->watchdog_reported = true;
         printf("explore-link: controller watchdog: no frame for %" PRIu32 " ms, robot stopped\n",
@@ -358,7 +358,7 @@ static int io_publish_cmd(void *user, link_bridge_cmd_kind_t kind, const explore
 
 static int io_publish_status(void *user, const explore_explorer_status_t *status)
 {
-    app_t *a = user;
+    link_main_t *a = user;
     if (a->opt.replay != NULL) {
         return 0;
     }
@@ -369,7 +369,7 @@ static int io_publish_status(void *user, const explore_explorer_status_t *status
 
 static void io_cmd_cost(void *user, const link_cmd_t *c)
 {
-    app_t *a = user;
+    link_main_t *a = user;
     if (a->costs == NULL) {
         return;
     }
@@ -380,7 +380,7 @@ static void io_cmd_cost(void *user, const link_cmd_t *c)
 
 /* ---- reading the link ------------------------------------------------------------------- */
 
-static void fail(app_t *a, int code, const char *why)
+static void fail(link_main_t *a, int code, const char *why)
 {
     if (a->fatal == NULL) {
         a->fatal = why;
@@ -389,7 +389,7 @@ static void fail(app_t *a, int code, const char *why)
 }
 
 /* What main does with an event beyond what the bridge did. */
-static void on_event(app_t *a, link_bridge_event_t ev)
+static void on_event(link_main_t *a, link_bridge_event_t ev)
 {
     link_bridge_t *b = &a->bridge;
     switch (ev) {
@@ -423,7 +423,7 @@ static void on_event(app_t *a, link_bridge_event_t ev)
 /* Wait up to `timeout_ms` for bytes from the link and feed every one to the bridge, in order,
  * handling each event (and calling `each`, when not NULL, with it). 1 when bytes came, 0 when
  * none, -1 when the link is gone. */
-static int pump_link(app_t *a, int timeout_ms, void (*each)(app_t *, link_bridge_event_t))
+static int pump_link(link_main_t *a, int timeout_ms, void (*each)(link_main_t *, link_bridge_event_t))
 {
     if (a->link_closed) {
         return -1;
@@ -474,7 +474,7 @@ typedef struct session {
 
 static session_t session;
 
-static void on_session_event(app_t *a, link_bridge_event_t ev)
+static void on_session_event(link_main_t *a, link_bridge_event_t ev)
 {
     (void)a;
     switch (ev) {
@@ -502,7 +502,7 @@ static void on_session_event(app_t *a, link_bridge_event_t ev)
 }
 
 /* HELLO, CONFIG, its STATUS. 0 when configured; else the exit status. */
-static int run_session(app_t *a)
+static int run_session(link_main_t *a)
 {
     link_bridge_t *b = &a->bridge;
     memset(&session, 0, sizeof session);
@@ -575,7 +575,7 @@ static int run_session(app_t *a)
 
 /* After a frame went out: feed the link until its answer came, its time is up, the link
  * closed or a signal came; in the last three cases the frame gets a stop. */
-static void wait_answer(app_t *a)
+static void wait_answer(link_main_t *a)
 {
     link_bridge_t *b = &a->bridge;
     const double deadline = link_device_now_s() + (double)a->opt.reply_timeout_ms / 1000.0;
@@ -607,7 +607,7 @@ static void wait_answer(app_t *a)
 
 static void on_sensor_packet(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
-    app_t *a = user;
+    link_main_t *a = user;
     (void)channel;
     if (link_bridge_sensor_packet(&a->bridge, rbuf->data, rbuf->data_size) != 0) {
         if (!stop_signal) {
@@ -619,7 +619,7 @@ static void on_sensor_packet(const lcm_recv_buf_t *rbuf, const char *channel, vo
     wait_answer(a);
 }
 
-static int run_lcm(app_t *a, const char **reason)
+static int run_lcm(link_main_t *a, const char **reason)
 {
     lcm_subscription_t *sub = lcm_subscribe(a->lcm, a->opt.sensor_channel, on_sensor_packet, a);
     if (sub == NULL) {
@@ -676,7 +676,7 @@ static int run_lcm(app_t *a, const char **reason)
     return 0;
 }
 
-static int run_replay(app_t *a, const char **reason)
+static int run_replay(link_main_t *a, const char **reason)
 {
     link_replay_t *r = &a->replay;
     const double start = link_device_now_s();
@@ -741,7 +741,7 @@ static int run_replay(app_t *a, const char **reason)
 
 /* ---- main ------------------------------------------------------------------------------- */
 
-static int open_link(app_t *a)
+static int open_link(link_main_t *a)
 {
     if (a->opt.device != NULL) {
         return link_device_open_tty("explore-link", a->opt.device, a->opt.baud);
@@ -750,7 +750,7 @@ static int open_link(app_t *a)
                                &stop_signal);
 }
 
-static int finish(app_t *a, const char *reason, int code)
+static int finish(link_main_t *a, const char *reason, int code)
 {
     if (a->costs != NULL) {
         if (fclose(a->costs) != 0) {
@@ -781,7 +781,7 @@ static int finish(app_t *a, const char *reason, int code)
 int main(int argc, char **argv)
 {
     setvbuf(stdout, NULL, _IOLBF, 0);
-    app_t *a = &app;
+    link_main_t *a = &link_main;
     memset(a, 0, sizeof *a);
     a->fd = -1;
     a->opt = parse_options(argc, argv);
