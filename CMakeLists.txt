@@ -76,12 +76,22 @@ if(EXPLORE_BUILD_TESTS)
   enable_testing()
 endif()
 
+# Cross builds record each function's stack frame and calls (one .ci file per object) for the
+# stack budget below.
+if(CMAKE_CROSSCOMPILING)
+  add_compile_options(-fcallgraph-info=su)
+endif()
+
 set(EXPLORE_CMAKE_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/explore")
 
 add_subdirectory(firmware/core)
 if(NOT TARGET explore::core)
   add_library(explore::core ALIAS explore_core)
 endif()
+# The serial link protocol (docs/LINK.md) and the controller application on it: built for the
+# host (explore-link, explore-controller) and for the Cortex-M firmware alike.
+add_subdirectory(firmware/link)
+add_subdirectory(firmware/app)
 
 # The core's package: the library, its public headers, and explore::core in the export set
 # (firmware/core makes the target; its include directories are source paths, which an installed
@@ -109,8 +119,24 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/firmware/core/include/
 install(EXPORT exploreCoreTargets NAMESPACE explore:: DESTINATION ${EXPLORE_CMAKE_INSTALL_DIR})
 
 if(CMAKE_CROSSCOMPILING)
-  # Cortex-M: the core and its self-test image only.
+  # Cortex-M: the controller firmware (firmware/platform/cortex_m) and its target tests.
   add_subdirectory(firmware/platform/cortex_m)
+  # Memory budgets of the firmware image (tools/explore_tools/budget.py): RAM <= 160 KiB of the
+  # part's 192, flash <= 256 KiB, worst-case stack over GCC's call graph <= 4 KiB with no
+  # recursion, no heap. Printed by every build; the CTest <cpu>_budget fails when one is over.
+  if(TARGET explore_controller)
+    find_package(Python3 COMPONENTS Interpreter REQUIRED)
+    set(_budget ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/explore_tools/budget.py
+        --elf $<TARGET_FILE:explore_controller> --ci-dir ${CMAKE_BINARY_DIR}/firmware
+        --size ${CMAKE_SIZE} --nm ${CMAKE_NM} $<$<STREQUAL:${EXPLORE_CPU},cortex-m4f>:--fpu>)
+    add_custom_target(explore_budget ALL
+      COMMAND ${_budget} --json ${CMAKE_BINARY_DIR}/budget.json --no-fail
+      DEPENDS explore_controller COMMENT "Memory budgets of the controller image (${EXPLORE_CPU})"
+      VERBATIM)
+    if(EXPLORE_BUILD_TESTS)
+      add_test(NAME ${EXPLORE_CPU}_budget COMMAND ${_budget})
+    endif()
+  endif()
 else()
   enable_language(CXX)
   set(CMAKE_CXX_STANDARD 17)
