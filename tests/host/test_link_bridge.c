@@ -590,7 +590,10 @@ static void test_refused_packet_never_crosses(void **state)
     explore_motion_cmd_t w;
     frame_codec_stop_cmd(5, f.utime, EXPLORER_STATE_IDLE, FRAME_CODEC_BEAM, &w);
     w.packets_rejected = 1;
-    assert_memory_equal(&c, &w, sizeof c);
+    uint8_t want_bytes[64];
+    assert_int_equal(explore_motion_cmd_t_encode(want_bytes, 0, (int)sizeof want_bytes, &w),
+                     (int)got.msg[0].n);
+    assert_memory_equal(got.msg[0].bytes, want_bytes, got.msg[0].n);
     assert_int_equal(c.frame_status, EXPLORE_MOTION_CMD_T_FRAME_REJECTED_BRIDGE);
     assert_int_equal(bridge.stats.commands, 1);
 }
