@@ -8,8 +8,10 @@
 #   <cpu>_clock_icount       ticks × (10^9 / hz) = instructions under -icount shift=0 (clock_test.c)
 #   <cpu>_clock_rate         port_clock_hz() against the host's clock, without -icount
 #   <cpu>_link_session       explore-controller.elf over its UART: HELLO, CONFIG, FRAME → STATUS
-#                            and CMD, damaged packets counted and refused (link_session.c)
-#   <cpu>_link_watchdog      ... a silent link gets one watchdog stop per period
+#                            and CMD, damaged packets counted and refused, the stack's use
+#                            (link_session.c; under -icount shift=0)
+#   <cpu>_link_watchdog      ... a silent link gets one watchdog stop per period (real time)
+#   <cpu>_fault_assert_notice  the assertion hook's TEXT on the link before the fault's exit
 #
 # Programs for the host (the host digest, the session driver) are built with the host compiler
 # in custom commands: a cross build has no host target.
@@ -117,7 +119,8 @@ endif()
 set(_session_args --qemu ${EXPLORE_QEMU} --machine ${EXPLORE_QEMU_MACHINE} --cpu ${EXPLORE_QEMU_CPU}
     --expect-cpu ${_link_cpu} --expect-hz 25000000)
 add_test(NAME ${EXPLORE_CPU}_link_session
-  COMMAND ${_link_session} ${_session_args} --image $<TARGET_FILE:explore_controller> --scenario session)
+  COMMAND ${_link_session} ${_session_args} --image $<TARGET_FILE:explore_controller> --scenario session
+    --icount)
 add_test(NAME ${EXPLORE_CPU}_link_watchdog
   COMMAND ${_link_session} ${_session_args} --image $<TARGET_FILE:explore_controller> --scenario watchdog)
 # The assertion hook's TEXT on the link, from the fault test image with the application started.

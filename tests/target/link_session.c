@@ -5,8 +5,10 @@
  * from the same link library and core sources the firmware is built from.
  *
  *     link_session --qemu QEMU --machine M --cpu C --image ELF --scenario NAME
- *                  --expect-cpu N --expect-hz HZ [--append TEXT]
+ *                  --expect-cpu N --expect-hz HZ [--append TEXT] [--icount]
  *
+ * --icount runs QEMU with -icount shift=0 (one instruction = 1 ns of virtual time): the
+ * controller's clock is then exact, and each step's step_ticks must be at least one tick.
  * QEMU connects UART0 and its monitor to two unix sockets this program listens on, and writes
  * the image's semihosting output to a file, printed at the end. Every QEMU run is bounded by
  * `timeout`, every wait here by a deadline. Scenarios:
@@ -65,7 +67,8 @@
 static struct {
     const char *qemu, *machine, *cpu, *image, *scenario, *append;
     long expect_cpu, expect_hz;
-} opt = {NULL, NULL, NULL, NULL, NULL, NULL, -1, -1};
+    bool icount;
+} opt = {NULL, NULL, NULL, NULL, NULL, NULL, -1, -1, false};
 
 static char dir[64];
 static char link_path[96], mon_path[96], console_path[96];
@@ -211,6 +214,10 @@ static void start_qemu(void)
     if (opt.append != NULL) {
         argv[n++] = "-append";
         argv[n++] = opt.append;
+    }
+    if (opt.icount) {
+        argv[n++] = "-icount";
+        argv[n++] = "shift=0";
     }
     argv[n] = NULL;
     printf("link_session: %s", argv[0]);
@@ -519,6 +526,7 @@ static struct {
     uint32_t frames_in;    /* FRAME packets that decoded */
     link_status_t last_status;
     bool got_status;
+    uint64_t step_ticks;   /* the CMDs' step_ticks, summed */
 } ex;
 
 /* Send frame k and check its answer: a STATUS first exactly when due, then the CMD. */
@@ -547,7 +555,10 @@ static void step_frame(uint32_t k, link_step_result_t want)
     if (want == LINK_STEP_OK) {
         ex.stepped++;
         ex.since_status++;
-        CHECK(c.step_ticks > 0u, "frame %u: step_ticks 0", k);
+        /* Exact under -icount; without it the clock can stand still while the host delays
+         * QEMU's timer (clock.c), so a step may measure 0 ticks. */
+        CHECK(!opt.icount || c.step_ticks > 0u, "frame %u: step_ticks 0", k);
+        ex.step_ticks += c.step_ticks;
     } else {
         CHECK(c.cmd.v_mm_s == 0 && c.cmd.omega_bam_s == 0, "frame %u: a refusal that is not a stop", k);
     }
@@ -633,8 +644,10 @@ static void scenario_session(void)
         step_frame(k, LINK_STEP_OK);
     }
     CHECK(ex.got_status, "no STATUS in %u frames", FRAMES);
-    printf("link_session: %u frames, each answered by its CMD, STATUS when due (state now %u)\n",
-           FRAMES, ex.state);
+    printf("link_session: %u frames, each answered by its CMD, STATUS when due (state now %u); "
+           "%llu ticks in explorer_step%s\n",
+           FRAMES, ex.state, (unsigned long long)ex.step_ticks,
+           opt.icount ? " (-icount shift=0: ticks x 10^9 / hz instructions)" : "");
 
     /* Damage: a bad CRC, another version (no answer); a FRAME that does not decode (a stop,
      * seq 0); a TEXT sent to the controller (a TEXT); a repeated frame (the explorer refuses). */
@@ -743,7 +756,7 @@ static void usage(void)
 {
     fprintf(stderr, "usage: link_session --qemu QEMU --machine M --cpu C --image ELF "
                     "--scenario session|watchdog|assert --expect-cpu N --expect-hz HZ "
-                    "[--append TEXT]\n");
+                    "[--append TEXT] [--icount]\n");
     exit(2);
 }
 
@@ -751,6 +764,10 @@ int main(int argc, char **argv)
 {
     for (int k = 1; k < argc; ++k) {
         const char *a = argv[k];
+        if (strcmp(a, "--icount") == 0) {
+            opt.icount = true;
+            continue;
+        }
         if (k + 1 >= argc) {
             usage();
         }

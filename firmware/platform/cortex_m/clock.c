@@ -1,19 +1,24 @@
 /*
  * clock.c — the controller's clock: SysTick counting the core clock, its wraps counted by its
- * interrupt, together a 64-bit tick count (port_clock_ticks).
+ * interrupt, together a 64-bit tick count (port_clock_ticks); and the idle tick, the CMSDK APB
+ * timer 0 interrupting 100 times a second, which wakes the processor from its sleep and checks
+ * the stack guard.
  *
  * SysTick runs from the processor clock (CSR.CLKSOURCE = 1), which on QEMU's MPS2 boards
  * (mps2-an385, mps2-an386) is the 25 MHz system clock: port_clock_hz() = EXPLORE_CORE_CLOCK_HZ,
  * 25000000 unless the build says otherwise (168 MHz on the reference STM32F405-class part).
- * The counter wraps 100 times a second (reload hz / 100 - 1); the interrupt counts the wraps (a
- * 64-bit count) and checks the stack guard. The tick also bounds how long the controller sleeps
- * when the link is idle (port_link_read, WFI; a received byte wakes it at once), so the HELLO
- * and the watchdog are served within 10 ms. Its cost is some 30 instructions every 10 ms.
+ * The reload is the counter's full 24 bits: one interrupt every 2^24 ticks (0.67 s at 25 MHz),
+ * which counts the wrap and checks the stack guard.
  *
- * Without -icount QEMU's virtual time follows the host's clock, and a host that stalls QEMU for
- * more than a tick period can make it merge two wraps into one interrupt: the count then falls
- * behind (it never goes backwards). Under -icount the timers run in step with the instructions
- * and the count is exact.
+ * The idle tick bounds how long the controller sleeps when the link is idle (port_link_read,
+ * WFI; a received byte wakes it at once), so the HELLO and the watchdog are served within 10 ms.
+ * It is a timer of its own so that the clock's interrupt can stay rare: without -icount, QEMU's
+ * virtual time follows the host's clock, and a host that stalls QEMU for longer than SysTick's
+ * period can merge two wraps into one interrupt, losing a period; at 0.67 s that takes a stall
+ * the test machines never see, at 10 ms it happens under load. Also without -icount, SysTick
+ * reads 0 from the end of a period until the host runs the timer's callback, so a stalled host
+ * holds the count still meanwhile (a short step can measure 0 ticks). The count never goes
+ * backwards. Under -icount the timers run in step with the instructions and the count is exact.
  *
  * Under QEMU's -icount shift=0 one instruction is 1 ns of virtual time, so one tick at 25 MHz is
  * 40 instructions: ticks × (10^9 / hz) = instructions executed, to within one tick (40
@@ -40,21 +45,41 @@
 #define SYST_CSR_TICKINT (1u << 1)
 #define SYST_CSR_CLKSOURCE (1u << 2)
 
-/// Interrupts a second.
-#define SYST_TICK_HZ 100u
-#define SYST_PERIOD (EXPLORE_CORE_CLOCK_HZ / SYST_TICK_HZ)
-#define SYST_RELOAD (SYST_PERIOD - 1u)
-#if EXPLORE_CORE_CLOCK_HZ % SYST_TICK_HZ != 0u || SYST_RELOAD > 0x00FFFFFFu || SYST_PERIOD < 1000u
-#error "EXPLORE_CORE_CLOCK_HZ: a multiple of 100 Hz, 100 kHz .. 1.67 GHz (SysTick's 24 bits every 10 ms)"
+#define SYST_RELOAD 0x00FFFFFFu
+#define SYST_PERIOD ((uint64_t)SYST_RELOAD + 1u)
+
+/* The idle tick: CMSDK APB timer 0 (0x40000000, IRQ 8 on the MPS2 boards), clocked like the
+ * processor, down-counting from RELOAD and interrupting at 0. */
+#define TIMER0_CTRL CORTEX_M_REG(0x40000000u)
+#define TIMER0_VALUE CORTEX_M_REG(0x40000004u)
+#define TIMER0_RELOAD CORTEX_M_REG(0x40000008u)
+#define TIMER0_INTCLEAR CORTEX_M_REG(0x4000000Cu)
+#define TIMER_CTRL_ENABLE (1u << 0)
+#define TIMER_CTRL_IRQ_ENABLE (1u << 3)
+#define IDLE_TICK_HZ 100u
+#define NVIC_ISER0 CORTEX_M_REG(0xE000E100u)
+#define NVIC_ICPR0 CORTEX_M_REG(0xE000E280u)
+
+#if EXPLORE_CORE_CLOCK_HZ % IDLE_TICK_HZ != 0u
+#error "EXPLORE_CORE_CLOCK_HZ: a multiple of 100 Hz"
 #endif
 
 void SysTick_Handler(void);
+void TIMER0_Handler(void);
 
 static volatile uint64_t systick_wraps; /* written by the interrupt only */
 
 void SysTick_Handler(void)
 {
     systick_wraps++;
+    if (!cortex_m_stack_guard_intact()) {
+        port_fault(PORT_FAULT_STACK, "stack guard overwritten: the stack outgrew its 4 KiB");
+    }
+}
+
+void TIMER0_Handler(void)
+{
+    TIMER0_INTCLEAR = 1u; /* it woke the processor; and it looks at the guard often */
     if (!cortex_m_stack_guard_intact()) {
         port_fault(PORT_FAULT_STACK, "stack guard overwritten: the stack outgrew its 4 KiB");
     }
@@ -72,6 +97,14 @@ void cortex_m_clock_init(void)
      * jump (bounded: one tick). */
     for (uint32_t k = 0; k < 1000000u && SYST_CVR == 0u; ++k) {
     }
+
+    TIMER0_CTRL = 0u;
+    TIMER0_RELOAD = EXPLORE_CORE_CLOCK_HZ / IDLE_TICK_HZ - 1u;
+    TIMER0_VALUE = EXPLORE_CORE_CLOCK_HZ / IDLE_TICK_HZ - 1u;
+    TIMER0_INTCLEAR = 1u;
+    NVIC_ICPR0 = 1u << CORTEX_M_TIMER0_IRQ;
+    NVIC_ISER0 = 1u << CORTEX_M_TIMER0_IRQ;
+    TIMER0_CTRL = TIMER_CTRL_ENABLE | TIMER_CTRL_IRQ_ENABLE;
 }
 
 uint64_t port_clock_ticks(void)

@@ -11,8 +11,8 @@
  *     frame it could not push. (Below RAM is reserved on the reference part, and on QEMU's MPS2
  *     boards a region that ignores writes: without the band an overflow there would go unseen.
  *     64 KiB is far more than the largest stack frame, so no frame can step over it.)
- *   - the bottom word is the guard word: the SysTick handler, port_link_read and every fault
- *     handler check it (PORT_FAULT_STACK), which also covers a part without an MPU;
+ *   - the bottom word is the guard word: the tick handlers (clock.c), port_link_read and every
+ *     fault handler check it (PORT_FAULT_STACK), which also covers a part without an MPU;
  *   - the rest is painted with CORTEX_M_STACK_PAINT, so that the words still intact tell how
  *     deep the stack has ever been (cortex_m_stack_unused_bytes, a debugger, the QEMU monitor).
  */
@@ -75,7 +75,11 @@ bool cortex_m_stack_guard_intact(void);
 /// Bytes of the stack never used since reset (painted words still intact above the guard).
 uint32_t cortex_m_stack_unused_bytes(void);
 
-/// Start the clock (SysTick, port_clock_ticks); called by port_init.
+/// Start the clock (SysTick, port_clock_ticks) and the idle tick (timer 0); called by port_init.
 void cortex_m_clock_init(void);
+
+/// The idle tick's interrupt (CMSDK APB timer 0) on the MPS2 boards, and its handler.
+#define CORTEX_M_TIMER0_IRQ 8u
+void TIMER0_Handler(void);
 
 #endif /* EXPLORE_CORTEX_M_H */

@@ -4,8 +4,8 @@
  * through semihosting and ends the run with the fault's exit status (semihost.c), which QEMU
  * passes through as its own.
  *
- * port_link_read never blocks for long: with nothing pending it sleeps (WFI) until a byte comes
- * or the next clock tick (10 ms), then returns what it has.
+ * port_link_read never blocks for long: with nothing pending it polls a little, then sleeps
+ * (WFI) until a byte comes or the next idle tick (10 ms), then returns what it has.
  *
  * The report is one line on the semihosting console:
  *     FAULT <code> <name>: <what>        (a fault, code = port_fault_code_t)
@@ -19,6 +19,10 @@
 #include "explore/port.h"
 #include "semihost.h"
 #include "uart.h"
+
+/// Polls of the UART before port_link_read sleeps: with them a FRAME crosses QEMU's UART about
+/// twice as fast as when every gap between two bytes is a sleep and a wake-up.
+#define PORT_RX_SPIN_POLLS 1000u
 
 int port_init(void)
 {
@@ -34,9 +38,14 @@ int port_link_read(uint8_t *buf, size_t max)
     /* At most INT32_MAX bytes a call, so the count always fits the return type. */
     const size_t cap = max < (size_t)INT32_MAX ? max : (size_t)INT32_MAX;
     size_t n = uart_read(buf, cap);
+    /* Nothing pending: look again a little while (the next byte of a packet is usually on its
+     * way), then sleep until a byte or the next idle tick (10 ms) instead of spinning, so an
+     * idle emulator leaves the host's processor alone and, under -icount, its virtual time
+     * follows the host's while it sleeps. */
+    for (uint32_t k = 0; n == 0u && cap > 0u && k < PORT_RX_SPIN_POLLS; ++k) {
+        n = uart_read(buf, cap);
+    }
     if (n == 0u && cap > 0u) {
-        /* Nothing pending: sleep until a byte or the next clock tick (10 ms) instead of spinning
-         * (an idle emulator then leaves the host's processor alone). */
         uart_idle();
         n = uart_read(buf, cap);
     }

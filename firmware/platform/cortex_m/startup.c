@@ -232,8 +232,9 @@ void cortex_m_fault_report(uint32_t kind, const uint32_t *frame, uint32_t exc_re
 
 /* ---- the vector table ---------------------------------------------------------------------- */
 
-/// External interrupts of QEMU's MPS2 boards (AN385, AN386): 32. UART0 RX (IRQ 0) wakes the
-/// idle loop (uart.c); every other goes to Default_Handler, which reports it.
+/// External interrupts of QEMU's MPS2 boards (AN385, AN386): 32. UART0 RX (IRQ 0) and timer 0
+/// (IRQ 8) wake the idle loop (uart.c, clock.c); every other goes to Default_Handler, which
+/// reports it.
 #define VECTOR_IRQS 32
 
 typedef void (*vector_t)(void);
@@ -257,7 +258,7 @@ __attribute__((section(".vectors"), used)) static const vector_t vectors[16 + VE
     [15] = SysTick_Handler,
 #define IRQ_DEFAULT(n) [16 + (n)] = Default_Handler
     [16 + UART0_RX_IRQ] = UART0_RX_Handler, IRQ_DEFAULT(1), IRQ_DEFAULT(2), IRQ_DEFAULT(3), IRQ_DEFAULT(4),
-    IRQ_DEFAULT(5), IRQ_DEFAULT(6), IRQ_DEFAULT(7), IRQ_DEFAULT(8), IRQ_DEFAULT(9),
+    IRQ_DEFAULT(5), IRQ_DEFAULT(6), IRQ_DEFAULT(7), [16 + CORTEX_M_TIMER0_IRQ] = TIMER0_Handler, IRQ_DEFAULT(9),
     IRQ_DEFAULT(10), IRQ_DEFAULT(11), IRQ_DEFAULT(12), IRQ_DEFAULT(13), IRQ_DEFAULT(14),
     IRQ_DEFAULT(15), IRQ_DEFAULT(16), IRQ_DEFAULT(17), IRQ_DEFAULT(18), IRQ_DEFAULT(19),
     IRQ_DEFAULT(20), IRQ_DEFAULT(21), IRQ_DEFAULT(22), IRQ_DEFAULT(23), IRQ_DEFAULT(24),

@@ -31,7 +31,7 @@ int uart_init(uint32_t clock_hz);
 /// number.
 size_t uart_read(uint8_t *buf, size_t max);
 
-/// Sleep (WFI) until a byte is pending or any interrupt comes (SysTick: within 10 ms);
+/// Sleep (WFI) until a byte is pending or any interrupt comes (the idle tick: within 10 ms);
 /// returns at once when a byte is already pending.
 void uart_idle(void);
 
