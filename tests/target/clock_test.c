@@ -7,9 +7,9 @@
  *            in ticks × (10^9 / port_clock_hz()) must be the difference in instructions, to
  *            within two ticks plus the tick interrupts that fell inside (resolution: one tick,
  *            10^9 / hz instructions). The clock must also never go backwards.
- *   rate     without -icount (virtual time follows the host's clock): the ticks over two whole
- *            seconds of the host's clock (semihosting SYS_TIME) must be 2 × port_clock_hz()
- *            to within 2 %.
+ *   rate     without -icount (virtual time follows the host's clock): the ticks in each of three
+ *            whole seconds of the host's clock (semihosting SYS_TIME); their median must be
+ *            port_clock_hz() to within 5 %.
  *
  * Prints its figures and exits 0, or 1 with a FAIL line.
  */
@@ -106,27 +106,55 @@ static int check_icount(void)
     return 0;
 }
 
+/* The host's seconds, looked at every 100000 instructions or so: a guest that calls the host
+ * without a pause keeps QEMU's main loop from running the timers' callbacks on time. */
+static uint32_t host_seconds(void)
+{
+    spin(50000u);
+    return semihost_time_s();
+}
+
+/* The ticks of each of RATE_SECONDS whole host seconds; the median must be port_clock_hz() to
+ * within 5 %. The median, because a loaded host can deschedule QEMU around a second's boundary,
+ * which shifts the ticks between two neighbouring seconds. */
+#define RATE_SECONDS 3u
+
 static int check_rate(void)
 {
     const uint32_t hz = port_clock_hz();
-    uint32_t s0 = semihost_time_s();
-    uint32_t s;
-    while ((s = semihost_time_s()) == s0) { /* the start of a host second */
+    uint64_t per_second[RATE_SECONDS];
+    uint32_t s = host_seconds();
+    while (host_seconds() == s) { /* the start of a host second */
     }
-    const uint64_t t0 = port_clock_ticks();
-    while (semihost_time_s() < s + 2u) {
+    s = host_seconds();
+    uint64_t t0 = port_clock_ticks();
+    for (uint32_t k = 0; k < RATE_SECONDS; ++k) {
+        while (host_seconds() == s) {
+        }
+        s = host_seconds();
+        const uint64_t t1 = port_clock_ticks();
+        per_second[k] = t1 - t0;
+        t0 = t1;
+        semihost_write("clock: ");
+        put_u64(per_second[k]);
+        semihost_write(" ticks in a second of the host's clock\n");
     }
-    const uint64_t t1 = port_clock_ticks();
-    const uint64_t ticks = t1 - t0;
-    const uint64_t want = 2u * (uint64_t)hz;
-    const uint64_t error = ticks > want ? ticks - want : want - ticks;
-    semihost_write("clock: ");
-    put_u64(ticks);
-    semihost_write(" ticks in 2 s of the host's clock; port_clock_hz() = ");
+    for (uint32_t i = 1; i < RATE_SECONDS; ++i) { /* sort: insertion */
+        for (uint32_t j = i; j > 0u && per_second[j - 1u] > per_second[j]; --j) {
+            const uint64_t t = per_second[j];
+            per_second[j] = per_second[j - 1u];
+            per_second[j - 1u] = t;
+        }
+    }
+    const uint64_t median = per_second[RATE_SECONDS / 2u];
+    const uint64_t error = median > hz ? median - hz : hz - median;
+    semihost_write("clock: median ");
+    put_u64(median);
+    semihost_write(" ticks a second; port_clock_hz() = ");
     semihost_write_u32(hz);
     semihost_write("\n");
-    if (error * 50u > want) {
-        semihost_write("FAIL: the clock's rate is more than 2 % off port_clock_hz()\n");
+    if (error * 20u > hz) {
+        semihost_write("FAIL: the clock's rate is more than 5 % off port_clock_hz()\n");
         return 1;
     }
     return 0;

@@ -8,8 +8,8 @@
 #   controller.ld           the reference part's memory (1 MiB flash, 192 KiB RAM), 4 KiB stack,
 #                           no heap
 #
-# Every build prints arm-none-eabi-size of the image and its memory budgets
-# (tools/explore_tools/budget.py: RAM, flash, worst-case stack from GCC's call graph, no heap).
+# Every build prints arm-none-eabi-size of the image (its memory budgets: the top-level
+# CMakeLists.txt, explore_budget and <cpu>_budget).
 string(REPLACE "-" "_" _cpu_macro "EXPLORE_CPU_${EXPLORE_CPU}")
 string(TOUPPER "${_cpu_macro}" _cpu_macro)
 
@@ -41,26 +41,11 @@ add_custom_command(TARGET explore_controller POST_BUILD
   COMMAND ${CMAKE_SIZE} $<TARGET_FILE:explore_controller>
   COMMENT "arm-none-eabi-size of the controller firmware (${EXPLORE_CPU}):" VERBATIM)
 
-# Memory budgets of the firmware image (tools/explore_tools/budget.py): RAM <= 160 KiB of the
-# part's 192, flash <= 256 KiB, worst-case stack over GCC's call graph (-fcallgraph-info=su)
-# <= 4 KiB with no recursion, no heap. Printed after every link; the CTest <cpu>_budget fails
-# when one is over.
-find_package(Python3 COMPONENTS Interpreter REQUIRED)
-set(_budget ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/explore_tools/budget.py
-    --elf $<TARGET_FILE:explore_controller> --ci-dir ${CMAKE_BINARY_DIR}/firmware
-    --size ${CMAKE_SIZE} --nm ${CMAKE_NM})
-if(EXPLORE_CPU STREQUAL "cortex-m4f")
-  list(APPEND _budget --fpu) # exception frames carry the FPU's context
-endif()
-add_custom_command(TARGET explore_controller POST_BUILD
-  COMMAND ${_budget} --json ${CMAKE_BINARY_DIR}/budget.json --no-fail VERBATIM)
-
 if(EXPLORE_BUILD_TESTS)
   add_test(NAME ${EXPLORE_CPU}_core_no_soft_float
     COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
       "-DFILES=$<TARGET_FILE:explore_core>$<SEMICOLON>$<TARGET_FILE:explore_link>$<SEMICOLON>$<TARGET_FILE:explore_app>$<SEMICOLON>$<TARGET_FILE:explore_controller>"
       -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_soft_float.cmake)
-  add_test(NAME ${EXPLORE_CPU}_budget COMMAND ${_budget})
   # The target tests: the core's self-test, the fault handlers, the clock, and the firmware's
   # link session, each under QEMU (tests/target).
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/target ${CMAKE_BINARY_DIR}/tests/target)
