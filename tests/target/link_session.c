@@ -21,8 +21,10 @@
  *             packet with a bad CRC and one of another version are refused without an answer, a
  *             FRAME whose payload does not decode gets a LINK_STEP_BAD_FRAME stop, a TEXT sent to
  *             the controller gets a TEXT, a repeated frame gets a LINK_STEP_REFUSED stop, and the
- *             next STATUS counts all of these; finally the stack's paint, read through the QEMU
- *             monitor, says how much of the 4 KiB stack the session used.
+ *             next STATUS counts all of these; a CONFIG explorer_init refuses then ends the session
+ *             (HELLO again, FRAMEs refused) and a good one starts a fresh explorer; finally the
+ *             stack's paint, read through the QEMU monitor, says how much of the 4 KiB stack the
+ *             session used.
  *   watchdog  no stop before the first FRAME; after three FRAMEs, silence: one LINK_STEP_WATCHDOG
  *             stop (the last frame's seq and utime, v = ω = 0) per watchdog period, counted in the
  *             next STATUS; a FRAME restarts the period.
@@ -690,6 +692,26 @@ static void scenario_session(void)
     CHECK(cs->watchdog_stops == 0u, "watchdog stops in a busy session");
     CHECK(ex.last_status.counters.frames_rejected == 1u, "the explorer's frames_rejected is %u, not 1",
           ex.last_status.counters.frames_rejected);
+
+    /* A CONFIG that explorer_init refuses ends the running session: HELLOs again, frames get
+     * refusals; a good CONFIG then starts a fresh explorer. */
+    send_config(&bad);
+    expect_packet(5.0, "the TEXT of a refused CONFIG in a running session");
+    CHECK(strstr(get_text(), "CONFIG refused") != NULL, "the TEXT does not say the CONFIG was refused");
+    configured = false;
+    expect_hello(3.0);
+    make_frame(FRAMES + 100u, &f);
+    send_frame(&f);
+    ex.frames_in++;
+    expect_packet(5.0, "the answer to a FRAME after the session ended");
+    get_cmd(&c);
+    CHECK(c.result == LINK_STEP_REFUSED && c.cmd.seq == f.seq && c.cmd.state == EXPLORER_STATE_IDLE,
+          "a FRAME after the session ended: result %u seq %u state %u", c.result, c.cmd.seq, c.cmd.state);
+    configure();
+    ex.stepped = 0;
+    step_frame(1, LINK_STEP_OK);
+    printf("link_session: a refused CONFIG ended the session (HELLO again, frames refused); a new "
+           "CONFIG started a fresh one\n");
 
     check_stack();
     quit_qemu(0);
