@@ -3,18 +3,18 @@
  * (ARMv7-M Architecture Reference Manual, B1.5: the vector table, exception entry and the fault
  * status registers).
  *
- * Reset: copy .data from flash, clear .bss, paint the stack, set its guard and the MPU band
- * below it (cortex_m.h),
- * enable the FPU on the M4F, make MemManage, BusFault and UsageFault faults of their own (SHCSR)
- * instead of HardFaults, trap integer division by zero (CCR.DIV_0_TRP), and run main().
+ * Reset: enable the FPU on the M4F, copy .data from flash, clear .bss, paint the stack, set its
+ * guard and the MPU band below it (cortex_m.h), make MemManage, BusFault and UsageFault faults of
+ * their own (SHCSR) instead of HardFaults, trap integer division by zero (CCR.DIV_0_TRP), and run
+ * main().
  *
  * Each fault has its own handler, which reports which fault it was, the PC and LR the exception
  * stacked, CFSR, HFSR, MMFAR and BFAR, and stops with its port.h code (PORT_FAULT_HARD ...
  * PORT_FAULT_NMI) as the exit status: under QEMU a crash ends the run with a status that says
  * what happened, instead of hanging it. The handlers never return; they report on a small stack
- * of their own, so a fault taken because the stack overflowed can still report.
- * A fault whose stacked frame lies outside the stack (the stack ran past its bottom) or with the
- * stack guard overwritten is reported as PORT_FAULT_STACK.
+ * of their own, so a fault taken because the stack overflowed can still report. A fault whose
+ * stacked frame lies outside the stack (the stack ran past its bottom) or with the stack guard
+ * overwritten is reported as PORT_FAULT_STACK.
  */
 #include <stdint.h>
 #include <string.h>
@@ -73,6 +73,12 @@ static void stack_band_init(void)
 
 void Reset_Handler(void)
 {
+#if defined(__ARM_FP)
+    /* CPACR: full access to CP10 and CP11 (the FPU) before any code may use it (the C library's
+     * memcpy included). */
+    SCB_CPACR |= (0xFu << 20);
+    __asm volatile("dsb\n\tisb" ::: "memory");
+#endif
     memcpy(_data_start, _data_load, (size_t)((uintptr_t)_data_end - (uintptr_t)_data_start));
     memset(_bss_start, 0, (size_t)((uintptr_t)_bss_end - (uintptr_t)_bss_start));
 
@@ -87,10 +93,6 @@ void Reset_Handler(void)
     stack_band_init();
 
     SCB_VTOR = 0x00000000u; /* the table at the start of flash (controller.ld) */
-#if defined(__ARM_FP)
-    /* CPACR: full access to CP10 and CP11 (the FPU) before any code may use it. */
-    SCB_CPACR |= (0xFu << 20);
-#endif
     SCB_SHCSR |= SCB_SHCSR_MEMFAULTENA | SCB_SHCSR_BUSFAULTENA | SCB_SHCSR_USGFAULTENA;
     SCB_CCR |= SCB_CCR_DIV_0_TRP;
     __asm volatile("dsb\n\tisb" ::: "memory");
