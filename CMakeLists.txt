@@ -10,8 +10,17 @@
 #                                              build/<preset>/lcm_types/explore_types.jar)
 #   explore-firmware                           firmware/platform/host: the core as an LCM process
 #     explore_host_codec, explore_host_telemetry (explore::host_codec, explore::host_telemetry)
-#   explore_m_image                            firmware/platform/cortex_m: the core's self-test
-#                                              image for QEMU (cross builds)
+#   explore_link        explore::link          firmware/link: the serial link protocol (host and
+#                                              Cortex-M; docs/LINK.md)
+#   explore_app         explore::app           firmware/app: the controller application on the
+#                                              link, over the port hooks of port.h
+#   explore-link, explore-controller           firmware/platform/host: the bridge LCM ⇄ serial
+#                                              link, and firmware/app on the host's port
+#   explore_controller                         firmware/platform/cortex_m: the controller firmware
+#                                              explore-controller.elf (cross builds); its target
+#                                              tests explore_selftest, explore_fault_test,
+#                                              explore_clock_test (tests/target)
+#   explore_budget                             the image's memory budgets, printed (cross builds)
 #   explore-sizes                              prints sizeof(explorer_t) part by part after every
 #                                              host build
 #   hostsim             explore::hostsim       the Box2D simulator (host only); its library
@@ -128,7 +137,10 @@ if(CMAKE_CROSSCOMPILING)
     find_package(Python3 COMPONENTS Interpreter REQUIRED)
     set(_budget ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/explore_tools/budget.py
         --elf $<TARGET_FILE:explore_controller> --ci-dir ${CMAKE_BINARY_DIR}/firmware
-        --size ${CMAKE_SIZE} --nm ${CMAKE_NM} $<$<STREQUAL:${EXPLORE_CPU},cortex-m4f>:--fpu>)
+        --size ${CMAKE_SIZE} --nm ${CMAKE_NM})
+    if(EXPLORE_CPU STREQUAL "cortex-m4f")
+      list(APPEND _budget --fpu)   # exception frames carry the FPU context
+    endif()
     add_custom_target(explore_budget ALL
       COMMAND ${_budget} --json ${CMAKE_BINARY_DIR}/budget.json --no-fail
       DEPENDS explore_controller COMMENT "Memory budgets of the controller image (${EXPLORE_CPU})"
