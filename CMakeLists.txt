@@ -137,7 +137,9 @@ if(CMAKE_CROSSCOMPILING)
     find_package(Python3 COMPONENTS Interpreter REQUIRED)
     set(_budget ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/explore_tools/budget.py
         --elf $<TARGET_FILE:explore_controller> --ci-dir ${CMAKE_BINARY_DIR}/firmware
-        --size ${CMAKE_SIZE} --nm ${CMAKE_NM})
+        --size ${CMAKE_SIZE} --nm ${CMAKE_NM}
+        # the fault handlers report on a reserved stack of their own (startup.c)
+        --own-stack cortex_m_fault_report=512)
     if(EXPLORE_CPU STREQUAL "cortex-m4f")
       list(APPEND _budget --fpu)   # exception frames carry the FPU context
     endif()

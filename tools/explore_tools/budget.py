@@ -12,7 +12,9 @@ from GCC's call graph (-fcallgraph-info=su: one .ci file per object, each functi
 frame size): the deepest path from Reset_Handler, plus the deepest path of any exception
 handler (every other *_Handler) with the hardware's exception frame on top (32 bytes; 104 with
 the FPU's lazy stacking), for each of the exception levels that can nest (SysTick and a fault:
-two). The graph must be acyclic (no recursion) and every call direct: an indirect call, a
+two). A function that runs on a stack of its own (the fault report, which the fault handlers
+start on a reserved stack: --own-stack NAME=BYTES) is checked against that stack instead. The
+graph must be acyclic (no recursion) and every call direct: an indirect call, a
 function whose frame is dynamic (a VLA, alloca) or a function with no frame size that is not in
 LIBRARY_FRAMES makes the check fail, naming it. No heap: the image may not contain malloc,
 free, _sbrk or their reentrant forms.
@@ -167,6 +169,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap.add_argument("--flash-max-kib", type=float, default=256.0)
     ap.add_argument("--stack-max-bytes", type=int, default=4096)
     ap.add_argument("--fpu", action="store_true", help="exception frames carry the FPU context (M4F)")
+    ap.add_argument("--own-stack", action="append", default=[], metavar="NAME=BYTES",
+                    help="NAME runs on a stack of its own of BYTES; its deepest path is checked against it")
     ap.add_argument("--json", type=Path, help="also write the figures here")
     ap.add_argument("--no-fail", action="store_true",
                     help="report only: exit 0 even when a budget is over (the build's print)")
@@ -197,6 +201,14 @@ def main(argv: Optional[List[str]] = None) -> int:
         b, p = deepest(h, frames, calls, problems)
         if b > isr_bytes:
             isr_bytes, isr_path = b, p
+    own: List[Tuple[str, int, int, List[str]]] = []
+    for spec in args.own_stack:
+        name, _, size = spec.partition("=")
+        if name not in frames or not size.isdigit():
+            print(f"budget: --own-stack {spec}: no such function in the call graph, or no size", file=sys.stderr)
+            return 2
+        b, p = deepest(name, frames, calls, problems)
+        own.append((name, int(size), b, p))
     frame = EXCEPTION_FRAME_FPU if args.fpu else EXCEPTION_FRAME
     stack = main_bytes + NESTED_EXCEPTION_LEVELS * frame + isr_bytes
 
@@ -209,6 +221,9 @@ def main(argv: Optional[List[str]] = None) -> int:
         over.append(f"worst-case stack {stack} B > {args.stack_max_bytes} B")
     if reserved_stack and stack > reserved_stack:
         over.append(f"worst-case stack {stack} B > the {reserved_stack} B the linker script reserves")
+    for name, size, b, _ in own:
+        if b > size:
+            over.append(f"{name} needs {b} B of its own {size} B stack")
     if heap:
         over.append("heap linked: " + ", ".join(heap))
     over += sorted(set(problems))
@@ -225,6 +240,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     print(f"          deepest main path: {short(main_path)}")
     if isr_path:
         print(f"          deepest handler path: {short(isr_path)}")
+    for name, size, b, p in own:
+        print(f"  {name}: {b} B of its own {size} B stack ({short(p)})")
     print(f"  heap    {'none linked' if not heap else ', '.join(heap)}")
     print(f"  call graph: {len(frames)} functions from {len(ci_files)} objects, no recursion"
           if not any(p.startswith("recursion") for p in problems) else "  call graph: RECURSION")
