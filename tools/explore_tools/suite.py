@@ -29,7 +29,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
-from typing import Dict, List, Optional, Tuple
+from typing import Dict, List, Optional, Tuple, Sequence
 
 from explore_tools.report import MalformedSummary, travel_figures, tried_text
 
@@ -56,9 +56,10 @@ def lcm_url(slot: int) -> str:
 
 
 def run_one(world: Path, seed: int, out: Path, max_sim_time: Optional[float], url: Optional[str] = None,
-            firmware: Optional[Path] = None, hostsim: Optional[Path] = None) -> dict:
+            firmware: Optional[Path] = None, hostsim: Optional[Path] = None,
+            extra: Sequence[str] = ()) -> dict:
     cmd = [sys.executable, "-m", "explore_tools.launch", "--world", str(world), "--seed", str(seed),
-           "--out", str(out)]
+           "--out", str(out), *extra]
     if max_sim_time is not None:
         cmd += ["--max-sim-time", str(max_sim_time)]
     if url is not None:
@@ -109,7 +110,8 @@ def failures(r: dict) -> List[str]:
 
 
 def run_all(jobs: List[Tuple[str, Path, int, Path]], n_jobs: int, max_sim_time: Optional[float],
-            firmware: Optional[Path], hostsim: Optional[Path]) -> Dict[Tuple[str, int], dict]:
+            firmware: Optional[Path], hostsim: Optional[Path],
+            extra: Sequence[str] = ()) -> Dict[Tuple[str, int], dict]:
     """Run every (name, world, seed, out) with ``n_jobs`` runs at a time, each on its own LCM
     port; one progress line per finished run."""
     import concurrent.futures as cf
@@ -122,7 +124,7 @@ def run_all(jobs: List[Tuple[str, Path, int, Path]], n_jobs: int, max_sim_time: 
         name, world, seed, out = job
         slot = slots.get()
         try:
-            return run_one(world, seed, out, max_sim_time, lcm_url(slot), firmware, hostsim)
+            return run_one(world, seed, out, max_sim_time, lcm_url(slot), firmware, hostsim, extra)
         finally:
             slots.put(slot)
 
@@ -301,6 +303,11 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap.add_argument("--firmware", type=Path, help="explore-firmware binary (default: the launcher's)")
     ap.add_argument("--hostsim", type=Path, help="hostsim binary (default: the launcher's)")
     ap.add_argument("--validator", type=Path, help="with --generated: the hostsim loader's test_world")
+    ap.add_argument("--target", choices=["host", "qemu-m4f", "qemu-m3"], default="host",
+                    help="where the core runs (see tools/explore --help); on a target the report also "
+                         "gives the instructions per step of every run (explore-stepcost)")
+    ap.add_argument("--image", type=Path, help="with --target qemu-*: the controller image")
+    ap.add_argument("--link", type=Path, help="with --target qemu-*: the explore-link binary")
     args = ap.parse_args(argv)
     if args.jobs < 1:
         ap.error("--jobs must be at least 1")
@@ -335,7 +342,12 @@ def main(argv: Optional[List[str]] = None) -> int:
         worlds = [w for ws in by_family.values() for w in ws]
         families = {w.stem: fam for fam, ws in by_family.items() for w in ws}
     jobs = [(w.stem, w, seed, args.out / f"{w.stem}-seed{seed}") for w in worlds for seed in seeds]
-    done = run_all(jobs, args.jobs, args.max_sim_time, args.firmware, args.hostsim)
+    extra = ["--target", args.target]
+    if args.image is not None:
+        extra += ["--image", str(args.image)]
+    if args.link is not None:
+        extra += ["--link", str(args.link)]
+    done = run_all(jobs, args.jobs, args.max_sim_time, args.firmware, args.hostsim, extra)
     ordered = [(name, seed, done[(name, seed)]) for name, _, seed, _ in jobs]
     results: Dict[str, List[dict]] = {}
     for name, seed, r in ordered:
@@ -353,6 +365,25 @@ def main(argv: Optional[List[str]] = None) -> int:
     else:
         text = table(results) + "\n\n" + endings_table(results, "world")
         md = ["# World suite", "", text, "", failing_text(fails, True, args.out)]
+    if args.target != "host":
+        from explore_tools import stepcost
+        runs = []
+        for name, seed, r in ordered:
+            try:
+                run = stepcost.load(Path(r["run_dir"]), None)
+                run.name = f"{name} seed {seed}"
+                runs.append(run)
+            except (stepcost.UsageError, OSError, KeyError) as e:
+                print(f"suite: {name} seed {seed}: no step costs ({e})", file=sys.stderr)
+        if runs:
+            cost_lines, _ = stepcost.report(runs, 10)
+            text += f"\n\nInstructions per explorer_step on {args.target} (QEMU -icount):\n\n" + "\n".join(cost_lines)
+            md += ["## Instructions per step", "", "\n".join(cost_lines), ""]
+            try:
+                stepcost.draw(runs, args.out / "stepcost.png")
+                md += ["![instructions per step](stepcost.png)", ""]
+            except Exception as e:  # the table stands without its picture
+                print(f"suite: could not draw the step costs: {e}", file=sys.stderr)
     print(text)
     print(failing_text(fails))
     args.out.mkdir(parents=True, exist_ok=True)
