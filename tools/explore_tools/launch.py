@@ -332,6 +332,13 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
     except Exception as e:  # the run stands without its picture
         print(f"explore: could not draw the trajectory: {e}", file=sys.stderr)
     print_summary(out, summary, picture)
+    if controller is not None and qemu_rc != 0:
+        # QEMU ends with 0 on the launcher's signal; anything else is the controller's fault
+        # status (port.h's PORT_FAULT_*) or the time limit (124)
+        print(f"explore: the emulated controller ended with status {qemu_rc}: "
+              f"{summary.get('controller_last_line') or 'no report'} (see {out / 'controller.log'})",
+              file=sys.stderr)
+        return 1
     return 0 if sim.returncode == 0 and fw_rc == 0 else 1
 
 
