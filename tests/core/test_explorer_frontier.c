@@ -37,6 +37,38 @@ static explorer_t *mapped_scene(const explorer_def_t *def, int32_t range_mm)
     return ex;
 }
 
+/* Choose a frontier trip as explorer_step does, one call of explorer_frontier_begin a frame in
+ * SELECT: the first call only scans the grids (no plan), each later one makes one local plan at
+ * most, until the trip has begun (true) or exploration is over (false). *calls (may be NULL)
+ * gets the calls it took. */
+static bool choose_trip(explorer_impl_t *im, uint32_t *calls)
+{
+    explorer_set_state(im, EXPLORER_STATE_SELECT);
+    for (uint32_t n = 1; n <= 1u + FRONTIER_GRIDS; ++n) {
+        im->counters.frames++;
+        im->work = 0u;
+        const uint32_t plans = im->travel_counters.local_plans;
+        const bool going = explorer_frontier_begin(im);
+        assert_true(im->travel_counters.local_plans - plans <= (n == 1u ? 0u : 1u));
+        if (n == 1u) {
+            assert_int_equal(im->work & EXPLORER_WORK_GRID_PLAN, 0u);
+        }
+        if (calls != NULL) {
+            *calls = n;
+        }
+        if (!going) {
+            assert_int_equal(im->state, EXPLORER_STATE_SELECT);
+            return false;
+        }
+        if (im->state == EXPLORER_STATE_TRAVEL) {
+            return true;
+        }
+        assert_int_equal(im->state, EXPLORER_STATE_SELECT); /* still choosing, stopped */
+    }
+    fail_msg("no trip after %u calls", 1u + FRONTIER_GRIDS);
+    return false;
+}
+
 static int64_t dist2(geom_point_t a, int32_t x, int32_t y)
 {
     const int64_t dx = (int64_t)a.x_mm - x, dy = (int64_t)a.y_mm - y;
@@ -48,7 +80,9 @@ static void test_trip_to_the_edge_of_the_map(void **state)
     (void)state;
     const explorer_def_t def = explorer_default_def();
     explorer_t *ex = mapped_scene(&def, SCRIPT_RANGE_MAX_MM);
-    assert_true(explorer_frontier_begin(explorer_impl(ex)));
+    uint32_t calls = 0;
+    assert_true(choose_trip(explorer_impl(ex), &calls));
+    assert_int_equal(calls, 2); /* the scan, then the plan in the one grid */
     assert_int_equal(explorer_impl(ex)->state, EXPLORER_STATE_TRAVEL);
     assert_int_equal(explorer_impl(ex)->route.mode, EXPLORER_TRAVEL_FRONTIER);
     assert_int_equal(explorer_impl(ex)->frontier_slot, 0);
@@ -78,7 +112,7 @@ static void test_no_frontier_near_makes_a_wander_trip(void **state)
     def.tuning.frontier_trip_max_frames = 3;
     explorer_t *ex = mapped_scene(&def, SCRIPT_RANGE_MAX_MM);
     explorer_impl_t *im = explorer_impl(ex);
-    assert_true(explorer_frontier_begin(im));
+    assert_true(choose_trip(im, NULL));
     assert_int_equal(im->state, EXPLORER_STATE_TRAVEL);
     assert_int_equal(im->route.mode, EXPLORER_TRAVEL_FRONTIER);
     assert_int_equal(im->frontier_slot, MAPS_NO_SLOT); /* no grid to plan in: wander */
@@ -105,6 +139,9 @@ static void test_trips_off(void **state)
     def.tuning.frontier_max_trips = 0;
     explorer_t *ex = mapped_scene(&def, SCRIPT_RANGE_MAX_MM);
     assert_false(explorer_frontier_begin(explorer_impl(ex)));
+    uint32_t calls = 0;
+    assert_false(choose_trip(explorer_impl(ex), &calls));
+    assert_int_equal(calls, 1);
 }
 
 static void test_dry_spell_ends_exploration_and_a_new_landmark_restarts_it(void **state)
@@ -113,9 +150,9 @@ static void test_dry_spell_ends_exploration_and_a_new_landmark_restarts_it(void 
     explorer_def_t def = explorer_default_def();
     def.tuning.frontier_max_trips = 2;
     explorer_t *ex = mapped_scene(&def, SCRIPT_RANGE_MAX_MM);
-    assert_true(explorer_frontier_begin(explorer_impl(ex)));
-    assert_true(explorer_frontier_begin(explorer_impl(ex)));
-    assert_false(explorer_frontier_begin(explorer_impl(ex))); /* two trips found nothing */
+    assert_true(choose_trip(explorer_impl(ex), NULL));
+    assert_true(choose_trip(explorer_impl(ex), NULL));
+    assert_false(choose_trip(explorer_impl(ex), NULL)); /* two trips found nothing */
     /* a landmark not known before: a new spell */
     sensor_frame_t f = script_frame(9, SCRIPT_RANGE_MAX_MM);
     script_see(&f, 5, 3000, 0, SCRIPT_DEG(180));
@@ -123,7 +160,7 @@ static void test_dry_spell_ends_exploration_and_a_new_landmark_restarts_it(void 
     explorer_impl(ex)->counters.frames = 9;
     explorer_perceive(explorer_impl(ex), &f);
     assert_int_equal(explorer_impl(ex)->maps.landmark_count, 2);
-    assert_true(explorer_frontier_begin(explorer_impl(ex)));
+    assert_true(choose_trip(explorer_impl(ex), NULL));
     assert_int_equal(explorer_impl(ex)->travel_counters.frontier_trips, 3);
 }
 
@@ -132,7 +169,7 @@ static void test_a_landmark_to_visit_ends_the_trip_and_its_goal_is_not_tried_aga
     (void)state;
     explorer_def_t def = explorer_default_def();
     explorer_t *ex = mapped_scene(&def, SCRIPT_RANGE_MAX_MM);
-    assert_true(explorer_frontier_begin(explorer_impl(ex)));
+    assert_true(choose_trip(explorer_impl(ex), NULL));
     const geom_point_t first = explorer_impl(ex)->route.path.points[explorer_impl(ex)->route.path.count - 1u];
     explorer_impl(ex)->lm[0].state = EXPLORER_LANDMARK_SEEN; /* something to visit again */
     sensor_frame_t f = script_frame(5, SCRIPT_RANGE_MAX_MM);
@@ -147,7 +184,7 @@ static void test_a_landmark_to_visit_ends_the_trip_and_its_goal_is_not_tried_aga
     assert_int_equal(explorer_impl(ex)->frontier_tried[0].y_mm, first.y_mm);
     /* the next trip goes elsewhere: no goal within frontier_tried_mm of the first */
     explorer_impl(ex)->lm[0].state = EXPLORER_LANDMARK_VISITED;
-    assert_true(explorer_frontier_begin(explorer_impl(ex)));
+    assert_true(choose_trip(explorer_impl(ex), NULL));
     const geom_point_t second = explorer_impl(ex)->route.path.points[explorer_impl(ex)->route.path.count - 1u];
     const int64_t r = def.tuning.frontier_tried_mm;
     assert_true(dist2(second, first.x_mm, first.y_mm) > r * r);
@@ -159,7 +196,7 @@ static void test_trip_heads_for_its_path_and_gives_up_in_time(void **state)
     explorer_def_t def = explorer_default_def();
     def.tuning.frontier_trip_max_frames = 5;
     explorer_t *ex = mapped_scene(&def, SCRIPT_RANGE_MAX_MM);
-    assert_true(explorer_frontier_begin(explorer_impl(ex)));
+    assert_true(choose_trip(explorer_impl(ex), NULL));
     nav_cmd_t c = {0, 0};
     for (uint32_t k = 0; k < 5u; ++k) {
         sensor_frame_t f = script_frame(10 + k, SCRIPT_RANGE_MAX_MM);
@@ -181,7 +218,7 @@ static void test_blocked_way_replans_then_gives_up(void **state)
     explorer_def_t def = explorer_default_def();
     def.tuning.local_tries_max = 1;
     explorer_t *ex = mapped_scene(&def, SCRIPT_RANGE_MAX_MM);
-    assert_true(explorer_frontier_begin(explorer_impl(ex)));
+    assert_true(choose_trip(explorer_impl(ex), NULL));
     const uint32_t plans = explorer_impl(ex)->travel_counters.local_plans;
     sensor_frame_t f = script_frame(30, SCRIPT_RANGE_MAX_MM);
     script_see(&f, 5, 3000, 0, SCRIPT_DEG(180));

@@ -127,6 +127,13 @@ static void test_select_by_graph_cost(void **state)
     assert_int_equal(explorer_travel_counters(ex)->selected_by_graph, 1);
 }
 
+/* One step of a PLANNED route as explorer_step makes it: this step's work starts empty. */
+static bool follow(explorer_t *ex, const sensor_frame_t *f, nav_cmd_t *c)
+{
+    explorer_impl(ex)->work = 0u;
+    return explorer_follow_route(explorer_impl(ex), f, c);
+}
+
 static void test_plan_route_modes(void **state)
 {
     (void)state;
@@ -168,27 +175,27 @@ static void test_replanning_counters(void **state)
     /* a clear way: a local plan, followed */
     sensor_frame_t f = script_frame(2, 3500);
     nav_cmd_t c;
-    assert_true(explorer_follow_route(explorer_impl(ex), &f, &c));
+    assert_true(follow(ex, &f, &c));
     assert_int_equal(explorer_travel_counters(ex)->local_plans, 1);
     assert_int_equal(explorer_travel_counters(ex)->local_replans, 0);
     assert_true(explorer_impl(ex)->route.have_path);
-    assert_true(explorer_follow_route(explorer_impl(ex), &f, &c));
+    assert_true(follow(ex, &f, &c));
     assert_int_equal(explorer_travel_counters(ex)->local_plans, 1); /* the same path */
     /* something in the way (a bump): a local replan, stepping away meanwhile */
     f = script_frame(3, 3500);
     f.bumper = true;
-    assert_true(explorer_follow_route(explorer_impl(ex), &f, &c));
+    assert_true(follow(ex, &f, &c));
     assert_int_equal(explorer_travel_counters(ex)->local_replans, 1);
     assert_false(explorer_impl(ex)->route.have_path);
     assert_int_equal(c.v_mm_s, -100);
     /* blocked again and again: local_tries_max (4) local plans, then a global replan */
     for (int k = 0; k < 3; ++k) {
-        assert_true(explorer_follow_route(explorer_impl(ex), &f, &c));
+        assert_true(follow(ex, &f, &c));
     }
     assert_int_equal(explorer_travel_counters(ex)->local_plans, 4);
     assert_int_equal(explorer_travel_counters(ex)->local_replans, 4);
     assert_int_equal(explorer_travel_counters(ex)->global_replans, 0);
-    (void)explorer_follow_route(explorer_impl(ex), &f, &c);
+    (void)follow(ex, &f, &c);
     assert_int_equal(explorer_travel_counters(ex)->global_replans, 1);
     assert_int_equal(explorer_impl(ex)->maps.graph.counters.edges_blocked, 1); /* the stage's edge */
     /* the scene's graph has no other way: the new route is one stage through 2's own grid */
@@ -206,13 +213,13 @@ static void test_blocked_needs_an_obstacle_near_the_way(void **state)
     explorer_plan_route(explorer_impl(ex));
     sensor_frame_t f = script_frame(2, 3500);
     nav_cmd_t c;
-    assert_true(explorer_follow_route(explorer_impl(ex), &f, &c));
+    assert_true(follow(ex, &f, &c));
     /* a wall all round at robot_radius + blocked_gap_mm: not nearer than that, not blocked */
     f = script_frame(3, 300);
-    assert_true(explorer_follow_route(explorer_impl(ex), &f, &c));
+    assert_true(follow(ex, &f, &c));
     assert_int_equal(explorer_travel_counters(ex)->local_replans, 0);
     f = script_frame(4, 299);
-    assert_true(explorer_follow_route(explorer_impl(ex), &f, &c));
+    assert_true(follow(ex, &f, &c));
     assert_int_equal(explorer_travel_counters(ex)->local_replans, 1);
 }
 
@@ -229,19 +236,63 @@ static void test_stage_time_limit_replans_globally(void **state)
     /* stage_frames counts the passes of the following loop: the step that makes the local plan
      * counts two (plan, then follow), every later step one */
     for (int k = 0; k < 4; ++k) {
-        assert_true(explorer_follow_route(explorer_impl(ex), &f, &c));
+        assert_true(follow(ex, &f, &c));
     }
     assert_int_equal(explorer_impl(ex)->route.stage_frames, 5);
     assert_int_equal(explorer_travel_counters(ex)->global_replans, 0);
-    (void)explorer_follow_route(explorer_impl(ex), &f, &c); /* past stage_max_frames */
+    (void)follow(ex, &f, &c); /* past stage_max_frames */
     assert_int_equal(explorer_travel_counters(ex)->global_replans, 1);
     assert_int_equal(explorer_impl(ex)->maps.graph.counters.edges_blocked, 1);
     explorer_plan_route(explorer_impl(ex));
     explorer_impl(ex)->route.mode = EXPLORER_TRAVEL_PLANNED;
     /* the target in sight: the route leaves PLANNED for DIRECT */
     explorer_impl(ex)->lm[1].in_view = 1;
-    assert_false(explorer_follow_route(explorer_impl(ex), &f, &c));
+    assert_false(follow(ex, &f, &c));
     assert_int_equal(explorer_impl(ex)->route.mode, EXPLORER_TRAVEL_DIRECT);
+}
+
+/* A route makes one plan a step, local or global: the step that planned the route globally
+ * makes no local plan (the robot stops); a local plan that finds no way owes the global replan,
+ * which the next step makes, without a local plan. */
+static void test_one_plan_a_step(void **state)
+{
+    (void)state;
+    const explorer_def_t def = explorer_default_def();
+    explorer_t *ex = scene_at(&def, 600, true, false);
+    explorer_impl_t *im = explorer_impl(ex);
+    im->target = 1;
+    im->work = 0u;
+    explorer_plan_route(im);
+    assert_int_equal(im->route.mode, EXPLORER_TRAVEL_PLANNED);
+    assert_int_equal(im->route.landmark[0], 0);
+    assert_true((im->work & EXPLORER_WORK_GRAPH_PLAN) != 0u);
+    const explorer_travel_counters_t before = *explorer_travel_counters(ex);
+    sensor_frame_t f = script_frame(2, 3500);
+    nav_cmd_t c = {1, 1};
+    assert_true(explorer_follow_route(im, &f, &c)); /* the same step: no local plan, a stop */
+    assert_int_equal(c.v_mm_s, 0);
+    assert_int_equal(c.omega_bam_s, 0);
+    assert_int_equal(explorer_travel_counters(ex)->local_plans, before.local_plans);
+    assert_false(im->route.have_path);
+    /* walled in within 1's grid: no way from the robot's cell */
+    memset(im->maps.grid[0].occ, POLAR_LOGODDS_MAX, sizeof im->maps.grid[0].occ);
+    f = script_frame(3, 3500);
+    c.v_mm_s = 1;
+    assert_true(follow(ex, &f, &c));
+    assert_int_equal(c.v_mm_s, 0);
+    assert_int_equal(c.omega_bam_s, 0);
+    assert_int_equal(explorer_travel_counters(ex)->local_plans, before.local_plans + 1u);
+    assert_int_equal(explorer_travel_counters(ex)->global_replans, before.global_replans);
+    assert_int_equal(im->route.replan_due, 1);
+    assert_int_equal(im->work & EXPLORER_WORK_GRAPH_PLAN, 0u);
+    /* the next step: the global replan (the stage's edge blocked), and no local plan */
+    f = script_frame(4, 3500);
+    (void)follow(ex, &f, &c);
+    assert_int_equal(explorer_travel_counters(ex)->global_replans, before.global_replans + 1u);
+    assert_int_equal(explorer_travel_counters(ex)->local_plans, before.local_plans + 1u);
+    assert_int_equal(im->maps.graph.counters.edges_blocked, 1);
+    assert_int_equal(im->route.replan_due, 0);
+    assert_int_equal(im->work & EXPLORER_WORK_GRID_PLAN, 0u);
 }
 
 int main(void)
@@ -255,6 +306,7 @@ int main(void)
         cmocka_unit_test(test_replanning_counters),
         cmocka_unit_test(test_blocked_needs_an_obstacle_near_the_way),
         cmocka_unit_test(test_stage_time_limit_replans_globally),
+        cmocka_unit_test(test_one_plan_a_step),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

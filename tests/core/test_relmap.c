@@ -527,6 +527,60 @@ static void test_chain_selection(void **state)
     assert_true(pose_equal(&p, &id));
 }
 
+/* The chains from one slot found once (relmap_chains_from) give, for every destination, the
+ * chain relmap_best_chain gives and the pose relmap_find gives, bit for bit, on maps of random
+ * relations (a connected core, loose ends and unrelated slots). */
+static void test_chains_from_one_slot_are_best_chains(void **state)
+{
+    (void)state;
+    static relmap_t map;
+    uint64_t seed = 0x5EEDC4A1u;
+    for (uint32_t trial = 0; trial < 20u; ++trial) {
+        assert_int_equal(relmap_init(&map), EXPLORE_OK);
+        const uint32_t pairs = 10u + trial * 5u;
+        for (uint32_t e = 0; e < pairs && map.count < EXPLORE_MAX_RELATIONS; ++e) {
+            seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+            const uint8_t a = (uint8_t)((seed >> 33) % (EXPLORE_MAX_LANDMARKS - 4u));
+            const uint8_t b = (uint8_t)((seed >> 45) % (EXPLORE_MAX_LANDMARKS - 4u));
+            if (a == b || relmap_relation(&map, a, b) != NULL) {
+                continue;
+            }
+            link_exact(&map, a, b, (int32_t)((seed >> 20) % 4000u) - 2000, (uint32_t)((seed >> 12) % 400u));
+        }
+        for (uint8_t from = 0; from < EXPLORE_MAX_LANDMARKS; ++from) {
+            relmap_chains_t chains;
+            assert_int_equal(relmap_chains_from(&map, from, &chains), EXPLORE_OK);
+            for (uint8_t to = 0; to < EXPLORE_MAX_LANDMARKS; ++to) {
+                uint8_t want[RELMAP_MAX_CHAIN_LINKS + 1], got[RELMAP_MAX_CHAIN_LINKS + 1];
+                uint8_t nw = 0, ng = 0;
+                const explore_status_t sw = relmap_best_chain(&map, from, to, want, sizeof want, &nw);
+                const explore_status_t sg = relmap_chain_to(&chains, to, got, sizeof got, &ng);
+                assert_int_equal(sg, sw);
+                if (sw == EXPLORE_OK) {
+                    assert_int_equal(ng, nw);
+                    assert_memory_equal(got, want, nw);
+                }
+                ipose_t pw, pg;
+                memset(&pw, 0, sizeof pw);
+                memset(&pg, 0, sizeof pg);
+                assert_int_equal(relmap_find_from(&map, &chains, to, &pg), relmap_find(&map, from, to, &pw));
+                assert_true(pose_equal(&pg, &pw));
+            }
+        }
+    }
+    relmap_chains_t chains;
+    uint8_t slots[RELMAP_MAX_CHAIN_LINKS + 1], n = 0;
+    ipose_t p;
+    assert_int_equal(relmap_chains_from(NULL, 0, &chains), EXPLORE_ERR_ARG);
+    assert_int_equal(relmap_chains_from(&map, EXPLORE_MAX_LANDMARKS, &chains), EXPLORE_ERR_ARG);
+    assert_int_equal(relmap_chains_from(&map, 0, NULL), EXPLORE_ERR_ARG);
+    assert_int_equal(relmap_chains_from(&map, 0, &chains), EXPLORE_OK);
+    assert_int_equal(relmap_chain_to(&chains, 1, slots, RELMAP_MAX_CHAIN_LINKS, &n), EXPLORE_ERR_ARG);
+    assert_int_equal(relmap_chain_to(NULL, 1, slots, sizeof slots, &n), EXPLORE_ERR_ARG);
+    assert_int_equal(relmap_find_from(&map, &chains, EXPLORE_MAX_LANDMARKS, &p), EXPLORE_ERR_ARG);
+    assert_int_equal(relmap_find_from(&map, NULL, 1, &p), EXPLORE_ERR_ARG);
+}
+
 static void test_lookup_order_and_arguments(void **state)
 {
     (void)state;
@@ -597,6 +651,7 @@ int main(void)
         cmocka_unit_test(test_inconsistency_is_reported_and_recovered),
         cmocka_unit_test(test_robot_in_landmark),
         cmocka_unit_test(test_chain_selection),
+        cmocka_unit_test(test_chains_from_one_slot_are_best_chains),
         cmocka_unit_test(test_lookup_order_and_arguments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -421,6 +421,7 @@ explore_status_t explorer_step(explorer_t *handle, const sensor_frame_t *frame, 
     out->v_mm_s = 0;
     out->omega_bam_s = 0;
     ex->work = 0u;
+    ex->graph_costs_fresh = 0;
     if (!frame_is_sane(ex, frame)) {
         ex->counters.frames_rejected++;
         out->state = (uint8_t)ex->state;
@@ -437,6 +438,7 @@ explore_status_t explorer_step(explorer_t *handle, const sensor_frame_t *frame, 
     }
     explorer_perceive(ex, frame);
     const nav_cmd_t c = think(ex, frame);
+    explorer_upkeep(ex);
     out->v_mm_s = c.v_mm_s;
     out->omega_bam_s = c.omega_bam_s;
     out->state = (uint8_t)ex->state;

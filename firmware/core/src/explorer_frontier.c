@@ -19,11 +19,12 @@
  * grids never reached. Exploration ends after frontier_max_trips trips in a row found no new
  * landmark.
  *
- * Work: choosing a trip scans at most FRONTIER_GRIDS grids (EXPLORE_GRID_CELLS cells each, four
- * neighbours, and the tried goals) and plans in the one with the most frontier cells, then, when
- * there is no way there, in the next (at most FRONTIER_GRIDS local plans, in the step that
- * chooses); a step of a trip is a waypoint update and, on a blocked way or at the end of a path
- * cut short, one local replan.
+ * Work: choosing a trip takes one step that scans at most FRONTIER_GRIDS grids (one pass over
+ * EXPLORE_GRID_CELLS cells each: the cell, its four neighbours and, for a frontier cell, its
+ * centre and the tried goals) and then one step per local plan, in the grid with the most
+ * frontier cells first, then, when there is no way there, in the next (at most FRONTIER_GRIDS
+ * steps of one local plan each); a step of a trip is a waypoint update and, on a blocked way or
+ * at the end of a path cut short, one scan of its grid and one local replan.
  */
 #include <string.h>
 
@@ -31,9 +32,6 @@
 #include "geom.h"
 #include "trig.h"
 #include "explorer_internal.h"
-
-/* Grids scanned for a frontier when a trip is chosen (those in view first). */
-#define FRONTIER_GRIDS 8u
 
 /* True when point p of slot k's frame lies within frontier_tried_mm of a goal already tried. */
 static bool tried_near(const explorer_impl_t *ex, uint8_t k, geom_point_t p)
@@ -71,36 +69,45 @@ static void remember_goal(explorer_impl_t *ex)
 }
 
 /* The frontier of slot k's grid into goal (GRID_PLAN_CELL_BYTES), for a robot at `robot` (k's
- * frame, mm): unknown cells (neither free nor occupied) with a free 4-neighbour, starting within frontier_range_mm of the landmark, at least frontier_min_mm from
- * the robot, and not near a goal already tried. Returns how many. */
+ * frame, mm): unknown cells (neither free nor occupied) with a free 4-neighbour, starting within
+ * frontier_range_mm of the landmark, at least frontier_min_mm from the robot, and not near a
+ * goal already tried. Returns how many. One pass over the grid's cells, reading the occupancy
+ * log-odds directly (polar_grid_is_free / _is_occupied) and the neighbours by index; only a
+ * frontier cell costs its centre and the tried goals. */
 static uint32_t frontier_cells(const explorer_impl_t *ex, uint8_t k, geom_point_t robot, uint8_t *goal)
 {
     const explorer_tuning_t *tu = &ex->def.tuning;
-    const polar_grid_t *g = &ex->maps.grid[k];
+    const int8_t *occ = ex->maps.grid[k].occ;
     const int64_t near = tu->frontier_min_mm;
+    const uint32_t sectors = (uint32_t)EXPLORE_GRID_SECTORS;
     uint32_t n = 0;
     memset(goal, 0, GRID_PLAN_CELL_BYTES);
-    for (uint32_t c = 0; c < EXPLORE_GRID_CELLS; ++c) {
-        const uint16_t cell = (uint16_t)c;
-        if (polar_grid_is_free(g, cell) || polar_grid_is_occupied(g, cell) ||
-            ex->maps.geom.edge_mm[polar_cell_ring(cell)] >= tu->frontier_range_mm) {
-            continue;
+    for (uint32_t ring = 0; ring < (uint32_t)EXPLORE_GRID_RINGS; ++ring) {
+        if (ex->maps.geom.edge_mm[ring] >= tu->frontier_range_mm) {
+            break; /* the ring starts beyond frontier_range_mm, and every later one */
         }
-        bool edge = false;
-        for (uint32_t d = 0; d < 4u && !edge; ++d) {
-            uint16_t nb;
-            edge = polar_cell_neighbor(cell, (polar_dir_t)d, &nb) && polar_grid_is_free(g, nb);
+        const uint32_t base = ring * sectors;
+        for (uint32_t s = 0; s < sectors; ++s) {
+            const uint32_t c = base + s;
+            if (occ[c] <= POLAR_FREE_MAX || occ[c] >= POLAR_OCCUPIED_MIN) {
+                continue; /* known: free or occupied */
+            }
+            const bool edge = occ[base + ((s + 1u) & (sectors - 1u))] <= POLAR_FREE_MAX ||
+                              occ[base + ((s + sectors - 1u) & (sectors - 1u))] <= POLAR_FREE_MAX ||
+                              (ring > 0u && occ[c - sectors] <= POLAR_FREE_MAX) ||
+                              (ring + 1u < (uint32_t)EXPLORE_GRID_RINGS && occ[c + sectors] <= POLAR_FREE_MAX);
+            geom_point_t centre;
+            if (!edge || polar_cell_center(&ex->maps.geom, (uint16_t)c, &centre) != EXPLORE_OK ||
+                tried_near(ex, k, centre)) {
+                continue;
+            }
+            const int64_t dx = (int64_t)centre.x_mm - robot.x_mm, dy = (int64_t)centre.y_mm - robot.y_mm;
+            if (dx * dx + dy * dy < near * near) {
+                continue;
+            }
+            imath_bit_set(goal, c);
+            n++;
         }
-        geom_point_t centre;
-        if (!edge || polar_cell_center(&ex->maps.geom, cell, &centre) != EXPLORE_OK || tried_near(ex, k, centre)) {
-            continue;
-        }
-        const int64_t dx = (int64_t)centre.x_mm - robot.x_mm, dy = (int64_t)centre.y_mm - robot.y_mm;
-        if (dx * dx + dy * dy < near * near) {
-            continue;
-        }
-        imath_bit_set(goal, c);
-        n++;
     }
     return n;
 }
@@ -141,6 +148,43 @@ static void begin_trip(explorer_impl_t *ex, uint8_t k)
     explorer_set_state(ex, EXPLORER_STATE_TRAVEL);
 }
 
+/* Choose a trip's grid, first step: scan the grids of the landmarks whose pose is known (those
+ * in view first, at most FRONTIER_GRIDS) and count their frontier cells. */
+static void scan_candidates(explorer_impl_t *ex)
+{
+    uint8_t scratch_goal[GRID_PLAN_CELL_BYTES];
+    uint32_t nc = 0;
+    for (uint32_t pass = 0; pass < 2u; ++pass) {
+        for (uint32_t k = 0; k < ex->maps.landmark_count && nc < FRONTIER_GRIDS; ++k) {
+            const explorer_landmark_t *l = &ex->lm[k];
+            if (l->track.valid && (pass == 0u ? l->in_view != 0u : l->in_view == 0u)) {
+                ex->frontier_cand[nc++] = (uint8_t)k;
+            }
+        }
+    }
+    for (uint32_t i = 0; i < nc; ++i) {
+        geom_point_t pt;
+        uint16_t cell;
+        ex->frontier_cand_cells[i] = (uint16_t)(ex_robot_cell(ex, ex->frontier_cand[i], &pt, &cell)
+                                                    ? frontier_cells(ex, ex->frontier_cand[i], pt, scratch_goal)
+                                                    : 0u);
+    }
+    ex->frontier_cand_n = (uint8_t)nc;
+}
+
+/* The candidate with the most frontier cells still to be tried, or FRONTIER_GRIDS for none. */
+static uint32_t best_candidate(const explorer_impl_t *ex)
+{
+    uint32_t best = FRONTIER_GRIDS;
+    for (uint32_t i = 0; i < ex->frontier_cand_n; ++i) {
+        if (ex->frontier_cand_cells[i] > 0u &&
+            (best == FRONTIER_GRIDS || ex->frontier_cand_cells[i] > ex->frontier_cand_cells[best])) {
+            best = i;
+        }
+    }
+    return best;
+}
+
 bool explorer_frontier_begin(explorer_impl_t *ex)
 {
     const explorer_tuning_t *tu = &ex->def.tuning;
@@ -152,45 +196,35 @@ bool explorer_frontier_begin(explorer_impl_t *ex)
     if ((int32_t)ex->frontier_dry >= tu->frontier_max_trips) {
         return false;
     }
-    /* the grids to scan: landmarks in view first, then any whose pose is known */
-    uint8_t cand[FRONTIER_GRIDS];
-    uint32_t nc = 0;
-    for (uint32_t pass = 0; pass < 2u; ++pass) {
-        for (uint32_t k = 0; k < ex->maps.landmark_count && nc < FRONTIER_GRIDS; ++k) {
-            const explorer_landmark_t *l = &ex->lm[k];
-            if (l->track.valid && (pass == 0u ? l->in_view != 0u : l->in_view == 0u)) {
-                cand[nc++] = (uint8_t)k;
-            }
-        }
+    /* The choice of a trip takes several steps, each within the step's budget: one step scans
+     * the grids near (no plan), then each step makes one local plan, in the grid with the most
+     * frontier cells first and, when there is no way there, in the next one at the next step.
+     * It goes on only from the step just before (in SELECT all along, the robot stopped). */
+    const uint32_t frame = ex->counters.frames;
+    if (!ex->frontier_choosing || ex->frontier_choice_frame + 1u != frame) {
+        scan_candidates(ex);
+        ex->frontier_choosing = 1;
+        ex->frontier_choice_frame = frame;
+        return true; /* the plans from the next step on */
     }
-    /* plan in the one with the most frontier cells; on no way there, the next */
-    uint8_t scratch_goal[GRID_PLAN_CELL_BYTES];
-    uint32_t count[FRONTIER_GRIDS];
-    for (uint32_t i = 0; i < nc; ++i) {
-        geom_point_t pt;
-        uint16_t cell;
-        count[i] = ex_robot_cell(ex, cand[i], &pt, &cell) ? frontier_cells(ex, cand[i], pt, scratch_goal) : 0u;
-    }
-    for (uint32_t tries = 0; tries < nc; ++tries) {
-        uint32_t best = nc;
-        for (uint32_t i = 0; i < nc; ++i) {
-            if (count[i] > 0u && (best == nc || count[i] > count[best])) {
-                best = i;
-            }
-        }
-        if (best == nc) {
-            break; /* no frontier left anywhere near */
-        }
-        count[best] = 0;
+    ex->frontier_choice_frame = frame;
+    const uint32_t best = best_candidate(ex);
+    if (best < FRONTIER_GRIDS) {
+        ex->frontier_cand_cells[best] = 0;
         memset(&ex->route, 0, sizeof ex->route);
-        if (plan_to_frontier(ex, cand[best])) {
-            begin_trip(ex, cand[best]);
+        if (plan_to_frontier(ex, ex->frontier_cand[best])) {
+            ex->frontier_choosing = 0;
+            begin_trip(ex, ex->frontier_cand[best]);
             return true;
+        }
+        if (best_candidate(ex) < FRONTIER_GRIDS) {
+            return true; /* no way there: the next grid at the next step */
         }
     }
     /* no way to a frontier in any grid near (or none left there): a wander trip, straight ahead
      * until blocked and then along that boundary, which in open ground leads to the walls and
      * along them past what the grids never reached */
+    ex->frontier_choosing = 0;
     memset(&ex->route, 0, sizeof ex->route);
     ex->bug_following = 0;
     begin_trip(ex, MAPS_NO_SLOT);

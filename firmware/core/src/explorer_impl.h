@@ -15,6 +15,9 @@
 #include "maps.h"
 #include "nav.h"
 
+/// Grids scanned for a frontier when a frontier trip is chosen (those in view first).
+#define FRONTIER_GRIDS 8u
+
 /// What the explorer remembers of one landmark slot (paper §3's landmark list).
 typedef struct explorer_landmark {
     uint8_t state;               ///< explorer_landmark_state_t
@@ -41,6 +44,7 @@ typedef struct explorer_route {
     uint8_t local_tries;         ///< local plans made for the current stage
     uint8_t have_path;           ///< 1 while `path` is being followed
     uint8_t reach;               ///< the last stage is a local plan through the target's grid to its places
+    uint8_t replan_due;          ///< the current stage cannot be completed: a global replan is owed (made at the next step when this one has planned already)
     uint16_t waypoint;           ///< next waypoint of `path`
     uint32_t stage_frames;       ///< frames spent in the current stage
     uint32_t cost_mm;            ///< cost of the global plan, mm
@@ -91,6 +95,15 @@ typedef struct explorer_impl {
     uint8_t frontier_tried_count; ///< goals of frontier trips tried, entries of frontier_tried
     uint8_t frontier_tried_slot[EXPLORE_MAX_FRONTIER_TRIED]; ///< landmark frame of each tried goal
     geom_point_t frontier_tried[EXPLORE_MAX_FRONTIER_TRIED]; ///< tried goals, in that frame, mm
+    uint8_t frontier_choosing;   ///< a frontier trip is being chosen (explorer_frontier_begin, over several steps)
+    uint8_t frontier_cand_n;     ///< ... grids scanned, entries of frontier_cand
+    uint32_t frontier_choice_frame; ///< ... the frame of its last step
+    uint8_t frontier_cand[FRONTIER_GRIDS];         ///< ... the landmark of each grid scanned
+    uint16_t frontier_cand_cells[FRONTIER_GRIDS];  ///< ... its frontier cells, 0 once tried
+    uint8_t graph_costs_fresh;   ///< graph_cost was computed by this step's selection (explorer_plan_route may reuse it)
+    uint64_t graph_cost[EXPLORE_MAX_LANDMARKS];     ///< place-graph path cost to each landmark, mm (UINT64_MAX: none)
+    place_handle_t graph_start[EXPLORE_MAX_LANDMARKS]; ///< ... its start place (one the robot is in)
+    place_handle_t graph_goal[EXPLORE_MAX_LANDMARKS];  ///< ... its goal place (one of the landmark's)
     explorer_travel_counters_t travel_counters; ///< planning and replanning, counted
     explorer_landmark_t lm[EXPLORE_MAX_LANDMARKS]; ///< the landmark list, by slot
     explore_maps_t maps;         ///< the world model: landmarks, local maps, places, relations

@@ -39,6 +39,10 @@ bool ex_obs_ok(const landmark_obs_t *o);
 /// pairs_every_frames frames rebuild one pair's place-graph edges).
 void explorer_perceive(explorer_impl_t *ex, const sensor_frame_t *f);
 
+/// After the state machine: one slice (at most PLACE_GRAPH_PAIR_STEP_CELLS cell tests) of the
+/// place-graph pair job under way, unless this step made a local plan (then at the next step).
+void explorer_upkeep(explorer_impl_t *ex);
+
 /// Apply the frame's range ring to slot k's grid from the robot's pose there (k's track must
 /// be valid); marks the grid dirty when any cell changed.
 void ex_map_ring(explorer_impl_t *ex, const sensor_frame_t *f, uint8_t k);
@@ -145,8 +149,9 @@ nav_cmd_t explorer_wander(explorer_impl_t *ex, const sensor_frame_t *f);
 /// No landmark is left to visit: plan a frontier trip (a local path to the unknown edge of the
 /// known map of a landmark whose pose is known; when no grid near has a way to one, a wander
 /// trip: straight ahead, then along what blocks the way) and enter TRAVEL with the FRONTIER
-/// travel mode. False when frontier_max_trips trips in a row found no new landmark:
-/// exploration is over.
+/// travel mode. The choice takes several steps in SELECT: the first scans the grids near, each
+/// next one makes one local plan; true while it goes on or once the trip has begun. False when
+/// frontier_max_trips trips in a row found no new landmark: exploration is over.
 bool explorer_frontier_begin(explorer_impl_t *ex);
 
 /// One step of a frontier trip: follow the path, replanning when the way is blocked; back to

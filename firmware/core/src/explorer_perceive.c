@@ -13,9 +13,10 @@
 #include "geom.h"
 #include "explorer_internal.h"
 
-/* Rebuild the place-graph edges of one related pair: the next pair of a landmark whose places
- * changed, or, when none did, the next relation round robin. */
-static void update_one_pair(explorer_impl_t *ex)
+/* Begin the rebuild of one related pair's place-graph edges (a pair job, done in slices by
+ * explorer_upkeep): the next pair of a landmark whose places changed, or, when none did, the next
+ * relation round robin. */
+static void begin_one_pair(explorer_impl_t *ex)
 {
     explore_maps_t *m = &ex->maps;
     const uint32_t count = relmap_count(&m->relmap);
@@ -33,8 +34,7 @@ static void update_one_pair(explorer_impl_t *ex)
         while (ex->edges_cursor < count) {
             const relmap_relation_t *r = relmap_relation_at(&m->relmap, ex->edges_cursor++);
             if (r != NULL && (r->slot_lo == ex->edges_slot || r->slot_hi == ex->edges_slot)) {
-                (void)place_graph_update_pair(&m->graph, &m->places, &m->geom, &m->relmap, r->slot_lo, r->slot_hi);
-                ex->work |= EXPLORER_WORK_PAIRS;
+                (void)place_graph_pair_begin(&m->graph, &m->places, &m->relmap, r->slot_lo, r->slot_hi);
                 return;
             }
         }
@@ -42,9 +42,19 @@ static void update_one_pair(explorer_impl_t *ex)
     }
     const relmap_relation_t *r = relmap_relation_at(&m->relmap, (uint16_t)(ex->pair_cursor++ % count));
     if (r != NULL) {
-        (void)place_graph_update_pair(&m->graph, &m->places, &m->geom, &m->relmap, r->slot_lo, r->slot_hi);
-        ex->work |= EXPLORER_WORK_PAIRS;
+        (void)place_graph_pair_begin(&m->graph, &m->places, &m->relmap, r->slot_lo, r->slot_hi);
     }
+}
+
+void explorer_upkeep(explorer_impl_t *ex)
+{
+    explore_maps_t *m = &ex->maps;
+    if (!place_graph_pair_busy(&m->graph) || (ex->work & EXPLORER_WORK_GRID_PLAN) != 0u) {
+        return; /* nothing under way, or this step has made a local plan: on at the next step */
+    }
+    bool done = false;
+    (void)place_graph_pair_step(&m->graph, &m->places, &m->geom, PLACE_GRAPH_PAIR_STEP_CELLS, &done);
+    ex->work |= EXPLORER_WORK_PAIRS;
 }
 
 /* Apply the frame's range ring to slot k's grid from the robot's pose there; the grid counts
@@ -159,24 +169,43 @@ void explorer_perceive(explorer_impl_t *ex, const sensor_frame_t *f)
                 break;
             }
         }
-    } else if (frame % (uint32_t)ex->def.tuning.pairs_every_frames == 0u && relmap_count(&m->relmap) > 0u) {
-        update_one_pair(ex);
+    } else if (frame % (uint32_t)ex->def.tuning.pairs_every_frames == 0u && relmap_count(&m->relmap) > 0u &&
+               !place_graph_pair_busy(&m->graph)) {
+        begin_one_pair(ex); /* its slices: explorer_upkeep, after the state machine */
     }
     ex->place_cursor++;
 }
 
-/* Give landmark k a pose track carried from one whose pose is known, through the relations. */
+/* Give landmark k a pose track carried from one whose pose is known, through the relations:
+ * robot in k = (k←j) ⊕ robot in j, with k←j the direct relation or the composition along the
+ * cheapest chain (relmap_carry_pose); the chains from k to every j are searched once, when the
+ * first j without a direct relation is tried. */
 void ex_carry_track(explorer_impl_t *ex, uint32_t k)
 {
     explorer_landmark_t *l = &ex->lm[k];
+    const relmap_t *map = &ex->maps.relmap;
     bool renewed = false;
+    bool have_chains = false;
+    relmap_chains_t chains;
     for (uint32_t j = 0; j < ex->maps.landmark_count && !l->track.valid; ++j) {
         ipose_t carried;
+        ipose_t k_from_j;
         ex->work |= EXPLORER_WORK_CARRY;
-        if (j == k || !ex->lm[j].track.valid ||
-            relmap_carry_pose(&ex->maps.relmap, (uint8_t)j, &ex->lm[j].track.pose, (uint8_t)k, &carried) != EXPLORE_OK) {
+        if (j == k || !ex->lm[j].track.valid) {
             continue;
         }
+        if (relmap_relation(map, (uint8_t)k, (uint8_t)j) != NULL) {
+            (void)relmap_get(map, (uint8_t)k, (uint8_t)j, &k_from_j);
+        } else {
+            if (!have_chains) {
+                (void)relmap_chains_from(map, (uint8_t)k, &chains);
+                have_chains = true;
+            }
+            if (relmap_find_from(map, &chains, (uint8_t)j, &k_from_j) != EXPLORE_OK) {
+                continue;
+            }
+        }
+        carried = ipose_compose(k_from_j, ex->lm[j].track.pose);
         if (interval_width(carried.x) < NAV_TRACK_MAX_WIDTH_MM && interval_width(carried.y) < NAV_TRACK_MAX_WIDTH_MM) {
             l->track.pose = carried;
             l->track.valid = 1;

@@ -23,22 +23,30 @@ static uint64_t place_reach_mm(const place_t *q)
     return imath_hypot_mm(q->centroid.x_mm, q->centroid.y_mm);
 }
 
-/* Place-graph path costs (§4.3) from every place the robot is in to every landmark still to
- * visit, into cost[slot] (UINT64_MAX where no path is known), and the best start and goal place
- * for `target` into *start / *goal (false when there is none; MAPS_NO_SLOT asks for costs only). */
-static bool graph_costs(explorer_impl_t *ex, uint64_t *cost, uint8_t target, place_handle_t *start,
-                        place_handle_t *goal)
+/* Place-graph path costs (§4.3) from every place the robot is in to every landmark, into
+ * ex->graph_cost[slot] (UINT64_MAX where no path is known), with the start and goal places of
+ * each one's cheapest (ex->graph_start, ex->graph_goal). Work: the planner's view of the graph
+ * once, then one graph_plan_all_costs per landmark in view whose place the robot is in. */
+static void graph_costs(explorer_impl_t *ex)
 {
     explore_maps_t *m = &ex->maps;
-    uint64_t best = UINT64_MAX;
     uint64_t pc[EXPLORE_MAX_PLACES];
+    uint64_t *cost = ex->graph_cost;
+    graph_plan_graph_t view;
+    bool have_view = false;
     for (uint32_t k = 0; k < m->landmark_count; ++k) {
         cost[k] = UINT64_MAX;
     }
     for (uint32_t s = 0; s < m->landmark_count; ++s) {
         place_handle_t hs;
-        if (!ex_robot_place(ex, (uint8_t)s, &hs) ||
-            place_graph_costs(&m->graph, &m->places, &m->scratch.global, hs, pc) != EXPLORE_OK) {
+        if (!ex_robot_place(ex, (uint8_t)s, &hs)) {
+            continue;
+        }
+        if (!have_view) {
+            (void)place_graph_view(&m->graph, &m->places, &view);
+            have_view = true;
+        }
+        if (place_graph_view_costs(&view, &m->places, &m->scratch.global, hs, pc) != EXPLORE_OK) {
             continue;
         }
         for (uint32_t q = 0; q < EXPLORE_MAX_PLACES; ++q) {
@@ -55,16 +63,12 @@ static bool graph_costs(explorer_impl_t *ex, uint64_t *cost, uint8_t target, pla
             }
             if (c < cost[t]) {
                 cost[t] = c;
-            }
-            if (t == target && c < best) {
-                best = c;
-                *start = hs;
-                goal->index = (uint8_t)q;
-                goal->generation = pl->generation;
+                ex->graph_start[t] = hs;
+                ex->graph_goal[t].index = (uint8_t)q;
+                ex->graph_goal[t].generation = pl->generation;
             }
         }
     }
-    return best != UINT64_MAX;
 }
 
 /* The landmark still to visit that is nearest by place-graph path cost; those the graph does not
@@ -73,9 +77,9 @@ static bool graph_costs(explorer_impl_t *ex, uint64_t *cost, uint8_t target, pla
 uint8_t explorer_select_target(explorer_impl_t *ex)
 {
     const explorer_tuning_t *tu = &ex->def.tuning;
-    uint64_t cost[EXPLORE_MAX_LANDMARKS];
-    place_handle_t hs, hg;
-    (void)graph_costs(ex, cost, MAPS_NO_SLOT, &hs, &hg);
+    graph_costs(ex);
+    ex->graph_costs_fresh = 1; /* for explorer_plan_route in this step */
+    const uint64_t *cost = ex->graph_cost;
     uint8_t best = MAPS_NO_SLOT;
     uint64_t best_c = UINT64_MAX;
     bool by_graph = false;
@@ -164,14 +168,13 @@ void explorer_plan_route(explorer_impl_t *ex)
 {
     explore_maps_t *m = &ex->maps;
     explorer_route_t *r = &ex->route;
-    uint64_t cost[EXPLORE_MAX_LANDMARKS];
-    place_handle_t hs, hg;
     graph_plan_path_t path;
     place_edge_handle_t edges[EXPLORE_MAX_PLAN_STEPS];
     r->stage = 0;
     r->stage_count = 0;
     r->have_path = 0;
     r->reach = 0;
+    r->replan_due = 0;
     r->cost_mm = 0;
     if ((uint32_t)r->global_tries >= (uint32_t)ex->def.tuning.global_tries_max) {
         r->mode = EXPLORER_TRAVEL_REACTIVE;
@@ -187,10 +190,15 @@ void explorer_plan_route(explorer_impl_t *ex)
         r->mode = EXPLORER_TRAVEL_DIRECT; /* in sight of it */
         return;
     }
-    if (graph_costs(ex, cost, t, &hs, &hg) &&
-        place_graph_plan(&m->graph, &m->places, &m->scratch.global, hs, hg, &path, edges) == EXPLORE_OK) {
+    ex->work |= EXPLORER_WORK_GRAPH_PLAN; /* the costs from every place the robot is in, and Dijkstra */
+    if (!ex->graph_costs_fresh) {
+        graph_costs(ex); /* else the selection's of this very step, on the same graph */
+    }
+    ex->graph_costs_fresh = 0;
+    if (ex->graph_cost[t] != UINT64_MAX &&
+        place_graph_plan(&m->graph, &m->places, &m->scratch.global, ex->graph_start[t], ex->graph_goal[t], &path,
+                         edges) == EXPLORE_OK) {
         ex->travel_counters.global_plans++;
-        ex->work |= EXPLORER_WORK_GRAPH_PLAN;
         if (path.count < 2u) {
             r->mode = EXPLORER_TRAVEL_DIRECT;
             return;
@@ -256,19 +264,37 @@ nav_cmd_t ex_go_to_point(const explorer_impl_t *ex, uint8_t k, geom_point_t p)
     return nav_go_to(&ex->nav, (int32_t)dx, (int32_t)dy);
 }
 
+/* True when this step has made a plan already (local or global): a route makes at most one a
+ * step, and holds still until the next step for another. */
+static bool planned_this_step(const explorer_impl_t *ex)
+{
+    return (ex->work & (EXPLORER_WORK_GRID_PLAN | EXPLORER_WORK_GRAPH_PLAN)) != 0u;
+}
+
 /* One step along the current stage of a PLANNED route: the local plan through the stage's grid
  * to its goal cells, replanned locally when something blocks the way and globally when the stage
- * cannot be completed. Returns false when the route has just left PLANNED (the caller then
- * travels directly or reactively this step). */
+ * cannot be completed. At most one plan, local or global, a step: when a second one is due the
+ * robot stops for this step (a global one owed is kept in route.replan_due). Returns false when
+ * the route has just left PLANNED (the caller then travels directly or reactively this step). */
 bool explorer_follow_route(explorer_impl_t *ex, const sensor_frame_t *f, nav_cmd_t *out)
 {
     const explorer_tuning_t *tu = &ex->def.tuning;
+    const nav_cmd_t hold = {0, 0};
     explore_maps_t *m = &ex->maps;
     explorer_route_t *r = &ex->route;
     while (r->mode == EXPLORER_TRAVEL_PLANNED) {
         if (ex->lm[ex->target].in_view) {
             r->mode = EXPLORER_TRAVEL_DIRECT; /* in sight of it: straight there */
             return false;
+        }
+        if (r->replan_due) {
+            if (planned_this_step(ex)) {
+                *out = hold; /* the global replan at the next step */
+                return true;
+            }
+            r->replan_due = 0;
+            replan_global(ex);
+            continue;
         }
         const uint8_t k = r->landmark[r->stage];
         if (!ex->lm[k].track.valid) {
@@ -277,7 +303,7 @@ bool explorer_follow_route(explorer_impl_t *ex, const sensor_frame_t *f, nav_cmd
         geom_point_t pt;
         uint16_t cell;
         if (!ex_robot_cell(ex, k, &pt, &cell) || ++r->stage_frames > (uint32_t)tu->stage_max_frames) {
-            replan_global(ex);
+            r->replan_due = 1;
             continue;
         }
         bool at_end = false;
@@ -298,6 +324,11 @@ bool explorer_follow_route(explorer_impl_t *ex, const sensor_frame_t *f, nav_cmd
                 return false;
             }
             if (!begin_stage(ex, (uint8_t)(r->stage + 1u))) {
+                if (planned_this_step(ex)) {
+                    r->replan_due = 1;
+                    *out = hold;
+                    return true;
+                }
                 explorer_plan_route(ex);
             }
             continue;
@@ -316,8 +347,12 @@ bool explorer_follow_route(explorer_impl_t *ex, const sensor_frame_t *f, nav_cmd
             return true;
         }
         if ((uint32_t)r->local_tries >= (uint32_t)tu->local_tries_max) {
-            replan_global(ex);
+            r->replan_due = 1;
             continue;
+        }
+        if (planned_this_step(ex)) {
+            *out = hold; /* the local plan at the next step */
+            return true;
         }
         r->local_tries++;
         grid_plan_def_t def = grid_plan_default_def();
@@ -327,7 +362,7 @@ bool explorer_follow_route(explorer_impl_t *ex, const sensor_frame_t *f, nav_cmd
         ex->travel_counters.local_plans++;
         ex->work |= EXPLORER_WORK_GRID_PLAN;
         if (st != EXPLORE_OK && st != EXPLORE_ERR_FULL) {
-            replan_global(ex); /* no way through this grid to the hand-over */
+            r->replan_due = 1; /* no way through this grid to the hand-over */
             continue;
         }
         r->have_path = 1;

@@ -15,16 +15,19 @@
  * Memory: besides the 4-byte cost per cell, the heap and its position array, the predecessor of
  * a cell is kept as the 2-bit direction of the move into it (the cell behind is its neighbour the
  * other way), and the near-obstacle test is cached in 2 bits per cell, computed the first time a
- * cell is reached — a search that stops early tests only the cells it touched.
+ * cell is reached — a search that stops early tests only the cells it touched — on one bit per
+ * cell saying it is occupied.
  *
  * Arithmetic: 32-bit only. A base step is at most GRID_PLAN_MAX_STEP_MM = 2^20 and a factor at
  * most 100 + 2·1900 = 3900 percent, so base·factor + 50 < 2^32; path costs are summed with an
  * explicit check against GRID_PLAN_MAX_COST_MM. The divisions are 32-bit by the constant 100
  * (a multiply on x86-64, one UDIV on Cortex-M3): no library helper.
  *
- * Work, measured (callgrind, x86-64 gcc -O2): one plan across the default grid with 30 % unknown
- * and 9 % occupied cells, from ring 2 to the far side (910 cells settled), takes about 685 000
- * instructions with the default clearance test and 425 000 without it.
+ * Work, measured (callgrind, x86-64 gcc -O3, tests/bench bench_core gridplan): one plan across
+ * the default grid with 30 % unknown and 9 % occupied cells, from ring 2 to the far side (910
+ * cells settled), takes about 436 000 instructions with the default clearance test; the
+ * near-obstacle windows are tested on a bitset of the occupied cells a byte at a time (a window
+ * of an inner ring spans dozens of sectors), which is bit for bit the cell-by-cell test.
  */
 #include <stdbool.h>
 #include <stddef.h>
@@ -125,33 +128,51 @@ static uint32_t window_sectors(const grid_plan_scratch_t *s, uint32_t k, uint32_
     return n < SECTORS / 2u ? n : SECTORS / 2u;
 }
 
-/* True when an occupied cell other than `cell` lies in ring `ring` within `n` sectors of
- * `sector` (circular). At most SECTORS cells are looked at. */
-static bool ring_window_occupied(const polar_grid_t *grid, uint32_t ring, uint32_t sector,
-                                 uint32_t n, uint32_t cell)
+/* True when a bit of cells base + from .. base + from + count - 1 of `bits` is set (count >= 1,
+ * the range within one ring): a byte at a time, with masks at both ends. */
+static bool bits_any(const uint8_t *bits, uint32_t base, uint32_t from, uint32_t count)
 {
-    uint32_t len = 2u * n + 1u < SECTORS ? 2u * n + 1u : SECTORS;
-    uint32_t first = (sector + SECTORS - n) % SECTORS;
-    for (uint32_t i = 0u; i < len; ++i) {
-        uint16_t c = polar_cell_make(ring, (first + i) % SECTORS);
-        if ((uint32_t)c != cell && polar_grid_is_occupied(grid, c)) {
+    uint32_t first = base + from;
+    const uint32_t end = first + count; /* one past the last */
+    while (first < end) {
+        const uint32_t byte = first >> 3;
+        const uint32_t lo = first & 7u;
+        const uint32_t hi = (end - (byte << 3)) < 8u ? (end - (byte << 3)) : 8u; /* bits lo .. hi - 1 */
+        const uint32_t mask = ((1u << hi) - 1u) & ~((1u << lo) - 1u);
+        if (((uint32_t)bits[byte] & mask) != 0u) {
             return true;
         }
+        first = (byte + 1u) << 3;
     }
     return false;
+}
+
+/* True when an occupied cell other than `cell` lies in ring `ring` within `n` sectors of
+ * `sector` (circular): a test of the scratch's occupied bitset (s->occupied, which the caller
+ * has cleared of `cell`), a byte at a time. */
+static bool ring_window_occupied(const grid_plan_scratch_t *s, uint32_t ring, uint32_t sector, uint32_t n)
+{
+    const uint32_t len = 2u * n + 1u < SECTORS ? 2u * n + 1u : SECTORS;
+    const uint32_t first = (sector + SECTORS - n) % SECTORS;
+    const uint32_t base = ring * SECTORS;
+    if (first + len <= SECTORS) {
+        return bits_any(s->occupied, base, first, len);
+    }
+    return bits_any(s->occupied, base, first, SECTORS - first) ||
+           bits_any(s->occupied, base, 0u, first + len - SECTORS);
 }
 
 /* The near-obstacle test of grid_plan.h for `cell`, with clearance r_mm > 0. The rings the disc
  * reaches form one run around the cell's ring (gaps grow monotonically away from it), so the scan
  * stops at the first ring not reached on each side; 4-neighbours in rings k ± 1 count always. */
-static bool near_obstacle(const grid_plan_scratch_t *s, const polar_geometry_t *geom,
-                          const polar_grid_t *grid, uint32_t cell, int32_t r_mm)
+static bool near_obstacle_other(const grid_plan_scratch_t *s, const polar_geometry_t *geom, uint32_t cell,
+                                int32_t r_mm)
 {
     uint32_t k = polar_cell_ring((uint16_t)cell);
     uint32_t sec = polar_cell_sector((uint16_t)cell);
     /* Own ring: at least the two sector neighbours (A). */
     uint32_t n = window_sectors(s, k, k, r_mm);
-    if (ring_window_occupied(grid, k, sec, n > 0u ? n : 1u, cell)) {
+    if (ring_window_occupied(s, k, sec, n > 0u ? n : 1u)) {
         return true;
     }
     /* Inward rings, then outward rings. */
@@ -170,17 +191,29 @@ static bool near_obstacle(const grid_plan_scratch_t *s, const polar_geometry_t *
                 }
             }
             if (!ring_reached(geom, k, j, r_mm)) {
-                if (step == 1u && polar_grid_is_occupied(grid, polar_cell_make(j, sec))) {
+                if (step == 1u && imath_bit_test(s->occupied, polar_cell_make(j, sec))) {
                     return true; /* (A): the radial neighbour */
                 }
                 break;
             }
-            if (ring_window_occupied(grid, j, sec, window_sectors(s, k, j, r_mm), cell)) {
+            if (ring_window_occupied(s, j, sec, window_sectors(s, k, j, r_mm))) {
                 return true;
             }
         }
     }
     return false;
+}
+
+static bool near_obstacle(grid_plan_scratch_t *s, const polar_geometry_t *geom, uint32_t cell, int32_t r_mm)
+{
+    /* the cell itself never counts: out of the bitset while it is tested */
+    const bool own = imath_bit_test(s->occupied, cell);
+    imath_bit_clear(s->occupied, cell);
+    const bool near = near_obstacle_other(s, geom, cell, r_mm);
+    if (own) {
+        imath_bit_set(s->occupied, cell);
+    }
+    return near;
 }
 
 /* ---- the heap --------------------------------------------------------------------------- */
@@ -328,7 +361,7 @@ static uint32_t entry_factor(grid_plan_scratch_t *s, const grid_plan_def_t *def,
     if (def->clearance_mm > 0) {
         uint32_t st = get2(s->near, cell);
         if (st == NEAR_UNTESTED) {
-            st = near_obstacle(s, geom, grid, cell, def->clearance_mm) ? NEAR_OBSTACLE : NEAR_CLEAR;
+            st = near_obstacle(s, geom, cell, def->clearance_mm) ? NEAR_OBSTACLE : NEAR_CLEAR;
             set2(s->near, cell, st);
         }
         if (st == NEAR_OBSTACLE) {
@@ -449,6 +482,15 @@ explore_status_t grid_plan_shortest(grid_plan_scratch_t *scratch, const grid_pla
     memset(s->dist, 0xFF, sizeof s->dist);  /* GRID_PLAN_UNREACHED */
     memset(s->pos, 0xFF, sizeof s->pos);    /* POS_NONE */
     memset(s->near, 0, sizeof s->near);     /* NEAR_UNTESTED */
+    if (def->clearance_mm > 0) {
+        /* the occupied cells as a bitset, for the near-obstacle windows */
+        memset(s->occupied, 0, sizeof s->occupied);
+        for (uint32_t c = 0u; c < CELLS; ++c) {
+            if (grid->occ[c] >= POLAR_OCCUPIED_MIN) {
+                imath_bit_set(s->occupied, c);
+            }
+        }
+    }
     s->heap_count = 0u;
     s->dist[start] = 0u;
     heap_push(s, start);

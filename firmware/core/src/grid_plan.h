@@ -54,7 +54,8 @@
  * pinned by hash in tests/core/test_grid_plan.c). The search stops when the first target cell is
  * settled, so no cell before the last of a path is a target cell. Each cell is settled at most
  * once and pushed at most once: O(C log C) work with C = EXPLORE_GRID_CELLS, plus, with clearance
- * on, one near-obstacle test per cell reached (a scan of the rings and sectors of its window).
+ * on, one pass over the grid for a bitset of its occupied cells and one near-obstacle test per
+ * cell reached (the rings of its window, each tested on the bitset a byte at a time).
  * All memory is the caller's grid_plan_scratch_t.
  *
  * Results (grid_plan_shortest):
@@ -133,13 +134,14 @@ typedef struct grid_plan_path {
 } grid_plan_path_t;
 
 /// Working memory of one search, owned by the caller (stack or a static explorer_t); about
-/// 8.6 KiB at the default 16 × 64 grid (8840 bytes). Treat as opaque, except `settled`.
+/// 8.8 KiB at the default 16 × 64 grid (8968 bytes). Treat as opaque, except `settled`.
 typedef struct grid_plan_scratch {
     uint32_t dist[EXPLORE_GRID_CELLS];         ///< best cost from the start so far, mm; GRID_PLAN_UNREACHED = none
     uint16_t heap[EXPLORE_GRID_CELLS];         ///< binary min-heap of cells keyed by (dist, cell)
     uint16_t pos[EXPLORE_GRID_CELLS];          ///< heap index of a cell, or not-in-heap / settled
     uint8_t prev_dir[EXPLORE_GRID_CELLS / 4];  ///< 2 bits per cell: polar_dir_t of the move into it
     uint8_t near[EXPLORE_GRID_CELLS / 4];      ///< 2 bits per cell: near-obstacle test (0 not yet, 1 clear, 2 near)
+    uint8_t occupied[EXPLORE_GRID_CELLS / 8];  ///< 1 bit per cell: polar_grid_is_occupied, for the near-obstacle test
     uint32_t radial_mm[EXPLORE_GRID_RINGS];    ///< free step ring k <-> k + 1, mm (last entry unused)
     uint32_t arc_mm[EXPLORE_GRID_RINGS];       ///< free step along ring k, mm
     uint32_t settled;                          ///< cells settled by the last call (its work)

@@ -540,6 +540,29 @@ explore_status_t place_graph_plan(place_graph_t *graph, const places_t *places,
     return EXPLORE_OK;
 }
 
+explore_status_t place_graph_view(place_graph_t *graph, const places_t *places, graph_plan_graph_t *g)
+{
+    if (graph == NULL || places == NULL || g == NULL) {
+        return EXPLORE_ERR_ARG;
+    }
+    plan_graph(graph, places, g);
+    return EXPLORE_OK;
+}
+
+explore_status_t place_graph_view_costs(const graph_plan_graph_t *g, const places_t *places,
+                                        graph_plan_scratch_t *scratch, place_handle_t start, uint64_t *costs)
+{
+    if (g == NULL || places == NULL || scratch == NULL || costs == NULL) {
+        return EXPLORE_ERR_ARG;
+    }
+    const place_t *p = NULL;
+    explore_status_t st = places_lookup(places, start, &p);
+    if (st != EXPLORE_OK) {
+        return st;
+    }
+    return graph_plan_all_costs(scratch, g, start.index, costs);
+}
+
 explore_status_t place_graph_costs(place_graph_t *graph, const places_t *places,
                                    graph_plan_scratch_t *scratch, place_handle_t start, uint64_t *costs)
 {

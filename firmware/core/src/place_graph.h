@@ -218,6 +218,17 @@ explore_status_t place_graph_plan(place_graph_t *graph, const places_t *places,
 explore_status_t place_graph_costs(place_graph_t *graph, const places_t *places,
                                    graph_plan_scratch_t *scratch, place_handle_t start, uint64_t *costs);
 
+/// The planner's view of the graph, as place_graph_plan and place_graph_costs build it for each
+/// call (the live, unblocked edges, nodes the place pool slots), into *g; it points into the
+/// graph's scratch arrays and holds until the graph changes or is viewed again. EXPLORE_ERR_ARG
+/// on NULL.
+explore_status_t place_graph_view(place_graph_t *graph, const places_t *places, graph_plan_graph_t *g);
+
+/// place_graph_costs on a view from place_graph_view, the same costs: for costs from several
+/// starts, the view is built once. Errors as place_graph_costs.
+explore_status_t place_graph_view_costs(const graph_plan_graph_t *g, const places_t *places,
+                                        graph_plan_scratch_t *scratch, place_handle_t start, uint64_t *costs);
+
 /// Mark the edge `handle` refers to as blocked: travel along it failed, so planning skips it until
 /// place_graph_update_pair rebuilds the edges of its pair from new map data (counted once per edge:
 /// blocking a blocked edge changes nothing).

@@ -275,17 +275,10 @@ static bool relax(const uint32_t *prev, uint32_t *cur, uint8_t *pred_row, uint8_
     return false;
 }
 
-explore_status_t relmap_best_chain(const relmap_t *map, uint8_t from_slot, uint8_t to_slot,
-                                   uint8_t *slots, uint8_t capacity, uint8_t *count)
+explore_status_t relmap_chains_from(const relmap_t *map, uint8_t from_slot, relmap_chains_t *out)
 {
-    if (map == NULL || slots == NULL || count == NULL || !slot_ok(from_slot) ||
-        !slot_ok(to_slot) || capacity < (uint32_t)RELMAP_MAX_CHAIN_LINKS + 1u) {
+    if (map == NULL || out == NULL || !slot_ok(from_slot)) {
         return EXPLORE_ERR_ARG;
-    }
-    if (from_slot == to_slot) {
-        slots[0] = from_slot;
-        *count = 1u;
-        return EXPLORE_OK;
     }
     /* Hop-layered Bellman-Ford: after layer k, cost[v] is the cheapest chain of at most k links,
      * and pred[k][v] its last link's start (PRED_KEEP when layer k did not improve on k - 1).
@@ -293,7 +286,6 @@ explore_status_t relmap_best_chain(const relmap_t *map, uint8_t from_slot, uint8
      * map->count relaxations; the layers stop as soon as one changes nothing. */
     uint32_t link[EXPLORE_MAX_RELATIONS];
     uint32_t cost[2][EXPLORE_MAX_LANDMARKS];
-    uint8_t pred[RELMAP_MAX_CHAIN_LINKS + 1][EXPLORE_MAX_LANDMARKS];
     for (uint32_t e = 0u; e < map->count; ++e) {
         link[e] = link_cost(&map->rel[e]);
     }
@@ -306,19 +298,39 @@ explore_status_t relmap_best_chain(const relmap_t *map, uint8_t from_slot, uint8
         const uint32_t *prev = cost[(k - 1u) & 1u];
         uint32_t *cur = cost[k & 1u];
         memcpy(cur, prev, sizeof cost[0]);
-        memset(pred[k], PRED_KEEP, sizeof pred[k]);
+        memset(out->pred[k], PRED_KEEP, sizeof out->pred[k]);
         bool changed = false;
         for (uint32_t e = 0u; e < map->count; ++e) {
             const relmap_relation_t *r = &map->rel[e];
-            changed = relax(prev, cur, pred[k], r->slot_lo, r->slot_hi, link[e]) || changed;
-            changed = relax(prev, cur, pred[k], r->slot_hi, r->slot_lo, link[e]) || changed;
+            changed = relax(prev, cur, out->pred[k], r->slot_lo, r->slot_hi, link[e]) || changed;
+            changed = relax(prev, cur, out->pred[k], r->slot_hi, r->slot_lo, link[e]) || changed;
         }
         if (!changed) {
             break; /* every later layer would repeat this one */
         }
         layers = k;
     }
-    if (cost[layers & 1u][to_slot] == COST_NONE) {
+    for (uint32_t v = 0u; v < (uint32_t)EXPLORE_MAX_LANDMARKS; ++v) {
+        out->reached[v] = cost[layers & 1u][v] != COST_NONE ? 1u : 0u;
+    }
+    out->from = from_slot;
+    out->layers = (uint8_t)layers;
+    return EXPLORE_OK;
+}
+
+explore_status_t relmap_chain_to(const relmap_chains_t *chains, uint8_t to_slot, uint8_t *slots, uint8_t capacity,
+                                 uint8_t *count)
+{
+    if (chains == NULL || slots == NULL || count == NULL || !slot_ok(to_slot) ||
+        capacity < (uint32_t)RELMAP_MAX_CHAIN_LINKS + 1u) {
+        return EXPLORE_ERR_ARG;
+    }
+    if (to_slot == chains->from) {
+        slots[0] = to_slot;
+        *count = 1u;
+        return EXPLORE_OK;
+    }
+    if (!chains->reached[to_slot]) {
         return EXPLORE_ERR_EMPTY;
     }
     /* Walk back through the layers; each real link steps one layer down, each KEEP too. */
@@ -326,19 +338,39 @@ explore_status_t relmap_best_chain(const relmap_t *map, uint8_t from_slot, uint8
     uint32_t n = 0u;
     uint8_t v = to_slot;
     rev[n++] = v;
-    for (uint32_t k = layers; k >= 1u; --k) {
-        if (pred[k][v] != PRED_KEEP) {
-            v = pred[k][v];
+    for (uint32_t k = chains->layers; k >= 1u; --k) {
+        if (chains->pred[k][v] != PRED_KEEP) {
+            v = chains->pred[k][v];
             EXPLORE_ASSERT(n <= (uint32_t)RELMAP_MAX_CHAIN_LINKS);
             rev[n++] = v;
         }
     }
-    EXPLORE_ASSERT(v == from_slot);
+    EXPLORE_ASSERT(v == chains->from);
     for (uint32_t k = 0u; k < n; ++k) {
         slots[k] = rev[n - 1u - k];
     }
     *count = (uint8_t)n;
     return EXPLORE_OK;
+}
+
+explore_status_t relmap_best_chain(const relmap_t *map, uint8_t from_slot, uint8_t to_slot,
+                                   uint8_t *slots, uint8_t capacity, uint8_t *count)
+{
+    if (map == NULL || slots == NULL || count == NULL || !slot_ok(from_slot) ||
+        !slot_ok(to_slot) || capacity < (uint32_t)RELMAP_MAX_CHAIN_LINKS + 1u) {
+        return EXPLORE_ERR_ARG;
+    }
+    if (from_slot == to_slot) {
+        slots[0] = from_slot;
+        *count = 1u;
+        return EXPLORE_OK;
+    }
+    relmap_chains_t chains;
+    explore_status_t st = relmap_chains_from(map, from_slot, &chains);
+    if (st != EXPLORE_OK) {
+        return st;
+    }
+    return relmap_chain_to(&chains, to_slot, slots, capacity, count);
 }
 
 explore_status_t relmap_find(const relmap_t *map, uint8_t from_slot, uint8_t to_slot,
@@ -354,6 +386,25 @@ explore_status_t relmap_find(const relmap_t *map, uint8_t from_slot, uint8_t to_
     uint8_t chain[RELMAP_MAX_CHAIN_LINKS + 1];
     uint8_t n = 0u;
     st = relmap_best_chain(map, from_slot, to_slot, chain, (uint8_t)sizeof chain, &n);
+    if (st != EXPLORE_OK) {
+        return st;
+    }
+    return relmap_compose_path(map, chain, n, out);
+}
+
+explore_status_t relmap_find_from(const relmap_t *map, const relmap_chains_t *chains, uint8_t to_slot,
+                                  ipose_t *out)
+{
+    if (map == NULL || chains == NULL || out == NULL || !slot_ok(to_slot)) {
+        return EXPLORE_ERR_ARG;
+    }
+    explore_status_t st = relmap_get(map, chains->from, to_slot, out);
+    if (st != EXPLORE_ERR_EMPTY) {
+        return st;
+    }
+    uint8_t chain[RELMAP_MAX_CHAIN_LINKS + 1];
+    uint8_t n = 0u;
+    st = relmap_chain_to(chains, to_slot, chain, (uint8_t)sizeof chain, &n);
     if (st != EXPLORE_OK) {
         return st;
     }

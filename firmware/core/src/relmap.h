@@ -133,6 +133,33 @@ explore_status_t relmap_compose_path(const relmap_t *map, const uint8_t *slots, 
 explore_status_t relmap_best_chain(const relmap_t *map, uint8_t from_slot, uint8_t to_slot,
                                    uint8_t *slots, uint8_t capacity, uint8_t *count);
 
+/// The cheapest chains from one slot to every other (relmap_chains_from), from which
+/// relmap_chain_to reads the chain to any slot: the one relmap_best_chain gives. Treat as opaque.
+typedef struct relmap_chains {
+    uint8_t from;                ///< the slot the chains start from
+    uint8_t layers;              ///< Bellman-Ford layers that changed something
+    uint8_t reached[EXPLORE_MAX_LANDMARKS]; ///< 1 for a slot some chain reaches
+    uint8_t pred[RELMAP_MAX_CHAIN_LINKS + 1][EXPLORE_MAX_LANDMARKS]; ///< per layer, each slot's last link's start
+} relmap_chains_t;
+
+/// The cheapest chains of at most RELMAP_MAX_CHAIN_LINKS relations from from_slot to every slot,
+/// into *out: relmap_best_chain's search, made once for many destinations. Work:
+/// O(RELMAP_MAX_CHAIN_LINKS · EXPLORE_MAX_RELATIONS). EXPLORE_ERR_ARG on NULL or a slot out of range.
+explore_status_t relmap_chains_from(const relmap_t *map, uint8_t from_slot, relmap_chains_t *out);
+
+/// The chain from chains->from to to_slot, exactly as relmap_best_chain(map, chains->from,
+/// to_slot) gives it for the map the chains were found in (slots, capacity, count as there).
+/// EXPLORE_ERR_EMPTY (outputs untouched) when no chain reaches it; EXPLORE_ERR_ARG on NULL, a slot
+/// out of range or a smaller capacity.
+explore_status_t relmap_chain_to(const relmap_chains_t *chains, uint8_t to_slot, uint8_t *slots, uint8_t capacity,
+                                 uint8_t *count);
+
+/// relmap_find(map, chains->from, to_slot) with the chains found once (relmap_chains_from on
+/// this map): the direct relation when the pair has one, else the composition along the chain.
+/// Errors as relmap_find.
+explore_status_t relmap_find_from(const relmap_t *map, const relmap_chains_t *chains, uint8_t to_slot,
+                                  ipose_t *out);
+
 /// from_slot←to_slot (mm, BAM): the direct relation when the pair has one, otherwise the
 /// composition along relmap_best_chain. EXPLORE_ERR_EMPTY (out untouched) when the landmarks are
 /// not linked within RELMAP_MAX_CHAIN_LINKS; EXPLORE_ERR_ARG on NULL or a slot out of range.

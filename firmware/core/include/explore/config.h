@@ -153,6 +153,19 @@
 #endif
 
 /**
+ * \brief Cell tests of the place graph's pair job in one explorer_step at most.
+ * \par Description: the edges of a pair of landmarks are rebuilt by a job that tests one cell
+ *      of a place of either landmark at a time against the other landmark's places (about
+ *      1 000 to 3 000 instructions a test), at most 2 * EXPLORE_GRID_CELLS tests a pair; a step
+ *      makes at most this many, and the job's new edges replace the old ones when it is done.
+ *      A smaller budget spreads a rebuild over more steps.
+ * \par Limits: 1 to 2 * EXPLORE_GRID_CELLS.
+ */
+#ifndef PLACE_GRAPH_PAIR_STEP_CELLS
+#define PLACE_GRAPH_PAIR_STEP_CELLS 128
+#endif
+
+/**
  * \brief Samples one range beam takes at most when it is traced through a local map.
  * \par Description: the sampling step of the grid's geometry is chosen so that a chord of the
  *      whole grid (twice the outer radius) takes fewer samples than this; the bound keeps one

@@ -281,7 +281,7 @@ typedef enum explorer_work {
     EXPLORER_WORK_PAIRS = 1u << 3,      ///< the place-graph edges of a related pair were updated
     EXPLORER_WORK_CARRY = 1u << 4,      ///< a pose was carried through the relational map
     EXPLORER_WORK_SELECT = 1u << 5,     ///< the next target was selected (place-graph costs to every landmark)
-    EXPLORER_WORK_GRAPH_PLAN = 1u << 6, ///< a global plan was made through the place graph
+    EXPLORER_WORK_GRAPH_PLAN = 1u << 6, ///< a global plan was made (or tried) through the place graph
     EXPLORER_WORK_GRID_PLAN = 1u << 7,  ///< a local plan was made through a polar grid
     EXPLORER_WORK_FRONTIER = 1u << 8,   ///< frontier cells were searched for a trip to the edge of the map
 } explorer_work_t;
