@@ -18,27 +18,37 @@ void semihost_write(const char *s)
     (void)semihost_call(SYS_WRITE0, s);
 }
 
-void semihost_write_hex(uint32_t value)
+void semihost_format_hex(char buf[9], uint32_t value)
 {
-    char buf[9];
     for (int i = 7; i >= 0; --i) {
         buf[i] = "0123456789abcdef"[value & 0xFu];
         value >>= 4;
     }
     buf[8] = '\0';
-    semihost_write(buf);
 }
 
-void semihost_write_u32(uint32_t value)
+const char *semihost_format_u32(char buf[11], uint32_t value)
 {
-    char buf[11];
     int i = 10;
     buf[i] = '\0';
     do {
         buf[--i] = (char)('0' + (value % 10u));
         value /= 10u;
     } while (value != 0u && i > 0);
-    semihost_write(&buf[i]);
+    return &buf[i];
+}
+
+void semihost_write_hex(uint32_t value)
+{
+    char buf[9];
+    semihost_format_hex(buf, value);
+    semihost_write(buf);
+}
+
+void semihost_write_u32(uint32_t value)
+{
+    char buf[11];
+    semihost_write(semihost_format_u32(buf, value));
 }
 
 void semihost_exit(int status)

@@ -21,6 +21,14 @@ void semihost_write_hex(uint32_t value);
 /// Write `value` in decimal.
 void semihost_write_u32(uint32_t value);
 
+/// The digits semihost_write_hex writes: 8 hex digits and a NUL into `buf`. Also for text
+/// built without the C library's formatting (the fault report).
+void semihost_format_hex(char buf[9], uint32_t value);
+
+/// The digits semihost_write_u32 writes: the decimal digits and a NUL at the end of `buf`; where
+/// they start in it.
+const char *semihost_format_u32(char buf[11], uint32_t value);
+
 /// End the program with `status` (0 = success), passed through as QEMU's exit status.
 __attribute__((noreturn)) void semihost_exit(int status);
 

@@ -167,25 +167,17 @@ static void line_put(fault_line_t *l, const char *s)
 
 static void line_hex(fault_line_t *l, const char *label, uint32_t value)
 {
-    char buf[11] = {'0', 'x'};
-    for (int i = 0; i < 8; ++i) {
-        buf[2 + i] = "0123456789abcdef"[(value >> (28 - 4 * i)) & 0xFu];
-    }
-    buf[10] = '\0';
+    char buf[9];
+    semihost_format_hex(buf, value);
     line_put(l, label);
+    line_put(l, "0x");
     line_put(l, buf);
 }
 
 static void line_dec(fault_line_t *l, uint32_t value)
 {
     char buf[11];
-    int i = 10;
-    buf[i] = '\0';
-    do {
-        buf[--i] = (char)('0' + (value % 10u));
-        value /= 10u;
-    } while (value != 0u && i > 0);
-    line_put(l, &buf[i]);
+    line_put(l, semihost_format_u32(buf, value));
 }
 
 static fault_line_t fault_text;

@@ -45,7 +45,8 @@ target_link_libraries(explore-firmware
 install(TARGETS explore-firmware RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 #   explore_host_device link_device.c: the host's end of the serial link (tty, pty, unix and
-#                       loopback TCP sockets), for explore-link and explore-controller
+#                       loopback TCP sockets) and its --device/--baud options, for explore-link
+#                       and explore-controller
 #   explore_host_link   link_bridge.c (LCM packets ⇄ the serial link's FRAME, CMD, STATUS) and
 #                       link_replay.c (a recorded run's frames and commands); also used by
 #                       tests/host/test_link_bridge.c
@@ -56,7 +57,7 @@ install(TARGETS explore-firmware RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_library(explore_host_device STATIC link_device.c)
 add_library(explore::host_device ALIAS explore_host_device)
 target_include_directories(explore_host_device PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(explore_host_device PRIVATE explore::warnings)
+target_link_libraries(explore_host_device PUBLIC explore::host_options PRIVATE explore::warnings)
 
 add_library(explore_host_link STATIC link_bridge.c link_replay.c)
 add_library(explore::host_link ALIAS explore_host_link)

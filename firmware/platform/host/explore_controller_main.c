@@ -75,9 +75,7 @@ static void usage(FILE *out)
 }
 
 typedef struct options {
-    const char *device;
-    unsigned long baud;
-    bool baud_given;
+    link_device_tty_options_t tty; ///< --device, --baud
     const char *listen;          ///< the path of --listen unix:PATH
     bool pty;
     app_def_t app;
@@ -87,7 +85,7 @@ static options_t parse_options(int argc, char **argv)
 {
     options_t o;
     memset(&o, 0, sizeof o);
-    o.baud = LINK_DEVICE_DEFAULT_BAUD;
+    o.tty = link_device_tty_options_default();
     o.app = app_default_def();
     o.app.cpu = (uint8_t)LINK_CPU_HOST;
     options_parser_t p = options_parser("explore-controller", argc, argv);
@@ -98,17 +96,8 @@ static options_t parse_options(int argc, char **argv)
             exit(0);
         } else if (strcmp(argv[p.i], "--pty") == 0) {
             o.pty = true;
-        } else if ((v = options_value(&p, "--device")) != NULL) {
-            if (*v == '\0') options_bad_value(&p, "--device", v);
-            o.device = v;
-        } else if ((v = options_value(&p, "--baud")) != NULL) {
-            o.baud = (unsigned long)options_count(&p, "--baud", v, 4000000ull);
-            if (!link_device_baud_ok(o.baud)) {
-                fprintf(stderr, "explore-controller: --baud %s is not a speed a tty can be set "
-                                "to (9600, 19200, 38400, 57600, 115200, 230400, ... 4000000)\n", v);
-                exit(2);
-            }
-            o.baud_given = true;
+        } else if (link_device_tty_arg(&p, &o.tty)) {
+            continue;
         } else if ((v = options_value(&p, "--listen")) != NULL) {
             link_device_socket_t s;
             if (link_device_parse_socket("explore-controller", "--listen", v, &s) != 0) {
@@ -129,12 +118,12 @@ static options_t parse_options(int argc, char **argv)
             options_unknown(&p);
         }
     }
-    const int links = (o.device != NULL) + (o.listen != NULL) + (o.pty ? 1 : 0);
+    const int links = (o.tty.device != NULL) + (o.listen != NULL) + (o.pty ? 1 : 0);
     if (links > 1) {
         fprintf(stderr, "explore-controller: --device, --listen and --pty exclude each other\n");
         exit(2);
     }
-    if (o.baud_given && o.device == NULL) {
+    if (o.tty.baud_given && o.tty.device == NULL) {
         fprintf(stderr, "explore-controller: --baud applies to --device only\n");
         exit(2);
     }
@@ -171,20 +160,13 @@ int main(int argc, char **argv)
 {
     options_t o = parse_options(argc, argv);
 
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = 0; /* no SA_RESTART: a signal ends the current wait */
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-    signal(SIGPIPE, SIG_IGN); /* a peer that is gone is a write error: the link closed */
+    options_catch_signals(on_signal, true); /* a peer that is gone: the link closed */
 
     int in = STDIN_FILENO;
     int out = STDOUT_FILENO;
     int pty_slave = -1;
-    if (o.device != NULL) {
-        in = out = link_device_open_tty("explore-controller", o.device, o.baud);
+    if (o.tty.device != NULL) {
+        in = out = link_device_open_tty("explore-controller", o.tty.device, o.tty.baud);
     } else if (o.listen != NULL) {
         fprintf(stderr, "explore-controller: listening on unix:%s\n", o.listen);
         in = out = link_device_accept_unix("explore-controller", o.listen, &stop_signal);

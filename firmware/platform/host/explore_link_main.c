@@ -70,9 +70,7 @@ void explore_assert_fail(const char *file, int line, const char *expr)
 }
 
 typedef struct options {
-    const char *device;          ///< --device PATH
-    unsigned long baud;
-    bool baud_given;
+    link_device_tty_options_t tty; ///< --device PATH, --baud N
     const char *socket_spec;     ///< --socket unix:PATH | tcp:HOST:PORT
     link_device_socket_t socket;
     double connect_timeout_s;
@@ -157,7 +155,7 @@ static options_t parse_options(int argc, char **argv)
 {
     options_t o;
     memset(&o, 0, sizeof o);
-    o.baud = LINK_DEVICE_DEFAULT_BAUD;
+    o.tty = link_device_tty_options_default();
     o.connect_timeout_s = CONNECT_TIMEOUT_DEFAULT_S;
     o.hello_timeout_s = HELLO_TIMEOUT_DEFAULT_S;
     o.reply_timeout_ms = REPLY_TIMEOUT_DEFAULT_MS;
@@ -175,17 +173,8 @@ static options_t parse_options(int argc, char **argv)
             o.quiet = true;
         } else if (options_explorer_arg(&p, &ex)) {
             continue;
-        } else if ((v = options_value(&p, "--device")) != NULL) {
-            if (*v == '\0') options_bad_value(&p, "--device", v);
-            o.device = v;
-        } else if ((v = options_value(&p, "--baud")) != NULL) {
-            o.baud = (unsigned long)options_count(&p, "--baud", v, 4000000ull);
-            if (!link_device_baud_ok(o.baud)) {
-                fprintf(stderr, "explore-link: --baud %s is not a speed a tty can be set to "
-                                "(9600, 19200, 38400, 57600, 115200, 230400, ... 4000000)\n", v);
-                exit(2);
-            }
-            o.baud_given = true;
+        } else if (link_device_tty_arg(&p, &o.tty)) {
+            continue;
         } else if ((v = options_value(&p, "--socket")) != NULL) {
             if (link_device_parse_socket("explore-link", "--socket", v, &o.socket) != 0) {
                 exit(2);
@@ -201,20 +190,15 @@ static options_t parse_options(int argc, char **argv)
         } else if ((v = options_value(&p, "--lcm-url")) != NULL) {
             o.lcm_url = v;
         } else if ((v = options_value(&p, "--sensor-channel")) != NULL) {
-            if (*v == '\0') options_bad_value(&p, "--sensor-channel", v);
-            o.sensor_channel = v;
+            o.sensor_channel = options_name(&p, "--sensor-channel", v);
         } else if ((v = options_value(&p, "--cmd-channel")) != NULL) {
-            if (*v == '\0') options_bad_value(&p, "--cmd-channel", v);
-            o.cmd_channel = v;
+            o.cmd_channel = options_name(&p, "--cmd-channel", v);
         } else if ((v = options_value(&p, "--status-channel")) != NULL) {
-            if (*v == '\0') options_bad_value(&p, "--status-channel", v);
-            o.status_channel = v;
+            o.status_channel = options_name(&p, "--status-channel", v);
         } else if ((v = options_value(&p, "--costs")) != NULL) {
-            if (*v == '\0') options_bad_value(&p, "--costs", v);
-            o.costs = v;
+            o.costs = options_name(&p, "--costs", v);
         } else if ((v = options_value(&p, "--replay")) != NULL) {
-            if (*v == '\0') options_bad_value(&p, "--replay", v);
-            o.replay = v;
+            o.replay = options_name(&p, "--replay", v);
         } else if ((v = options_value(&p, "--max-frames")) != NULL) {
             o.max_frames = options_count(&p, "--max-frames", v, UINT64_MAX);
         } else if ((v = options_value(&p, "--exit-after-idle")) != NULL) {
@@ -225,12 +209,12 @@ static options_t parse_options(int argc, char **argv)
     }
     options_explorer_finish(&p, &ex);
     o.explorer = ex.def;
-    if ((o.device == NULL) == (o.socket_spec == NULL)) {
+    if ((o.tty.device == NULL) == (o.socket_spec == NULL)) {
         fprintf(stderr, "explore-link: want exactly one link: --device PATH or --socket "
                         "unix:PATH|tcp:HOST:PORT (see --help)\n");
         exit(2);
     }
-    if (o.baud_given && o.device == NULL) {
+    if (o.tty.baud_given && o.tty.device == NULL) {
         fprintf(stderr, "explore-link: --baud applies to --device only (a socket has no speed)\n");
         exit(2);
     }
@@ -279,8 +263,8 @@ static link_main_t link_main;
 
 static const char *link_name(const options_t *o, char *buf, size_t size)
 {
-    if (o->device != NULL) {
-        (void)snprintf(buf, size, "%s", o->device);
+    if (o->tty.device != NULL) {
+        (void)snprintf(buf, size, "%s", o->tty.device);
     } else {
         (void)snprintf(buf, size, "%s", o->socket_spec);
     }
@@ -743,8 +727,8 @@ static int run_replay(link_main_t *a, const char **reason)
 
 static int open_link(link_main_t *a)
 {
-    if (a->opt.device != NULL) {
-        return link_device_open_tty("explore-link", a->opt.device, a->opt.baud);
+    if (a->opt.tty.device != NULL) {
+        return link_device_open_tty("explore-link", a->opt.tty.device, a->opt.tty.baud);
     }
     return link_device_connect("explore-link", &a->opt.socket, a->opt.connect_timeout_s,
                                &stop_signal);
@@ -786,14 +770,7 @@ int main(int argc, char **argv)
     a->fd = -1;
     a->opt = parse_options(argc, argv);
 
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = 0; /* no SA_RESTART: a signal ends the current wait */
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-    signal(SIGPIPE, SIG_IGN); /* a peer that is gone is a write error, not a death */
+    options_catch_signals(on_signal, true);
 
     link_bridge_def_t def = link_bridge_default_def();
     def.sensor_channel = a->opt.sensor_channel;

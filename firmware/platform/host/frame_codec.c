@@ -244,8 +244,8 @@ void frame_codec_cmd_to_wire(const motion_cmd_t *in, int64_t utime, explore_moti
     out->packets_rejected = 0;
 }
 
-void frame_codec_stop_cmd(int64_t seq, int64_t utime, uint8_t state, frame_codec_result_t reason,
-                          explore_motion_cmd_t *out)
+void frame_codec_stop(int64_t seq, int64_t utime, uint8_t state, int8_t frame_status,
+                      explore_motion_cmd_t *out)
 {
     memset(out, 0, sizeof *out);
     out->seq = seq;
@@ -253,7 +253,14 @@ void frame_codec_stop_cmd(int64_t seq, int64_t utime, uint8_t state, frame_codec
     out->v_m_s = 0.0;
     out->omega_rad_s = 0.0;
     out->state = (int8_t)state;
-    out->frame_status = EXPLORE_MOTION_CMD_T_FRAME_REJECTED_BRIDGE;
+    out->frame_status = frame_status;
+    out->reject_reason = (int8_t)FRAME_CODEC_OK;
+}
+
+void frame_codec_stop_cmd(int64_t seq, int64_t utime, uint8_t state, frame_codec_result_t reason,
+                          explore_motion_cmd_t *out)
+{
+    frame_codec_stop(seq, utime, state, EXPLORE_MOTION_CMD_T_FRAME_REJECTED_BRIDGE, out);
     out->reject_reason = (int8_t)reason;
 }
 

@@ -67,6 +67,11 @@ bool frame_codec_peek_seq(const void *data, size_t size, int64_t *seq, int64_t *
 /// frame's; frame_status FRAME_OK, reject_reason 0, packets_rejected 0 (the bridge fills it).
 void frame_codec_cmd_to_wire(const motion_cmd_t *in, int64_t utime, explore_motion_cmd_t *out);
 
+/// A stop (v = omega = 0) for seq and utime: state as given, frame_status as given,
+/// reject_reason 0, packets_rejected 0 (the bridge fills it).
+void frame_codec_stop(int64_t seq, int64_t utime, uint8_t state, int8_t frame_status,
+                      explore_motion_cmd_t *out);
+
 /// A stop for a frame the core never saw: seq and utime as read from the wire, state the
 /// explorer's current one, frame_status FRAME_REJECTED_BRIDGE with `reason`.
 void frame_codec_stop_cmd(int64_t seq, int64_t utime, uint8_t state, frame_codec_result_t reason,

@@ -316,14 +316,8 @@ int lcm_bridge_publish_watchdog_stop(lcm_bridge_t *b)
         return -1; /* no frame stepped: the robot was never told to move */
     }
     explore_motion_cmd_t cmd;
-    memset(&cmd, 0, sizeof cmd);
-    cmd.seq = b->last_seq;
-    cmd.utime = b->last_utime;
-    cmd.v_m_s = 0.0;
-    cmd.omega_rad_s = 0.0;
-    cmd.state = (int8_t)current_state(b);
-    cmd.frame_status = EXPLORE_MOTION_CMD_T_FRAME_OK;
-    cmd.reject_reason = EXPLORE_EXPLORER_STATUS_T_REJECT_NONE;
+    frame_codec_stop(b->last_seq, b->last_utime, current_state(b), EXPLORE_MOTION_CMD_T_FRAME_OK,
+                     &cmd);
     if (send_cmd(b, &cmd) != 0) {
         return -1;
     }

@@ -101,14 +101,8 @@ void link_bridge_no_answer(link_bridge_t *b)
     b->waiting = false;
     b->stats.no_answer++;
     explore_motion_cmd_t cmd;
-    memset(&cmd, 0, sizeof cmd);
-    cmd.seq = b->wait_seq;
-    cmd.utime = b->wait_utime;
-    cmd.v_m_s = 0.0;
-    cmd.omega_rad_s = 0.0;
-    cmd.state = (int8_t)b->state;
-    cmd.frame_status = EXPLORE_MOTION_CMD_T_FRAME_LINK_FAILED;
-    cmd.reject_reason = EXPLORE_EXPLORER_STATUS_T_REJECT_NONE;
+    frame_codec_stop(b->wait_seq, b->wait_utime, b->state, EXPLORE_MOTION_CMD_T_FRAME_LINK_FAILED,
+                     &cmd);
     publish_answer(b, &cmd);
 }
 

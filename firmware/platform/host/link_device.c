@@ -62,6 +62,33 @@ bool link_device_baud_ok(unsigned long baud)
     return speed_of(baud, &s);
 }
 
+link_device_tty_options_t link_device_tty_options_default(void)
+{
+    link_device_tty_options_t t;
+    memset(&t, 0, sizeof t);
+    t.baud = LINK_DEVICE_DEFAULT_BAUD;
+    return t;
+}
+
+bool link_device_tty_arg(options_parser_t *p, link_device_tty_options_t *t)
+{
+    const char *v;
+    if ((v = options_value(p, "--device")) != NULL) {
+        t->device = options_name(p, "--device", v);
+    } else if ((v = options_value(p, "--baud")) != NULL) {
+        t->baud = (unsigned long)options_count(p, "--baud", v, 4000000ull);
+        if (!link_device_baud_ok(t->baud)) {
+            fprintf(stderr, "%s: --baud %s is not a speed a tty can be set to (9600, 19200, "
+                            "38400, 57600, 115200, 230400, ... 4000000)\n", p->program, v);
+            exit(2);
+        }
+        t->baud_given = true;
+    } else {
+        return false;
+    }
+    return true;
+}
+
 static int set_nonblocking(int fd)
 {
     int flags = fcntl(fd, F_GETFL);

@@ -18,6 +18,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "options.h"
+
 /// Longest device or socket path accepted, bytes (a unix socket's is shorter: sun_path).
 #define LINK_DEVICE_PATH_MAX 1024
 
@@ -40,6 +42,20 @@ int link_device_parse_socket(const char *program, const char *option, const char
 
 /// true when `baud` is a speed termios can set (50 .. 4000000, the standard rates).
 bool link_device_baud_ok(unsigned long baud);
+
+/// A tty link's options: --device PATH and --baud N.
+typedef struct link_device_tty_options {
+    const char *device;          ///< --device PATH, or NULL
+    unsigned long baud;          ///< --baud N, or LINK_DEVICE_DEFAULT_BAUD
+    bool baud_given;             ///< --baud was given
+} link_device_tty_options_t;
+
+/// No device, the default speed.
+link_device_tty_options_t link_device_tty_options_default(void);
+
+/// Take argv[p->i] when it is --device PATH (any non-empty path) or --baud N (a speed
+/// link_device_baud_ok accepts): true then (a bad value exits 2); false when it is neither.
+bool link_device_tty_arg(options_parser_t *p, link_device_tty_options_t *t);
 
 /// Open a tty or pty: O_RDWR | O_NOCTTY, raw mode at `baud` (a pty ignores the speed), and
 /// non-blocking reads. The fd, or -1 (reported).

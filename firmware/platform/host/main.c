@@ -126,15 +126,6 @@ typedef struct options {
     int quiet;
 } options_t;
 
-/* A channel name: any non-empty text. */
-static const char *channel_value(options_parser_t *p, const char *name, const char *v)
-{
-    if (*v == '\0') {
-        options_bad_value(p, name, v);
-    }
-    return v;
-}
-
 static options_t parse_options(int argc, char **argv)
 {
     options_t o;
@@ -155,17 +146,17 @@ static options_t parse_options(int argc, char **argv)
         } else if ((v = options_value(&p, "--lcm-url")) != NULL) {
             o.bridge.lcm_url = v;
         } else if ((v = options_value(&p, "--sensor-channel")) != NULL) {
-            o.bridge.sensor_channel = channel_value(&p, "--sensor-channel", v);
+            o.bridge.sensor_channel = options_name(&p, "--sensor-channel", v);
         } else if ((v = options_value(&p, "--cmd-channel")) != NULL) {
-            o.bridge.cmd_channel = channel_value(&p, "--cmd-channel", v);
+            o.bridge.cmd_channel = options_name(&p, "--cmd-channel", v);
         } else if ((v = options_value(&p, "--status-channel")) != NULL) {
-            o.bridge.status_channel = channel_value(&p, "--status-channel", v);
+            o.bridge.status_channel = options_name(&p, "--status-channel", v);
         } else if ((v = options_value(&p, "--relations-channel")) != NULL) {
-            o.bridge.relations_channel = channel_value(&p, "--relations-channel", v);
+            o.bridge.relations_channel = options_name(&p, "--relations-channel", v);
         } else if ((v = options_value(&p, "--map-channel")) != NULL) {
-            o.bridge.map_channel = channel_value(&p, "--map-channel", v);
+            o.bridge.map_channel = options_name(&p, "--map-channel", v);
         } else if ((v = options_value(&p, "--graph-channel")) != NULL) {
-            o.bridge.graph_channel = channel_value(&p, "--graph-channel", v);
+            o.bridge.graph_channel = options_name(&p, "--graph-channel", v);
         } else if ((v = options_value(&p, "--watchdog-ms")) != NULL) {
             o.watchdog_ms =
                 (uint32_t)options_setting(&p, "--watchdog-ms", v, 0, WATCHDOG_MAX_MS, "ms");
@@ -195,13 +186,7 @@ int main(int argc, char **argv)
     setvbuf(stdout, NULL, _IOLBF, 0);
     options_t opt = parse_options(argc, argv);
 
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = 0; /* no SA_RESTART: a signal ends the current wait */
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    options_catch_signals(on_signal, false);
 
     int init = lcm_bridge_init(&bridge, &opt.bridge);
     if (init != 0) {

@@ -3,10 +3,13 @@
  * options.h): one place for the explorer's settings, their ranges and the messages a bad value
  * gets, so that both programs accept exactly the same command lines for them.
  */
+#define _POSIX_C_SOURCE 200809L /* sigaction */
+
 #include "options.h"
 
 #include <errno.h>
 #include <inttypes.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -53,6 +56,14 @@ void options_unknown(const options_parser_t *p)
 {
     fprintf(stderr, "%s: unknown argument '%s' (see --help)\n", p->program, p->argv[p->i]);
     exit(2);
+}
+
+const char *options_name(const options_parser_t *p, const char *name, const char *value)
+{
+    if (*value == '\0') {
+        options_bad_value(p, name, value);
+    }
+    return value;
 }
 
 unsigned long long options_count(const options_parser_t *p, const char *name, const char *value,
@@ -206,6 +217,20 @@ void options_explorer_usage(FILE *out)
         "                          world's noise block.\n",
         d.robot_radius_mm, d.standoff_mm, d.cruise_mm_s, d.odom.trans_permille, d.odom.trans_mm,
         d.odom.rot_permille, d.odom.rot_bam_per_m, d.odom.rot_bam);
+}
+
+void options_catch_signals(void (*on_signal)(int), bool ignore_sigpipe)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = 0; /* no SA_RESTART: a signal ends the current wait */
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    if (ignore_sigpipe) {
+        signal(SIGPIPE, SIG_IGN);
+    }
 }
 
 const char *options_mode_name(explorer_mode_t mode)

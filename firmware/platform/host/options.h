@@ -1,7 +1,8 @@
 /*
  * options.h — the command-line options the host programs share: the explorer's settings
  * (--mode, --search, --robot-radius-mm, --standoff-mm, --cruise-mm-s, --odom-*) and the
- * helpers that read a value, a count, a duration or a setting within its limits.
+ * helpers that read a value, a name, a count, a duration or a setting within its limits; and
+ * the stop signals' handling, the same in every one of them.
  *
  * explore-firmware (the core on LCM) and explore-link (LCM to a controller over the serial link)
  * both build an explorer_def_t from the same spellings, ranges and messages: the one here.
@@ -62,6 +63,9 @@ __attribute__((noreturn)) void options_bad_value(const options_parser_t *p, cons
 /// Exits 2 with "unknown argument 'ARG' (see --help)" for argv[p->i].
 __attribute__((noreturn)) void options_unknown(const options_parser_t *p);
 
+/// A name (a channel, a file, a device): any non-empty text, or exit 2 (options_bad_value).
+const char *options_name(const options_parser_t *p, const char *name, const char *value);
+
 /// A whole non-negative decimal number no larger than `max`, or exit 2 (options_bad_value).
 unsigned long long options_count(const options_parser_t *p, const char *name, const char *value,
                                  unsigned long long max);
@@ -96,6 +100,10 @@ void options_explorer_finish(const options_parser_t *p, options_explorer_t *o);
 
 /// The --help lines of the explorer's options, with their ranges and defaults.
 void options_explorer_usage(FILE *out);
+
+/// Call `on_signal` at SIGINT and SIGTERM, without SA_RESTART (a signal ends the current wait);
+/// with `ignore_sigpipe`, a write to a peer that is gone is a write error, not the process's end.
+void options_catch_signals(void (*on_signal)(int), bool ignore_sigpipe);
 
 /// "explore", "search", "hold" (or "unknown").
 const char *options_mode_name(explorer_mode_t mode);
