@@ -7,7 +7,9 @@ add_test(NAME bench_core_ops_run COMMAND bench_core all)
 set_tests_properties(bench_core_ops_run PROPERTIES LABELS bench)
 
 # step_cost: explorer_step frame by frame over a recorded log.lcm, one callgrind dump per step
-# (tests/bench/step_cost.py reports the per-step instruction counts). Needs valgrind's headers.
+# (tests/bench/step_cost.py reports the per-step instruction counts); with --frames-out it also
+# writes the frames for step_cost_target, the same steps timed on the emulated controller (a
+# Cortex-M image built by the project in tests/bench/target). Needs valgrind's headers.
 include(CheckIncludeFile)
 check_include_file(valgrind/callgrind.h EXPLORE_HAVE_CALLGRIND_H)
 if(EXPLORE_HAVE_CALLGRIND_H)

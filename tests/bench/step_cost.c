@@ -4,7 +4,7 @@
  *
  *     step_cost LOG.lcm [--mode explore|search] [--search ID] [--odom-trans-permille N]
  *               [--odom-trans-mm N] [--odom-rot-permille N] [--odom-rot-bam-per-m N]
- *               [--odom-rot-bam N] [--quiet]
+ *               [--odom-rot-bam N] [--frames-out FILE] [--quiet]
  *
  * Reads every EXPLORE_SENSOR frame of LOG.lcm in log order, converts it as explore-firmware
  * does (frame_codec_to_core), steps one explorer made from the same definition, and compares
@@ -13,7 +13,9 @@
  * every step here is the step of the run. Under callgrind (--collect-atstart=no) collection is
  * on inside explorer_step only, and one dump follows every step, named
  * "step seq=N work=W state=S" (W: the explorer_step_work bits), so each dump's total is that
- * step's instruction count. Without valgrind the requests do nothing.
+ * step's instruction count. Without valgrind the requests do nothing. --frames-out writes the
+ * frames and this build's answers for step_cost_target, which steps them on the emulated
+ * controller (step_frames.h).
  *
  * Prints one line: frames stepped, refused, commands compared and the first difference.
  * Exit status: 0 every recorded command reproduced, 1 a difference or a failure, 2 bad usage.
@@ -32,6 +34,7 @@
 #include "explore_motion_cmd_t.h"
 #include "explore_sensor_frame_t.h"
 #include "frame_codec.h"
+#include "step_frames.h"
 
 void explore_assert_fail(const char *file, int line, const char *expr)
 {
@@ -58,8 +61,64 @@ static void usage(FILE *to)
 {
     fputs("usage: step_cost LOG.lcm [--mode explore|search] [--search ID] [--odom-trans-permille N]\n"
           "                 [--odom-trans-mm N] [--odom-rot-permille N] [--odom-rot-bam-per-m N]\n"
-          "                 [--odom-rot-bam N] [--quiet]\n",
+          "                 [--odom-rot-bam N] [--frames-out FILE] [--quiet]\n",
           to);
+}
+
+/* --frames-out: the frames in core units and the commands this build answered, for
+ * step_cost_target (the same steps on the emulated controller). Little-endian 32-bit words:
+ * a header of STEP_FRAMES_HEADER_WORDS (magic, version, frames, mode, search target, the five
+ * odometry bounds, the beam and observation capacities), then per frame STEP_FRAMES_RECORD_WORDS:
+ * seq, utime low and high, dx, dy, dθ, range_count, range_max_mm, bumper, obs_count, the
+ * EXPLORE_MAX_RANGE_BEAMS ranges, EXPLORE_MAX_OBSERVATIONS × (id, range, range bound, bearing,
+ * bearing bound, heading, heading bound), and the command: v, ω, state. */
+
+static void put_word(FILE *f, int64_t v)
+{
+    const uint32_t w = (uint32_t)v;
+    const uint8_t b[4] = {(uint8_t)w, (uint8_t)(w >> 8), (uint8_t)(w >> 16), (uint8_t)(w >> 24)};
+    fwrite(b, 1, sizeof b, f);
+}
+
+static void put_header(FILE *f, const explorer_def_t *def, uint32_t frames)
+{
+    const int64_t h[STEP_FRAMES_HEADER_WORDS] = {
+        STEP_FRAMES_MAGIC, STEP_FRAMES_VERSION, frames, def->mode, def->search_target,
+        def->odom.trans_permille, def->odom.trans_mm, def->odom.rot_permille, def->odom.rot_bam_per_m,
+        def->odom.rot_bam, EXPLORE_MAX_RANGE_BEAMS, EXPLORE_MAX_OBSERVATIONS};
+    for (uint32_t k = 0; k < STEP_FRAMES_HEADER_WORDS; ++k) {
+        put_word(f, h[k]);
+    }
+}
+
+static void put_frame(FILE *f, const sensor_frame_t *fr, const motion_cmd_t *cmd)
+{
+    put_word(f, fr->seq);
+    put_word(f, (int64_t)((uint64_t)fr->utime & 0xFFFFFFFFu));
+    put_word(f, (int64_t)((uint64_t)fr->utime >> 32));
+    put_word(f, fr->odom_dx_mm);
+    put_word(f, fr->odom_dy_mm);
+    put_word(f, fr->odom_dtheta_bam);
+    put_word(f, fr->range_count);
+    put_word(f, fr->range_max_mm);
+    put_word(f, fr->bumper ? 1 : 0);
+    put_word(f, fr->obs_count);
+    for (uint32_t k = 0; k < EXPLORE_MAX_RANGE_BEAMS; ++k) {
+        put_word(f, fr->range_mm[k]);
+    }
+    for (uint32_t k = 0; k < EXPLORE_MAX_OBSERVATIONS; ++k) {
+        const landmark_obs_t *o = &fr->obs[k];
+        put_word(f, o->id);
+        put_word(f, o->range_mm);
+        put_word(f, o->range_bound_mm);
+        put_word(f, o->bearing_bam);
+        put_word(f, o->bearing_bound_bam);
+        put_word(f, o->heading_bam);
+        put_word(f, o->heading_bound_bam);
+    }
+    put_word(f, cmd->v_mm_s);
+    put_word(f, cmd->omega_bam_s);
+    put_word(f, cmd->state);
 }
 
 static int32_t number(const char *name, const char *v)
@@ -105,6 +164,7 @@ int main(int argc, char **argv)
 {
     explorer_def_t def = explorer_default_def();
     const char *path = NULL;
+    const char *frames_out = NULL;
     bool quiet = false;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
@@ -146,6 +206,8 @@ int main(int argc, char **argv)
             def.odom.rot_bam_per_m = number(a, v);
         } else if (strcmp(a, "--odom-rot-bam") == 0) {
             def.odom.rot_bam = number(a, v);
+        } else if (strcmp(a, "--frames-out") == 0) {
+            frames_out = v;
         } else {
             fprintf(stderr, "step_cost: unknown option %s\n", a);
             usage(stderr);
@@ -169,6 +231,16 @@ int main(int argc, char **argv)
         fprintf(stderr, "step_cost: cannot read %s\n", path);
         return 2;
     }
+    FILE *out_frames = NULL;
+    if (frames_out != NULL) {
+        out_frames = fopen(frames_out, "wb");
+        if (out_frames == NULL) {
+            fprintf(stderr, "step_cost: cannot write %s\n", frames_out);
+            return 2;
+        }
+        put_header(out_frames, &def, 0u); /* the count is written at the end */
+    }
+    uint32_t written = 0;
     uint32_t stepped = 0, refused = 0, compared = 0, differ = 0;
     int64_t first_diff = -1;
     for (lcm_eventlog_event_t *ev; (ev = lcm_eventlog_read_next_event(log)) != NULL; lcm_eventlog_free_event(ev)) {
@@ -195,6 +267,10 @@ int main(int argc, char **argv)
         snprintf(label, sizeof label, "step seq=%lu work=%lu state=%u", (unsigned long)frame.seq,
                  (unsigned long)explorer_step_work(&ex), (unsigned)out.state);
         CALLGRIND_DUMP_STATS_AT(label);
+        if (out_frames != NULL) {
+            put_frame(out_frames, &frame, &out);
+            written++;
+        }
         if (st != EXPLORE_OK) {
             refused++;
             continue;
@@ -214,6 +290,14 @@ int main(int argc, char **argv)
         }
     }
     lcm_eventlog_destroy(log);
+    if (out_frames != NULL) {
+        rewind(out_frames);
+        put_header(out_frames, &def, written);
+        if (fclose(out_frames) != 0) {
+            fprintf(stderr, "step_cost: cannot write %s\n", frames_out);
+            return 2;
+        }
+    }
     if (!quiet || differ > 0u) {
         printf("step_cost: %lu frames stepped, %lu refused, %lu commands compared, %lu differ", (unsigned long)stepped,
                (unsigned long)refused, (unsigned long)compared, (unsigned long)differ);

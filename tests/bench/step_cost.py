@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
-"""Instructions of every explorer_step of recorded runs, measured with callgrind.
+"""Instructions of every explorer_step of recorded runs, measured with callgrind, or on the
+emulated controller.
 
     python3 tests/bench/step_cost.py RUN_DIR... [--step-cost BIN] [--top N] [--json FILE]
+    python3 tests/bench/step_cost.py RUN_DIR... --target ELF [--machine M --cpu C] ...
 
 For each run directory (a log.lcm recorded by explore-firmware of the same build, and its
 summary.json for the mode and the odometry bounds) it runs ``step_cost`` (tests/bench) under
@@ -12,6 +14,13 @@ refused: its steps would not be the run's). It prints, per run and over all runs
 operation within one step (the inclusive count of its function), the steps over 1 000 000, and
 the costliest steps with their explorer_step_work bits. Instruction counts are those of this
 machine's build (x86-64); they do not depend on the machine's load.
+
+With --target ELF (step_cost_target.elf, built by tests/bench/target for a Cortex-M) the same
+frames are stepped on the emulated controller instead: step_cost writes them in core units with
+its answers (--frames-out), and qemu-system-arm (default -M mps2-an386 -cpu cortex-m4, under
+-icount shift=0 and `timeout`) runs the image, which checks every answer against the host's and
+times every step in instructions of the target (Thumb-2), to within 40. The figures are per step
+and per explorer_step_work combination (no per-function counts on the target).
 """
 from __future__ import annotations
 
@@ -115,6 +124,38 @@ def measure(run: Path, binary: Path) -> List[dict]:
         return parse_dumps(out)
 
 
+def measure_target(run: Path, binary: Path, elf: Path, machine: str, cpu: str) -> List[dict]:
+    """The steps of ``run`` on the emulated controller: seq, work and instructions (Thumb-2)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        frames, out = Path(tmp) / "frames", Path(tmp) / "steps"
+        res = subprocess.run([str(binary), str(run / "log.lcm"), *step_args(run), "--frames-out", str(frames),
+                              "--quiet"], capture_output=True, text=True)
+        if res.returncode != 0:
+            raise RuntimeError(f"{run}: step_cost failed (was the run recorded by this build?):\n"
+                               f"{res.stdout[-800:]}{res.stderr[-800:]}")
+        res = subprocess.run(["timeout", "1800", "qemu-system-arm", "-M", machine, "-cpu", cpu, "-display", "none",
+                              "-monitor", "none", "-nodefaults", "-chardev", "stdio,id=semihost",
+                              "-semihosting-config", "enable=on,target=native,chardev=semihost",
+                              "-icount", "shift=0", "-kernel", str(elf), "-append", f"{frames} {out}"],
+                             capture_output=True, text=True, stdin=subprocess.DEVNULL)
+        if res.returncode != 0 or not out.is_file():
+            raise RuntimeError(f"{run}: step_cost_target failed (status {res.returncode}):\n"
+                               f"{res.stdout[-800:]}{res.stderr[-800:]}")
+        steps = []
+        for line in out.read_text().splitlines():
+            seq, instr, work = (int(x) for x in line.split())
+            steps.append({"seq": seq, "work": work, "state": 0, "instr": instr, "fn": {}})
+        return steps
+
+
+def work_figures(steps: List[dict]) -> Dict[str, dict]:
+    """Per explorer_step_work combination: steps, median and largest instructions."""
+    by: Dict[str, List[int]] = {}
+    for s in steps:
+        by.setdefault(work_names(s["work"]), []).append(s["instr"])
+    return {k: {"steps": len(v), "median": int(statistics.median(v)), "max": max(v)} for k, v in by.items()}
+
+
 def percentile(sorted_values: List[int], p: float) -> int:
     if not sorted_values:
         return 0
@@ -140,14 +181,23 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap.add_argument("--step-cost", type=Path, default=DEFAULT_BIN, help="the step_cost binary")
     ap.add_argument("--top", type=int, default=5, help="costliest steps listed per run (default 5)")
     ap.add_argument("--json", type=Path, help="also write the figures as JSON here")
+    ap.add_argument("--target", type=Path, metavar="ELF", help="step on the emulated controller: step_cost_target.elf")
+    ap.add_argument("--machine", default="mps2-an386", help="with --target: QEMU machine (default mps2-an386)")
+    ap.add_argument("--cpu", default="cortex-m4", help="with --target: QEMU cpu (default cortex-m4)")
     args = ap.parse_args(argv)
     if not args.step_cost.is_file():
         print(f"step_cost.py: no step_cost binary at {args.step_cost}", file=sys.stderr)
         return 2
     every: List[dict] = []
     report = {"runs": {}}
+    if args.target is not None and not args.target.is_file():
+        print(f"step_cost.py: no image at {args.target}", file=sys.stderr)
+        return 2
     for run in args.runs:
-        steps = measure(run, args.step_cost)
+        if args.target is not None:
+            steps = measure_target(run, args.step_cost, args.target, args.machine, args.cpu)
+        else:
+            steps = measure(run, args.step_cost)
         every.extend(steps)
         fig = figures(steps)
         report["runs"][str(run)] = fig
@@ -158,12 +208,17 @@ def main(argv: Optional[List[str]] = None) -> int:
             print(f"    seq {s['seq']:>6} {s['instr']:>11,}  {work_names(s['work']):<40} "
                   + ", ".join(f"{n} {c:,}" for c, n in top))
     fig = figures(every)
+    fig["by_work"] = work_figures(every)
     report["all"] = fig
     print(f"all: {fig['steps']} steps, median {fig['median']:,}, p99 {fig['p99']:,}, max {fig['max']:,}, "
           f"mean {fig['mean']:,}, over {LIMIT:,}: {fig['over_limit']}")
-    print("largest count of each operation within one step:")
-    for name, m in sorted(fig["ops_max"].items(), key=lambda kv: -kv[1]):
-        print(f"    {name:<28} {m:>11,}")
+    if fig["ops_max"]:
+        print("largest count of each operation within one step:")
+        for name, m in sorted(fig["ops_max"].items(), key=lambda kv: -kv[1]):
+            print(f"    {name:<28} {m:>11,}")
+    print("by the work of the step (explorer_step_work): steps, median, largest")
+    for name, w in sorted(fig["by_work"].items(), key=lambda kv: -kv[1]["max"]):
+        print(f"    {name:<52} {w['steps']:>7} {w['median']:>11,} {w['max']:>11,}")
     if args.json:
         args.json.write_text(json.dumps(report, indent=2) + "\n")
     return 0
