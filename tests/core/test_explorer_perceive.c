@@ -94,6 +94,65 @@ static void test_pairs_seen_together_are_related_and_carry(void **state)
     assert_int_equal(explorer_impl(ex)->lm[1].track.valid, 0);
 }
 
+/* A carry tries the landmarks with a box in slot order and takes the first whose carried box is
+ * narrow enough; it spends one unit of the step's EXPLORE_CARRY_WORK_PER_STEP per composition
+ * (a direct relation: the relation and the pose, two) and, when they run out, stops and goes on
+ * at the next call from where it stopped: the track it ends with is the one an uninterrupted
+ * carry gives. */
+static void test_carry_in_slot_order_within_the_step_work(void **state)
+{
+    (void)state;
+    static explorer_t whole;
+    const explorer_def_t def = explorer_default_def();
+    explorer_t *ex = fresh(&def);
+    explorer_impl_t *im = explorer_impl(ex);
+    sensor_frame_t f = script_frame(1, 3500);
+    for (uint16_t k = 0; k < 8; ++k) {
+        script_see(&f, (uint16_t)(5 + k), 1000 + 250 * k, (k % 2 ? 1 : -1) * (200 + 150 * k), SCRIPT_DEG(180));
+    }
+    perceive(ex, &f);
+    assert_int_equal(im->maps.landmark_count, 8);
+    /* 7's box dropped; the boxes of 0..5 too wide to give one, 6's narrow: carried from 6 */
+    im->lm[7].track.valid = 0;
+    for (uint32_t j = 0; j < 6; ++j) {
+        im->lm[j].track.pose.x = interval_widen(im->lm[j].track.pose.x, 7000);
+        im->lm[j].in_view = 0;
+    }
+    im->lm[6].in_view = 0;
+    im->lm[3].in_view = 1; /* the first in view: renews the estimate on the way */
+    whole = *ex;
+    explorer_impl(&whole)->carry_work = 0;
+    assert_true(ex_carry_track(explorer_impl(&whole), 7));
+    assert_int_equal(explorer_impl(&whole)->lm[7].track.valid, 1);
+    assert_int_equal(explorer_impl(&whole)->carry_work, 7u * 2u); /* 0..6, direct relations */
+    ipose_t seven_from_six;
+    assert_int_equal(relmap_find(&im->maps.relmap, 7, 6, &seven_from_six), EXPLORE_OK);
+    const ipose_t want = ipose_compose(seven_from_six, im->lm[6].track.pose);
+    assert_memory_equal(&explorer_impl(&whole)->lm[7].track.pose, &want, sizeof want);
+    /* the same carry with one composition pair a call: seven calls, the same track and estimate */
+    uint32_t calls = 0;
+    bool done = false;
+    while (!done) {
+        im->carry_work = (uint32_t)EXPLORE_CARRY_WORK_PER_STEP - 3u; /* room for one attempt */
+        done = ex_carry_track(im, 7);
+        calls++;
+        assert_true(im->carry_work <= (uint32_t)EXPLORE_CARRY_WORK_PER_STEP);
+        assert_true(calls <= 7u);
+        if (!done) {
+            assert_int_equal(im->carry_next[7], calls); /* on from the next landmark */
+            assert_int_equal(im->lm[7].track.valid, 0);
+        }
+    }
+    assert_int_equal(calls, 7);
+    assert_int_equal(im->carry_next[7], 0);
+    assert_memory_equal(&im->lm[7].track, &explorer_impl(&whole)->lm[7].track, sizeof im->lm[7].track);
+    /* a call without work left does nothing */
+    im->lm[7].track.valid = 0;
+    im->carry_work = EXPLORE_CARRY_WORK_PER_STEP;
+    assert_false(ex_carry_track(im, 7));
+    assert_int_equal(im->carry_next[7], 0);
+}
+
 static void test_ring_and_visibility_dirty_the_grid(void **state)
 {
     (void)state;
@@ -155,6 +214,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sightings_make_tracks),
         cmocka_unit_test(test_pairs_seen_together_are_related_and_carry),
+        cmocka_unit_test(test_carry_in_slot_order_within_the_step_work),
         cmocka_unit_test(test_ring_and_visibility_dirty_the_grid),
         cmocka_unit_test(test_places_budget),
         cmocka_unit_test(test_robot_cell_and_place),

@@ -91,6 +91,82 @@ static void test_select_unplanned_weighing(void **state)
     assert_int_equal(explorer_select_target(explorer_impl(ex)), 1);
 }
 
+/* As explorer_step starts a step: counted, nothing of this step's work done yet. */
+static void next_step(explorer_impl_t *im)
+{
+    im->counters.frames++;
+    im->work = 0u;
+    im->carry_work = 0u;
+    im->graph_costs_fresh = 0;
+}
+
+/* Ten landmarks seen together, then nine of them without a box: a selection carries each of
+ * them, within EXPLORE_CARRY_WORK_PER_STEP a step, and selects when it has carried them all; a
+ * selection that is not carried on at the very next step starts over. */
+static void test_selection_carries_over_several_steps(void **state)
+{
+    (void)state;
+    const explorer_def_t def = explorer_default_def();
+    explorer_t *ex = &ex_static;
+    assert_int_equal(explorer_init(ex, &def), EXPLORE_OK);
+    explorer_impl_t *im = explorer_impl(ex);
+    sensor_frame_t f = script_frame(1, 3500);
+    for (uint16_t k = 0; k < 10; ++k) {
+        script_see(&f, (uint16_t)(5 + k), 1000 + 200 * k, (k % 2 ? 1 : -1) * (300 + 100 * k), SCRIPT_DEG(180));
+    }
+    next_step(im);
+    explorer_perceive(im, &f);
+    assert_int_equal(im->maps.landmark_count, 10);
+    /* only 0 keeps its box: each of 1..9 is carried from 0, two compositions each */
+    for (uint32_t k = 1; k < 10; ++k) {
+        im->lm[k].track.valid = 0;
+        im->lm[k].in_view = 0;
+    }
+    const uint32_t budget = EXPLORE_CARRY_WORK_PER_STEP;
+    uint32_t work = 0, steps = 0;
+    uint8_t t = MAPS_NO_SLOT;
+    for (;;) {
+        next_step(im);
+        im->carry_work = budget - 5u; /* two carries a step */
+        t = explorer_select_target(im);
+        steps++;
+        assert_true(im->carry_work <= budget);
+        work += im->carry_work - (budget - 5u);
+        if (!im->select_later) {
+            break;
+        }
+        assert_int_equal(t, MAPS_NO_SLOT);
+        assert_int_equal(explorer_travel_counters(ex)->selections, 0);
+        assert_true(steps < 20u);
+    }
+    assert_int_equal(work, 9u * 2u); /* each carried once */
+    assert_int_equal(steps, 5u);     /* 2 + 2 + 2 + 2 + 1 */
+    assert_int_not_equal(t, MAPS_NO_SLOT);
+    assert_int_equal(explorer_travel_counters(ex)->selections, 1);
+    for (uint32_t k = 1; k < 10; ++k) {
+        assert_int_equal(im->lm[k].track.valid, 1); /* narrow relations: every one has its box back */
+    }
+    /* interrupted: the next selection carries again from the start */
+    for (uint32_t k = 1; k < 10; ++k) {
+        im->lm[k].track.valid = 0;
+    }
+    next_step(im);
+    im->carry_work = budget - 5u;
+    (void)explorer_select_target(im);
+    assert_true(im->select_later);
+    im->counters.frames += 5; /* not the very next step */
+    im->work = 0u;
+    im->carry_work = budget - 5u;
+    for (uint32_t k = 1; k < 10; ++k) {
+        im->lm[k].track.valid = 0;
+    }
+    (void)explorer_select_target(im);
+    assert_true(im->select_later);
+    assert_true(imath_bit_test(im->select_carried, 1));
+    assert_true(imath_bit_test(im->select_carried, 2));
+    assert_false(imath_bit_test(im->select_carried, 3));
+}
+
 /* The scene's room: landmarks 1 (slot 0) and 2 (slot 1), their places and the edges between;
  * the robot at (x, 0) heading 0 in 1's frame, in view of `in_view` of them. */
 static explorer_t *scene_at(const explorer_def_t *def, int32_t x, bool see0, bool see1)
@@ -301,6 +377,7 @@ int main(void)
         cmocka_unit_test(test_select_nearest_seen),
         cmocka_unit_test(test_select_travels_limit),
         cmocka_unit_test(test_select_unplanned_weighing),
+        cmocka_unit_test(test_selection_carries_over_several_steps),
         cmocka_unit_test(test_select_by_graph_cost),
         cmocka_unit_test(test_plan_route_modes),
         cmocka_unit_test(test_replanning_counters),

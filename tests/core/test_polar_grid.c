@@ -27,6 +27,7 @@
 #define S EXPLORE_GRID_SECTORS
 #define R EXPLORE_GRID_RINGS
 #define INF INTERVAL_INF
+#define CELLS_TOTAL EXPLORE_GRID_CELLS
 
 /* ---- generator -------------------------------------------------------------------------- */
 
@@ -511,6 +512,58 @@ static void test_box_cells_and_lookup_match_atan2(void **state)
         }
     }
     assert_true(compared > 100000u);
+}
+
+/* A ring (polar_grid_update_ring) is its beams one by one (polar_grid_update_beam), bit for
+ * bit; its counts are theirs summed; its errors change nothing. */
+static void test_ring_is_its_beams(void **state)
+{
+    (void)state;
+    static polar_grid_t by_ring, by_beams;
+    for (uint32_t trial = 0; trial < 200u; ++trial) {
+        const int32_t x = (int32_t)rnd_range(-9000, 9000), y = (int32_t)rnd_range(-9000, 9000);
+        const ipose_t p = ipose_make(iv(x, x + rnd_range(0, 400)), iv(y, y + rnd_range(0, 400)),
+                                     interval_angle_around((int32_t)rnd_range(-32768, 32767),
+                                                           (uint32_t)rnd_range(0, 900)));
+        uint16_t ranges[EXPLORE_MAX_RANGE_BEAMS];
+        const uint32_t count = (uint32_t)rnd_range(4, EXPLORE_MAX_RANGE_BEAMS);
+        const uint16_t range_max = (uint16_t)rnd_range(1000, 9000);
+        for (uint32_t b = 0; b < count; ++b) {
+            ranges[b] = (uint16_t)rnd_range(0, range_max + 500); /* some beyond range_max */
+        }
+        memset(&by_ring, 0, sizeof by_ring);
+        for (uint32_t c = 0; c < CELLS_TOTAL; c += 7u) {
+            by_ring.occ[c] = (int8_t)rnd_range(-64, 64);
+        }
+        by_beams = by_ring;
+        polar_update_result_t ring;
+        assert_int_equal(polar_grid_update_ring(&by_ring, &g_geom, &p, ranges, count, range_max, &ring), EXPLORE_OK);
+        uint32_t full = 0, half = 0, skipped = 0;
+        for (uint32_t b = 0; b < count; ++b) {
+            const int32_t r = ranges[b] > range_max ? range_max : ranges[b];
+            polar_update_result_t one;
+            assert_int_equal(polar_grid_update_beam(&by_beams, &g_geom, &p, (int32_t)((b * 65536u) / count), r,
+                                                    r < range_max, &one),
+                             EXPLORE_OK);
+            full += one.full;
+            half += one.half;
+            skipped += one.skipped;
+        }
+        assert_memory_equal(&by_ring, &by_beams, sizeof by_ring);
+        assert_int_equal(ring.full, full);
+        assert_int_equal(ring.half, half);
+        assert_int_equal(ring.skipped, skipped);
+    }
+    polar_update_result_t r;
+    const ipose_t ok = ipose_make(iv(1000, 1010), iv(0, 10), iv(0, 10));
+    ipose_t bad = ok;
+    bad.x.lo = bad.x.hi + 1;
+    const uint16_t ranges[4] = {100, 200, 300, 400};
+    by_beams = by_ring;
+    assert_int_equal(polar_grid_update_ring(&by_ring, &g_geom, &bad, ranges, 4, 500, &r), EXPLORE_ERR_ARG);
+    assert_int_equal(polar_grid_update_ring(&by_ring, &g_geom, &ok, NULL, 4, 500, &r), EXPLORE_ERR_ARG);
+    assert_int_equal(polar_grid_update_ring(NULL, &g_geom, &ok, ranges, 4, 500, &r), EXPLORE_ERR_ARG);
+    assert_memory_equal(&by_ring, &by_beams, sizeof by_ring);
 }
 
 static void test_beam_along_a_sector_frees_then_hits(void **state)
@@ -1291,6 +1344,7 @@ int main(void)
         cmocka_unit_test_setup(test_cell_box_holds_its_points, setup),
         cmocka_unit_test_setup(test_box_cells_cover_the_box, setup),
         cmocka_unit_test_setup(test_box_cells_and_lookup_match_atan2, setup),
+        cmocka_unit_test_setup(test_ring_is_its_beams, setup),
         cmocka_unit_test_setup(test_beam_along_a_sector_frees_then_hits, setup),
         cmocka_unit_test_setup(test_beam_without_hit_frees_to_its_range, setup),
         cmocka_unit_test_setup(test_beam_from_outside_the_grid, setup),

@@ -581,6 +581,51 @@ static void test_chains_from_one_slot_are_best_chains(void **state)
     assert_int_equal(relmap_find_from(&map, NULL, 1, &p), EXPLORE_ERR_ARG);
 }
 
+/* A frame's sightings fused at once (relmap_observe_frame) give the map, counters and last
+ * inconsistency included, that relmap_observe_pair of every pair in order gives: random
+ * frames of up to EXPLORE_MAX_OBSERVATIONS sightings (a repeated slot and a bad pose among them,
+ * some inconsistent), over many frames. */
+static void test_observe_frame_is_every_pair_in_order(void **state)
+{
+    (void)state;
+    static relmap_t a, b;
+    assert_int_equal(relmap_init(&a), EXPLORE_OK);
+    assert_int_equal(relmap_init(&b), EXPLORE_OK);
+    uint64_t seed = 0xF4A3E5u;
+    for (uint32_t frame = 0; frame < 400u; ++frame) {
+        uint8_t slots[EXPLORE_MAX_OBSERVATIONS];
+        ipose_t poses[EXPLORE_MAX_OBSERVATIONS];
+        seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+        const uint32_t n = (uint32_t)((seed >> 40) % (EXPLORE_MAX_OBSERVATIONS + 1u));
+        for (uint32_t k = 0; k < n; ++k) {
+            seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+            slots[k] = (uint8_t)((seed >> 33) % 12u); /* repeats happen */
+            const int32_t x = (int32_t)((seed >> 20) % 6000u) - 3000, y = (int32_t)((seed >> 8) % 6000u) - 3000;
+            const uint32_t w = (uint32_t)((seed >> 50) % (frame % 7u == 0u ? 3u : 300u)); /* narrow ones clash */
+            poses[k] = ipose_make(interval_around(x, w), interval_around(y, w),
+                                  interval_angle_around((int32_t)((seed >> 3) % 65536u), 40u + w));
+            if ((seed >> 60) == 0xFu) {
+                poses[k].x.lo = poses[k].x.hi + 1; /* an invalid interval */
+            }
+        }
+        uint32_t pairs = 0;
+        for (uint32_t i = 0; i < n; ++i) {
+            for (uint32_t j = i + 1u; j < n; ++j) {
+                if (slots[i] != slots[j]) {
+                    (void)relmap_observe_pair(&a, slots[i], &poses[i], slots[j], &poses[j]);
+                    pairs++;
+                }
+            }
+        }
+        assert_int_equal(relmap_observe_frame(&b, slots, poses, n), pairs);
+        assert_memory_equal(&a, &b, sizeof a);
+    }
+    assert_true(a.counters.inconsistencies > 0u);
+    assert_true(a.counters.rejected > 0u);
+    assert_true(a.counters.fused > 0u);
+    assert_int_equal(relmap_observe_frame(NULL, NULL, NULL, 0), 0);
+}
+
 static void test_lookup_order_and_arguments(void **state)
 {
     (void)state;
@@ -652,6 +697,7 @@ int main(void)
         cmocka_unit_test(test_robot_in_landmark),
         cmocka_unit_test(test_chain_selection),
         cmocka_unit_test(test_chains_from_one_slot_are_best_chains),
+        cmocka_unit_test(test_observe_frame_is_every_pair_in_order),
         cmocka_unit_test(test_lookup_order_and_arguments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -13,7 +13,12 @@
  *      plan the way (explorer_travel.c, §4.3), TRAVEL along the plan or directly/reactively
  *      (explorer_reactive.c), APPROACH its obstacle and CIRCUMNAVIGATE it, classifying every
  *      landmark inside or not on closing the circuit (explorer_circuit.c, §3, Figure 2);
- *   4. answer with (v, ω) and the state.
+ *   4. upkeep (explorer_upkeep): a slice of the place-graph pair rebuild under way, unless the
+ *      state machine has done a costly part of its own in this step (a plan, a selection, a
+ *      frontier scan);
+ *   5. answer with (v, ω) and the state.
+ * Every part's work is bounded per step (explorer.h, explorer_step: "Work"): what does not fit
+ * one step is spread over several.
  * Every threshold of the behaviour is a field of explorer_def_t.tuning, checked by
  * explorer_init against the range documented in explorer.h.
  */
@@ -310,6 +315,9 @@ static nav_cmd_t think(explorer_impl_t *ex, const sensor_frame_t *f)
     case EXPLORER_STATE_SELECT: {
         ex->target = explorer_select_target(ex);
         ex->work |= EXPLORER_WORK_SELECT;
+        if (ex->select_later) {
+            return stop; /* the selection goes on at the next step (its carries ran out) */
+        }
         ex->bug_following = 0;
         ex->bug_hits = 0;
         ex->travel_frames = 0;
@@ -421,6 +429,7 @@ explore_status_t explorer_step(explorer_t *handle, const sensor_frame_t *frame, 
     out->v_mm_s = 0;
     out->omega_bam_s = 0;
     ex->work = 0u;
+    ex->carry_work = 0u;
     ex->graph_costs_fresh = 0;
     if (!frame_is_sane(ex, frame)) {
         ex->counters.frames_rejected++;

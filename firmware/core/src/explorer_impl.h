@@ -100,6 +100,12 @@ typedef struct explorer_impl {
     uint32_t frontier_choice_frame; ///< ... the frame of its last step
     uint8_t frontier_cand[FRONTIER_GRIDS];         ///< ... the landmark of each grid scanned
     uint16_t frontier_cand_cells[FRONTIER_GRIDS];  ///< ... its frontier cells, 0 once tried
+    uint32_t carry_work;         ///< compositions of carries in this step (ex_carry_track; EXPLORE_CARRY_WORK_PER_STEP)
+    uint8_t carry_next[EXPLORE_MAX_LANDMARKS]; ///< a carry stopped for the step's work: the slot it goes on from
+    uint8_t carry_renewed[(EXPLORE_MAX_LANDMARKS + 7) / 8]; ///< ... and it has renewed the point estimate (bit per slot)
+    uint8_t select_later;        ///< the selection of the last step ran out of carry work: it goes on
+    uint32_t select_frame;       ///< ... the frame of that step
+    uint8_t select_carried[(EXPLORE_MAX_LANDMARKS + 7) / 8]; ///< ... the landmarks it carried (bit per slot)
     uint8_t graph_costs_fresh;   ///< graph_cost was computed by this step's selection (explorer_plan_route may reuse it)
     uint64_t graph_cost[EXPLORE_MAX_LANDMARKS];     ///< place-graph path cost to each landmark, mm (UINT64_MAX: none)
     place_handle_t graph_start[EXPLORE_MAX_LANDMARKS]; ///< ... its start place (one the robot is in)

@@ -36,11 +36,13 @@ bool ex_obs_ok(const landmark_obs_t *o);
 /// UNSEEN or LOST landmark becomes SEEN), fuse every pair seen together into the relational
 /// map, put the range ring into one local map in view, mark visibility, and every
 /// places_every_frames frames recompute one changed landmark's places (else every
-/// pairs_every_frames frames rebuild one pair's place-graph edges).
+/// pairs_every_frames frames, when none is under way, begin the rebuild of one pair's
+/// place-graph edges: explorer_upkeep does it in slices).
 void explorer_perceive(explorer_impl_t *ex, const sensor_frame_t *f);
 
 /// After the state machine: one slice (at most PLACE_GRAPH_PAIR_STEP_CELLS cell tests) of the
-/// place-graph pair job under way, unless this step made a local plan (then at the next step).
+/// place-graph pair job under way, unless this step made a local or global plan, a selection or
+/// a frontier scan (then at the next step).
 void explorer_upkeep(explorer_impl_t *ex);
 
 /// Apply the frame's range ring to slot k's grid from the robot's pose there (k's track must
@@ -48,8 +50,11 @@ void explorer_upkeep(explorer_impl_t *ex);
 void ex_map_ring(explorer_impl_t *ex, const sensor_frame_t *f, uint8_t k);
 
 /// When slot k has no valid track, give it one carried through the relational map from the
-/// first slot with a valid track whose carried box is narrower than NAV_TRACK_MAX_WIDTH_MM.
-void ex_carry_track(explorer_impl_t *ex, uint32_t k);
+/// first slot with a valid track whose carried box is narrower than NAV_TRACK_MAX_WIDTH_MM (the
+/// first one in view with a wider box renews k's point estimate). At most
+/// EXPLORE_CARRY_WORK_PER_STEP compositions a step: false when the attempt stopped for that (the
+/// next call goes on where it stopped), true when it is done (carried or not).
+bool ex_carry_track(explorer_impl_t *ex, uint32_t k);
 
 /// The robot in slot k's frame: the middle of its track into *pt (mm) and that point's cell
 /// into *cell. False when the track is not valid or the point is off the grid.
@@ -65,7 +70,9 @@ bool ex_robot_place(const explorer_impl_t *ex, uint8_t k, place_handle_t *out);
 /// The SEEN landmark nearest by place-graph path cost (unreached ones by their straight
 /// distance × unplanned_scale_pct / 100 + unplanned_charge_mm); counts the selection and the
 /// landmark's travels. Marks SEEN landmarks travelled to travel_max_tries times UNREACHABLE
-/// (no way there). MAPS_NO_SLOT when none is left.
+/// (no way there). MAPS_NO_SLOT when none is left. A landmark without a valid track is first
+/// carried (ex_carry_track) once per selection; when this step's carry work runs out before
+/// every one was, MAPS_NO_SLOT with ex->select_later set: the selection goes on at the next step.
 uint8_t explorer_select_target(explorer_impl_t *ex);
 
 /// Blind travel to `t`, a landmark known by its point estimate alone: distance (mm) and bearing

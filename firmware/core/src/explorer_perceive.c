@@ -3,14 +3,18 @@
  * landmark slot's pose track (carried by odometry, corrected by sightings), the relational map
  * fed with every pair seen together, the local maps fed with the range ring and with
  * visibility, and the budgeted upkeep of places and place-graph edges (one landmark's places
- * every places_every_frames frames, one related pair's edges every pairs_every_frames frames in
- * between: the expensive work is spread so that one step stays within its budget). Also where
- * the robot is in a landmark's frame: its cell and its place (what §4.3's planning starts from).
+ * every places_every_frames frames; every pairs_every_frames frames in between, the rebuild of
+ * one related pair's edges begins, a job that explorer_upkeep does in slices of at most
+ * PLACE_GRAPH_PAIR_STEP_CELLS cell tests a step: the expensive work is spread so that one step
+ * stays within its budget). Also the pose carries through the relational map (within
+ * EXPLORE_CARRY_WORK_PER_STEP a step), and where the robot is in a landmark's frame: its cell
+ * and its place (what §4.3's planning starts from).
  */
 #include <string.h>
 
 #include "explore/explorer.h"
 #include "geom.h"
+#include "imath.h"
 #include "explorer_internal.h"
 
 /* Begin the rebuild of one related pair's place-graph edges (a pair job, done in slices by
@@ -46,11 +50,16 @@ static void begin_one_pair(explorer_impl_t *ex)
     }
 }
 
+/* The work of a step after which the pair job waits for the next one: a local plan, a frontier
+ * scan, a selection or a global plan (each of them, with the step's perception, near the step's
+ * budget on its own). */
+#define UPKEEP_WAITS_FOR (EXPLORER_WORK_GRID_PLAN | EXPLORER_WORK_FRONTIER | EXPLORER_WORK_SELECT | EXPLORER_WORK_GRAPH_PLAN)
+
 void explorer_upkeep(explorer_impl_t *ex)
 {
     explore_maps_t *m = &ex->maps;
-    if (!place_graph_pair_busy(&m->graph) || (ex->work & EXPLORER_WORK_GRID_PLAN) != 0u) {
-        return; /* nothing under way, or this step has made a local plan: on at the next step */
+    if (!place_graph_pair_busy(&m->graph) || (ex->work & UPKEEP_WAITS_FOR) != 0u) {
+        return; /* nothing under way, or this step has done its share: on at the next step */
     }
     bool done = false;
     (void)place_graph_pair_step(&m->graph, &m->places, &m->geom, PLACE_GRAPH_PAIR_STEP_CELLS, &done);
@@ -62,15 +71,13 @@ void explorer_upkeep(explorer_impl_t *ex)
 void ex_map_ring(explorer_impl_t *ex, const sensor_frame_t *f, uint8_t k)
 {
     explore_maps_t *m = &ex->maps;
-    for (uint32_t b = 0; b < f->range_count; ++b) {
-        const int32_t angle = (int32_t)((b * 65536u) / f->range_count);
-        const int32_t r = f->range_mm[b] > f->range_max_mm ? f->range_max_mm : f->range_mm[b];
-        polar_update_result_t res = {0u, 0u, 0u, 0u}; /* left as is when the update is refused */
-        (void)polar_grid_update_beam(&m->grid[k], &m->geom, &ex->lm[k].track.pose, angle, r,
-                                     r < f->range_max_mm, &res);
-        if (res.full + res.half > 0u) {
-            ex->grid_dirty[k] = 1;
-        }
+    polar_update_result_t res = {0u, 0u, 0u, 0u}; /* left as is when the update is refused */
+    (void)polar_grid_update_ring(&m->grid[k], &m->geom, &ex->lm[k].track.pose, f->range_mm, f->range_count,
+                                 f->range_max_mm, &res);
+    if (res.full + res.half > 0u) {
+        ex->grid_dirty[k] = 1;
+    }
+    if (f->range_count > 0u) {
         ex->work |= EXPLORER_WORK_GRID;
     }
 }
@@ -79,10 +86,10 @@ void explorer_perceive(explorer_impl_t *ex, const sensor_frame_t *f)
 {
     explore_maps_t *m = &ex->maps;
     const uint32_t frame = ex->counters.frames;
+    const nav_odometry_t odo = nav_odometry(&ex->def.odom, f->odom_dx_mm, f->odom_dy_mm, f->odom_dtheta_bam);
     for (uint32_t k = 0; k < m->landmark_count; ++k) {
         ex->lm[k].in_view = 0;
-        nav_track_odometry(&ex->lm[k].track, &ex->def.odom, f->odom_dx_mm, f->odom_dy_mm,
-                           f->odom_dtheta_bam);
+        nav_track_odometry_by(&ex->lm[k].track, &odo);
     }
     uint8_t seen_slot[EXPLORE_MAX_OBSERVATIONS];
     ipose_t seen_pose[EXPLORE_MAX_OBSERVATIONS];
@@ -112,13 +119,8 @@ void explorer_perceive(explorer_impl_t *ex, const sensor_frame_t *f)
         seen++;
     }
     /* relations between every pair seen together (§4.2) */
-    for (uint32_t a = 0; a < seen; ++a) {
-        for (uint32_t b = a + 1u; b < seen; ++b) {
-            if (seen_slot[a] != seen_slot[b]) {
-                (void)relmap_observe_pair(&m->relmap, seen_slot[a], &seen_pose[a], seen_slot[b], &seen_pose[b]);
-                ex->work |= EXPLORER_WORK_RELATIONS;
-            }
-        }
+    if (relmap_observe_frame(&m->relmap, seen_slot, seen_pose, seen) > 0u) {
+        ex->work |= EXPLORER_WORK_RELATIONS;
     }
     if (m->landmark_count == 0u) {
         return;
@@ -154,8 +156,9 @@ void explorer_perceive(explorer_impl_t *ex, const sensor_frame_t *f)
         }
     }
     /* places of one changed landmark every places_every_frames; every pairs_every_frames in
-     * between, the place-graph edges of one related pair (§4.2): first the pairs of landmarks
-     * whose places changed (their old edges were pruned), else round robin over the relations */
+     * between (when no rebuild is under way), the rebuild of one related pair's place-graph
+     * edges begins (§4.2): first the pairs of landmarks whose places changed (their old edges
+     * were pruned), else round robin over the relations */
     if (frame % (uint32_t)ex->def.tuning.places_every_frames == 0u) {
         for (uint32_t step = 0; step < n; ++step) {
             const uint8_t k = (uint8_t)((ex->places_next + step) % n);
@@ -178,45 +181,72 @@ void explorer_perceive(explorer_impl_t *ex, const sensor_frame_t *f)
 
 /* Give landmark k a pose track carried from one whose pose is known, through the relations:
  * robot in k = (k←j) ⊕ robot in j, with k←j the direct relation or the composition along the
- * cheapest chain (relmap_carry_pose); the chains from k to every j are searched once, when the
- * first j without a direct relation is tried. */
-void ex_carry_track(explorer_impl_t *ex, uint32_t k)
+ * cheapest chain (relmap_carry_pose), trying the landmarks j with a valid track in slot order
+ * until one gives a box narrower than NAV_TRACK_MAX_WIDTH_MM; the first one in view whose box
+ * is wider renews k's point estimate instead. The chains from k to every j are searched once,
+ * when the first j without a direct relation is tried. Work: each composition counts one unit of
+ * the step's EXPLORE_CARRY_WORK_PER_STEP (the chain search RELMAP_MAX_CHAIN_LINKS); when they run
+ * out, the attempt stops and the next call goes on with the next j (carry_next[k]). */
+bool ex_carry_track(explorer_impl_t *ex, uint32_t k)
 {
     explorer_landmark_t *l = &ex->lm[k];
     const relmap_t *map = &ex->maps.relmap;
-    bool renewed = false;
+    const uint32_t budget = (uint32_t)EXPLORE_CARRY_WORK_PER_STEP;
     bool have_chains = false;
     relmap_chains_t chains;
-    for (uint32_t j = 0; j < ex->maps.landmark_count && !l->track.valid; ++j) {
-        ipose_t carried;
+    uint32_t j = ex->carry_next[k];
+    for (; j < ex->maps.landmark_count && !l->track.valid; ++j) {
         ipose_t k_from_j;
         ex->work |= EXPLORER_WORK_CARRY;
         if (j == k || !ex->lm[j].track.valid) {
             continue;
         }
-        if (relmap_relation(map, (uint8_t)k, (uint8_t)j) != NULL) {
-            (void)relmap_get(map, (uint8_t)k, (uint8_t)j, &k_from_j);
-        } else {
+        uint32_t links = 1u;
+        const bool direct = relmap_relation(map, (uint8_t)k, (uint8_t)j) != NULL;
+        if (!direct) {
             if (!have_chains) {
+                if (ex->carry_work + (uint32_t)RELMAP_MAX_CHAIN_LINKS > budget) {
+                    break; /* this step's carry work is spent: on from j at the next call */
+                }
+                ex->carry_work += (uint32_t)RELMAP_MAX_CHAIN_LINKS;
                 (void)relmap_chains_from(map, (uint8_t)k, &chains);
                 have_chains = true;
             }
-            if (relmap_find_from(map, &chains, (uint8_t)j, &k_from_j) != EXPLORE_OK) {
+            uint8_t chain[RELMAP_MAX_CHAIN_LINKS + 1];
+            uint8_t n = 0;
+            if (relmap_chain_to(&chains, (uint8_t)j, chain, (uint8_t)sizeof chain, &n) != EXPLORE_OK) {
                 continue;
             }
+            links = n - 1u;
         }
-        carried = ipose_compose(k_from_j, ex->lm[j].track.pose);
+        if (ex->carry_work + links + 1u > budget) {
+            break; /* the compositions of this chain and the carry: at the next call */
+        }
+        ex->carry_work += links + 1u;
+        if (direct) {
+            (void)relmap_get(map, (uint8_t)k, (uint8_t)j, &k_from_j);
+        } else if (relmap_find_from(map, &chains, (uint8_t)j, &k_from_j) != EXPLORE_OK) {
+            continue;
+        }
+        const ipose_t carried = ipose_compose(k_from_j, ex->lm[j].track.pose);
         if (interval_width(carried.x) < NAV_TRACK_MAX_WIDTH_MM && interval_width(carried.y) < NAV_TRACK_MAX_WIDTH_MM) {
             l->track.pose = carried;
             l->track.valid = 1;
             nav_track_set_estimate(&l->track, &carried);
-        } else if (!renewed && ex->lm[j].in_view) {
+        } else if (!imath_bit_test(ex->carry_renewed, k) && ex->lm[j].in_view) {
             /* too wide to act on, but composed from a landmark in view through the relational
              * map: a better point estimate than dead reckoning since the last sighting */
             nav_track_set_estimate(&l->track, &carried);
-            renewed = true;
+            imath_bit_set(ex->carry_renewed, k);
         }
     }
+    if (j < ex->maps.landmark_count && !l->track.valid) {
+        ex->carry_next[k] = (uint8_t)j;
+        return false; /* stopped for the step's work: goes on at the next call */
+    }
+    ex->carry_next[k] = 0; /* done: the next attempt starts from the first landmark again */
+    imath_bit_clear(ex->carry_renewed, k);
+    return true;
 }
 
 /* The robot's position in slot k's frame (the middle of its track) and its cell there. */

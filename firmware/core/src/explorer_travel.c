@@ -77,6 +77,26 @@ static void graph_costs(explorer_impl_t *ex)
 uint8_t explorer_select_target(explorer_impl_t *ex)
 {
     const explorer_tuning_t *tu = &ex->def.tuning;
+    /* a selection that goes on from the step before (its carries ran out) carries only the
+     * landmarks it has not carried yet */
+    const uint32_t frame = ex->counters.frames;
+    if (!ex->select_later || ex->select_frame + 1u != frame) {
+        memset(ex->select_carried, 0, sizeof ex->select_carried);
+    }
+    ex->select_later = 0;
+    ex->select_frame = frame;
+    for (uint32_t k = 0; k < ex->maps.landmark_count; ++k) {
+        explorer_landmark_t *l = &ex->lm[k];
+        if (l->state != EXPLORER_LANDMARK_SEEN || l->track.valid || imath_bit_test(ex->select_carried, k) ||
+            (uint32_t)l->travels >= (uint32_t)tu->travel_max_tries) {
+            continue;
+        }
+        if (!ex_carry_track(ex, k)) {
+            ex->select_later = 1; /* this step's carries are spent: the rest at the next step */
+            return MAPS_NO_SLOT;
+        }
+        imath_bit_set(ex->select_carried, k);
+    }
     graph_costs(ex);
     ex->graph_costs_fresh = 1; /* for explorer_plan_route in this step */
     const uint64_t *cost = ex->graph_cost;
@@ -92,9 +112,6 @@ uint8_t explorer_select_target(explorer_impl_t *ex)
             l->state = EXPLORER_LANDMARK_UNREACHABLE; /* travelled for often, never got there */
             l->reason = EXPLORER_REASON_NO_PATH;
             continue;
-        }
-        if (!l->track.valid) {
-            ex_carry_track(ex, k);
         }
         if (!l->track.valid && !l->track.est.valid) {
             continue;

@@ -10,8 +10,34 @@
 
 /* ---- square roots and lengths ----------------------------------------------------------- */
 
+/* imath_isqrt64 for n < 2^32, in 32-bit words (the same digit-by-digit rounds, the same root):
+ * most lengths in the core are below 65 m, whose squares fit, and a 64-bit round costs a
+ * Cortex-M several instructions per operation. */
+static uint32_t isqrt32(uint32_t n)
+{
+    uint32_t rem = n;
+    uint32_t root = 0u;
+    uint32_t bit = UINT32_C(1) << 30;
+    while (bit > rem) {
+        bit >>= 2;
+    }
+    while (bit != 0u) {
+        if (rem >= root + bit) {
+            rem -= root + bit;
+            root = (root >> 1) + bit;
+        } else {
+            root >>= 1;
+        }
+        bit >>= 2;
+    }
+    return root;
+}
+
 uint32_t imath_isqrt64(uint64_t n)
 {
+    if ((n >> 32) == 0u) {
+        return isqrt32((uint32_t)n);
+    }
     /* Digit by digit, two bits of n per round: at most 32 rounds. */
     uint64_t rem = n;
     uint64_t root = 0u;

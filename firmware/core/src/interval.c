@@ -526,7 +526,15 @@ ivec2_t ivec2_rotate_cs(ivec2_t v, interval_t c, interval_t s)
      * Mx + My). Mx, My <= 2^31, so the sum of squares fits a uint64_t. */
     uint64_t mx = abs_max(v.x);
     uint64_t my = abs_max(v.y);
-    uint64_t r = imath_isqrt64_ceil(mx * mx + my * my);
+    const uint64_t r2 = mx * mx + my * my;
+    /* The clamp changes nothing when every end e has e² <= Mx² + My² (then |e| <= the ceiling of
+     * its root): the square root only when one may lie beyond. Ends are below 2^31.5 here, so
+     * their squares fit. */
+    const uint64_t ex = abs_max(x) > abs_max(y) ? abs_max(x) : abs_max(y);
+    if (ex * ex <= r2) {
+        return ivec2_make(x, y);
+    }
+    uint64_t r = imath_isqrt64_ceil(r2);
     return ivec2_make(clamp_abs(x, r), clamp_abs(y, r));
 }
 

@@ -189,29 +189,51 @@ static void estimate_odometry(nav_estimate_t *e, int32_t dx_mm, int32_t dy_mm, i
  * + 5 mm and 30 ‰ + 100 BAM/m + 20 BAM, give 3 % of the translation + 5 mm and 3 % of the
  * rotation + 0.1 BAM per mm travelled + 20 BAM). Worked in 64 bits: no term overflows within
  * the ranges explorer_init accepts. */
-void nav_track_odometry(nav_track_t *t, const explorer_odometry_bounds_t *b, int32_t dx_mm, int32_t dy_mm,
-                        int32_t dtheta_bam)
+/* a · permille / 1000, rounded down, in 32-bit arithmetic when the product fits (always for
+ * real odometry: one hardware division on a Cortex-M instead of a 64-bit library one). */
+static uint64_t per_mille(uint64_t a, uint32_t permille)
+{
+    const uint64_t p = a * permille;
+    return p <= UINT32_MAX ? (uint64_t)((uint32_t)p / 1000u) : p / 1000u;
+}
+
+nav_odometry_t nav_odometry(const explorer_odometry_bounds_t *b, int32_t dx_mm, int32_t dy_mm, int32_t dtheta_bam)
+{
+    nav_odometry_t o;
+    o.dx_mm = dx_mm;
+    o.dy_mm = dy_mm;
+    o.dtheta_bam = dtheta_bam;
+    const uint64_t d = imath_hypot_mm(dx_mm, dy_mm);
+    const uint64_t adt = (uint64_t)(dtheta_bam < 0 ? -(int64_t)dtheta_bam : (int64_t)dtheta_bam);
+    const uint64_t e_t64 = per_mille(d, (uint32_t)b->trans_permille) + (uint64_t)b->trans_mm;
+    const uint64_t e_r64 = per_mille(adt, (uint32_t)b->rot_permille) + per_mille(d, (uint32_t)b->rot_bam_per_m) +
+                           (uint64_t)b->rot_bam;
+    const uint32_t e_t = e_t64 > UINT32_MAX ? UINT32_MAX : (uint32_t)e_t64;
+    const uint32_t e_r = e_r64 > UINT32_MAX ? UINT32_MAX : (uint32_t)e_r64;
+    o.step = ipose_make(interval_around(dx_mm, e_t), interval_around(dy_mm, e_t), interval_angle_around(dtheta_bam, e_r));
+    return o;
+}
+
+void nav_track_odometry_by(nav_track_t *t, const nav_odometry_t *o)
 {
     if (t->est.valid) {
-        estimate_odometry(&t->est, dx_mm, dy_mm, dtheta_bam);
+        estimate_odometry(&t->est, o->dx_mm, o->dy_mm, o->dtheta_bam);
     }
     if (!t->valid) {
         return;
     }
-    const uint64_t d = imath_hypot_mm(dx_mm, dy_mm);
-    const uint64_t adt = (uint64_t)(dtheta_bam < 0 ? -(int64_t)dtheta_bam : (int64_t)dtheta_bam);
-    const uint64_t e_t64 = d * (uint64_t)b->trans_permille / 1000u + (uint64_t)b->trans_mm;
-    const uint64_t e_r64 = adt * (uint64_t)b->rot_permille / 1000u + d * (uint64_t)b->rot_bam_per_m / 1000u +
-                           (uint64_t)b->rot_bam;
-    const uint32_t e_t = e_t64 > UINT32_MAX ? UINT32_MAX : (uint32_t)e_t64;
-    const uint32_t e_r = e_r64 > UINT32_MAX ? UINT32_MAX : (uint32_t)e_r64;
-    const ipose_t step = ipose_make(interval_around(dx_mm, e_t), interval_around(dy_mm, e_t),
-                                    interval_angle_around(dtheta_bam, e_r));
-    t->pose = ipose_compose(t->pose, step);
+    t->pose = ipose_compose(t->pose, o->step);
     if (interval_width(t->pose.x) > NAV_TRACK_MAX_WIDTH_MM ||
         interval_width(t->pose.y) > NAV_TRACK_MAX_WIDTH_MM || interval_angle_is_full(t->pose.theta)) {
         t->valid = 0;
     }
+}
+
+void nav_track_odometry(nav_track_t *t, const explorer_odometry_bounds_t *b, int32_t dx_mm, int32_t dy_mm,
+                        int32_t dtheta_bam)
+{
+    const nav_odometry_t o = nav_odometry(b, dx_mm, dy_mm, dtheta_bam);
+    nav_track_odometry_by(t, &o);
 }
 
 void nav_track_sighting(nav_track_t *t, const ipose_t *meas, uint32_t frame)

@@ -81,6 +81,23 @@ typedef struct nav_track {
 /// Largest position width a track may grow to before it is dropped, mm.
 #define NAV_TRACK_MAX_WIDTH_MM 6000
 
+/// One frame's odometry increment with its bounded box (nav_odometry), for carrying many
+/// tracks over it (nav_track_odometry_by).
+typedef struct nav_odometry {
+    int32_t dx_mm;               ///< the increment, mm (robot frame at the period's start)
+    int32_t dy_mm;
+    int32_t dtheta_bam;          ///< BAM
+    ipose_t step;                ///< the increment's box under the odometry bounds (mm, BAM)
+} nav_odometry_t;
+
+/// The increment (dx, dy, dtheta) and its box under the bounds `b`, as nav_track_odometry takes
+/// it: each of dx, dy within d·trans_permille/1000 + trans_mm, dtheta within
+/// |dtheta|·rot_permille/1000 + d·rot_bam_per_m/1000 + rot_bam (each term rounded down).
+nav_odometry_t nav_odometry(const explorer_odometry_bounds_t *b, int32_t dx_mm, int32_t dy_mm, int32_t dtheta_bam);
+
+/// nav_track_odometry over an increment prepared once by nav_odometry (the same result).
+void nav_track_odometry_by(nav_track_t *t, const nav_odometry_t *odometry);
+
 /// Carry `t` over one odometry increment (dx, dy mm in the robot frame at the period's start,
 /// dtheta BAM) with the odometry bounds `b` (explorer_odometry_bounds_t: each of dx, dy within
 /// d·trans_permille/1000 + trans_mm, dtheta within |dtheta|·rot_permille/1000 +

@@ -204,12 +204,13 @@ static uint64_t sq(int64_t v)
  * than 3.1 BAM past the edge a; geom_atan2_bam (within GEOM_ATAN2_MAX_ERR_BAM = 1) then gives
  * at least a + 3, and a value 2 BAM less is still in the sector; the same at its other edge.
  * False when (x, y) is that near an edge (or the origin): the caller asks geom_atan2_bam. */
-static bool sector_of_direction(const polar_geometry_t *geom, int64_t x, int64_t y, uint32_t *sector)
+static bool sector_of_direction(const polar_geometry_t *geom, int32_t x, int32_t y, uint32_t *sector)
 {
     if (x == 0 && y == 0) {
         return false;
     }
-    /* the search: lo is an edge at or before the bearing, lo + n after it (counter-clockwise) */
+    /* the search: lo is an edge at or before the bearing, lo + n after it (counter-clockwise);
+     * every product is of two 32-bit numbers (one multiply on a Cortex-M) */
     uint32_t lo = 0u;
     uint32_t n = SECTORS;
     if (y < 0 || (y == 0 && x < 0)) {
@@ -226,7 +227,7 @@ static bool sector_of_direction(const polar_geometry_t *geom, int64_t x, int64_t
             n = half;
         }
     }
-    const int64_t margin = 11 * ((x < 0 ? -x : x) + (y < 0 ? -y : y));
+    const int64_t margin = 11 * ((x < 0 ? -(int64_t)x : (int64_t)x) + (y < 0 ? -(int64_t)y : (int64_t)y));
     const uint32_t next = (lo + 1u) & (SECTORS - 1u);
     if ((int64_t)geom->edge_cos[lo] * y - (int64_t)geom->edge_sin[lo] * x > margin &&
         (int64_t)geom->edge_sin[next] * x - (int64_t)geom->edge_cos[next] * y > margin) {
@@ -245,13 +246,15 @@ static uint16_t cell_of_point(const polar_geometry_t *geom, int64_t x, int64_t y
     if (x <= -outer || x >= outer || y <= -outer || y >= outer) {
         return POLAR_NO_CELL;
     }
-    uint32_t ring = ring_of_r2(geom, sq(x) + sq(y));
+    const int32_t xi = (int32_t)x; /* within the outer radius: |x|, |y| < 2^20 */
+    const int32_t yi = (int32_t)y;
+    uint32_t ring = ring_of_r2(geom, (uint64_t)((int64_t)xi * xi) + (uint64_t)((int64_t)yi * yi));
     if (ring >= RINGS) {
         return POLAR_NO_CELL;
     }
     uint32_t sector;
-    if (!sector_of_direction(geom, x, y, &sector)) {
-        sector = polar_sector_of_bearing(geom_atan2_bam((int32_t)y, (int32_t)x)); /* near an edge */
+    if (!sector_of_direction(geom, xi, yi, &sector)) {
+        sector = polar_sector_of_bearing(geom_atan2_bam(yi, xi)); /* near an edge */
     }
     return polar_cell_make(ring, sector);
 }
@@ -282,7 +285,11 @@ static uint16_t cell_of_point_cached(const polar_geometry_t *geom, walk_cache_t 
     if (x <= -outer || x >= outer || y <= -outer || y >= outer) {
         return POLAR_NO_CELL;
     }
-    uint64_t r2 = sq(x) + sq(y);
+    /* within the outer radius |x|, |y| < 2^20: 32-bit numbers, and every product one multiply
+     * of two of them (a Cortex-M's SMULL) */
+    const int32_t xi = (int32_t)x;
+    const int32_t yi = (int32_t)y;
+    const uint64_t r2 = (uint64_t)((int64_t)xi * xi) + (uint64_t)((int64_t)yi * yi);
     if (!wc->ring_ok || r2 < wc->r2_lo || r2 >= wc->r2_hi) {
         uint32_t ring = ring_of_r2(geom, r2);
         if (ring >= RINGS) {
@@ -293,13 +300,13 @@ static uint16_t cell_of_point_cached(const polar_geometry_t *geom, walk_cache_t 
         wc->r2_hi = sq(geom->edge_mm[ring + 1u]);
         wc->ring_ok = true;
     }
-    int64_t margin = 8 * ((x < 0 ? -x : x) + (y < 0 ? -y : y)); /* |x|, |y| < 2^20 here */
-    bool inside = wc->sector_ok && (int64_t)wc->d0x * y - (int64_t)wc->d0y * x > margin &&
-                  (int64_t)wc->d1y * x - (int64_t)wc->d1x * y > margin;
+    const int64_t margin = 8 * ((xi < 0 ? -xi : xi) + (yi < 0 ? -yi : yi)); /* below 2^24 */
+    bool inside = wc->sector_ok && (int64_t)wc->d0x * yi - (int64_t)wc->d0y * xi > margin &&
+                  (int64_t)wc->d1y * xi - (int64_t)wc->d1x * yi > margin;
     if (!inside) {
         uint32_t sector;
-        if (!sector_of_direction(geom, x, y, &sector)) {
-            sector = polar_sector_of_bearing(geom_atan2_bam((int32_t)y, (int32_t)x)); /* near an edge */
+        if (!sector_of_direction(geom, xi, yi, &sector)) {
+            sector = polar_sector_of_bearing(geom_atan2_bam(yi, xi)); /* near an edge */
         }
         if (!wc->sector_ok || sector != wc->sector) {
             const uint32_t next = (sector + 1u) & (SECTORS - 1u);
@@ -579,8 +586,11 @@ static int64_t shr15_floor(int64_t v)
 static void beam_point(int32_t ox, int32_t oy, int32_t ux, int32_t uy, int64_t t, int64_t *x,
                        int64_t *y)
 {
-    *x = ox + shr15_floor(t * ux + 16384);
-    *y = oy + shr15_floor(t * uy + 16384);
+    /* a sample's t never exceeds the range (an int32_t): one 32 × 32-bit multiply each */
+    EXPLORE_ASSERT(t >= 0 && t <= INT32_MAX);
+    const int32_t ti = (int32_t)t;
+    *x = ox + shr15_floor((int64_t)ti * ux + 16384);
+    *y = oy + shr15_floor((int64_t)ti * uy + 16384);
 }
 
 /* How far the walk may jump from sample (x, y), which lies at or beyond the outer radius R,
@@ -611,22 +621,12 @@ static void free_cell(polar_grid_t *grid, const polar_geometry_t *geom, const ru
     apply_rule(geom, rule, polar_cell_ring(cell), d_mm, &grid->occ[cell], POLAR_OCC_MISS, res);
 }
 
-explore_status_t polar_grid_update_beam(polar_grid_t *grid, const polar_geometry_t *geom,
-                                        const ipose_t *robot_in_landmark, int32_t beam_angle_bam,
-                                        int32_t range_mm, bool hit, polar_update_result_t *out)
+/* One beam from (ox, oy) at heading + beam_angle_bam into the grid, under the pose's rule
+ * (polar_grid_update_beam after its checks and pose_prepare), counts into *res. */
+static void beam_walk(polar_grid_t *grid, const polar_geometry_t *geom, const rule_t *rule, int32_t ox,
+                      int32_t oy, int32_t heading, int32_t beam_angle_bam, int32_t range_mm, bool hit,
+                      polar_update_result_t *res)
 {
-    polar_update_result_t res = {0u, 0u, 0u, 0u};
-    if (grid == NULL || geom == NULL || range_mm < 0) {
-        return EXPLORE_ERR_ARG;
-    }
-    rule_t rule;
-    int32_t ox;
-    int32_t oy;
-    int32_t heading;
-    explore_status_t st = pose_prepare(robot_in_landmark, &rule, &ox, &oy, &heading);
-    if (st != EXPLORE_OK) {
-        return st;
-    }
     const uint32_t dir = ((uint32_t)heading + (uint32_t)beam_angle_bam) & 0xFFFFu; /* mod 2^32 */
     const int32_t phi = trig_wrap_bam((int32_t)dir);
     const int32_t ux = trig_cos(phi);
@@ -662,7 +662,7 @@ explore_status_t polar_grid_update_beam(polar_grid_t *grid, const polar_geometry
         uint16_t c = cell_of_point_cached(geom, &wc, x, y);
         if (c != cur) {
             if (cur != POLAR_NO_CELL) {
-                free_cell(grid, geom, &rule, done, cur, end_cell, t, &res);
+                free_cell(grid, geom, rule, done, cur, end_cell, t, res);
             }
             cur = c;
         }
@@ -673,15 +673,72 @@ explore_status_t polar_grid_update_beam(polar_grid_t *grid, const polar_geometry
     }
     if (cur != POLAR_NO_CELL) {
         /* Only when the sample budget ran out inside the grid (polar_grid.h: never in practice). */
-        free_cell(grid, geom, &rule, done, cur, end_cell, t, &res);
+        free_cell(grid, geom, rule, done, cur, end_cell, t, res);
     }
-    res.samples = (uint16_t)n;
+    res->samples = (uint16_t)n;
     if (end_cell != POLAR_NO_CELL) {
-        apply_rule(geom, &rule, polar_cell_ring(end_cell), range_mm, &grid->occ[end_cell],
-                   POLAR_OCC_HIT, &res);
+        apply_rule(geom, rule, polar_cell_ring(end_cell), range_mm, &grid->occ[end_cell], POLAR_OCC_HIT, res);
     }
+}
+
+explore_status_t polar_grid_update_beam(polar_grid_t *grid, const polar_geometry_t *geom,
+                                        const ipose_t *robot_in_landmark, int32_t beam_angle_bam,
+                                        int32_t range_mm, bool hit, polar_update_result_t *out)
+{
+    polar_update_result_t res = {0u, 0u, 0u, 0u};
+    if (grid == NULL || geom == NULL || range_mm < 0) {
+        return EXPLORE_ERR_ARG;
+    }
+    rule_t rule;
+    int32_t ox;
+    int32_t oy;
+    int32_t heading;
+    explore_status_t st = pose_prepare(robot_in_landmark, &rule, &ox, &oy, &heading);
+    if (st != EXPLORE_OK) {
+        return st;
+    }
+    beam_walk(grid, geom, &rule, ox, oy, heading, beam_angle_bam, range_mm, hit, &res);
     if (out != NULL) {
         *out = res;
+    }
+    return EXPLORE_OK;
+}
+
+/* a + b, saturating at UINT16_MAX (the counts of a whole ring). */
+static uint16_t add_count(uint16_t a, uint16_t b)
+{
+    const uint32_t s = (uint32_t)a + b;
+    return s > UINT16_MAX ? (uint16_t)UINT16_MAX : (uint16_t)s;
+}
+
+explore_status_t polar_grid_update_ring(polar_grid_t *grid, const polar_geometry_t *geom,
+                                        const ipose_t *robot_in_landmark, const uint16_t *range_mm,
+                                        uint32_t count, uint16_t range_max_mm, polar_update_result_t *out)
+{
+    polar_update_result_t total = {0u, 0u, 0u, 0u};
+    if (grid == NULL || geom == NULL || (range_mm == NULL && count > 0u)) {
+        return EXPLORE_ERR_ARG;
+    }
+    rule_t rule;
+    int32_t ox;
+    int32_t oy;
+    int32_t heading;
+    explore_status_t st = pose_prepare(robot_in_landmark, &rule, &ox, &oy, &heading);
+    if (st != EXPLORE_OK) {
+        return st;
+    }
+    for (uint32_t b = 0u; b < count; ++b) {
+        const int32_t angle = (int32_t)((b * 65536u) / count);
+        const int32_t r = range_mm[b] > range_max_mm ? range_max_mm : range_mm[b];
+        polar_update_result_t res = {0u, 0u, 0u, 0u};
+        beam_walk(grid, geom, &rule, ox, oy, heading, angle, r, r < range_max_mm, &res);
+        total.full = add_count(total.full, res.full);
+        total.half = add_count(total.half, res.half);
+        total.skipped = add_count(total.skipped, res.skipped);
+        total.samples = add_count(total.samples, res.samples);
+    }
+    if (out != NULL) {
+        *out = total;
     }
     return EXPLORE_OK;
 }

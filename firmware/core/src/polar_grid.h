@@ -335,6 +335,16 @@ explore_status_t polar_grid_update_beam(polar_grid_t *grid, const polar_geometry
                                         const ipose_t *robot_in_landmark, int32_t beam_angle_bam,
                                         int32_t range_mm, bool hit, polar_update_result_t *out);
 
+/// The range ring of one frame (`count` beams, beam 0 along the heading, counter-clockwise):
+/// polar_grid_update_beam for each beam b at b·65536 / count BAM, reading
+/// min(range_mm[b], range_max_mm) and a hit when below range_max_mm, with the pose's checks and
+/// update rule made once for all. `out` (may be NULL) gets the counts summed over the beams, each
+/// saturating at 65535. Errors as polar_grid_update_beam, and EXPLORE_ERR_ARG for NULL ranges
+/// with count > 0; nothing is changed on an error.
+explore_status_t polar_grid_update_ring(polar_grid_t *grid, const polar_geometry_t *geom,
+                                        const ipose_t *robot_in_landmark, const uint16_t *range_mm,
+                                        uint32_t count, uint16_t range_max_mm, polar_update_result_t *out);
+
 /// Record whether the landmark was recognised from where the robot is.
 ///   The robot's cell is the cell of the pose box midpoint; it gets POLAR_VIS_SEEN when
 ///   `recognised`, POLAR_VIS_UNSEEN when not, weighed by the update rule with d = 0, that is

@@ -121,6 +121,53 @@ explore_status_t relmap_robot_in_landmark(int32_t range_mm, int32_t range_bound_
     return EXPLORE_OK;
 }
 
+/* Fuse the measurement lo←hi `meas` into the pair's relation, or start it (relmap_observe_pair's
+ * results and counts). */
+static explore_status_t fuse(relmap_t *map, uint8_t lo, uint8_t hi, const ipose_t *meas)
+{
+    bool found = false;
+    uint16_t at = locate(map, lo, hi, &found);
+    if (!found) {
+        if (map->count >= (uint16_t)EXPLORE_MAX_RELATIONS) {
+            map->counters.full = sat_inc32(map->counters.full);
+            return EXPLORE_ERR_FULL;
+        }
+        EXPLORE_ASSERT(at <= map->count);
+        memmove(&map->rel[at + 1u], &map->rel[at],
+                (size_t)(map->count - at) * sizeof map->rel[0]);
+        relmap_relation_t *nr = &map->rel[at];
+        memset(nr, 0, sizeof *nr);
+        nr->pose = *meas;
+        nr->fused = 1u;
+        nr->slot_lo = lo;
+        nr->slot_hi = hi;
+        map->count = (uint16_t)(map->count + 1u);
+        map->counters.measurements = sat_inc32(map->counters.measurements);
+        return EXPLORE_OK;
+    }
+
+    relmap_relation_t *r = &map->rel[at];
+    map->counters.measurements = sat_inc32(map->counters.measurements);
+    ipose_t both;
+    if (ipose_intersect(&both, r->pose, *meas) == EXPLORE_OK) {
+        r->pose = both;
+        r->fused = sat_inc32(r->fused);
+        map->counters.fused = sat_inc32(map->counters.fused);
+        return EXPLORE_OK;
+    }
+    /* Inconsistent: record both boxes, then restart the pair from the measurement. */
+    map->counters.inconsistencies = sat_inc32(map->counters.inconsistencies);
+    map->last_inconsistency.previous = r->pose;
+    map->last_inconsistency.measured = *meas;
+    map->last_inconsistency.serial = map->counters.inconsistencies;
+    map->last_inconsistency.slot_lo = lo;
+    map->last_inconsistency.slot_hi = hi;
+    r->pose = *meas;
+    r->fused = 1u;
+    r->inconsistencies = sat_inc16(r->inconsistencies);
+    return EXPLORE_ERR_EMPTY;
+}
+
 explore_status_t relmap_observe_pair(relmap_t *map, uint8_t slot_i, const ipose_t *robot_in_i,
                                      uint8_t slot_j, const ipose_t *robot_in_j)
 {
@@ -139,48 +186,51 @@ explore_status_t relmap_observe_pair(relmap_t *map, uint8_t slot_i, const ipose_
     const ipose_t *robot_in_hi = i_is_lo ? robot_in_j : robot_in_i;
     /* lo←hi = lo←robot ⊕ robot←hi, measured in the stored orientation. */
     ipose_t meas = ipose_compose(*robot_in_lo, ipose_invert(*robot_in_hi));
+    return fuse(map, lo, hi, &meas);
+}
 
-    bool found = false;
-    uint16_t at = locate(map, lo, hi, &found);
-    if (!found) {
-        if (map->count >= (uint16_t)EXPLORE_MAX_RELATIONS) {
-            map->counters.full = sat_inc32(map->counters.full);
-            return EXPLORE_ERR_FULL;
+uint32_t relmap_observe_frame(relmap_t *map, const uint8_t *slots, const ipose_t *robot_in, uint32_t n)
+{
+    if (map == NULL || slots == NULL || robot_in == NULL || n > (uint32_t)EXPLORE_MAX_OBSERVATIONS) {
+        return 0u;
+    }
+    /* each sighting's inverse and the sine and cosine of its heading, once for all its pairs:
+     * the pair's measurement is then relmap_observe_pair's, bit for bit (ipose_compose turns the
+     * inverse by lo's heading; ivec2_rotate_cs with its sine and cosine is that rotation) */
+    ipose_t inverse[EXPLORE_MAX_OBSERVATIONS];
+    interval_t c[EXPLORE_MAX_OBSERVATIONS];
+    interval_t sn[EXPLORE_MAX_OBSERVATIONS];
+    bool ok[EXPLORE_MAX_OBSERVATIONS];
+    for (uint32_t k = 0u; k < n; ++k) {
+        ok[k] = slot_ok(slots[k]) && pose_ok(&robot_in[k]);
+        if (ok[k]) {
+            inverse[k] = ipose_invert(robot_in[k]);
+            c[k] = interval_cos(robot_in[k].theta);
+            sn[k] = interval_sin(robot_in[k].theta);
         }
-        EXPLORE_ASSERT(at <= map->count);
-        memmove(&map->rel[at + 1u], &map->rel[at],
-                (size_t)(map->count - at) * sizeof map->rel[0]);
-        relmap_relation_t *nr = &map->rel[at];
-        memset(nr, 0, sizeof *nr);
-        nr->pose = meas;
-        nr->fused = 1u;
-        nr->slot_lo = lo;
-        nr->slot_hi = hi;
-        map->count = (uint16_t)(map->count + 1u);
-        map->counters.measurements = sat_inc32(map->counters.measurements);
-        return EXPLORE_OK;
     }
-
-    relmap_relation_t *r = &map->rel[at];
-    map->counters.measurements = sat_inc32(map->counters.measurements);
-    ipose_t both;
-    if (ipose_intersect(&both, r->pose, meas) == EXPLORE_OK) {
-        r->pose = both;
-        r->fused = sat_inc32(r->fused);
-        map->counters.fused = sat_inc32(map->counters.fused);
-        return EXPLORE_OK;
+    uint32_t pairs = 0u;
+    for (uint32_t a = 0u; a < n; ++a) {
+        for (uint32_t b = a + 1u; b < n; ++b) {
+            if (slots[a] == slots[b] || !slot_ok(slots[a]) || !slot_ok(slots[b])) {
+                continue;
+            }
+            pairs++;
+            if (!ok[a] || !ok[b]) {
+                map->counters.rejected = sat_inc32(map->counters.rejected);
+                continue;
+            }
+            const uint32_t lo = slots[a] < slots[b] ? a : b;
+            const uint32_t hi = lo == a ? b : a;
+            const ipose_t *p = &robot_in[lo];
+            const ipose_t *q = &inverse[hi];
+            const ivec2_t turned = ivec2_rotate_cs(ivec2_make(q->x, q->y), c[lo], sn[lo]);
+            const ipose_t meas = ipose_make(interval_add(p->x, turned.x), interval_add(p->y, turned.y),
+                                            interval_angle_add(p->theta, q->theta));
+            (void)fuse(map, slots[lo], slots[hi], &meas);
+        }
     }
-    /* Inconsistent: record both boxes, then restart the pair from the measurement. */
-    map->counters.inconsistencies = sat_inc32(map->counters.inconsistencies);
-    map->last_inconsistency.previous = r->pose;
-    map->last_inconsistency.measured = meas;
-    map->last_inconsistency.serial = map->counters.inconsistencies;
-    map->last_inconsistency.slot_lo = lo;
-    map->last_inconsistency.slot_hi = hi;
-    r->pose = meas;
-    r->fused = 1u;
-    r->inconsistencies = sat_inc16(r->inconsistencies);
-    return EXPLORE_ERR_EMPTY;
+    return pairs;
 }
 
 explore_status_t relmap_get(const relmap_t *map, uint8_t from_slot, uint8_t to_slot,

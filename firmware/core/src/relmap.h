@@ -112,6 +112,13 @@ explore_status_t relmap_robot_in_landmark(int32_t range_mm, int32_t range_bound_
 explore_status_t relmap_observe_pair(relmap_t *map, uint8_t slot_i, const ipose_t *robot_in_i,
                                      uint8_t slot_j, const ipose_t *robot_in_j);
 
+/// Every pair of one frame's sightings fused, as relmap_observe_pair(slots[a], robot_in[a],
+/// slots[b], robot_in[b]) for a < b with different slots, in that order, with the same results
+/// and counts: each sighting's inverse and heading's sine and cosine are taken once for all its
+/// pairs. `n` is at most EXPLORE_MAX_OBSERVATIONS. Returns the pairs measured (0 on a bad
+/// argument).
+uint32_t relmap_observe_frame(relmap_t *map, const uint8_t *slots, const ipose_t *robot_in, uint32_t n);
+
 /// from_slot←to_slot (pose of to_slot's frame in from_slot's frame, mm and BAM) from the pair's
 /// own relation, inverted when from_slot > to_slot; the identity when the slots are equal.
 /// EXPLORE_ERR_EMPTY (out untouched) when the pair has no relation; EXPLORE_ERR_ARG on NULL or a

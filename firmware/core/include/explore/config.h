@@ -166,6 +166,19 @@
 #endif
 
 /**
+ * \brief Compositions of pose carries through the relational map in one explorer_step at most.
+ * \par Description: a landmark whose pose box was dropped gets one carried from another's,
+ *      composed along the relations between them (one composition per relation and one for the
+ *      pose, about 2 000 to 3 000 instructions each; the search of the chains from it counts as
+ *      RELMAP_MAX_CHAIN_LINKS). A carry that needs more goes on at the next step; a selection
+ *      that has more to carry takes more steps, the robot stopped.
+ * \par Limits: RELMAP_MAX_CHAIN_LINKS * 2 + 1 to 65535 (a whole chain and its search fit).
+ */
+#ifndef EXPLORE_CARRY_WORK_PER_STEP
+#define EXPLORE_CARRY_WORK_PER_STEP 64
+#endif
+
+/**
  * \brief Samples one range beam takes at most when it is traced through a local map.
  * \par Description: the sampling step of the grid's geometry is chosen so that a chord of the
  *      whole grid (twice the outer radius) takes fewer samples than this; the bound keeps one

@@ -34,7 +34,7 @@ typedef enum explorer_mode {
 typedef struct explorer_tuning {
     /* perception upkeep (§4.1, §4.2) */
     int32_t places_every_frames;     ///< frames between two place recomputations, frames (default 40, 1..1000)
-    int32_t pairs_every_frames;      ///< frames between two place-graph pair updates, frames (default 20, 1..1000)
+    int32_t pairs_every_frames;      ///< frames between the starts of two place-graph pair rebuilds (each done in slices over some steps), frames (default 20, 1..1000)
     int32_t overlap_pct;             ///< place-graph overlap rule: share of a cell's footprint inside the place, % (default 50, 50..100)
     int32_t start_place_near_mm;     ///< a plan may start from a place whose centre is this near the robot, mm (default 1500, 0..20000)
     /* target selection (§3) */
@@ -247,6 +247,31 @@ explore_status_t explorer_init(explorer_t *ex, const explorer_def_t *def);
 
 /// Run one control step: take `frame`, write the answer to `out` (always, also on error:
 /// then a stop for frame->seq). EXPLORE_ERR_BAD_INPUT when the frame was refused (counted).
+///
+/// Work: every part of a step is bounded, and what does not fit one step is spread over several
+/// (explorer_step_work tells which parts a step ran). At most, in one step:
+///   - perception: the odometry of every landmark slot; each observation (at most
+///     EXPLORE_MAX_OBSERVATIONS) as a sighting, and every pair of them fused into the relational
+///     map (at most EXPLORE_MAX_OBSERVATIONS · (EXPLORE_MAX_OBSERVATIONS - 1) / 2 compositions and
+///     intersections); the range ring into one local map (EXPLORE_MAX_RANGE_BEAMS beams of at
+///     most POLAR_BEAM_MAX_SAMPLES samples each; once more in a step whose planned stage is
+///     blocked); the visibility of every landmark with a pose (one
+///     sector of its grid each); and every places_every_frames frames the places of one landmark
+///     (PLACES_RECOMPUTE_BUDGET flood-fill steps) and the pruning of the place graph;
+///   - the state machine, one of: a selection (the place-graph costs from every place the robot
+///     is in: one Dijkstra over EXPLORE_MAX_PLACES places per landmark in view, the planner's view
+///     of the graph built once; and the global plan, which reuses them); one plan of a planned
+///     route, local (grid_plan_shortest, at most EXPLORE_GRID_CELLS cells settled) or global (as
+///     in a selection), another one waiting for the next step; a frontier trip's choice, one step
+///     scanning at most 8 grids and then one local plan a step, or one step of a
+///     trip (a scan of its grid and one local plan); or a step of travel, approach or circuit;
+///   - pose carries through the relational map: at most EXPLORE_CARRY_WORK_PER_STEP compositions
+///     (a selection with more to carry takes more steps, the robot stopped);
+///   - upkeep: one slice of the place-graph pair rebuild under way (at most
+///     PLACE_GRAPH_PAIR_STEP_CELLS cell tests), not in a step that made a plan, a selection or a
+///     frontier scan.
+/// Measured over the world suite (tests/bench/step_cost.py, docs/acceptance/README.md): see
+/// docs/acceptance/README.md, "Instructions per step".
 explore_status_t explorer_step(explorer_t *ex, const sensor_frame_t *frame, motion_cmd_t *out);
 
 /// The counters of `ex`.
