@@ -42,12 +42,13 @@ WORK = ["grid", "relations", "places", "pairs", "carry", "select", "graph_plan",
 
 #: The costly operations reported one by one: the function whose inclusive count is taken.
 OPERATIONS = [
-    "polar_grid_update_beam", "polar_grid_mark_sightline", "relmap_observe_pair",
+    "polar_grid_update_ring", "polar_grid_update_beam", "polar_grid_mark_sightline",
+    "relmap_observe_frame", "relmap_observe_pair", "nav_track_odometry", "nav_track_odometry_by",
     "places_recompute", "place_graph_prune", "place_graph_update_pair", "place_graph_pair_step",
-    "explorer_select_target", "place_graph_costs", "explorer_plan_route", "place_graph_plan",
-    "graph_plan_shortest", "graph_plan_all_costs", "explorer_follow_route", "grid_plan_shortest",
-    "grid_plan_step", "explorer_frontier_begin", "explorer_frontier_step", "ex_carry_track",
-    "relmap_carry_pose", "relmap_best_chain",
+    "explorer_select_target", "place_graph_costs", "place_graph_view_costs", "explorer_plan_route",
+    "place_graph_plan", "graph_plan_shortest", "graph_plan_all_costs", "explorer_follow_route",
+    "grid_plan_shortest", "explorer_frontier_begin", "explorer_frontier_step", "ex_carry_track",
+    "relmap_carry_pose", "relmap_best_chain", "relmap_chains_from", "relmap_find_from",
 ]
 
 LIMIT = 1_000_000

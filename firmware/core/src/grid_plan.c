@@ -350,12 +350,13 @@ static bool target_empty(const uint8_t *target)
 static uint32_t entry_factor(grid_plan_scratch_t *s, const grid_plan_def_t *def,
                              const polar_geometry_t *geom, const polar_grid_t *grid, uint32_t cell)
 {
-    uint16_t c = (uint16_t)cell;
-    if (polar_grid_is_occupied(grid, c)) {
+    /* polar_grid_is_occupied and polar_grid_is_free, read in place (cell is in range) */
+    const int32_t occ = grid->occ[cell];
+    if (occ >= POLAR_OCCUPIED_MIN) {
         return 0u;
     }
     uint32_t f = 100u;
-    if (!polar_grid_is_free(grid, c)) {
+    if (occ > POLAR_FREE_MAX) {
         f += (uint32_t)def->unknown_cost_pct - 100u;
     }
     if (def->clearance_mm > 0) {

@@ -126,6 +126,8 @@ explore_status_t polar_geometry_init(polar_geometry_t *geom, const polar_geometr
         g.sector_sin[k] = interval_sin(b);
         g.edge_cos[k] = trig_cos(b0);
         g.edge_sin[k] = trig_sin(b0);
+        g.mid_cos[k] = trig_cos(b0 + POLAR_SECTOR_BAM / 2);
+        g.mid_sin[k] = trig_sin(b0 + POLAR_SECTOR_BAM / 2);
     }
     *geom = g;
     return EXPLORE_OK;
@@ -341,11 +343,11 @@ explore_status_t polar_cell_center(const polar_geometry_t *geom, uint16_t cell, 
     }
     uint32_t ring = polar_cell_ring(cell);
     int64_t sum = (int64_t)geom->edge_mm[ring] + geom->edge_mm[ring + 1u]; /* 2 × mid radius */
-    int32_t bearing = (int32_t)(polar_cell_sector(cell) * (uint32_t)POLAR_SECTOR_BAM) +
-                      POLAR_SECTOR_BAM / 2;
-    /* (sum/2)·cos / 2^15, rounded to nearest: (sum·cos + 2^15) >> 16, floor. */
-    out->x_mm = (int32_t)imath_shr_floor(sum * trig_cos(bearing) + 32768, 16u);
-    out->y_mm = (int32_t)imath_shr_floor(sum * trig_sin(bearing) + 32768, 16u);
+    const uint32_t sector = polar_cell_sector(cell);
+    /* (sum/2)·cos / 2^15, rounded to nearest: (sum·cos + 2^15) >> 16, floor; cos and sin of the
+     * sector's mid bearing from the geometry */
+    out->x_mm = (int32_t)imath_shr_floor(sum * geom->mid_cos[sector] + 32768, 16u);
+    out->y_mm = (int32_t)imath_shr_floor(sum * geom->mid_sin[sector] + 32768, 16u);
     return EXPLORE_OK;
 }
 

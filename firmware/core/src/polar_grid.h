@@ -133,11 +133,14 @@ typedef struct polar_geometry {
     int32_t min_step_mm;
     /// interval_cos / interval_sin (Q15) of each sector's bearings widened by
     /// GEOM_ATAN2_MAX_ERR_BAM either side (polar_cell_box), and the direction of each sector's
-    /// first edge, trig_cos / trig_sin (Q15; the sector tests of polar_box_cells).
+    /// first edge, trig_cos / trig_sin (Q15; the sector tests of the cell lookups).
     interval_t sector_cos[EXPLORE_GRID_SECTORS];
     interval_t sector_sin[EXPLORE_GRID_SECTORS];
     int32_t edge_cos[EXPLORE_GRID_SECTORS];
     int32_t edge_sin[EXPLORE_GRID_SECTORS];
+    /// trig_cos / trig_sin (Q15) of each sector's mid bearing (polar_cell_center).
+    int32_t mid_cos[EXPLORE_GRID_SECTORS];
+    int32_t mid_sin[EXPLORE_GRID_SECTORS];
 } polar_geometry_t;
 
 /// The default definition: outer radius 8000 mm, first ring 250 mm.
