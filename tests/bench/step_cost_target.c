@@ -24,42 +24,6 @@
 #include "semihost.h"
 #include "step_frames.h"
 
-enum { SYS_OPEN = 0x01, SYS_CLOSE = 0x02, SYS_WRITE = 0x05, SYS_READ = 0x06 };
-enum { OPEN_RB = 1, OPEN_WB = 5 };
-
-static uint32_t call(uint32_t op, const void *arg)
-{
-    register uint32_t r0 __asm("r0") = op;
-    register const void *r1 __asm("r1") = arg;
-    __asm volatile("bkpt 0xAB" : "+r"(r0) : "r"(r1) : "memory");
-    return r0;
-}
-
-static int32_t file_open(const char *name, uint32_t mode)
-{
-    const uint32_t block[3] = {(uint32_t)(uintptr_t)name, mode, (uint32_t)strlen(name)};
-    return (int32_t)call(SYS_OPEN, block);
-}
-
-/* Read exactly `len` bytes; false at the end of the file or on an error. */
-static bool file_read(int32_t fd, void *buf, uint32_t len)
-{
-    const uint32_t block[3] = {(uint32_t)fd, (uint32_t)(uintptr_t)buf, len};
-    return call(SYS_READ, block) == 0u; /* the bytes not read */
-}
-
-static bool file_write(int32_t fd, const void *buf, uint32_t len)
-{
-    const uint32_t block[3] = {(uint32_t)fd, (uint32_t)(uintptr_t)buf, len};
-    return call(SYS_WRITE, block) == 0u;
-}
-
-static void file_close(int32_t fd)
-{
-    const uint32_t block[1] = {(uint32_t)fd};
-    (void)call(SYS_CLOSE, block);
-}
-
 void explore_assert_fail(const char *file, int line, const char *expr)
 {
     semihost_write("FAIL: core assertion ");
@@ -160,10 +124,10 @@ int main(void)
         semihost_write("FAIL: -append \"FRAMES OUT\"\n");
         return 2;
     }
-    const int32_t in = file_open(names[1], OPEN_RB);
-    const int32_t out = file_open(names[2], OPEN_WB);
+    const int32_t in = semihost_open(names[1], SEMIHOST_OPEN_RB);
+    const int32_t out = semihost_open(names[2], SEMIHOST_OPEN_WB);
     uint8_t header[STEP_FRAMES_HEADER_WORDS * 4u];
-    if (in < 0 || out < 0 || !file_read(in, header, sizeof header) || word(header, 0) != STEP_FRAMES_MAGIC ||
+    if (in < 0 || out < 0 || !semihost_read(in, header, sizeof header) || word(header, 0) != STEP_FRAMES_MAGIC ||
         word(header, 1) != STEP_FRAMES_VERSION || word(header, 10) != EXPLORE_MAX_RANGE_BEAMS ||
         word(header, 11) != EXPLORE_MAX_OBSERVATIONS) {
         semihost_write("FAIL: not a frame file of this configuration\n");
@@ -193,7 +157,7 @@ int main(void)
     uint32_t differ = 0;
     uint64_t max_instr = 0;
     for (uint32_t k = 0; k < frames; ++k) {
-        if (!file_read(in, record, sizeof record)) {
+        if (!semihost_read(in, record, sizeof record)) {
             semihost_write("FAIL: the frame file ends early\n");
             return 2;
         }
@@ -218,13 +182,13 @@ int main(void)
         append_u32(explorer_step_work(&explorer));
         append("\n");
         if (line_len > sizeof line - 64u) {
-            (void)file_write(out, line, line_len);
+            (void)semihost_write_file(out, line, line_len);
             line_len = 0;
         }
     }
-    (void)file_write(out, line, line_len);
-    file_close(out);
-    file_close(in);
+    (void)semihost_write_file(out, line, line_len);
+    semihost_close(out);
+    semihost_close(in);
     semihost_write("step_cost_target: ");
     semihost_write_u32(frames);
     semihost_write(" steps, largest ");

@@ -1,8 +1,14 @@
-/* semihost.c — Arm semihosting through BKPT 0xAB: SYS_WRITE0, SYS_GET_CMDLINE, SYS_TIME and
- * SYS_EXIT_EXTENDED (Arm, "Semihosting for AArch32 and AArch64", 2.0). */
+/* semihost.c — Arm semihosting through BKPT 0xAB: SYS_OPEN, SYS_CLOSE, SYS_WRITE0, SYS_WRITE,
+ * SYS_READ, SYS_GET_CMDLINE, SYS_TIME and SYS_EXIT_EXTENDED (Arm, "Semihosting for AArch32 and
+ * AArch64", 2.0). */
 #include "semihost.h"
 
-enum { SYS_WRITE0 = 0x04, SYS_TIME = 0x11, SYS_GET_CMDLINE = 0x15, SYS_EXIT_EXTENDED = 0x20 };
+#include <string.h>
+
+enum {
+    SYS_OPEN = 0x01, SYS_CLOSE = 0x02, SYS_WRITE0 = 0x04, SYS_WRITE = 0x05, SYS_READ = 0x06,
+    SYS_TIME = 0x11, SYS_GET_CMDLINE = 0x15, SYS_EXIT_EXTENDED = 0x20
+};
 enum { ADP_STOPPED_APPLICATION_EXIT = 0x20026 };
 
 static uint32_t semihost_call(uint32_t op, const void *arg)
@@ -77,4 +83,28 @@ int semihost_cmdline(char *buf, size_t cap)
 uint32_t semihost_time_s(void)
 {
     return semihost_call(SYS_TIME, NULL);
+}
+
+int32_t semihost_open(const char *name, uint32_t mode)
+{
+    const uint32_t block[3] = {(uint32_t)(uintptr_t)name, mode, (uint32_t)strlen(name)};
+    return (int32_t)semihost_call(SYS_OPEN, block);
+}
+
+bool semihost_read(int32_t fd, void *buf, uint32_t len)
+{
+    const uint32_t block[3] = {(uint32_t)fd, (uint32_t)(uintptr_t)buf, len};
+    return semihost_call(SYS_READ, block) == 0u; /* the bytes not read */
+}
+
+bool semihost_write_file(int32_t fd, const void *buf, uint32_t len)
+{
+    const uint32_t block[3] = {(uint32_t)fd, (uint32_t)(uintptr_t)buf, len};
+    return semihost_call(SYS_WRITE, block) == 0u; /* the bytes not written */
+}
+
+void semihost_close(int32_t fd)
+{
+    const uint32_t block[1] = {(uint32_t)fd};
+    (void)semihost_call(SYS_CLOSE, block);
 }

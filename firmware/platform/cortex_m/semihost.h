@@ -9,6 +9,7 @@
 #ifndef EXPLORE_SEMIHOST_H
 #define EXPLORE_SEMIHOST_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -38,5 +39,21 @@ int semihost_cmdline(char *buf, size_t cap);
 
 /// The host's clock: seconds since 1970.
 uint32_t semihost_time_s(void);
+
+/// Files on the host, for the test and benchmark images. Modes of semihost_open (ISO C fopen's):
+#define SEMIHOST_OPEN_RB 1u          ///< "rb"
+#define SEMIHOST_OPEN_WB 5u          ///< "wb"
+
+/// Open `name` on the host; a handle, or -1.
+int32_t semihost_open(const char *name, uint32_t mode);
+
+/// Read exactly `len` bytes; false at the end of the file or on an error.
+bool semihost_read(int32_t fd, void *buf, uint32_t len);
+
+/// Write all `len` bytes; false on an error.
+bool semihost_write_file(int32_t fd, const void *buf, uint32_t len);
+
+/// Close a handle of semihost_open.
+void semihost_close(int32_t fd);
 
 #endif /* EXPLORE_SEMIHOST_H */
