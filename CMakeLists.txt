@@ -136,7 +136,7 @@ if(CMAKE_CROSSCOMPILING)
   if(TARGET explore_controller)
     find_package(Python3 COMPONENTS Interpreter REQUIRED)
     set(_budget ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/explore_tools/budget.py
-        --elf $<TARGET_FILE:explore_controller> --ci-dir ${CMAKE_BINARY_DIR}/firmware
+        --elf $<TARGET_FILE:explore_controller> --ci-dir ${PROJECT_BINARY_DIR}/firmware
         --size ${CMAKE_SIZE} --nm ${CMAKE_NM}
         # the fault handlers report on a reserved stack of their own (startup.c)
         --own-stack cortex_m_fault_report=512)
@@ -144,7 +144,7 @@ if(CMAKE_CROSSCOMPILING)
       list(APPEND _budget --fpu)   # exception frames carry the FPU context
     endif()
     add_custom_target(explore_budget ALL
-      COMMAND ${_budget} --json ${CMAKE_BINARY_DIR}/budget.json --no-fail
+      COMMAND ${_budget} --json ${PROJECT_BINARY_DIR}/budget.json --no-fail
       DEPENDS explore_controller COMMENT "Memory budgets of the controller image (${EXPLORE_CPU})"
       VERBATIM)
     if(EXPLORE_BUILD_TESTS)
