@@ -73,34 +73,7 @@ uint32_t imath_hypot_mm(int64_t dx, int64_t dy)
 
 /* ---- shifts ------------------------------------------------------------------------------ */
 
-int64_t imath_shr_floor(int64_t x, uint32_t shift)
-{
-    EXPLORE_ASSERT(shift <= 62u);
-    if (shift == 0u) {
-        return x;
-    }
-    if (x >= 0) {
-        return (int64_t)((uint64_t)x >> shift);
-    }
-    /* floor(x / 2^s) = -ceil(|x| / 2^s); |x| taken in uint64_t is exact even for INT64_MIN, and
-     * the quotient is below 2^62 for s >= 1, so negating it is safe. */
-    uint64_t mag = 0u - (uint64_t)x;
-    uint64_t q = (mag + ((UINT64_C(1) << shift) - 1u)) >> shift;
-    return -(int64_t)q;
-}
-
-int64_t imath_shr_ceil(int64_t x, uint32_t shift)
-{
-    EXPLORE_ASSERT(shift <= 62u);
-    if (shift == 0u) {
-        return x;
-    }
-    if (x >= 0) {
-        return (int64_t)(((uint64_t)x + ((UINT64_C(1) << shift) - 1u)) >> shift);
-    }
-    uint64_t mag = 0u - (uint64_t)x;
-    return -(int64_t)(mag >> shift); /* ceil(x / 2^s) = -floor(|x| / 2^s) */
-}
+/* imath_shr_floor and imath_shr_ceil are inline, in imath.h. */
 
 /* ---- rotation ----------------------------------------------------------------------------- */
 

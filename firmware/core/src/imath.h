@@ -18,6 +18,8 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "explore/status.h"
+
 /* ---- square roots and lengths ----------------------------------------------------------- */
 
 /// floor(sqrt(n)) for any n (0 .. 2^64 - 1); 32 rounds of shifts and subtractions, no division.
@@ -32,11 +34,39 @@ uint32_t imath_hypot_mm(int64_t dx, int64_t dy);
 
 /* ---- shifts ------------------------------------------------------------------------------ */
 
+/* Inline: the interval and pose code shifts by a constant, which a 32-bit core then does in a
+ * few instructions instead of a call and a variable 64-bit shift. */
+
 /// floor(x / 2^shift) for any x and shift in 0..62 (never relies on >> of a negative value).
-int64_t imath_shr_floor(int64_t x, uint32_t shift);
+static inline int64_t imath_shr_floor(int64_t x, uint32_t shift)
+{
+    EXPLORE_ASSERT(shift <= 62u);
+    if (shift == 0u) {
+        return x;
+    }
+    if (x >= 0) {
+        return (int64_t)((uint64_t)x >> shift);
+    }
+    /* floor(x / 2^s) = -ceil(|x| / 2^s); |x| taken in uint64_t is exact even for INT64_MIN, and
+     * the quotient is below 2^62 for s >= 1, so negating it is safe. */
+    uint64_t mag = 0u - (uint64_t)x;
+    uint64_t q = (mag + ((UINT64_C(1) << shift) - 1u)) >> shift;
+    return -(int64_t)q;
+}
 
 /// ceil(x / 2^shift) for any x and shift in 0..62.
-int64_t imath_shr_ceil(int64_t x, uint32_t shift);
+static inline int64_t imath_shr_ceil(int64_t x, uint32_t shift)
+{
+    EXPLORE_ASSERT(shift <= 62u);
+    if (shift == 0u) {
+        return x;
+    }
+    if (x >= 0) {
+        return (int64_t)(((uint64_t)x + ((UINT64_C(1) << shift) - 1u)) >> shift);
+    }
+    uint64_t mag = 0u - (uint64_t)x;
+    return -(int64_t)(mag >> shift); /* ceil(x / 2^s) = -floor(|x| / 2^s) */
+}
 
 /* ---- rotation ----------------------------------------------------------------------------- */
 

@@ -184,23 +184,33 @@ interval_t interval_sub(interval_t a, interval_t b)
 }
 
 /* Exact extremes of x·y over the box a × b (bilinear: attained at corners). Each product is
- * below 2^62 in magnitude, so int64_t holds it. */
+ * below 2^62 in magnitude, so int64_t holds it. The signs of the ends say which corners: two
+ * products, four only when both intervals straddle zero. */
 static void mul_range(interval_t a, interval_t b, int64_t *lo, int64_t *hi)
 {
-    int64_t p0 = (int64_t)a.lo * b.lo;
-    int64_t p1 = (int64_t)a.lo * b.hi;
-    int64_t p2 = (int64_t)a.hi * b.lo;
-    int64_t p3 = (int64_t)a.hi * b.hi;
-    int64_t mn = p0;
-    int64_t mx = p0;
-    if (p1 < mn) { mn = p1; }
-    if (p1 > mx) { mx = p1; }
-    if (p2 < mn) { mn = p2; }
-    if (p2 > mx) { mx = p2; }
-    if (p3 < mn) { mn = p3; }
-    if (p3 > mx) { mx = p3; }
-    *lo = mn;
-    *hi = mx;
+    if (b.lo >= 0) {
+        /* b >= 0: the least is at a.lo, the greatest at a.hi */
+        *lo = (int64_t)a.lo * (a.lo >= 0 ? b.lo : b.hi);
+        *hi = (int64_t)a.hi * (a.hi >= 0 ? b.hi : b.lo);
+    } else if (b.hi <= 0) {
+        /* b <= 0: the least is at a.hi, the greatest at a.lo */
+        *lo = (int64_t)a.hi * (a.hi >= 0 ? b.lo : b.hi);
+        *hi = (int64_t)a.lo * (a.lo >= 0 ? b.hi : b.lo);
+    } else if (a.lo >= 0) {
+        *lo = (int64_t)a.hi * b.lo; /* b straddles zero, a >= 0 */
+        *hi = (int64_t)a.hi * b.hi;
+    } else if (a.hi <= 0) {
+        *lo = (int64_t)a.lo * b.hi; /* b straddles zero, a <= 0 */
+        *hi = (int64_t)a.lo * b.lo;
+    } else {
+        /* both straddle zero */
+        const int64_t n0 = (int64_t)a.lo * b.hi;
+        const int64_t n1 = (int64_t)a.hi * b.lo;
+        const int64_t p0 = (int64_t)a.lo * b.lo;
+        const int64_t p1 = (int64_t)a.hi * b.hi;
+        *lo = n0 < n1 ? n0 : n1;
+        *hi = p0 > p1 ? p0 : p1;
+    }
 }
 
 static bool is_zero(interval_t a)

@@ -262,63 +262,78 @@ static uint16_t cell_of_point(const polar_geometry_t *geom, int64_t x, int64_t y
 }
 
 /* The lookup of the beam walk: cell_of_point, bit for bit, but cheap while the samples stay in
- * one cell. The ring is confirmed by two comparisons of the squared distance; the sector by two
- * cross products with the sector's edge directions from the Q15 table, with a margin that makes
- * the shortcut agree with geom_atan2_bam: with d = (c, s) within 1 LSB of 32768·(cos a, sin a),
+ * one cell or step into a neighbour. The ring is confirmed by two comparisons of the squared
+ * distance, and a step into the next ring in or out by one more; the sector by two cross products
+ * with the sector's edge directions from the Q15 table, with a margin that makes the shortcut
+ * agree with geom_atan2_bam: with d = (c, s) within 1 LSB of 32768·(cos a, sin a),
  * c·y - s·x > 8·(|x| + |y|) gives 32768·|p|·sin(bearing - a) > 7·(|x| + |y|) >= 7·|p|: the
  * bearing is more than 7/32768 rad = 2.2 BAM past the edge, and geom_atan2_bam (within
- * GEOM_ATAN2_MAX_ERR_BAM = 1) puts the point in the same sector. Otherwise (near an edge, or a
- * new sector) it asks sector_of_direction, and geom_atan2_bam near an edge. */
+ * GEOM_ATAN2_MAX_ERR_BAM = 1) puts the point in the same sector. The same test, on the
+ * neighbouring sector, confirms a step across one edge. Otherwise (near an edge, or farther) it
+ * asks sector_of_direction, and geom_atan2_bam near an edge. */
 typedef struct walk_cache {
     bool ring_ok;                /* ring and r2_lo / r2_hi are valid */
-    bool sector_ok;              /* sector and the edge directions are valid */
+    bool sector_ok;              /* sector is valid */
     uint32_t ring;
     uint32_t sector;
     uint64_t r2_lo;              /* edge_ring², mm² */
     uint64_t r2_hi;              /* edge_(ring+1)², mm² */
-    int32_t d0x, d0y;            /* direction of the sector's first edge, Q15 */
-    int32_t d1x, d1y;            /* direction of its second edge, Q15 */
 } walk_cache_t;
 
-static uint16_t cell_of_point_cached(const polar_geometry_t *geom, walk_cache_t *wc, int64_t x,
-                                     int64_t y)
+/* (x, y) lies inside sector k with the margin of walk_cache_t. Inside the grid |x|, |y| < 2^20:
+ * every product is one 32 × 32-bit multiply (a Cortex-M's SMULL), the margin below 2^24. */
+static bool in_sector_by_margin(const polar_geometry_t *geom, uint32_t k, int32_t x, int32_t y, int32_t margin)
 {
-    const int64_t outer = geom->edge_mm[RINGS];
+    const uint32_t next = (k + 1u) & (SECTORS - 1u);
+    return (int64_t)geom->edge_cos[k] * y - (int64_t)geom->edge_sin[k] * x > margin &&
+           (int64_t)geom->edge_sin[next] * x - (int64_t)geom->edge_cos[next] * y > margin;
+}
+
+/* Ring `ring` holds r2 (mm²): edge_ring² <= r2 < edge_(ring+1)². */
+static bool ring_holds(const polar_geometry_t *geom, uint32_t ring, uint64_t r2)
+{
+    return r2 >= sq(geom->edge_mm[ring]) && r2 < sq(geom->edge_mm[ring + 1u]);
+}
+
+static uint16_t cell_of_point_cached(const polar_geometry_t *geom, walk_cache_t *wc, int32_t x, int32_t y)
+{
+    const int32_t outer = geom->edge_mm[RINGS];
     if (x <= -outer || x >= outer || y <= -outer || y >= outer) {
         return POLAR_NO_CELL;
     }
-    /* within the outer radius |x|, |y| < 2^20: 32-bit numbers, and every product one multiply
-     * of two of them (a Cortex-M's SMULL) */
-    const int32_t xi = (int32_t)x;
-    const int32_t yi = (int32_t)y;
-    const uint64_t r2 = (uint64_t)((int64_t)xi * xi) + (uint64_t)((int64_t)yi * yi);
+    /* within the outer radius |x|, |y| < 2^20 */
+    const uint64_t r2 = (uint64_t)((int64_t)x * x) + (uint64_t)((int64_t)y * y);
     if (!wc->ring_ok || r2 < wc->r2_lo || r2 >= wc->r2_hi) {
-        uint32_t ring = ring_of_r2(geom, r2);
-        if (ring >= RINGS) {
-            return POLAR_NO_CELL;
+        uint32_t ring;
+        if (wc->ring_ok && r2 >= wc->r2_hi && wc->ring + 1u < RINGS && ring_holds(geom, wc->ring + 1u, r2)) {
+            ring = wc->ring + 1u; /* one ring out */
+        } else if (wc->ring_ok && r2 < wc->r2_lo && ring_holds(geom, wc->ring - 1u, r2)) {
+            ring = wc->ring - 1u; /* one ring in (r2 < r2_lo: ring >= 1) */
+        } else {
+            ring = ring_of_r2(geom, r2);
+            if (ring >= RINGS) {
+                return POLAR_NO_CELL;
+            }
         }
         wc->ring = ring;
         wc->r2_lo = sq(geom->edge_mm[ring]);
         wc->r2_hi = sq(geom->edge_mm[ring + 1u]);
         wc->ring_ok = true;
     }
-    const int64_t margin = 8 * ((xi < 0 ? -xi : xi) + (yi < 0 ? -yi : yi)); /* below 2^24 */
-    bool inside = wc->sector_ok && (int64_t)wc->d0x * yi - (int64_t)wc->d0y * xi > margin &&
-                  (int64_t)wc->d1y * xi - (int64_t)wc->d1x * yi > margin;
-    if (!inside) {
+    const int32_t margin = 8 * ((x < 0 ? -x : x) + (y < 0 ? -y : y)); /* below 2^24 */
+    if (!wc->sector_ok || !in_sector_by_margin(geom, wc->sector, x, y, margin)) {
         uint32_t sector;
-        if (!sector_of_direction(geom, xi, yi, &sector)) {
-            sector = polar_sector_of_bearing(geom_atan2_bam(yi, xi)); /* near an edge */
+        const uint32_t ccw = (wc->sector + 1u) & (SECTORS - 1u);
+        const uint32_t cw = (wc->sector + SECTORS - 1u) & (SECTORS - 1u);
+        if (wc->sector_ok && in_sector_by_margin(geom, ccw, x, y, margin)) {
+            sector = ccw;
+        } else if (wc->sector_ok && in_sector_by_margin(geom, cw, x, y, margin)) {
+            sector = cw;
+        } else if (!sector_of_direction(geom, x, y, &sector)) {
+            sector = polar_sector_of_bearing(geom_atan2_bam(y, x)); /* near an edge */
         }
-        if (!wc->sector_ok || sector != wc->sector) {
-            const uint32_t next = (sector + 1u) & (SECTORS - 1u);
-            wc->sector = sector;
-            wc->d0x = geom->edge_cos[sector];
-            wc->d0y = geom->edge_sin[sector];
-            wc->d1x = geom->edge_cos[next];
-            wc->d1y = geom->edge_sin[next];
-            wc->sector_ok = true;
-        }
+        wc->sector = sector;
+        wc->sector_ok = true;
     }
     return polar_cell_make(wc->ring, wc->sector);
 }
@@ -538,7 +553,8 @@ static void apply_rule(const polar_geometry_t *geom, const rule_t *rule, uint32_
                        ? (UINT64_C(1) << 40)
                        : (q * (uint64_t)PI_Q16_UP + ((UINT64_C(1) << 32) - 1u)) >> 32;
     uint64_t u = rule->u0_mm + ang;
-    uint64_t m = (uint64_t)polar_cell_min_size_mm(geom, ring);
+    const int32_t width = geom->edge_mm[ring + 1u] - geom->edge_mm[ring];
+    uint64_t m = (uint64_t)min_i32(width, geom->arc_mm[ring]); /* polar_cell_min_size_mm */
     if (2u * u <= m) {
         add_saturating(v, inc);
         ++res->full;
@@ -623,6 +639,96 @@ static void free_cell(polar_grid_t *grid, const polar_geometry_t *geom, const ru
     apply_rule(geom, rule, polar_cell_ring(cell), d_mm, &grid->occ[cell], POLAR_OCC_MISS, res);
 }
 
+/* floor(v / 2^15) of an int32_t without shifting a negative value: as unsigned, v + 2^31 is v's
+ * offset from INT32_MIN, and its quotient less 2^16 is v's. */
+static int32_t floor15_i32(int32_t v)
+{
+    return (int32_t)(((uint32_t)v + 0x80000000u) >> 15) - 65536;
+}
+
+/* The samples of one beam, beam_point's points computed in 32 bits: with t = k·2^15 + s and
+ * 0 <= s < 2^15, floor((t·u + 2^14) / 2^15) = k·u + floor((s·u + 2^14) / 2^15) exactly (k·u·2^15
+ * is a multiple of 2^15), and |s·u| < 2^30. The base o + k·u changes once per 32.768 m of beam;
+ * it is `far` when a coordinate exceeds 2^30 in magnitude, and then every sample of that stretch
+ * (within 2^15 + 1 mm of the base) lies beyond any outer radius (at most 2^20). */
+typedef struct beam_line {
+    int32_t ox, oy, ux, uy;
+    uint32_t k;                  /* t / 2^15 of the base; UINT32_MAX before the first */
+    bool far;
+    int64_t bx, by;              /* the base point o + k·u, mm */
+} beam_line_t;
+
+#define BEAM_NEAR_LIMIT (INT64_C(1) << 30)
+
+/* The sample at t (0 <= t <= INT32_MAX): false when it is far (*x, *y left alone). */
+static bool beam_sample(beam_line_t *b, int32_t t, int32_t *x, int32_t *y)
+{
+    const uint32_t k = (uint32_t)t >> 15;
+    if (k != b->k) {
+        b->k = k;
+        b->bx = b->ox + (int64_t)k * b->ux;
+        b->by = b->oy + (int64_t)k * b->uy;
+        b->far = b->bx <= -BEAM_NEAR_LIMIT || b->bx >= BEAM_NEAR_LIMIT || b->by <= -BEAM_NEAR_LIMIT ||
+                 b->by >= BEAM_NEAR_LIMIT;
+    }
+    if (b->far) {
+        return false;
+    }
+    const int32_t s = (int32_t)((uint32_t)t & 32767u);
+    *x = (int32_t)b->bx + floor15_i32(s * b->ux + 16384);
+    *y = (int32_t)b->by + floor15_i32(s * b->uy + 16384);
+    return true;
+}
+
+/* The samples after the one at t (inside cell `cell` of the cache `wc`, near) that stay in that
+ * cell, consumed without the walk's bookkeeping: each is counted in *n and changes nothing else
+ * (its cell is the current one, so no cell is freed). The tests are cell_of_point_cached's for an
+ * unchanged cell (the box, the ring's two squared edges, the margin test on both sector edges),
+ * hoisted out of the loop. It stops before a sample it cannot vouch for: one at or past the
+ * range (the walk's last), past the sample budget, on another base of the line, or outside the
+ * cell by these tests; the walk then takes that sample as usual. Returns the t of the last
+ * sample consumed (t itself when none). */
+static int64_t run_in_cell(const polar_geometry_t *geom, const beam_line_t *b, const walk_cache_t *wc,
+                           int64_t t, int32_t range_mm, uint32_t *n)
+{
+    const int32_t outer = geom->edge_mm[RINGS];
+    const int32_t step = geom->step_mm[wc->ring];
+    const uint64_t r2_lo = wc->r2_lo;
+    const uint64_t r2_hi = wc->r2_hi;
+    const uint32_t next = (wc->sector + 1u) & (SECTORS - 1u);
+    const int32_t d0x = geom->edge_cos[wc->sector];
+    const int32_t d0y = geom->edge_sin[wc->sector];
+    const int32_t d1x = geom->edge_cos[next];
+    const int32_t d1y = geom->edge_sin[next];
+    const int32_t bx = (int32_t)b->bx; /* near: |base| < 2^30 */
+    const int32_t by = (int32_t)b->by;
+    const int32_t ux = b->ux;
+    const int32_t uy = b->uy;
+    uint32_t count = *n;
+    while (count < (uint32_t)POLAR_BEAM_MAX_SAMPLES) {
+        const int64_t nt = t + step;
+        if (nt >= (int64_t)range_mm || ((uint32_t)nt >> 15) != b->k) {
+            break;
+        }
+        const int32_t s = (int32_t)((uint32_t)nt & 32767u);
+        const int32_t x = bx + floor15_i32(s * ux + 16384);
+        const int32_t y = by + floor15_i32(s * uy + 16384);
+        if (x <= -outer || x >= outer || y <= -outer || y >= outer) {
+            break;
+        }
+        const uint64_t r2 = (uint64_t)((int64_t)x * x) + (uint64_t)((int64_t)y * y);
+        const int32_t margin = 8 * ((x < 0 ? -x : x) + (y < 0 ? -y : y));
+        if (r2 < r2_lo || r2 >= r2_hi || (int64_t)d0x * y - (int64_t)d0y * x <= margin ||
+            (int64_t)d1y * x - (int64_t)d1x * y <= margin) {
+            break;
+        }
+        ++count;
+        t = nt;
+    }
+    *n = count;
+    return t;
+}
+
 /* One beam from (ox, oy) at heading + beam_angle_bam into the grid, under the pose's rule
  * (polar_grid_update_beam after its checks and pose_prepare), counts into *res. */
 static void beam_walk(polar_grid_t *grid, const polar_geometry_t *geom, const rule_t *rule, int32_t ox,
@@ -631,14 +737,21 @@ static void beam_walk(polar_grid_t *grid, const polar_geometry_t *geom, const ru
 {
     const uint32_t dir = ((uint32_t)heading + (uint32_t)beam_angle_bam) & 0xFFFFu; /* mod 2^32 */
     const int32_t phi = trig_wrap_bam((int32_t)dir);
-    const int32_t ux = trig_cos(phi);
-    const int32_t uy = trig_sin(phi);
+    beam_line_t line;
+    line.ox = ox;
+    line.oy = oy;
+    line.ux = trig_cos(phi);
+    line.uy = trig_sin(phi);
+    line.k = UINT32_MAX;
+    line.far = true;
+    line.bx = 0;
+    line.by = 0;
 
     uint16_t end_cell = POLAR_NO_CELL;
     if (hit) {
         int64_t ex;
         int64_t ey;
-        beam_point(ox, oy, ux, uy, range_mm, &ex, &ey);
+        beam_point(ox, oy, line.ux, line.uy, range_mm, &ex, &ey);
         end_cell = cell_of_point(geom, ex, ey);
     }
 
@@ -658,10 +771,11 @@ static void beam_walk(polar_grid_t *grid, const polar_geometry_t *geom, const ru
         if (last) {
             t = range_mm;
         }
-        int64_t x;
-        int64_t y;
-        beam_point(ox, oy, ux, uy, t, &x, &y);
-        uint16_t c = cell_of_point_cached(geom, &wc, x, y);
+        EXPLORE_ASSERT(t >= 0 && t <= INT32_MAX); /* a sample's t never exceeds the range */
+        int32_t x = 0;
+        int32_t y = 0;
+        const bool near = beam_sample(&line, (int32_t)t, &x, &y);
+        const uint16_t c = near ? cell_of_point_cached(geom, &wc, x, y) : POLAR_NO_CELL;
         if (c != cur) {
             if (cur != POLAR_NO_CELL) {
                 free_cell(grid, geom, rule, done, cur, end_cell, t, res);
@@ -671,7 +785,17 @@ static void beam_walk(polar_grid_t *grid, const polar_geometry_t *geom, const ru
         if (last) {
             break;
         }
-        t += (c != POLAR_NO_CELL) ? geom->step_mm[polar_cell_ring(c)] : outside_jump(geom, x, y);
+        if (c != POLAR_NO_CELL) {
+            t = run_in_cell(geom, &line, &wc, t, range_mm, &n); /* the samples that stay in c */
+            t += geom->step_mm[polar_cell_ring(c)];
+        } else if (near) {
+            t += outside_jump(geom, x, y);
+        } else {
+            int64_t fx;
+            int64_t fy;
+            beam_point(ox, oy, line.ux, line.uy, t, &fx, &fy);
+            t += outside_jump(geom, fx, fy);
+        }
     }
     if (cur != POLAR_NO_CELL) {
         /* Only when the sample budget ran out inside the grid (polar_grid.h: never in practice). */
