@@ -48,6 +48,13 @@
 #define PI_Q16_UP 205888  /* ceil(π·2^16): rounds an arc or an angle term up */
 #define PI_Q16_DOWN 205887 /* floor(π·2^16): rounds an arc down */
 
+/* Keeps a hot loop out of its caller, where it would share (and spill) the caller's registers. */
+#if defined(__GNUC__)
+#define WALK_NOINLINE __attribute__((noinline))
+#else
+#define WALK_NOINLINE
+#endif
+
 /* ---- geometry --------------------------------------------------------------------------- */
 
 polar_geometry_def_t polar_geometry_default_def(void)
@@ -549,9 +556,16 @@ static void apply_rule(const polar_geometry_t *geom, const rule_t *rule, uint32_
      * 2^40·205888 / 2^32 > 2^25 mm, more than any cell (the outer radius is at most 2^20): such
      * a cell is skipped whatever the exact value, and the product below stays under 2^58. */
     uint64_t q = d * rule->w_theta_bam;
-    uint64_t ang = (q >= (UINT64_C(1) << 40))
-                       ? (UINT64_C(1) << 40)
-                       : (q * (uint64_t)PI_Q16_UP + ((UINT64_C(1) << 32) - 1u)) >> 32;
+    uint64_t ang;
+    if ((q >> 32) == 0u) {
+        /* the usual case (a beam of the range ring: d < 2^16), the same product in one 32 × 32-bit
+         * multiply */
+        ang = ((uint64_t)(uint32_t)q * (uint32_t)PI_Q16_UP + ((UINT64_C(1) << 32) - 1u)) >> 32;
+    } else if (q >= (UINT64_C(1) << 40)) {
+        ang = UINT64_C(1) << 40;
+    } else {
+        ang = (q * (uint64_t)PI_Q16_UP + ((UINT64_C(1) << 32) - 1u)) >> 32;
+    }
     uint64_t u = rule->u0_mm + ang;
     const int32_t width = geom->edge_mm[ring + 1u] - geom->edge_mm[ring];
     uint64_t m = (uint64_t)min_i32(width, geom->arc_mm[ring]); /* polar_cell_min_size_mm */
@@ -683,15 +697,16 @@ static bool beam_sample(beam_line_t *b, int32_t t, int32_t *x, int32_t *y)
 /* The samples after the one at t (inside cell `cell` of the cache `wc`, near) that stay in that
  * cell, consumed without the walk's bookkeeping: each is counted in *n and changes nothing else
  * (its cell is the current one, so no cell is freed). The tests are cell_of_point_cached's for an
- * unchanged cell (the box, the ring's two squared edges, the margin test on both sector edges),
- * hoisted out of the loop. It stops before a sample it cannot vouch for: one at or past the
- * range (the walk's last), past the sample budget, on another base of the line, or outside the
- * cell by these tests; the walk then takes that sample as usual. Returns the t of the last
- * sample consumed (t itself when none). */
-static int64_t run_in_cell(const polar_geometry_t *geom, const beam_line_t *b, const walk_cache_t *wc,
-                           int64_t t, int32_t range_mm, uint32_t *n)
+ * unchanged cell (the ring's two squared edges, which imply the box test, then the margin test on
+ * both sector edges), hoisted out of the loop. It stops before a sample it cannot vouch for: one
+ * at or past the range (the walk's last), past the sample budget, on another base of the line,
+ * or outside the cell by these tests; the walk then takes that sample as usual. Returns the t of
+ * the last sample consumed (t itself when none). Not inlined: alone, its loop keeps its values
+ * in registers. */
+static WALK_NOINLINE int32_t run_in_cell(const polar_geometry_t *geom, const beam_line_t *b,
+                                                     const walk_cache_t *wc, int32_t t, int32_t range_mm,
+                                                     uint32_t *n)
 {
-    const int32_t outer = geom->edge_mm[RINGS];
     const int32_t step = geom->step_mm[wc->ring];
     const uint64_t r2_lo = wc->r2_lo;
     const uint64_t r2_hi = wc->r2_hi;
@@ -704,22 +719,23 @@ static int64_t run_in_cell(const polar_geometry_t *geom, const beam_line_t *b, c
     const int32_t by = (int32_t)b->by;
     const int32_t ux = b->ux;
     const int32_t uy = b->uy;
+    const uint32_t k = b->k;
     uint32_t count = *n;
-    while (count < (uint32_t)POLAR_BEAM_MAX_SAMPLES) {
-        const int64_t nt = t + step;
-        if (nt >= (int64_t)range_mm || ((uint32_t)nt >> 15) != b->k) {
+    while (count < (uint32_t)POLAR_BEAM_MAX_SAMPLES && step < range_mm - t) { /* t < range: no overflow */
+        const int32_t nt = t + step;
+        if (((uint32_t)nt >> 15) != k) {
             break;
         }
         const int32_t s = (int32_t)((uint32_t)nt & 32767u);
         const int32_t x = bx + floor15_i32(s * ux + 16384);
         const int32_t y = by + floor15_i32(s * uy + 16384);
-        if (x <= -outer || x >= outer || y <= -outer || y >= outer) {
+        /* |x|, |y| < 2^31: the squares fit; r2 < r2_hi <= outer² puts the sample inside the box */
+        const uint64_t r2 = (uint64_t)((int64_t)x * x) + (uint64_t)((int64_t)y * y);
+        if (r2 < r2_lo || r2 >= r2_hi) {
             break;
         }
-        const uint64_t r2 = (uint64_t)((int64_t)x * x) + (uint64_t)((int64_t)y * y);
-        const int32_t margin = 8 * ((x < 0 ? -x : x) + (y < 0 ? -y : y));
-        if (r2 < r2_lo || r2 >= r2_hi || (int64_t)d0x * y - (int64_t)d0y * x <= margin ||
-            (int64_t)d1y * x - (int64_t)d1x * y <= margin) {
+        const int32_t margin = 8 * ((x < 0 ? -x : x) + (y < 0 ? -y : y)); /* in the grid: < 2^24 */
+        if ((int64_t)d0x * y - (int64_t)d0y * x <= margin || (int64_t)d1y * x - (int64_t)d1x * y <= margin) {
             break;
         }
         ++count;
@@ -786,7 +802,7 @@ static void beam_walk(polar_grid_t *grid, const polar_geometry_t *geom, const ru
             break;
         }
         if (c != POLAR_NO_CELL) {
-            t = run_in_cell(geom, &line, &wc, t, range_mm, &n); /* the samples that stay in c */
+            t = run_in_cell(geom, &line, &wc, (int32_t)t, range_mm, &n); /* the samples that stay in c */
             t += geom->step_mm[polar_cell_ring(c)];
         } else if (near) {
             t += outside_jump(geom, x, y);
