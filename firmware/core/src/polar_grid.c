@@ -694,33 +694,46 @@ static bool beam_sample(beam_line_t *b, int32_t t, int32_t *x, int32_t *y)
     return true;
 }
 
-/* The samples after the one at t (inside cell `cell` of the cache `wc`, near) that stay in that
- * cell, consumed without the walk's bookkeeping: each is counted in *n and changes nothing else
- * (its cell is the current one, so no cell is freed). The tests are cell_of_point_cached's for an
+/* What run_in_cell found at the sample after its run, when it took that sample. */
+typedef struct walk_next {
+    bool have;                   /* the sample was taken: its point is (x, y) */
+    bool resolved;               /* and its cell is `cell` (POLAR_NO_CELL beyond the grid) */
+    uint16_t cell;
+    int32_t x, y;
+} walk_next_t;
+
+/* The samples after the one at t (inside the cell of the cache `wc`, near) that stay in that cell,
+ * consumed without the walk's bookkeeping: each is counted in *n and changes nothing else (its
+ * cell is the current one, so no cell is freed). The tests are cell_of_point_cached's for an
  * unchanged cell (the ring's two squared edges, which imply the box test, then the margin test on
  * both sector edges), hoisted out of the loop. It stops before a sample it cannot vouch for: one
- * at or past the range (the walk's last), past the sample budget, on another base of the line,
- * or outside the cell by these tests; the walk then takes that sample as usual. Returns the t of
- * the last sample consumed (t itself when none). Not inlined: alone, its loop keeps its values
- * in registers. */
-static WALK_NOINLINE int32_t run_in_cell(const polar_geometry_t *geom, const beam_line_t *b,
-                                                     const walk_cache_t *wc, int32_t t, int32_t range_mm,
-                                                     uint32_t *n)
+ * at or past the range (the walk's last), past the sample budget, or on another base of the
+ * line; the walk takes that sample as usual. At a sample outside the cell it stops too, and
+ * finds that sample's cell when it lies one ring or one sector over (which the failed test
+ * names): the ring from the squared edges, the sector by the margin test of walk_cache_t, the
+ * edge between the two already measured. A cell found so is cell_of_point_cached's (the ring of
+ * r2 is unique, and no point passes the margin test of two sectors), and the cache is moved to
+ * it. Returns the t of the last sample consumed (t itself when none), and in *next the sample
+ * after it when it was taken. Not inlined: alone, its loop keeps its values in registers. */
+static WALK_NOINLINE int32_t run_in_cell(const polar_geometry_t *geom, const beam_line_t *b, walk_cache_t *wc,
+                                         int32_t t, int32_t range_mm, uint32_t *n, walk_next_t *next)
 {
     const int32_t step = geom->step_mm[wc->ring];
     const uint64_t r2_lo = wc->r2_lo;
     const uint64_t r2_hi = wc->r2_hi;
-    const uint32_t next = (wc->sector + 1u) & (SECTORS - 1u);
-    const int32_t d0x = geom->edge_cos[wc->sector];
-    const int32_t d0y = geom->edge_sin[wc->sector];
-    const int32_t d1x = geom->edge_cos[next];
-    const int32_t d1y = geom->edge_sin[next];
+    const uint32_t sector = wc->sector;
+    const uint32_t ccw = (sector + 1u) & (SECTORS - 1u);
+    const int32_t d0x = geom->edge_cos[sector];
+    const int32_t d0y = geom->edge_sin[sector];
+    const int32_t d1x = geom->edge_cos[ccw];
+    const int32_t d1y = geom->edge_sin[ccw];
     const int32_t bx = (int32_t)b->bx; /* near: |base| < 2^30 */
     const int32_t by = (int32_t)b->by;
     const int32_t ux = b->ux;
     const int32_t uy = b->uy;
     const uint32_t k = b->k;
     uint32_t count = *n;
+    next->have = false;
     while (count < (uint32_t)POLAR_BEAM_MAX_SAMPLES && step < range_mm - t) { /* t < range: no overflow */
         const int32_t nt = t + step;
         if (((uint32_t)nt >> 15) != k) {
@@ -731,15 +744,63 @@ static WALK_NOINLINE int32_t run_in_cell(const polar_geometry_t *geom, const bea
         const int32_t y = by + floor15_i32(s * uy + 16384);
         /* |x|, |y| < 2^31: the squares fit; r2 < r2_hi <= outer² puts the sample inside the box */
         const uint64_t r2 = (uint64_t)((int64_t)x * x) + (uint64_t)((int64_t)y * y);
-        if (r2 < r2_lo || r2 >= r2_hi) {
-            break;
+        const bool ring_same = r2 >= r2_lo && r2 < r2_hi;
+        if (ring_same) {
+            const int32_t margin = 8 * ((x < 0 ? -x : x) + (y < 0 ? -y : y)); /* in the grid: < 2^24 */
+            if ((int64_t)d0x * y - (int64_t)d0y * x > margin && (int64_t)d1y * x - (int64_t)d1x * y > margin) {
+                ++count; /* still in the cell */
+                t = nt;
+                continue;
+            }
         }
-        const int32_t margin = 8 * ((x < 0 ? -x : x) + (y < 0 ? -y : y)); /* in the grid: < 2^24 */
-        if ((int64_t)d0x * y - (int64_t)d0y * x <= margin || (int64_t)d1y * x - (int64_t)d1x * y <= margin) {
-            break;
+        /* the sample past the cell: its cell, when it is a neighbour */
+        next->have = true;
+        next->resolved = false;
+        next->x = x;
+        next->y = y;
+        uint32_t ring = wc->ring;
+        if (r2 < r2_lo) {
+            if (r2 < sq(geom->edge_mm[ring - 1u])) { /* r2 < r2_lo: ring >= 1 */
+                break;
+            }
+            ring -= 1u;
+        } else if (r2 >= r2_hi) {
+            if (ring + 1u >= RINGS) {
+                next->resolved = true; /* r2 >= outer²: beyond the grid */
+                next->cell = POLAR_NO_CELL;
+                break;
+            }
+            if (r2 >= sq(geom->edge_mm[ring + 2u])) {
+                break;
+            }
+            ring += 1u;
         }
-        ++count;
-        t = nt;
+        const int32_t margin = 8 * ((x < 0 ? -x : x) + (y < 0 ? -y : y));
+        const int64_t c0 = (int64_t)d0x * y - (int64_t)d0y * x;  /* > margin: past edge `sector` */
+        const int64_t c1 = (int64_t)d1y * x - (int64_t)d1x * y;  /* > margin: short of edge `ccw` */
+        uint32_t found = sector;
+        if (c0 <= margin) {
+            const uint32_t cw = (sector + SECTORS - 1u) & (SECTORS - 1u);
+            if (!(-c0 > margin && (int64_t)geom->edge_cos[cw] * y - (int64_t)geom->edge_sin[cw] * x > margin)) {
+                break;
+            }
+            found = cw;
+        } else if (c1 <= margin) {
+            const uint32_t far_edge = (sector + 2u) & (SECTORS - 1u);
+            if (!(-c1 > margin && (int64_t)geom->edge_sin[far_edge] * x - (int64_t)geom->edge_cos[far_edge] * y > margin)) {
+                break;
+            }
+            found = ccw;
+        }
+        if (ring != wc->ring) {
+            wc->ring = ring;
+            wc->r2_lo = sq(geom->edge_mm[ring]);
+            wc->r2_hi = sq(geom->edge_mm[ring + 1u]);
+        }
+        wc->sector = found;
+        next->resolved = true;
+        next->cell = polar_cell_make(ring, found);
+        break;
     }
     *n = count;
     return t;
@@ -781,6 +842,8 @@ static void beam_walk(polar_grid_t *grid, const polar_geometry_t *geom, const ru
     uint16_t cur = POLAR_NO_CELL;
     int64_t t = 0;
     uint32_t n = 0u;
+    walk_next_t next;
+    next.have = false;
     while (n < (uint32_t)POLAR_BEAM_MAX_SAMPLES) {
         ++n;
         bool last = t >= (int64_t)range_mm;
@@ -790,8 +853,19 @@ static void beam_walk(polar_grid_t *grid, const polar_geometry_t *geom, const ru
         EXPLORE_ASSERT(t >= 0 && t <= INT32_MAX); /* a sample's t never exceeds the range */
         int32_t x = 0;
         int32_t y = 0;
-        const bool near = beam_sample(&line, (int32_t)t, &x, &y);
-        const uint16_t c = near ? cell_of_point_cached(geom, &wc, x, y) : POLAR_NO_CELL;
+        bool near;
+        uint16_t c;
+        if (next.have) {
+            /* taken by run_in_cell: not the last sample, near, and maybe its cell found */
+            near = true;
+            x = next.x;
+            y = next.y;
+            c = next.resolved ? next.cell : cell_of_point_cached(geom, &wc, x, y);
+            next.have = false;
+        } else {
+            near = beam_sample(&line, (int32_t)t, &x, &y);
+            c = near ? cell_of_point_cached(geom, &wc, x, y) : POLAR_NO_CELL;
+        }
         if (c != cur) {
             if (cur != POLAR_NO_CELL) {
                 free_cell(grid, geom, rule, done, cur, end_cell, t, res);
@@ -802,7 +876,7 @@ static void beam_walk(polar_grid_t *grid, const polar_geometry_t *geom, const ru
             break;
         }
         if (c != POLAR_NO_CELL) {
-            t = run_in_cell(geom, &line, &wc, (int32_t)t, range_mm, &n); /* the samples that stay in c */
+            t = run_in_cell(geom, &line, &wc, (int32_t)t, range_mm, &n, &next); /* those that stay in c */
             t += geom->step_mm[polar_cell_ring(c)];
         } else if (near) {
             t += outside_jump(geom, x, y);
