@@ -806,11 +806,19 @@ static WALK_NOINLINE int32_t run_in_cell(const polar_geometry_t *geom, const bea
     return t;
 }
 
+/* The walk's cache holding the cell of the beams' origin (ox, oy), every beam's first sample
+ * (t = 0 gives o exactly); left empty when the origin is beyond the grid. */
+static void origin_cache(const polar_geometry_t *geom, int32_t ox, int32_t oy, walk_cache_t *wc)
+{
+    memset(wc, 0, sizeof *wc);
+    (void)cell_of_point_cached(geom, wc, ox, oy);
+}
+
 /* One beam from (ox, oy) at heading + beam_angle_bam into the grid, under the pose's rule
  * (polar_grid_update_beam after its checks and pose_prepare), counts into *res. */
-static void beam_walk(polar_grid_t *grid, const polar_geometry_t *geom, const rule_t *rule, int32_t ox,
-                      int32_t oy, int32_t heading, int32_t beam_angle_bam, int32_t range_mm, bool hit,
-                      polar_update_result_t *res)
+static void beam_walk(polar_grid_t *grid, const polar_geometry_t *geom, const rule_t *rule,
+                      const walk_cache_t *origin, int32_t ox, int32_t oy, int32_t heading, int32_t beam_angle_bam,
+                      int32_t range_mm, bool hit, polar_update_result_t *res)
 {
     const uint32_t dir = ((uint32_t)heading + (uint32_t)beam_angle_bam) & 0xFFFFu; /* mod 2^32 */
     const int32_t phi = trig_wrap_bam((int32_t)dir);
@@ -837,8 +845,7 @@ static void beam_walk(polar_grid_t *grid, const polar_geometry_t *geom, const ru
      * surely stays outside (outside_jump), so a beam from afar costs a few samples. */
     uint8_t done[(EXPLORE_GRID_CELLS + 7) / 8];
     memset(done, 0, sizeof done);
-    walk_cache_t wc;
-    memset(&wc, 0, sizeof wc);
+    walk_cache_t wc = *origin; /* the first sample is the origin: its cell is known */
     uint16_t cur = POLAR_NO_CELL;
     int64_t t = 0;
     uint32_t n = 0u;
@@ -913,7 +920,9 @@ explore_status_t polar_grid_update_beam(polar_grid_t *grid, const polar_geometry
     if (st != EXPLORE_OK) {
         return st;
     }
-    beam_walk(grid, geom, &rule, ox, oy, heading, beam_angle_bam, range_mm, hit, &res);
+    walk_cache_t origin;
+    origin_cache(geom, ox, oy, &origin);
+    beam_walk(grid, geom, &rule, &origin, ox, oy, heading, beam_angle_bam, range_mm, hit, &res);
     if (out != NULL) {
         *out = res;
     }
@@ -943,11 +952,13 @@ explore_status_t polar_grid_update_ring(polar_grid_t *grid, const polar_geometry
     if (st != EXPLORE_OK) {
         return st;
     }
+    walk_cache_t origin; /* every beam starts at the box midpoint: its cell once for all */
+    origin_cache(geom, ox, oy, &origin);
     for (uint32_t b = 0u; b < count; ++b) {
         const int32_t angle = (int32_t)((b * 65536u) / count);
         const int32_t r = range_mm[b] > range_max_mm ? range_max_mm : range_mm[b];
         polar_update_result_t res = {0u, 0u, 0u, 0u};
-        beam_walk(grid, geom, &rule, ox, oy, heading, angle, r, r < range_max_mm, &res);
+        beam_walk(grid, geom, &rule, &origin, ox, oy, heading, angle, r, r < range_max_mm, &res);
         total.full = add_count(total.full, res.full);
         total.half = add_count(total.half, res.half);
         total.skipped = add_count(total.skipped, res.skipped);
