@@ -248,14 +248,14 @@ static bool sector_of_direction(const polar_geometry_t *geom, int32_t x, int32_t
 
 /* Cell of (x, y) (mm, any int64_t), or POLAR_NO_CELL at or beyond the outer radius. A point
  * with a coordinate beyond the outer radius is out at once; otherwise both magnitudes are below
- * 2^20, so the squares, the sum and the narrowing to int32_t are exact. */
+ * 2^15, so the squares, the sum and the narrowing to int32_t are exact. */
 static uint16_t cell_of_point(const polar_geometry_t *geom, int64_t x, int64_t y)
 {
     const int64_t outer = geom->edge_mm[RINGS];
     if (x <= -outer || x >= outer || y <= -outer || y >= outer) {
         return POLAR_NO_CELL;
     }
-    const int32_t xi = (int32_t)x; /* within the outer radius: |x|, |y| < 2^20 */
+    const int32_t xi = (int32_t)x; /* within the outer radius: |x|, |y| < 2^15 */
     const int32_t yi = (int32_t)y;
     uint32_t ring = ring_of_r2(geom, (uint64_t)((int64_t)xi * xi) + (uint64_t)((int64_t)yi * yi));
     if (ring >= RINGS) {
@@ -283,33 +283,60 @@ typedef struct walk_cache {
     bool sector_ok;              /* sector is valid */
     uint32_t ring;
     uint32_t sector;
-    uint64_t r2_lo;              /* edge_ring², mm² */
-    uint64_t r2_hi;              /* edge_(ring+1)², mm² */
+    uint32_t r2_lo;              /* edge_ring², mm² */
+    uint32_t r2_hi;              /* edge_(ring+1)², mm² */
 } walk_cache_t;
 
-/* (x, y) lies inside sector k with the margin of walk_cache_t. Inside the grid |x|, |y| < 2^20:
- * every product is one 32 × 32-bit multiply (a Cortex-M's SMULL), the margin below 2^24. */
+/* Inside the grid (|x|, |y| < outer <= POLAR_MAX_OUTER_RADIUS_MM < 2^15) the walk's arithmetic is
+ * 32-bit: x² + y² < 2^31, and a cross product with a Q15 direction (|c|, |s| <= 2^15) has
+ * |c·y - s·x| <= 2^15·(|x| + |y|) < 2^31. */
+
+/* -outer < x < outer and the same for y (one unsigned comparison each; |x|, |y| < 2^31 - 2^15). */
+static bool in_box(int32_t outer, int32_t x, int32_t y)
+{
+    const uint32_t span = 2u * (uint32_t)outer - 2u;
+    return (uint32_t)x + (uint32_t)(outer - 1) <= span && (uint32_t)y + (uint32_t)(outer - 1) <= span;
+}
+
+/* The square of an edge or of an in-grid coordinate (below 2^15). */
+static uint32_t sq32(int32_t v)
+{
+    return (uint32_t)(v * v);
+}
+
+/* x² + y² of a point in the box. */
+static uint32_t r2_of(int32_t x, int32_t y)
+{
+    return sq32(x) + sq32(y);
+}
+
+/* The cross product d × p of a Q15 direction and an in-grid point: positive when p lies
+ * counter-clockwise of d. */
+static int32_t cross_q15(int32_t dx, int32_t dy, int32_t x, int32_t y)
+{
+    return dx * y - dy * x;
+}
+
+/* (x, y), in the grid, lies inside sector k with the margin of walk_cache_t. */
 static bool in_sector_by_margin(const polar_geometry_t *geom, uint32_t k, int32_t x, int32_t y, int32_t margin)
 {
     const uint32_t next = (k + 1u) & (SECTORS - 1u);
-    return (int64_t)geom->edge_cos[k] * y - (int64_t)geom->edge_sin[k] * x > margin &&
-           (int64_t)geom->edge_sin[next] * x - (int64_t)geom->edge_cos[next] * y > margin;
+    return cross_q15(geom->edge_cos[k], geom->edge_sin[k], x, y) > margin &&
+           -cross_q15(geom->edge_cos[next], geom->edge_sin[next], x, y) > margin;
 }
 
 /* Ring `ring` holds r2 (mm²): edge_ring² <= r2 < edge_(ring+1)². */
-static bool ring_holds(const polar_geometry_t *geom, uint32_t ring, uint64_t r2)
+static bool ring_holds(const polar_geometry_t *geom, uint32_t ring, uint32_t r2)
 {
-    return r2 >= sq(geom->edge_mm[ring]) && r2 < sq(geom->edge_mm[ring + 1u]);
+    return r2 >= sq32(geom->edge_mm[ring]) && r2 < sq32(geom->edge_mm[ring + 1u]);
 }
 
 static uint16_t cell_of_point_cached(const polar_geometry_t *geom, walk_cache_t *wc, int32_t x, int32_t y)
 {
-    const int32_t outer = geom->edge_mm[RINGS];
-    if (x <= -outer || x >= outer || y <= -outer || y >= outer) {
+    if (!in_box(geom->edge_mm[RINGS], x, y)) {
         return POLAR_NO_CELL;
     }
-    /* within the outer radius |x|, |y| < 2^20 */
-    const uint64_t r2 = (uint64_t)((int64_t)x * x) + (uint64_t)((int64_t)y * y);
+    const uint32_t r2 = r2_of(x, y);
     if (!wc->ring_ok || r2 < wc->r2_lo || r2 >= wc->r2_hi) {
         uint32_t ring;
         if (wc->ring_ok && r2 >= wc->r2_hi && wc->ring + 1u < RINGS && ring_holds(geom, wc->ring + 1u, r2)) {
@@ -323,11 +350,11 @@ static uint16_t cell_of_point_cached(const polar_geometry_t *geom, walk_cache_t 
             }
         }
         wc->ring = ring;
-        wc->r2_lo = sq(geom->edge_mm[ring]);
-        wc->r2_hi = sq(geom->edge_mm[ring + 1u]);
+        wc->r2_lo = sq32(geom->edge_mm[ring]);
+        wc->r2_hi = sq32(geom->edge_mm[ring + 1u]);
         wc->ring_ok = true;
     }
-    const int32_t margin = 8 * ((x < 0 ? -x : x) + (y < 0 ? -y : y)); /* below 2^24 */
+    const int32_t margin = 8 * ((x < 0 ? -x : x) + (y < 0 ? -y : y)); /* below 2^19 */
     if (!wc->sector_ok || !in_sector_by_margin(geom, wc->sector, x, y, margin)) {
         uint32_t sector;
         const uint32_t ccw = (wc->sector + 1u) & (SECTORS - 1u);
@@ -553,7 +580,7 @@ static void apply_rule(const polar_geometry_t *geom, const rule_t *rule, uint32_
 {
     uint64_t d = d_mm < 0 ? 0u : (uint64_t)d_mm;
     /* d < 2^32 and w(theta) <= 2^16, so q < 2^48. From q = 2^40 on, the angle term exceeds
-     * 2^40·205888 / 2^32 > 2^25 mm, more than any cell (the outer radius is at most 2^20): such
+     * 2^40·205888 / 2^32 > 2^25 mm, more than any cell (the outer radius is below 2^15): such
      * a cell is skipped whatever the exact value, and the product below stays under 2^58. */
     uint64_t q = d * rule->w_theta_bam;
     uint64_t ang;
@@ -664,7 +691,7 @@ static int32_t floor15_i32(int32_t v)
  * 0 <= s < 2^15, floor((t·u + 2^14) / 2^15) = k·u + floor((s·u + 2^14) / 2^15) exactly (k·u·2^15
  * is a multiple of 2^15), and |s·u| < 2^30. The base o + k·u changes once per 32.768 m of beam;
  * it is `far` when a coordinate exceeds 2^30 in magnitude, and then every sample of that stretch
- * (within 2^15 + 1 mm of the base) lies beyond any outer radius (at most 2^20). */
+ * (within 2^15 + 1 mm of the base) lies beyond any outer radius (below 2^15). */
 typedef struct beam_line {
     int32_t ox, oy, ux, uy;
     uint32_t k;                  /* t / 2^15 of the base; UINT32_MAX before the first */
@@ -718,9 +745,10 @@ typedef struct walk_next {
 static WALK_NOINLINE int32_t run_in_cell(const polar_geometry_t *geom, const beam_line_t *b, walk_cache_t *wc,
                                          int32_t t, int32_t range_mm, uint32_t *n, walk_next_t *next)
 {
+    const int32_t outer = geom->edge_mm[RINGS];
     const int32_t step = geom->step_mm[wc->ring];
-    const uint64_t r2_lo = wc->r2_lo;
-    const uint64_t r2_hi = wc->r2_hi;
+    const uint32_t r2_lo = wc->r2_lo;
+    const uint32_t r2_hi = wc->r2_hi;
     const uint32_t sector = wc->sector;
     const uint32_t ccw = (sector + 1u) & (SECTORS - 1u);
     const int32_t d0x = geom->edge_cos[sector];
@@ -742,16 +770,22 @@ static WALK_NOINLINE int32_t run_in_cell(const polar_geometry_t *geom, const bea
         const int32_t s = (int32_t)((uint32_t)nt & 32767u);
         const int32_t x = bx + floor15_i32(s * ux + 16384);
         const int32_t y = by + floor15_i32(s * uy + 16384);
-        /* |x|, |y| < 2^31: the squares fit; r2 < r2_hi <= outer² puts the sample inside the box */
-        const uint64_t r2 = (uint64_t)((int64_t)x * x) + (uint64_t)((int64_t)y * y);
-        const bool ring_same = r2 >= r2_lo && r2 < r2_hi;
-        if (ring_same) {
-            const int32_t margin = 8 * ((x < 0 ? -x : x) + (y < 0 ? -y : y)); /* in the grid: < 2^24 */
-            if ((int64_t)d0x * y - (int64_t)d0y * x > margin && (int64_t)d1y * x - (int64_t)d1x * y > margin) {
-                ++count; /* still in the cell */
-                t = nt;
-                continue;
-            }
+        if (!in_box(outer, x, y)) {
+            next->have = true; /* beyond the grid: the walk finds it out */
+            next->resolved = true;
+            next->cell = POLAR_NO_CELL;
+            next->x = x;
+            next->y = y;
+            break;
+        }
+        const uint32_t r2 = r2_of(x, y);
+        const int32_t margin = 8 * ((x < 0 ? -x : x) + (y < 0 ? -y : y)); /* below 2^19 */
+        const int32_t c0 = cross_q15(d0x, d0y, x, y);  /* > margin: past edge `sector` */
+        const int32_t c1 = -cross_q15(d1x, d1y, x, y); /* > margin: short of edge `ccw` */
+        if (r2 >= r2_lo && r2 < r2_hi && c0 > margin && c1 > margin) {
+            ++count; /* still in the cell */
+            t = nt;
+            continue;
         }
         /* the sample past the cell: its cell, when it is a neighbour */
         next->have = true;
@@ -760,7 +794,7 @@ static WALK_NOINLINE int32_t run_in_cell(const polar_geometry_t *geom, const bea
         next->y = y;
         uint32_t ring = wc->ring;
         if (r2 < r2_lo) {
-            if (r2 < sq(geom->edge_mm[ring - 1u])) { /* r2 < r2_lo: ring >= 1 */
+            if (r2 < sq32(geom->edge_mm[ring - 1u])) { /* r2 < r2_lo: ring >= 1 */
                 break;
             }
             ring -= 1u;
@@ -770,32 +804,29 @@ static WALK_NOINLINE int32_t run_in_cell(const polar_geometry_t *geom, const bea
                 next->cell = POLAR_NO_CELL;
                 break;
             }
-            if (r2 >= sq(geom->edge_mm[ring + 2u])) {
+            if (r2 >= sq32(geom->edge_mm[ring + 2u])) {
                 break;
             }
             ring += 1u;
         }
-        const int32_t margin = 8 * ((x < 0 ? -x : x) + (y < 0 ? -y : y));
-        const int64_t c0 = (int64_t)d0x * y - (int64_t)d0y * x;  /* > margin: past edge `sector` */
-        const int64_t c1 = (int64_t)d1y * x - (int64_t)d1x * y;  /* > margin: short of edge `ccw` */
         uint32_t found = sector;
         if (c0 <= margin) {
             const uint32_t cw = (sector + SECTORS - 1u) & (SECTORS - 1u);
-            if (!(-c0 > margin && (int64_t)geom->edge_cos[cw] * y - (int64_t)geom->edge_sin[cw] * x > margin)) {
+            if (!(-c0 > margin && cross_q15(geom->edge_cos[cw], geom->edge_sin[cw], x, y) > margin)) {
                 break;
             }
             found = cw;
         } else if (c1 <= margin) {
             const uint32_t far_edge = (sector + 2u) & (SECTORS - 1u);
-            if (!(-c1 > margin && (int64_t)geom->edge_sin[far_edge] * x - (int64_t)geom->edge_cos[far_edge] * y > margin)) {
+            if (!(-c1 > margin && -cross_q15(geom->edge_cos[far_edge], geom->edge_sin[far_edge], x, y) > margin)) {
                 break;
             }
             found = ccw;
         }
         if (ring != wc->ring) {
             wc->ring = ring;
-            wc->r2_lo = sq(geom->edge_mm[ring]);
-            wc->r2_hi = sq(geom->edge_mm[ring + 1u]);
+            wc->r2_lo = sq32(geom->edge_mm[ring]);
+            wc->r2_hi = sq32(geom->edge_mm[ring + 1u]);
         }
         wc->sector = found;
         next->resolved = true;

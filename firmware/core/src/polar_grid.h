@@ -72,8 +72,10 @@
 /// Smallest first-ring width polar_geometry_init accepts, mm.
 #define POLAR_MIN_FIRST_RING_MM 10
 
-/// Largest outer radius polar_geometry_init accepts, mm (2^20 mm = 1048 m).
-#define POLAR_MAX_OUTER_RADIUS_MM (INT32_C(1) << 20)
+/// Largest outer radius polar_geometry_init accepts, mm (32.767 m, the neighbourhood of a
+/// landmark): a point of the grid has coordinates below 2^15, so the beam walk's squares and
+/// cross products fit 32 bits.
+#define POLAR_MAX_OUTER_RADIUS_MM INT32_C(32767)
 
 /* POLAR_BEAM_MAX_SAMPLES, the samples a beam takes at most (polar_geometry_init chooses the
  * step that ensures it), is in config.h. */

@@ -97,7 +97,7 @@ typedef struct explorer_tuning {
 /// Ring layout of every landmark's local map, a polar grid centred on the landmark (paper §4.1):
 /// EXPLORE_GRID_RINGS rings whose width grows linearly from first_ring_mm to the outer radius.
 typedef struct explorer_geometry_def {
-    int32_t outer_radius_mm;     ///< outer edge of the last ring, mm (default 8000, first_ring_mm × EXPLORE_GRID_RINGS .. 1048576)
+    int32_t outer_radius_mm;     ///< outer edge of the last ring, mm (default 8000, first_ring_mm × EXPLORE_GRID_RINGS .. 32767)
     int32_t first_ring_mm;       ///< width of ring 0, mm (default 250, at least 10)
 } explorer_geometry_def_t;
 
