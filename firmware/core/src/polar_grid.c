@@ -572,6 +572,7 @@ static void add_saturating(int8_t *v, int32_t inc)
 typedef struct rule {
     uint64_t u0_mm;               /* ceil(max(w(x), w(y)) / 2) */
     uint64_t w_theta_bam;         /* w(theta), <= 65536 */
+    uint64_t w_pi;                /* w(theta)·PI_Q16_UP, below 2^34 */
 } rule_t;
 
 /* Apply `inc` to *v as the update rule allows for a cell of ring `ring` at beam distance d. */
@@ -584,10 +585,12 @@ static void apply_rule(const polar_geometry_t *geom, const rule_t *rule, uint32_
      * a cell is skipped whatever the exact value, and the product below stays under 2^58. */
     uint64_t q = d * rule->w_theta_bam;
     uint64_t ang;
-    if ((q >> 32) == 0u) {
-        /* the usual case (a beam of the range ring: d < 2^16), the same product in one 32 × 32-bit
-         * multiply */
-        ang = ((uint64_t)(uint32_t)q * (uint32_t)PI_Q16_UP + ((UINT64_C(1) << 32) - 1u)) >> 32;
+    if (d <= UINT16_MAX) {
+        /* the usual case (a beam of the range ring): q < 2^32, and q·π = d·w_pi taken as
+         * d·lo + d·hi·2^32 with w_pi = hi·2^32 + lo, in two 32 × 32-bit multiplies */
+        const uint32_t lo = (uint32_t)rule->w_pi;
+        const uint32_t hi = (uint32_t)(rule->w_pi >> 32);
+        ang = (((uint64_t)(uint32_t)d * lo + ((UINT64_C(1) << 32) - 1u)) >> 32) + (uint64_t)(uint32_t)d * hi;
     } else if (q >= (UINT64_C(1) << 40)) {
         ang = UINT64_C(1) << 40;
     } else {
@@ -627,6 +630,7 @@ static explore_status_t pose_prepare(const ipose_t *pose, rule_t *rule, int32_t 
     uint32_t w = wx > wy ? wx : wy;
     rule->u0_mm = ((uint64_t)w + 1u) / 2u;
     rule->w_theta_bam = interval_width(th);
+    rule->w_pi = rule->w_theta_bam * (uint64_t)PI_Q16_UP;
     *ox = interval_mid(px);
     *oy = interval_mid(py);
     *heading = interval_mid(th);
@@ -721,7 +725,7 @@ static bool beam_sample(beam_line_t *b, int32_t t, int32_t *x, int32_t *y)
     return true;
 }
 
-/* What run_in_cell found at the sample after its run, when it took that sample. */
+/* What walk_cells found at the sample after the last one it consumed, when it took that sample. */
 typedef struct walk_next {
     bool have;                   /* the sample was taken: its point is (x, y) */
     bool resolved;               /* and its cell is `cell` (POLAR_NO_CELL beyond the grid) */
@@ -729,32 +733,36 @@ typedef struct walk_next {
     int32_t x, y;
 } walk_next_t;
 
-/* The samples after the one at t (inside the cell of the cache `wc`, near) that stay in that cell,
- * consumed without the walk's bookkeeping: each is counted in *n and changes nothing else (its
- * cell is the current one, so no cell is freed). The tests are cell_of_point_cached's for an
- * unchanged cell (the ring's two squared edges, which imply the box test, then the margin test on
- * both sector edges), hoisted out of the loop. It stops before a sample it cannot vouch for: one
- * at or past the range (the walk's last), past the sample budget, or on another base of the
- * line; the walk takes that sample as usual. At a sample outside the cell it stops too, and
- * finds that sample's cell when it lies one ring or one sector over (which the failed test
- * names): the ring from the squared edges, the sector by the margin test of walk_cache_t, the
- * edge between the two already measured. A cell found so is cell_of_point_cached's (the ring of
- * r2 is unique, and no point passes the margin test of two sectors), and the cache is moved to
- * it. Returns the t of the last sample consumed (t itself when none), and in *next the sample
- * after it when it was taken. Not inlined: alone, its loop keeps its values in registers. */
-static WALK_NOINLINE int32_t run_in_cell(const polar_geometry_t *geom, const beam_line_t *b, walk_cache_t *wc,
-                                         int32_t t, int32_t range_mm, uint32_t *n, walk_next_t *next)
+/* What a beam updates, and how (free_cell's arguments). */
+typedef struct walk_ctx {
+    polar_grid_t *grid;
+    const polar_geometry_t *geom;
+    const rule_t *rule;
+    uint8_t *done;
+    uint16_t end_cell;
+    polar_update_result_t *res;
+} walk_ctx_t;
+
+/* The beam walk inside the grid, from the sample at t in cell *cur (the cell of the cache `wc`,
+ * near): the samples that follow, each counted in *n, without the walk's bookkeeping. While a
+ * sample stays in the current cell it changes nothing (the tests are cell_of_point_cached's for
+ * an unchanged cell: the box, the ring's two squared edges, the margin test on both sector
+ * edges, hoisted out of the loop). At a sample outside the cell, its cell is found when it lies
+ * one ring or one sector over, which the failed test names: the ring from the squared edges, the
+ * sector by the margin test of walk_cache_t, the edge between the two already measured. A cell
+ * found so is cell_of_point_cached's (the ring of r2 is unique, and no point passes the margin
+ * test of two sectors): the old cell is freed with that sample's distance, as the walk would,
+ * and the walk goes on in the new one with the cache moved there. It stops before a sample it
+ * cannot vouch for: one at or past the range (the walk's last), past the sample budget, or on
+ * another base of the line; and at a sample beyond the grid or in a cell it does not find, which
+ * it hands back in *next. Returns the t of the last sample consumed, whose cell is *cur. Not
+ * inlined: alone, its loop keeps its values in registers. */
+static WALK_NOINLINE int32_t walk_cells(const walk_ctx_t *ctx, const beam_line_t *b, walk_cache_t *wc,
+                                        int32_t t, int32_t range_mm, uint32_t *n, uint16_t *cur,
+                                        walk_next_t *next)
 {
+    const polar_geometry_t *geom = ctx->geom;
     const int32_t outer = geom->edge_mm[RINGS];
-    const int32_t step = geom->step_mm[wc->ring];
-    const uint32_t r2_lo = wc->r2_lo;
-    const uint32_t r2_hi = wc->r2_hi;
-    const uint32_t sector = wc->sector;
-    const uint32_t ccw = (sector + 1u) & (SECTORS - 1u);
-    const int32_t d0x = geom->edge_cos[sector];
-    const int32_t d0y = geom->edge_sin[sector];
-    const int32_t d1x = geom->edge_cos[ccw];
-    const int32_t d1y = geom->edge_sin[ccw];
     const int32_t bx = (int32_t)b->bx; /* near: |base| < 2^30 */
     const int32_t by = (int32_t)b->by;
     const int32_t ux = b->ux;
@@ -762,42 +770,67 @@ static WALK_NOINLINE int32_t run_in_cell(const polar_geometry_t *geom, const bea
     const uint32_t k = b->k;
     uint32_t count = *n;
     next->have = false;
-    while (count < (uint32_t)POLAR_BEAM_MAX_SAMPLES && step < range_mm - t) { /* t < range: no overflow */
-        const int32_t nt = t + step;
-        if (((uint32_t)nt >> 15) != k) {
-            break;
-        }
-        const int32_t s = (int32_t)((uint32_t)nt & 32767u);
-        const int32_t x = bx + floor15_i32(s * ux + 16384);
-        const int32_t y = by + floor15_i32(s * uy + 16384);
-        if (!in_box(outer, x, y)) {
-            next->have = true; /* beyond the grid: the walk finds it out */
-            next->resolved = true;
-            next->cell = POLAR_NO_CELL;
-            next->x = x;
-            next->y = y;
-            break;
-        }
-        const uint32_t r2 = r2_of(x, y);
-        const int32_t margin = 8 * ((x < 0 ? -x : x) + (y < 0 ? -y : y)); /* below 2^19 */
-        const int32_t c0 = cross_q15(d0x, d0y, x, y);  /* > margin: past edge `sector` */
-        const int32_t c1 = -cross_q15(d1x, d1y, x, y); /* > margin: short of edge `ccw` */
-        if (r2 >= r2_lo && r2 < r2_hi && c0 > margin && c1 > margin) {
+    for (;;) {
+        /* the current cell's tests */
+        const uint32_t ring = wc->ring;
+        const int32_t step = geom->step_mm[ring];
+        const uint32_t r2_lo = wc->r2_lo;
+        const uint32_t r2_hi = wc->r2_hi;
+        const uint32_t sector = wc->sector;
+        const uint32_t ccw = (sector + 1u) & (SECTORS - 1u);
+        const int32_t d0x = geom->edge_cos[sector];
+        const int32_t d0y = geom->edge_sin[sector];
+        const int32_t d1x = geom->edge_cos[ccw];
+        const int32_t d1y = geom->edge_sin[ccw];
+        int32_t x;
+        int32_t y;
+        uint32_t r2;
+        int32_t margin;
+        int32_t c0;
+        int32_t c1;
+        for (;;) {
+            if (count >= (uint32_t)POLAR_BEAM_MAX_SAMPLES || step >= range_mm - t) { /* t < range */
+                *n = count;
+                return t;
+            }
+            const int32_t nt = t + step;
+            if (((uint32_t)nt >> 15) != k) {
+                *n = count;
+                return t;
+            }
+            const int32_t s = (int32_t)((uint32_t)nt & 32767u);
+            x = bx + floor15_i32(s * ux + 16384);
+            y = by + floor15_i32(s * uy + 16384);
+            if (!in_box(outer, x, y)) {
+                next->have = true; /* beyond the grid */
+                next->resolved = true;
+                next->cell = POLAR_NO_CELL;
+                next->x = x;
+                next->y = y;
+                *n = count;
+                return t;
+            }
+            r2 = r2_of(x, y);
+            margin = 8 * ((x < 0 ? -x : x) + (y < 0 ? -y : y)); /* below 2^19 */
+            c0 = cross_q15(d0x, d0y, x, y);  /* > margin: past edge `sector` */
+            c1 = -cross_q15(d1x, d1y, x, y); /* > margin: short of edge `ccw` */
+            if (!(r2 >= r2_lo && r2 < r2_hi && c0 > margin && c1 > margin)) {
+                break; /* past the cell */
+            }
             ++count; /* still in the cell */
             t = nt;
-            continue;
         }
-        /* the sample past the cell: its cell, when it is a neighbour */
+        /* the sample past the cell (at t + step): its cell, when it is a neighbour */
         next->have = true;
         next->resolved = false;
         next->x = x;
         next->y = y;
-        uint32_t ring = wc->ring;
+        uint32_t new_ring = ring;
         if (r2 < r2_lo) {
             if (r2 < sq32(geom->edge_mm[ring - 1u])) { /* r2 < r2_lo: ring >= 1 */
                 break;
             }
-            ring -= 1u;
+            new_ring = ring - 1u;
         } else if (r2 >= r2_hi) {
             if (ring + 1u >= RINGS) {
                 next->resolved = true; /* r2 >= outer²: beyond the grid */
@@ -807,7 +840,7 @@ static WALK_NOINLINE int32_t run_in_cell(const polar_geometry_t *geom, const bea
             if (r2 >= sq32(geom->edge_mm[ring + 2u])) {
                 break;
             }
-            ring += 1u;
+            new_ring = ring + 1u;
         }
         uint32_t found = sector;
         if (c0 <= margin) {
@@ -823,15 +856,18 @@ static WALK_NOINLINE int32_t run_in_cell(const polar_geometry_t *geom, const bea
             }
             found = ccw;
         }
-        if (ring != wc->ring) {
-            wc->ring = ring;
-            wc->r2_lo = sq32(geom->edge_mm[ring]);
-            wc->r2_hi = sq32(geom->edge_mm[ring + 1u]);
+        /* a neighbour: the old cell is freed at this sample's distance, and the walk goes on */
+        next->have = false;
+        t += step;
+        ++count;
+        free_cell(ctx->grid, geom, ctx->rule, ctx->done, *cur, ctx->end_cell, t, ctx->res);
+        if (new_ring != ring) {
+            wc->ring = new_ring;
+            wc->r2_lo = sq32(geom->edge_mm[new_ring]);
+            wc->r2_hi = sq32(geom->edge_mm[new_ring + 1u]);
         }
         wc->sector = found;
-        next->resolved = true;
-        next->cell = polar_cell_make(ring, found);
-        break;
+        *cur = polar_cell_make(new_ring, found);
     }
     *n = count;
     return t;
@@ -882,6 +918,13 @@ static void beam_walk(polar_grid_t *grid, const polar_geometry_t *geom, const ru
     uint32_t n = 0u;
     walk_next_t next;
     next.have = false;
+    walk_ctx_t ctx;
+    ctx.grid = grid;
+    ctx.geom = geom;
+    ctx.rule = rule;
+    ctx.done = done;
+    ctx.end_cell = end_cell;
+    ctx.res = res;
     while (n < (uint32_t)POLAR_BEAM_MAX_SAMPLES) {
         ++n;
         bool last = t >= (int64_t)range_mm;
@@ -894,7 +937,7 @@ static void beam_walk(polar_grid_t *grid, const polar_geometry_t *geom, const ru
         bool near;
         uint16_t c;
         if (next.have) {
-            /* taken by run_in_cell: not the last sample, near, and maybe its cell found */
+            /* taken by walk_cells: not the last sample, near, and maybe its cell found */
             near = true;
             x = next.x;
             y = next.y;
@@ -914,8 +957,8 @@ static void beam_walk(polar_grid_t *grid, const polar_geometry_t *geom, const ru
             break;
         }
         if (c != POLAR_NO_CELL) {
-            t = run_in_cell(geom, &line, &wc, (int32_t)t, range_mm, &n, &next); /* those that stay in c */
-            t += geom->step_mm[polar_cell_ring(c)];
+            t = walk_cells(&ctx, &line, &wc, (int32_t)t, range_mm, &n, &cur, &next);
+            t += geom->step_mm[polar_cell_ring(cur)]; /* the sample after the last one taken */
         } else if (near) {
             t += outside_jump(geom, x, y);
         } else {
