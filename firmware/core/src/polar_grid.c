@@ -573,7 +573,31 @@ typedef struct rule {
     uint64_t u0_mm;               /* ceil(max(w(x), w(y)) / 2) */
     uint64_t w_theta_bam;         /* w(theta), <= 65536 */
     uint64_t w_pi;                /* w(theta)·PI_Q16_UP, below 2^34 */
+    /* rule_thresholds: the largest angle term that still gives a full (a half) update in ring k,
+     * floor(m_k / 2) - u0 (m_k - u0), or -1 when none does */
+    int32_t full_max[EXPLORE_GRID_RINGS];
+    int32_t half_max[EXPLORE_GRID_RINGS];
 } rule_t;
+
+/* The update rule's outcome for a cell: 2 full, 1 half, 0 skipped; applied to *v and counted. */
+static void apply_outcome(int8_t *v, int32_t inc, uint32_t outcome, polar_update_result_t *res)
+{
+    if (outcome == 2u) {
+        add_saturating(v, inc);
+        ++res->full;
+    } else if (outcome == 1u) {
+        add_saturating(v, inc / 2); /* C99 division truncates towards zero */
+        ++res->half;
+    } else {
+        ++res->skipped;
+    }
+}
+
+/* The cell's least size m: its ring's width or its arc (polar_cell_min_size_mm). */
+static int32_t cell_min_size(const polar_geometry_t *geom, uint32_t ring)
+{
+    return min_i32(geom->edge_mm[ring + 1u] - geom->edge_mm[ring], geom->arc_mm[ring]);
+}
 
 /* Apply `inc` to *v as the update rule allows for a cell of ring `ring` at beam distance d. */
 static void apply_rule(const polar_geometry_t *geom, const rule_t *rule, uint32_t ring,
@@ -584,30 +608,38 @@ static void apply_rule(const polar_geometry_t *geom, const rule_t *rule, uint32_
      * 2^40·205888 / 2^32 > 2^25 mm, more than any cell (the outer radius is below 2^15): such
      * a cell is skipped whatever the exact value, and the product below stays under 2^58. */
     uint64_t q = d * rule->w_theta_bam;
-    uint64_t ang;
-    if (d <= UINT16_MAX) {
-        /* the usual case (a beam of the range ring): q < 2^32, and q·π = d·w_pi taken as
-         * d·lo + d·hi·2^32 with w_pi = hi·2^32 + lo, in two 32 × 32-bit multiplies */
-        const uint32_t lo = (uint32_t)rule->w_pi;
-        const uint32_t hi = (uint32_t)(rule->w_pi >> 32);
-        ang = (((uint64_t)(uint32_t)d * lo + ((UINT64_C(1) << 32) - 1u)) >> 32) + (uint64_t)(uint32_t)d * hi;
-    } else if (q >= (UINT64_C(1) << 40)) {
-        ang = UINT64_C(1) << 40;
-    } else {
-        ang = (q * (uint64_t)PI_Q16_UP + ((UINT64_C(1) << 32) - 1u)) >> 32;
-    }
+    uint64_t ang = (q >= (UINT64_C(1) << 40))
+                       ? (UINT64_C(1) << 40)
+                       : (q * (uint64_t)PI_Q16_UP + ((UINT64_C(1) << 32) - 1u)) >> 32;
     uint64_t u = rule->u0_mm + ang;
-    const int32_t width = geom->edge_mm[ring + 1u] - geom->edge_mm[ring];
-    uint64_t m = (uint64_t)min_i32(width, geom->arc_mm[ring]); /* polar_cell_min_size_mm */
-    if (2u * u <= m) {
-        add_saturating(v, inc);
-        ++res->full;
-    } else if (u <= m) {
-        add_saturating(v, inc / 2); /* C99 division truncates towards zero */
-        ++res->half;
-    } else {
-        ++res->skipped;
+    uint64_t m = (uint64_t)cell_min_size(geom, ring);
+    apply_outcome(v, inc, (2u * u <= m) ? 2u : (u <= m ? 1u : 0u), res);
+}
+
+/* The thresholds of rule_t for every ring (for the walk: once per ring update). */
+static void rule_thresholds(const polar_geometry_t *geom, rule_t *rule)
+{
+    for (uint32_t k = 0u; k < RINGS; ++k) {
+        const int64_t m = cell_min_size(geom, k);
+        const int64_t u0 = (int64_t)rule->u0_mm; /* below 2^31 */
+        const int64_t f = m / 2 - u0;          /* 2·(u0 + ang) <= m  <=>  ang <= floor(m / 2) - u0 */
+        const int64_t h = m - u0;
+        rule->full_max[k] = f < -1 ? -1 : (int32_t)f;
+        rule->half_max[k] = h < -1 ? -1 : (int32_t)h;
     }
+}
+
+/* apply_rule for a distance d <= 65535 (every beam of the range ring), by the thresholds: the
+ * angle term ceil(d·w(theta)·π / 2^32) = ceil(d·w_pi / 2^32), with w_pi = hi·2^32 + lo, is
+ * ceil(d·lo / 2^32) + d·hi (d·hi·2^32 is a multiple of 2^32), below 2^16 + 2^18: two 32 × 32-bit
+ * multiplies and two comparisons. The same outcome as apply_rule. */
+static void apply_rule_near(const rule_t *rule, uint32_t ring, uint32_t d, int8_t *v, int32_t inc,
+                            polar_update_result_t *res)
+{
+    const uint32_t lo = (uint32_t)rule->w_pi;
+    const uint32_t hi = (uint32_t)(rule->w_pi >> 32);
+    const int32_t ang = (int32_t)((((uint64_t)d * lo + ((UINT64_C(1) << 32) - 1u)) >> 32) + d * hi);
+    apply_outcome(v, inc, ang <= rule->full_max[ring] ? 2u : (ang <= rule->half_max[ring] ? 1u : 0u), res);
 }
 
 /* Checks shared by the two updates; fills the rule and the box midpoint. */
@@ -681,7 +713,11 @@ static void free_cell(polar_grid_t *grid, const polar_geometry_t *geom, const ru
         return;
     }
     imath_bit_set(done, cell);
-    apply_rule(geom, rule, polar_cell_ring(cell), d_mm, &grid->occ[cell], POLAR_OCC_MISS, res);
+    if (d_mm >= 0 && d_mm <= UINT16_MAX) {
+        apply_rule_near(rule, polar_cell_ring(cell), (uint32_t)d_mm, &grid->occ[cell], POLAR_OCC_MISS, res);
+    } else {
+        apply_rule(geom, rule, polar_cell_ring(cell), d_mm, &grid->occ[cell], POLAR_OCC_MISS, res);
+    }
 }
 
 /* floor(v / 2^15) of an int32_t without shifting a negative value: as unsigned, v + 2^31 is v's
@@ -994,6 +1030,7 @@ explore_status_t polar_grid_update_beam(polar_grid_t *grid, const polar_geometry
     if (st != EXPLORE_OK) {
         return st;
     }
+    rule_thresholds(geom, &rule);
     walk_cache_t origin;
     origin_cache(geom, ox, oy, &origin);
     beam_walk(grid, geom, &rule, &origin, ox, oy, heading, beam_angle_bam, range_mm, hit, &res);
@@ -1026,6 +1063,7 @@ explore_status_t polar_grid_update_ring(polar_grid_t *grid, const polar_geometry
     if (st != EXPLORE_OK) {
         return st;
     }
+    rule_thresholds(geom, &rule);
     walk_cache_t origin; /* every beam starts at the box midpoint: its cell once for all */
     origin_cache(geom, ox, oy, &origin);
     for (uint32_t b = 0u; b < count; ++b) {
