@@ -1301,6 +1301,166 @@ static void test_random_beams_against_a_dense_walk(void **state)
            "caught, all caught\n", walk_cells, changed_total, checked_runs);
 }
 
+/* The update rule as polar_grid.h states it: u = ceil(max(w(x), w(y)) / 2) +
+ * ceil(d·w(theta)·205888 / 2^32); full when 2u <= m, half when u <= m, else skipped. */
+static void spec_rule(const polar_geometry_t *geom, const ipose_t *pose, uint16_t cell, int64_t d, int8_t *v,
+                      int32_t inc, polar_update_result_t *res)
+{
+    const uint64_t wx = interval_width(pose->x);
+    const uint64_t wy = interval_width(pose->y);
+    const uint64_t wt = interval_width(interval_angle_normalize(pose->theta));
+    const uint64_t u = ((wx > wy ? wx : wy) + 1u) / 2u + ((uint64_t)d * wt * 205888u + 0xFFFFFFFFu) / (UINT64_C(1) << 32);
+    const uint64_t m = (uint64_t)polar_cell_min_size_mm(geom, polar_cell_ring(cell));
+    int32_t add = 0;
+    if (2u * u <= m) {
+        add = inc;
+        ++res->full;
+    } else if (u <= m) {
+        add = inc / 2;
+        ++res->half;
+    } else {
+        ++res->skipped;
+        return;
+    }
+    int32_t nv = *v + add;
+    *v = (int8_t)(nv > POLAR_LOGODDS_MAX ? POLAR_LOGODDS_MAX : (nv < POLAR_LOGODDS_MIN ? POLAR_LOGODDS_MIN : nv));
+}
+
+/* One beam walked as polar_grid.h specifies it, for a beam that starts inside the grid (a disc:
+ * once out, it never comes back): samples at t = 0 and then every step_mm of the ring of the
+ * sample's cell, each sample's cell polar_point_to_cell of o + round(t·u / 2^15) (the last at
+ * t = range); a cell left is freed once with d = the t of the first sample past it, and the cell
+ * of the last sample with d = range; the end cell of a hit gets the hit with d = range instead. */
+static void spec_beam(polar_grid_t *grid, const polar_geometry_t *geom, const ipose_t *pose, int32_t beam_bam,
+                      int32_t range, bool hit, polar_update_result_t *res)
+{
+    const int32_t ox = interval_mid(pose->x);
+    const int32_t oy = interval_mid(pose->y);
+    const int32_t phi = trig_wrap_bam(interval_mid(interval_angle_normalize(pose->theta)) + beam_bam);
+    const int64_t ux = trig_cos(phi);
+    const int64_t uy = trig_sin(phi);
+    static uint8_t freed[CELLS_TOTAL];
+    memset(freed, 0, sizeof freed);
+    uint16_t end = POLAR_NO_CELL;
+    if (hit) {
+        geom_point_t e = {(int32_t)(ox + imath_shr_floor((int64_t)range * ux + 16384, 15u)),
+                          (int32_t)(oy + imath_shr_floor((int64_t)range * uy + 16384, 15u))};
+        if (polar_point_to_cell(geom, e, &end) != EXPLORE_OK) {
+            end = POLAR_NO_CELL;
+        }
+    }
+    uint16_t cur = POLAR_NO_CELL;
+    int64_t t = 0;
+    for (;;) {
+        const bool last = t >= range;
+        if (last) {
+            t = range;
+        }
+        geom_point_t q = {(int32_t)(ox + imath_shr_floor(t * ux + 16384, 15u)),
+                          (int32_t)(oy + imath_shr_floor(t * uy + 16384, 15u))};
+        uint16_t c;
+        if (polar_point_to_cell(geom, q, &c) != EXPLORE_OK) {
+            c = POLAR_NO_CELL;
+        }
+        if (c != cur) {
+            if (cur != POLAR_NO_CELL && cur != end && !freed[cur]) {
+                freed[cur] = 1;
+                spec_rule(geom, pose, cur, t, &grid->occ[cur], POLAR_OCC_MISS, res);
+            }
+            cur = c;
+        }
+        if (last || c == POLAR_NO_CELL) {
+            break; /* out of the disc: no cell further on */
+        }
+        t += geom->step_mm[polar_cell_ring(c)];
+    }
+    if (cur != POLAR_NO_CELL && cur != end && !freed[cur]) {
+        spec_rule(geom, pose, cur, t, &grid->occ[cur], POLAR_OCC_MISS, res); /* crossed up to the range */
+    }
+    if (end != POLAR_NO_CELL) {
+        spec_rule(geom, pose, end, range, &grid->occ[end], POLAR_OCC_HIT, res);
+    }
+}
+
+/* The walk is its specification, bit for bit: random geometries, pose boxes from exact to wide
+ * (full, half and skipped updates), origins anywhere in the grid, beams from a few mm to beyond
+ * it, each beam alone and whole rings of them; every cell's log-odds and every count agree. */
+static void test_walk_matches_its_specification(void **state)
+{
+    (void)state;
+    rng_start("walk_spec");
+    static polar_grid_t got;
+    static polar_grid_t want;
+    long beams = 0;
+    long cells = 0;
+    polar_update_result_t counted = {0u, 0u, 0u, 0u};
+    for (long g = 0; g < 24; ++g) {
+        polar_geometry_def_t def = polar_geometry_default_def();
+        if (g > 0) {
+            def.first_ring_mm = (int32_t)rnd_range(POLAR_MIN_FIRST_RING_MM, 600);
+            def.outer_radius_mm = (int32_t)rnd_range(def.first_ring_mm * R, POLAR_MAX_OUTER_RADIUS_MM);
+        }
+        polar_geometry_t geom;
+        assert_int_equal(polar_geometry_init(&geom, &def), EXPLORE_OK);
+        const int32_t outer = polar_outer_radius_mm(&geom);
+        for (long i = 0; i < 120; ++i) {
+            /* an origin inside the grid, in a box of random widths */
+            int32_t x;
+            int32_t y;
+            do {
+                x = (int32_t)rnd_range(-outer, outer);
+                y = (int32_t)rnd_range(-outer, outer);
+            } while ((int64_t)x * x + (int64_t)y * y >= ((int64_t)outer - 2) * (outer - 2));
+            const int32_t wide = (int32_t)rnd_range(0, 3);
+            const int32_t wxy = wide == 0 ? 0 : (int32_t)rnd_range(0, wide == 1 ? 60 : 900);
+            const int32_t wt = wide == 0 ? 0 : (int32_t)rnd_range(0, wide == 1 ? 200 : 6000);
+            const ipose_t pose = pose_box(x, y, (int32_t)rnd_range(-32768, 32767), wxy,
+                                          (int32_t)rnd_range(0, wxy + 1), wt);
+            /* one beam */
+            const int32_t ba = (int32_t)rnd_range(-40000, 40000);
+            const int32_t range = (int32_t)(rnd() % 4u == 0u ? rnd_range(0, 300) : rnd_range(0, 2 * outer + 3000));
+            const bool hit = rnd() % 2u == 0u;
+            assert_int_equal(polar_grid_init(&got), EXPLORE_OK);
+            assert_int_equal(polar_grid_init(&want), EXPLORE_OK);
+            polar_update_result_t r_got;
+            polar_update_result_t r_want = {0u, 0u, 0u, 0u};
+            assert_int_equal(polar_grid_update_beam(&got, &geom, &pose, ba, range, hit, &r_got), EXPLORE_OK);
+            spec_beam(&want, &geom, &pose, ba, range, hit, &r_want);
+            assert_memory_equal(got.occ, want.occ, sizeof got.occ);
+            assert_int_equal(r_got.full, r_want.full);
+            assert_int_equal(r_got.half, r_want.half);
+            assert_int_equal(r_got.skipped, r_want.skipped);
+            /* a ring of beams from the same box */
+            const uint32_t count = (uint32_t)rnd_range(1, 24);
+            const uint16_t range_max = (uint16_t)rnd_range(200, 8000);
+            uint16_t ranges[24];
+            for (uint32_t b = 0; b < count; ++b) {
+                ranges[b] = (uint16_t)rnd_range(0, range_max + 500);
+            }
+            assert_int_equal(polar_grid_init(&got), EXPLORE_OK);
+            assert_int_equal(polar_grid_init(&want), EXPLORE_OK);
+            polar_update_result_t ring_want = {0u, 0u, 0u, 0u};
+            assert_int_equal(polar_grid_update_ring(&got, &geom, &pose, ranges, count, range_max, &r_got), EXPLORE_OK);
+            for (uint32_t b = 0; b < count; ++b) {
+                const int32_t r = ranges[b] > range_max ? range_max : ranges[b];
+                spec_beam(&want, &geom, &pose, (int32_t)((b * 65536u) / count), r, r < range_max, &ring_want);
+            }
+            assert_memory_equal(got.occ, want.occ, sizeof got.occ);
+            assert_int_equal(r_got.full, ring_want.full);
+            assert_int_equal(r_got.half, ring_want.half);
+            assert_int_equal(r_got.skipped, ring_want.skipped);
+            beams += 1 + (long)count;
+            cells += r_want.full + r_want.half + r_want.skipped + ring_want.full + ring_want.half + ring_want.skipped;
+            counted.full = (uint16_t)(counted.full + (r_want.full > 0u));
+            counted.half = (uint16_t)(counted.half + (r_want.half > 0u));
+            counted.skipped = (uint16_t)(counted.skipped + (r_want.skipped > 0u));
+        }
+    }
+    /* the draws reach every outcome of the rule */
+    assert_true(counted.full > 0u && counted.half > 0u && counted.skipped > 0u);
+    printf("walk against its specification: %ld beams, %ld cell updates, all identical\n", beams, cells);
+}
+
 /* Random wide pose boxes: values stay within the limits, the counts add up. */
 static void test_random_pose_boxes_keep_the_limits(void **state)
 {
@@ -1361,6 +1521,7 @@ int main(void)
         cmocka_unit_test_setup(test_sightline_errors, setup),
         cmocka_unit_test_setup(test_arguments_are_checked, setup),
         cmocka_unit_test_setup(test_random_beams_against_a_dense_walk, setup),
+        cmocka_unit_test_setup(test_walk_matches_its_specification, setup),
         cmocka_unit_test_setup(test_random_pose_boxes_keep_the_limits, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -1005,7 +1005,8 @@ static void beam_walk(polar_grid_t *grid, const polar_geometry_t *geom, const ru
         }
     }
     if (cur != POLAR_NO_CELL) {
-        /* Only when the sample budget ran out inside the grid (polar_grid.h: never in practice). */
+        /* the cell of the last sample (at the range: crossed up to there, unless it is the hit's),
+         * or of the sample where the budget ran out (polar_grid.h: never in practice) */
         free_cell(grid, geom, rule, done, cur, end_cell, t, res);
     }
     res->samples = (uint16_t)n;
