@@ -799,11 +799,18 @@ static WALK_NOINLINE int32_t walk_cells(const walk_ctx_t *ctx, const beam_line_t
 {
     const polar_geometry_t *geom = ctx->geom;
     const int32_t outer = geom->edge_mm[RINGS];
-    const int32_t bx = (int32_t)b->bx; /* near: |base| < 2^30 */
-    const int32_t by = (int32_t)b->by;
     const int32_t ux = b->ux;
     const int32_t uy = b->uy;
-    const uint32_t k = b->k;
+    /* Within the base the samples are s = t - kbase in [0, 2^15), and a coordinate is
+     * base + floor15_i32(s·u + 2^14) = (base - 2^16) + (a >> 15), a = s·u + 2^14 + 2^31 as an
+     * unsigned (below 2^32: |s·u| < 2^30), which the next sample gets by adding step·u modulo
+     * 2^32. The run takes samples up to s_last: short of the range (the walk takes the last
+     * sample itself) and within the base. */
+    const int32_t kbase = (int32_t)(b->k << 15); /* t <= INT32_MAX: k < 2^16 */
+    const int32_t bxm = (int32_t)b->bx - 65536;  /* near: |base| < 2^30 */
+    const int32_t bym = (int32_t)b->by - 65536;
+    const int32_t s_last = min_i32(32767, range_mm - 1 - kbase);
+    int32_t s = t - kbase;
     uint32_t count = *n;
     next->have = false;
     for (;;) {
@@ -818,6 +825,10 @@ static WALK_NOINLINE int32_t walk_cells(const walk_ctx_t *ctx, const beam_line_t
         const int32_t d0y = geom->edge_sin[sector];
         const int32_t d1x = geom->edge_cos[ccw];
         const int32_t d1y = geom->edge_sin[ccw];
+        const uint32_t dax = (uint32_t)step * (uint32_t)ux; /* modulo 2^32 */
+        const uint32_t day = (uint32_t)step * (uint32_t)uy;
+        uint32_t ax = (uint32_t)(s * ux + 16384) + 0x80000000u;
+        uint32_t ay = (uint32_t)(s * uy + 16384) + 0x80000000u;
         int32_t x;
         int32_t y;
         uint32_t r2;
@@ -825,18 +836,15 @@ static WALK_NOINLINE int32_t walk_cells(const walk_ctx_t *ctx, const beam_line_t
         int32_t c0;
         int32_t c1;
         for (;;) {
-            if (count >= (uint32_t)POLAR_BEAM_MAX_SAMPLES || step >= range_mm - t) { /* t < range */
+            if (count >= (uint32_t)POLAR_BEAM_MAX_SAMPLES || step > s_last - s) {
                 *n = count;
-                return t;
+                return kbase + s;
             }
-            const int32_t nt = t + step;
-            if (((uint32_t)nt >> 15) != k) {
-                *n = count;
-                return t;
-            }
-            const int32_t s = (int32_t)((uint32_t)nt & 32767u);
-            x = bx + floor15_i32(s * ux + 16384);
-            y = by + floor15_i32(s * uy + 16384);
+            s += step;
+            ax += dax;
+            ay += day;
+            x = bxm + (int32_t)(ax >> 15);
+            y = bym + (int32_t)(ay >> 15);
             if (!in_box(outer, x, y)) {
                 next->have = true; /* beyond the grid */
                 next->resolved = true;
@@ -844,7 +852,7 @@ static WALK_NOINLINE int32_t walk_cells(const walk_ctx_t *ctx, const beam_line_t
                 next->x = x;
                 next->y = y;
                 *n = count;
-                return t;
+                return kbase + s - step;
             }
             r2 = r2_of(x, y);
             margin = 8 * ((x < 0 ? -x : x) + (y < 0 ? -y : y)); /* below 2^19 */
@@ -854,18 +862,17 @@ static WALK_NOINLINE int32_t walk_cells(const walk_ctx_t *ctx, const beam_line_t
                 break; /* past the cell */
             }
             ++count; /* still in the cell */
-            t = nt;
         }
-        /* the sample past the cell (at t + step): its cell, when it is a neighbour */
+        /* the sample past the cell (at s): its cell, when it is a neighbour */
         next->have = true;
         next->resolved = false;
         next->x = x;
         next->y = y;
         uint32_t new_ring = ring;
+        uint32_t found = sector;
+        bool known = true;
         if (r2 < r2_lo) {
-            if (r2 < sq32(geom->edge_mm[ring - 1u])) { /* r2 < r2_lo: ring >= 1 */
-                break;
-            }
+            known = r2 >= sq32(geom->edge_mm[ring - 1u]); /* r2 < r2_lo: ring >= 1 */
             new_ring = ring - 1u;
         } else if (r2 >= r2_hi) {
             if (ring + 1u >= RINGS) {
@@ -873,30 +880,25 @@ static WALK_NOINLINE int32_t walk_cells(const walk_ctx_t *ctx, const beam_line_t
                 next->cell = POLAR_NO_CELL;
                 break;
             }
-            if (r2 >= sq32(geom->edge_mm[ring + 2u])) {
-                break;
-            }
+            known = r2 < sq32(geom->edge_mm[ring + 2u]);
             new_ring = ring + 1u;
         }
-        uint32_t found = sector;
-        if (c0 <= margin) {
+        if (known && c0 <= margin) {
             const uint32_t cw = (sector + SECTORS - 1u) & (SECTORS - 1u);
-            if (!(-c0 > margin && cross_q15(geom->edge_cos[cw], geom->edge_sin[cw], x, y) > margin)) {
-                break;
-            }
+            known = -c0 > margin && cross_q15(geom->edge_cos[cw], geom->edge_sin[cw], x, y) > margin;
             found = cw;
-        } else if (c1 <= margin) {
+        } else if (known && c1 <= margin) {
             const uint32_t far_edge = (sector + 2u) & (SECTORS - 1u);
-            if (!(-c1 > margin && -cross_q15(geom->edge_cos[far_edge], geom->edge_sin[far_edge], x, y) > margin)) {
-                break;
-            }
+            known = -c1 > margin && -cross_q15(geom->edge_cos[far_edge], geom->edge_sin[far_edge], x, y) > margin;
             found = ccw;
+        }
+        if (!known) {
+            break;
         }
         /* a neighbour: the old cell is freed at this sample's distance, and the walk goes on */
         next->have = false;
-        t += step;
         ++count;
-        free_cell(ctx->grid, geom, ctx->rule, ctx->done, *cur, ctx->end_cell, t, ctx->res);
+        free_cell(ctx->grid, geom, ctx->rule, ctx->done, *cur, ctx->end_cell, kbase + s, ctx->res);
         if (new_ring != ring) {
             wc->ring = new_ring;
             wc->r2_lo = sq32(geom->edge_mm[new_ring]);
@@ -905,8 +907,9 @@ static WALK_NOINLINE int32_t walk_cells(const walk_ctx_t *ctx, const beam_line_t
         wc->sector = found;
         *cur = polar_cell_make(new_ring, found);
     }
+    /* the sample at s handed back: the walk takes it on from the last one consumed */
     *n = count;
-    return t;
+    return kbase + s - geom->step_mm[wc->ring];
 }
 
 /* The walk's cache holding the cell of the beams' origin (ox, oy), every beam's first sample
