@@ -4,9 +4,10 @@ One full host run of the Figure 5 world (seed 1) is recorded; its sensor frames 
 ``explore-link --replay`` over the emulated UART to the Cortex-M4F and the Cortex-M3 images,
 and every command that comes back must be byte-identical to the recorded one. The M4F replay
 runs under ``-icount shift=0``, so its cost file gives the instructions of every step: no step
-may exceed the hard bound of 1e6 instructions (counted instructions, not time), and the median
-is printed beside its target of 1e5. Then the whole loop runs with the core on the emulated M4F (``tools/explore --target
-qemu-m4f``) and must give the host run's ``commands_sha256``.
+may exceed the hard bound of 1e6 instructions, and the median must meet its target of 1e5
+(counted instructions, not time: the same image and frames give the same counts on any machine).
+Then the whole loop runs with the core on the emulated M4F (``tools/explore --target qemu-m4f``)
+and must give the host run's ``commands_sha256``.
 """
 from __future__ import annotations
 
@@ -89,7 +90,7 @@ def test_target_gives_the_host_commands_bit_for_bit(host_run, target, tmp_path):
         print(f"instructions per step on the emulated M4F: median {figs['median']:,}, p99 {figs['p99']:,}, "
               f"max {figs['max']:,} (worst: {figs['worst_step']})")
         assert figs["steps"] >= frames - 5
-        print(f"median target {stepcost.MEDIAN_TARGET:,}: {'met' if figs['median'] <= stepcost.MEDIAN_TARGET else 'NOT met'}")
+        assert figs["median"] <= stepcost.MEDIAN_TARGET, figs
         assert figs["max"] <= stepcost.MAX_TARGET, figs
 
 
