@@ -97,46 +97,46 @@ explore_status_t polar_geometry_init(polar_geometry_t *geom, const polar_geometr
      * up; N·(N-1) is even). Every term is non-negative, so unsigned division rounds as intended,
      * and it fits 32 bits: (R - w1·N)·k·(k-1) < 2^20·64·63 < 2^32 - 2^11. edge_N = w1·N +
      * (R - w1·N) = R exactly, and the widths w1 + 2b·k never shrink. */
-    polar_geometry_t g;
+    /* the definition is valid: the geometry is built in place (a copy would take 2 KiB of stack) */
+    polar_geometry_t *const g = geom;
     const uint32_t num = (uint32_t)(outer - w1 * n);
     const uint32_t den = RINGS * (RINGS - 1u);
     for (uint32_t k = 0u; k <= RINGS; ++k) {
         uint32_t kk = k * (k == 0u ? 0u : k - 1u);
         uint32_t quad = (num * kk + den / 2u) / den;
-        g.edge_mm[k] = (int32_t)((uint32_t)w1 * k + quad);
+        g->edge_mm[k] = (int32_t)((uint32_t)w1 * k + quad);
     }
     /* Sampling: fewer than POLAR_BEAM_MAX_SAMPLES samples over a chord (at most 2R + 4). */
     int32_t floor_step = ((int32_t)(2 * outer) + 8 + (POLAR_BEAM_MAX_SAMPLES - 8) - 1) /
                          (POLAR_BEAM_MAX_SAMPLES - 8);
     floor_step = max_i32(floor_step, POLAR_BEAM_MIN_STEP_MM);
-    g.min_step_mm = floor_step;
+    g->min_step_mm = floor_step;
     for (uint32_t k = 0u; k < RINGS; ++k) {
-        int32_t lo = g.edge_mm[k];
-        int32_t hi = g.edge_mm[k + 1u];
+        int32_t lo = g->edge_mm[k];
+        int32_t hi = g->edge_mm[k + 1u];
         /* Arc at the mid radius (lo + hi) / 2, rounded up: π·(lo + hi) / SECTORS. */
         uint64_t a = (uint64_t)(lo + hi) * (uint64_t)PI_Q16_UP;
         uint64_t d = (uint64_t)SECTORS << 16;
-        g.arc_mm[k] = (int32_t)((a + d - 1u) / d);
+        g->arc_mm[k] = (int32_t)((a + d - 1u) / d);
         /* Half the smallest size the beam can meet next: this ring's and the inner ring's width
          * and the arcs at both inner edges (ring 0's inner arc is 0: the floor applies). */
         int32_t m = min_i32(hi - lo, arc_down(lo));
         if (k > 0u) {
-            m = min_i32(m, min_i32(lo - g.edge_mm[k - 1u], arc_down(g.edge_mm[k - 1u])));
+            m = min_i32(m, min_i32(lo - g->edge_mm[k - 1u], arc_down(g->edge_mm[k - 1u])));
         }
-        g.step_mm[k] = max_i32(m / 2, floor_step);
+        g->step_mm[k] = max_i32(m / 2, floor_step);
     }
     for (uint32_t k = 0u; k < SECTORS; ++k) {
         const int32_t b0 = (int32_t)(k * (uint32_t)POLAR_SECTOR_BAM);
         const interval_t b = interval_make(b0 - GEOM_ATAN2_MAX_ERR_BAM,
                                            b0 + POLAR_SECTOR_BAM + GEOM_ATAN2_MAX_ERR_BAM);
-        g.sector_cos[k] = interval_cos(b);
-        g.sector_sin[k] = interval_sin(b);
-        g.edge_cos[k] = trig_cos(b0);
-        g.edge_sin[k] = trig_sin(b0);
-        g.mid_cos[k] = trig_cos(b0 + POLAR_SECTOR_BAM / 2);
-        g.mid_sin[k] = trig_sin(b0 + POLAR_SECTOR_BAM / 2);
+        g->sector_cos[k] = interval_cos(b);
+        g->sector_sin[k] = interval_sin(b);
+        g->edge_cos[k] = trig_cos(b0);
+        g->edge_sin[k] = trig_sin(b0);
+        g->mid_cos[k] = trig_cos(b0 + POLAR_SECTOR_BAM / 2);
+        g->mid_sin[k] = trig_sin(b0 + POLAR_SECTOR_BAM / 2);
     }
-    *geom = g;
     return EXPLORE_OK;
 }
 
