@@ -270,9 +270,9 @@ explore_status_t explorer_init(explorer_t *ex, const explorer_def_t *def);
 ///   - upkeep: one slice of the place-graph pair rebuild under way (at most
 ///     PLACE_GRAPH_PAIR_STEP_CELLS cell tests), not in a step that made a plan, a selection or a
 ///     frontier scan.
-/// Measured on 11 whole runs of the world suite (tests/bench/step_cost.py; docs/acceptance/README.md,
-/// "Instructions per step"): at most 710 000 instructions a step on the host (x86-64), 921 000 on a
-/// Cortex-M4 (Thumb-2, -Os); the median step 96 000 and 147 000.
+/// Measured on 11 whole runs (tests/bench/step_cost.py; docs/acceptance/README.md, "Instructions
+/// per step"): at most 648 000 instructions a step on the host (x86-64), 737 000 on a Cortex-M4
+/// (Thumb-2, -Os); the median step 75 000 and 86 000.
 explore_status_t explorer_step(explorer_t *ex, const sensor_frame_t *frame, motion_cmd_t *out);
 
 /// The counters of `ex`.
