@@ -61,6 +61,10 @@ typedef struct explorer_impl {
     explorer_state_t state;
     explorer_counters_t counters;
     uint32_t last_seq;
+    int64_t last_utime;          ///< utime of the last frame stepped, µs (the frame rule, frame.h)
+    uint32_t resync_seq;         ///< the frame rule: seq of the last frame refused by its sequence or time
+    int64_t resync_utime;        ///< ... its utime, µs
+    uint8_t resync_count;        ///< ... refused frames in a row that agree as one new sequence (0: none)
     uint32_t work;               ///< explorer_work_t bits of the current (last) step
     uint8_t have_frame;
     uint8_t search_result;       ///< explorer_search_result_t
