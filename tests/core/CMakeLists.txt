@@ -31,6 +31,8 @@ explore_core_test(test_explorer_reactive INTERNAL test_explorer_reactive.c explo
 explore_core_test(test_explorer_frontier INTERNAL test_explorer_frontier.c explorer_script.c)
 explore_core_test(test_explorer_blind INTERNAL test_explorer_blind.c explorer_script.c)
 explore_core_test(test_nav INTERNAL test_nav.c explorer_script.c)
+explore_core_test(test_frame_rules INTERNAL test_frame_rules.c explorer_script.c)
+target_link_libraries(test_frame_rules PRIVATE m) # the true pose is worked out in double precision
 explore_core_test(test_scene INTERNAL test_scene.c scene.c)
 explore_core_test(test_geom INTERNAL test_geom.c ref_trig.c)
 explore_core_test(test_polar_grid INTERNAL test_polar_grid.c)

@@ -5,7 +5,10 @@
  * "The algorithm repeatedly selects unvisited landmarks from this list, directs the robot
  * toward the obstacle containing the landmark, and then circumnavigates this obstacle using
  * sonar and tactile sensors." Each step:
- *   1. check the frame (the core never trusts a frame it did not check itself);
+ *   1. check the frame (the core never trusts a frame it did not check itself): its counts, and
+ *      its seq and utime against the last frame stepped (the rule in frame.h: a gap of lost frames
+ *      widens every pose box, a refused frame changes nothing, a run of refused frames that agree
+ *      starts a new sequence);
  *   2. perceive (explorer_perceive.c, §4.1–§4.2): carry every pose track over the odometry,
  *      take every sighting, fuse every pair seen together into the relational map, update one
  *      local map and the visibility, and the budgeted upkeep of places and place-graph edges;
@@ -27,6 +30,7 @@
 
 #include "explore/explorer.h"
 #include "explorer_internal.h"
+#include "imath.h"
 
 /* The whole state of an explorer must fit the controller's budget (config.h): explorer_impl.h
  * checks it against explorer_t's storage, which is that budget. */
@@ -245,17 +249,111 @@ explore_status_t explorer_init(explorer_t *handle, const explorer_def_t *def)
     return st;
 }
 
-/* Check a frame's shape: counts within capacity, sequence moving on. Per-element problems
- * (one bad observation or beam) drop that element only; they are counted. */
-static bool frame_is_sane(const explorer_impl_t *ex, const sensor_frame_t *f)
+/* ---- the frame rule (frame.h, "The sequence and time rule") ------------------------------ */
+
+/* What the rule makes of a frame, against the last one stepped. */
+typedef enum frame_verdict {
+    FRAME_NEXT = 0,              /* ahead within the window, time not going back: stepped */
+    FRAME_BAD_COUNTS,            /* range_count or obs_count beyond capacity: refused */
+    FRAME_REPEATED,              /* seq equal, or behind within the window: refused */
+    FRAME_OUT_OF_SEQUENCE,       /* seq farther than the window either way: refused */
+    FRAME_TIME_BACKWARDS,        /* seq ahead, utime earlier: refused */
+} frame_verdict_t;
+
+/* The window's edges: d = seq - last mod 2^32 is ahead for 1..MAX_STEP, behind for
+ * 2^32 - MAX_STEP .. 2^32 - 1. */
+#define SEQ_AHEAD_MAX ((uint32_t)EXPLORE_SEQ_MAX_STEP)
+#define SEQ_BEHIND_MIN ((uint32_t)(UINT32_MAX - (uint32_t)EXPLORE_SEQ_MAX_STEP + 1u))
+
+static frame_verdict_t frame_verdict(const explorer_impl_t *ex, const sensor_frame_t *f)
 {
     if (f->range_count > EXPLORE_MAX_RANGE_BEAMS || f->obs_count > EXPLORE_MAX_OBSERVATIONS) {
-        return false;
+        return FRAME_BAD_COUNTS;
     }
-    if (ex->have_frame && f->seq <= ex->last_seq) {
-        return false; /* repeated or out of order */
+    if (!ex->have_frame) {
+        return FRAME_NEXT; /* the first frame starts the sequence */
     }
-    return true;
+    const uint32_t d = f->seq - ex->last_seq; /* modulo 2^32: a wrap is a step forward */
+    if (d == 0u || d >= SEQ_BEHIND_MIN) {
+        return FRAME_REPEATED;
+    }
+    if (d > SEQ_AHEAD_MAX) {
+        return FRAME_OUT_OF_SEQUENCE;
+    }
+    if (f->utime < ex->last_utime) {
+        return FRAME_TIME_BACKWARDS;
+    }
+    return FRAME_NEXT;
+}
+
+/* A frame refused by its sequence or time: one more of a run of refused frames that agree as
+ * one new sequence (each ahead of the one before within the window, utime not going back), or
+ * the first of a new run. True when the run has EXPLORE_SEQ_RESYNC_FRAMES frames: this one
+ * starts the new sequence. A copy of the run's last frame neither lengthens nor breaks it. */
+static bool resync_run(explorer_impl_t *ex, const sensor_frame_t *f)
+{
+    if (ex->resync_count > 0u) {
+        const uint32_t d = f->seq - ex->resync_seq;
+        if (d == 0u) {
+            return false;
+        }
+        if (d <= SEQ_AHEAD_MAX && f->utime >= ex->resync_utime) {
+            ex->resync_count++;
+        } else {
+            ex->resync_count = 1u;
+        }
+    } else {
+        ex->resync_count = 1u;
+    }
+    ex->resync_seq = f->seq;
+    ex->resync_utime = f->utime;
+    return ex->resync_count >= (uint32_t)EXPLORE_SEQ_RESYNC_FRAMES;
+}
+
+static void count_refusal(explorer_impl_t *ex, frame_verdict_t v)
+{
+    explorer_counters_t *c = &ex->counters;
+    c->frames_rejected++;
+    switch (v) {
+    case FRAME_REPEATED: c->frames_repeated++; break;
+    case FRAME_OUT_OF_SEQUENCE: c->frames_out_of_sequence++; break;
+    case FRAME_TIME_BACKWARDS: c->frames_time_backwards++; break;
+    case FRAME_NEXT:
+    case FRAME_BAD_COUNTS:
+    default: break;
+    }
+}
+
+/* The motion of `lost` frames the core never stepped (a gap before this frame): every pose box
+ * widened by the most the robot can have moved and turned in the time they took,
+ * max(lost · period, dt - period) with dt the utime since the last frame stepped (the frame's own
+ * period is in its odometry). Before the frame's odometry: the lost motion came first. */
+static void carry_lost_motion(explorer_impl_t *ex, uint32_t lost, uint64_t dt_us)
+{
+    const uint64_t period = ex->def.period_us;
+    uint64_t missing_us = (uint64_t)lost * period;
+    if (dt_us > period && dt_us - period > missing_us) {
+        missing_us = dt_us - period;
+    }
+    uint32_t dist_mm, turn_bam;
+    nav_unseen_motion(&ex->nav, missing_us, (uint32_t)EXPLORE_LOST_MOTION_MARGIN_PCT, &dist_mm, &turn_bam);
+    for (uint32_t k = 0; k < ex->maps.landmark_count; ++k) {
+        nav_track_unseen_motion(&ex->lm[k].track, dist_mm, turn_bam);
+    }
+}
+
+/* A new sequence: the motion since the last frame stepped is unknown. Every pose box goes (the
+ * point estimates stay: they carry no bound), and whatever was under way that needs a pose
+ * starts again from selection. */
+static void begin_new_sequence(explorer_impl_t *ex)
+{
+    for (uint32_t k = 0; k < ex->maps.landmark_count; ++k) {
+        ex->lm[k].track.valid = 0;
+    }
+    if (ex->state == EXPLORER_STATE_TRAVEL || ex->state == EXPLORER_STATE_APPROACH ||
+        ex->state == EXPLORER_STATE_CIRCUMNAVIGATE) {
+        explorer_set_state(ex, EXPLORER_STATE_SELECT);
+    }
 }
 
 bool ex_obs_ok(const landmark_obs_t *o)
@@ -263,11 +361,17 @@ bool ex_obs_ok(const landmark_obs_t *o)
     return ex_landmark_id_ok(o->id) && o->range_mm >= 0 && o->range_bound_mm >= 0;
 }
 
+/* Per-element problems drop that element only, counted: a bad observation, an observation of
+ * an id the frame reports more than once (frame.h, sensor_frame_obs_repeated), a beam beyond
+ * range_max_mm. */
 static void count_bad_elements(explorer_impl_t *ex, const sensor_frame_t *f)
 {
     for (uint8_t i = 0; i < f->obs_count; ++i) {
         if (!ex_obs_ok(&f->obs[i])) {
             ex->counters.obs_rejected++;
+        } else if (sensor_frame_obs_repeated(f, i)) {
+            ex->counters.obs_rejected++;
+            ex->counters.obs_repeated++;
         }
     }
     for (uint8_t i = 0; i < f->range_count; ++i) {
@@ -431,13 +535,31 @@ explore_status_t explorer_step(explorer_t *handle, const sensor_frame_t *frame, 
     ex->work = 0u;
     ex->carry_work = 0u;
     ex->graph_costs_fresh = 0;
-    if (!frame_is_sane(ex, frame)) {
-        ex->counters.frames_rejected++;
-        out->state = (uint8_t)ex->state;
-        return EXPLORE_ERR_BAD_INPUT;
+    const frame_verdict_t verdict = frame_verdict(ex, frame);
+    bool resync = false;
+    if (verdict != FRAME_NEXT) {
+        /* refused, unless it completes a run of refused frames that agree as a new sequence */
+        resync = verdict != FRAME_BAD_COUNTS && resync_run(ex, frame);
+        if (!resync) {
+            count_refusal(ex, verdict);
+            out->state = (uint8_t)ex->state;
+            return EXPLORE_ERR_BAD_INPUT;
+        }
+        ex->counters.seq_resyncs++;
+    }
+    ex->resync_count = 0u;
+    /* frames lost before this one (none at the first frame or a new sequence) and the time since
+     * the last frame stepped (utime does not go back here) */
+    const bool follows = ex->have_frame && !resync;
+    const uint32_t lost = follows ? frame->seq - ex->last_seq - 1u : 0u;
+    const uint64_t dt_us = follows ? (uint64_t)frame->utime - (uint64_t)ex->last_utime : 0u;
+    if (lost > 0u) {
+        ex->counters.seq_gaps++;
+        ex->counters.frames_missed += lost;
     }
     ex->counters.frames++;
     ex->last_seq = frame->seq;
+    ex->last_utime = frame->utime;
     ex->have_frame = 1;
     count_bad_elements(ex, frame);
     if (ex->def.mode == EXPLORER_MODE_HOLD) {
@@ -445,11 +567,18 @@ explore_status_t explorer_step(explorer_t *handle, const sensor_frame_t *frame, 
         out->state = (uint8_t)ex->state;
         return EXPLORE_OK;
     }
+    if (resync) {
+        begin_new_sequence(ex);
+    } else if (lost > 0u) {
+        carry_lost_motion(ex, lost, dt_us);
+    }
     explorer_perceive(ex, frame);
     const nav_cmd_t c = think(ex, frame);
     explorer_upkeep(ex);
-    out->v_mm_s = c.v_mm_s;
-    out->omega_bam_s = c.omega_bam_s;
+    /* never faster than nav's largest speed and turn rate: the bound of what lost frames hide */
+    const int32_t v_max = nav_max_speed_mm_s(&ex->nav);
+    out->v_mm_s = imath_clamp_i32(c.v_mm_s, -v_max, v_max);
+    out->omega_bam_s = imath_clamp_i32(c.omega_bam_s, -NAV_MAX_TURN_BAM_S, NAV_MAX_TURN_BAM_S);
     out->state = (uint8_t)ex->state;
     return EXPLORE_OK;
 }

@@ -98,7 +98,8 @@ void explorer_perceive(explorer_impl_t *ex, const sensor_frame_t *f)
         const landmark_obs_t *o = &f->obs[i];
         uint8_t slot;
         ipose_t meas;
-        if (!ex_obs_ok(o) || maps_landmark_slot(m, o->id, true, &slot) != EXPLORE_OK ||
+        if (!ex_obs_ok(o) || sensor_frame_obs_repeated(f, i) || /* counted by explorer_step */
+            maps_landmark_slot(m, o->id, true, &slot) != EXPLORE_OK ||
             relmap_robot_in_landmark(o->range_mm, o->range_bound_mm, o->bearing_bam, o->bearing_bound_bam,
                                      o->heading_bam, o->heading_bound_bam, &meas) != EXPLORE_OK) {
             continue; /* a full landmark list is counted by maps */

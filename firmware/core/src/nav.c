@@ -25,6 +25,11 @@ static int32_t beam_angle(uint32_t k, uint32_t n)
     return trig_wrap_bam((int32_t)((k * 65536u) / n));
 }
 
+int32_t nav_max_speed_mm_s(const nav_def_t *def)
+{
+    return def->cruise_mm_s > NAV_BACKOFF_MM_S ? def->cruise_mm_s : NAV_BACKOFF_MM_S;
+}
+
 int32_t nav_min_range(const sensor_frame_t *f, int32_t from_bam, int32_t to_bam)
 {
     int32_t best = f->range_max_mm;
@@ -125,7 +130,7 @@ nav_cmd_t nav_follow_right(const nav_def_t *def, const sensor_frame_t *f)
             }
         }
         const int32_t a = f->range_count != 0u ? beam_angle(kmin, f->range_count) : 0;
-        c.v_mm_s = (a >= -DEG(90) && a <= DEG(90)) ? -100 : 100;
+        c.v_mm_s = (a >= -DEG(90) && a <= DEG(90)) ? -NAV_BACKOFF_MM_S : NAV_BACKOFF_MM_S;
         c.omega_bam_s = a <= DEG(30) && a >= -DEG(150) ? NAV_BAM_PER_RAD * 8 / 10 : -(NAV_BAM_PER_RAD * 8 / 10);
     } else if (front < want + 150) {          /* wall ahead: turn left on the spot */
         c.v_mm_s = 0;
@@ -214,6 +219,16 @@ nav_odometry_t nav_odometry(const explorer_odometry_bounds_t *b, int32_t dx_mm, 
     return o;
 }
 
+/* Carry a valid track over a step box; dropped when it grew too wide to act on. */
+static void track_compose(nav_track_t *t, ipose_t step)
+{
+    t->pose = ipose_compose(t->pose, step);
+    if (interval_width(t->pose.x) > NAV_TRACK_MAX_WIDTH_MM ||
+        interval_width(t->pose.y) > NAV_TRACK_MAX_WIDTH_MM || interval_angle_is_full(t->pose.theta)) {
+        t->valid = 0;
+    }
+}
+
 void nav_track_odometry_by(nav_track_t *t, const nav_odometry_t *o)
 {
     if (t->est.valid) {
@@ -222,11 +237,36 @@ void nav_track_odometry_by(nav_track_t *t, const nav_odometry_t *o)
     if (!t->valid) {
         return;
     }
-    t->pose = ipose_compose(t->pose, o->step);
-    if (interval_width(t->pose.x) > NAV_TRACK_MAX_WIDTH_MM ||
-        interval_width(t->pose.y) > NAV_TRACK_MAX_WIDTH_MM || interval_angle_is_full(t->pose.theta)) {
-        t->valid = 0;
+    track_compose(t, o->step);
+}
+
+/* rate · us / 10^6, rounded up, for a rate below 2^17 per second and us <= NAV_UNSEEN_MAX_US
+ * (< 2^34): the product stays below 2^51, the result below 2^31. */
+static uint32_t per_second_ceil(uint64_t rate, uint64_t us)
+{
+    const uint64_t q = (rate * us + 999999u) / 1000000u;
+    return q > (uint64_t)INT32_MAX ? (uint32_t)INT32_MAX : (uint32_t)q;
+}
+
+void nav_unseen_motion(const nav_def_t *def, uint64_t missing_us, uint32_t margin_pct, uint32_t *dist_mm,
+                       uint32_t *turn_bam)
+{
+    const uint64_t us = missing_us > NAV_UNSEEN_MAX_US ? NAV_UNSEEN_MAX_US : missing_us;
+    const uint64_t pct = 100u + (uint64_t)(margin_pct > 1000u ? 1000u : margin_pct);
+    /* the rates with the margin, rounded up: at most 3000 mm/s and 10430 BAM/s times 11 */
+    const uint64_t v = ((uint64_t)nav_max_speed_mm_s(def) * pct + 99u) / 100u;
+    const uint64_t w = ((uint64_t)NAV_MAX_TURN_BAM_S * pct + 99u) / 100u;
+    *dist_mm = per_second_ceil(v, us);
+    *turn_bam = per_second_ceil(w, us);
+}
+
+void nav_track_unseen_motion(nav_track_t *t, uint32_t dist_mm, uint32_t turn_bam)
+{
+    if (!t->valid || (dist_mm == 0u && turn_bam == 0u)) {
+        return;
     }
+    track_compose(t, ipose_make(interval_around(0, dist_mm), interval_around(0, dist_mm),
+                                interval_angle_around(0, turn_bam)));
 }
 
 void nav_track_odometry(nav_track_t *t, const explorer_odometry_bounds_t *b, int32_t dx_mm, int32_t dy_mm,

@@ -20,6 +20,12 @@
 /// One BAM/s per rad/s is 65536 / 2π ≈ 10430.
 #define NAV_BAM_PER_RAD 10430
 
+/// Speed of the bumper's back-off (forward or backward), mm/s.
+#define NAV_BACKOFF_MM_S 100
+
+/// The largest turn rate any motion primitive commands, BAM/s (1 rad/s).
+#define NAV_MAX_TURN_BAM_S NAV_BAM_PER_RAD
+
 /// Settings of the motion primitives.
 typedef struct nav_def {
     int32_t follow_mm;           ///< boundary following: wanted range from the robot's centre to the wall, mm
@@ -31,6 +37,11 @@ typedef struct nav_cmd {
     int32_t v_mm_s;              ///< forward speed, mm/s
     int32_t omega_bam_s;         ///< turn rate, counter-clockwise, BAM/s
 } nav_cmd_t;
+
+/// The largest forward speed any motion primitive commands, either way, mm/s: the cruise speed,
+/// or the bumper's back-off when that is faster. explorer_step holds every command within it and
+/// within NAV_MAX_TURN_BAM_S: the bound of the motion that lost frames hide (frame.h).
+int32_t nav_max_speed_mm_s(const nav_def_t *def);
 
 /// The smallest range of the beams pointing within [from_bam, to_bam] (relative to the heading,
 /// from <= to, either may be negative), mm; range_max_mm when no beam points there.
@@ -105,6 +116,24 @@ void nav_track_odometry_by(nav_track_t *t, const nav_odometry_t *odometry);
 /// estimate is carried too (exactly, without bounds), also when the box is no longer valid.
 void nav_track_odometry(nav_track_t *t, const explorer_odometry_bounds_t *b, int32_t dx_mm, int32_t dy_mm,
                         int32_t dtheta_bam);
+
+/// How far the robot may have travelled (*dist_mm, in any direction) and turned (*turn_bam,
+/// either way) in `missing_us` µs of motion the core did not see (lost frames): the largest
+/// speed and turn rate it commands (nav_max_speed_mm_s, NAV_MAX_TURN_BAM_S) times
+/// (100 + margin_pct) / 100 (margin_pct at most 1000), times the time, each rounded up; 0 and 0
+/// for no time. `missing_us` beyond NAV_UNSEEN_MAX_US counts as that much (every box is far wider
+/// than NAV_TRACK_MAX_WIDTH_MM by then).
+void nav_unseen_motion(const nav_def_t *def, uint64_t missing_us, uint32_t margin_pct, uint32_t *dist_mm,
+                       uint32_t *turn_bam);
+
+/// The longest unseen motion nav_unseen_motion works out exactly, µs (10^4 s).
+#define NAV_UNSEEN_MAX_US 10000000000ull
+
+/// Widen `t` for motion it did not see: any displacement of at most `dist_mm` in the robot frame
+/// and any turn of at most `turn_bam` either way, composed onto the box before the next frame's
+/// odometry (sound: the robot's path in that time is at most dist_mm long). The track is dropped
+/// when it grew too wide, as by odometry. The point estimate is left as it is (it has no bound).
+void nav_track_unseen_motion(nav_track_t *t, uint32_t dist_mm, uint32_t turn_bam);
 
 /// Take a sighting: `meas` (relmap_robot_in_landmark) intersected with the carried pose, or
 /// `meas` alone when they do not meet or the track was not valid. The point estimate becomes

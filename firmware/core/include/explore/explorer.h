@@ -182,12 +182,20 @@ typedef enum explorer_search_result {
     EXPLORER_SEARCH_ABSENT = 2,  ///< everything reachable visited, the target never seen
 } explorer_search_result_t;
 
-/// Counters of everything the core rejected or ran out of; never reset by explorer_step.
+/// Counters of everything the core rejected, lost or ran out of; never reset by explorer_step.
+/// The frame rule they count is frame.h's ("The sequence and time rule").
 typedef struct explorer_counters {
     uint32_t frames;             ///< frames stepped
-    uint32_t frames_rejected;    ///< frames refused whole (bad sequence, bad counts)
-    uint32_t obs_rejected;       ///< landmark observations dropped (bad id, bad bounds)
+    uint32_t frames_rejected;    ///< frames refused whole: the three below, and counts beyond capacity
+    uint32_t obs_rejected;       ///< landmark observations dropped (bad id, bad bounds, an id reported twice)
     uint32_t beams_rejected;     ///< range beams dropped (beyond range_max_mm)
+    uint32_t frames_repeated;    ///< of frames_rejected: seq equal to the last stepped one's or behind it within EXPLORE_SEQ_MAX_STEP (a duplicate, a replay, a late packet)
+    uint32_t frames_out_of_sequence; ///< of frames_rejected: seq more than EXPLORE_SEQ_MAX_STEP from the last stepped one's, either way (another sequence: a restarted sender, a forged frame)
+    uint32_t frames_time_backwards; ///< of frames_rejected: seq ahead, utime earlier than the last stepped frame's
+    uint32_t seq_gaps;           ///< frames stepped whose seq skipped ahead of the last one's + 1
+    uint32_t frames_missed;      ///< frames missing in those gaps (lost, or refused): their motion widened every pose box
+    uint32_t seq_resyncs;        ///< new sequences taken after EXPLORE_SEQ_RESYNC_FRAMES refused frames agreed (every pose box dropped)
+    uint32_t obs_repeated;       ///< of obs_rejected: observations of a landmark id reported more than once in their frame (all of them dropped)
 } explorer_counters_t;
 
 /// How the explorer is travelling to its target (values as explorer_status_t's TRAVEL_*).
@@ -246,7 +254,11 @@ explorer_def_t explorer_default_def(void);
 explore_status_t explorer_init(explorer_t *ex, const explorer_def_t *def);
 
 /// Run one control step: take `frame`, write the answer to `out` (always, also on error:
-/// then a stop for frame->seq). EXPLORE_ERR_BAD_INPUT when the frame was refused (counted).
+/// then a stop for frame->seq). EXPLORE_ERR_BAD_INPUT when the frame was refused (counted):
+/// counts beyond capacity, or its seq or utime against the sequence and time rule of frame.h
+/// (a duplicate or replay, another sequence, time going backwards; a gap of lost frames is
+/// stepped, counted, and widens every pose box for the motion not seen). Every command has
+/// |v| <= max(cruise_mm_s, 100) mm/s and |ω| <= 10430 BAM/s (1 rad/s): what that widening assumes.
 ///
 /// Work: every part of a step is bounded, and what does not fit one step is spread over several
 /// (explorer_step_work tells which parts a step ran). At most, in one step:
