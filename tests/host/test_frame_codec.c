@@ -1,7 +1,7 @@
 /*
  * test_frame_codec.c — the wire ⇄ core conversion of the host platform: units, deterministic
  * rounding, bounds that round outward (so the core's intervals stay sound), every rejection
- * reason, NaN/inf, and the seq of a truncated packet.
+ * reason, NaN/inf, the seq of a truncated packet, and bytes after a whole frame.
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -435,6 +435,38 @@ static void test_peek_seq_of_truncated_packets(void **state)
     assert_false(frame_codec_peek_seq(buf, (size_t)n, &seq, &utime));
 }
 
+static void test_decode_refuses_trailing_bytes(void **state)
+{
+    (void)state;
+    explore_sensor_frame_t w = good_frame();
+    uint8_t buf[4096];
+    const int n = explore_sensor_frame_t_encode(buf, 0, (int)sizeof buf, &w);
+    assert_true(n > 24);
+    explore_sensor_frame_t back;
+    assert_int_equal(frame_codec_decode(buf, (size_t)n, &back), FRAME_CODEC_OK);
+    assert_int_equal(back.seq, 41);
+    assert_int_equal(back.obs[1].id, 65535);
+    /* one byte more, or eight, or another whole frame after it: refused, its seq still read */
+    const size_t extra[] = {1u, 8u, (size_t)n};
+    for (size_t k = 0; k < sizeof extra / sizeof extra[0]; ++k) {
+        memcpy(buf + n, buf, (size_t)n); /* whatever follows: here the frame again */
+        memset(&back, 0xA5, sizeof back);
+        assert_int_equal(frame_codec_decode(buf, (size_t)n + extra[k], &back), FRAME_CODEC_TRAILING);
+        assert_int_equal(back.seq, 41);
+        assert_int_equal(back.utime, 4100000);
+    }
+    /* too short, another type, nothing at all: no sensor_frame_t */
+    assert_int_equal(frame_codec_decode(buf, (size_t)n - 1u, &back), FRAME_CODEC_DECODE);
+    assert_int_equal(back.seq, 0);
+    assert_int_equal(frame_codec_decode(buf, 0, &back), FRAME_CODEC_DECODE);
+    assert_int_equal(frame_codec_decode(NULL, 100, &back), FRAME_CODEC_DECODE);
+    explore_motion_cmd_t cmd;
+    memset(&cmd, 0, sizeof cmd);
+    const int m = explore_motion_cmd_t_encode(buf, 0, (int)sizeof buf, &cmd);
+    assert_int_equal(frame_codec_decode(buf, (size_t)m, &back), FRAME_CODEC_DECODE);
+    assert_string_equal(frame_codec_result_name(FRAME_CODEC_TRAILING), "trailing");
+}
+
 static void test_commands_convert_back_to_si(void **state)
 {
     (void)state;
@@ -492,6 +524,7 @@ int main(void)
         cmocka_unit_test(test_rejects_range_ring_out_of_range),
         cmocka_unit_test(test_rejects_observations_out_of_range),
         cmocka_unit_test(test_peek_seq_of_truncated_packets),
+        cmocka_unit_test(test_decode_refuses_trailing_bytes),
         cmocka_unit_test(test_commands_convert_back_to_si),
         cmocka_unit_test(test_result_names_are_distinct),
     };

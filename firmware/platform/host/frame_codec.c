@@ -10,6 +10,7 @@
  */
 #include "frame_codec.h"
 
+#include <limits.h>
 #include <math.h>
 #include <string.h>
 
@@ -167,6 +168,21 @@ static frame_codec_result_t convert_range_ring(const explore_sensor_frame_t *in,
     return FRAME_CODEC_OK;
 }
 
+frame_codec_result_t frame_codec_decode(const void *data, size_t size, explore_sensor_frame_t *out)
+{
+    memset(out, 0, sizeof *out);
+    if (data == NULL || size > (size_t)INT_MAX) {
+        return FRAME_CODEC_DECODE;
+    }
+    const int used = explore_sensor_frame_t_decode(data, 0, (int)size, out);
+    if (used < 0) {
+        memset(out, 0, sizeof *out);
+        return FRAME_CODEC_DECODE;
+    }
+    explore_sensor_frame_t_decode_cleanup(out); /* fixed arrays: frees nothing, keeps the fields */
+    return (size_t)used == size ? FRAME_CODEC_OK : FRAME_CODEC_TRAILING;
+}
+
 frame_codec_result_t frame_codec_to_core(const explore_sensor_frame_t *in, sensor_frame_t *out)
 {
     memset(out, 0, sizeof *out);
@@ -280,6 +296,7 @@ const char *frame_codec_result_name(frame_codec_result_t result)
     case FRAME_CODEC_OBS_ID: return "obs_id";
     case FRAME_CODEC_OBS_RANGE: return "obs_range";
     case FRAME_CODEC_OBS_ANGLE: return "obs_angle";
+    case FRAME_CODEC_TRAILING: return "trailing";
     case FRAME_CODEC_RESULT_COUNT: break;
     }
     return "unknown";

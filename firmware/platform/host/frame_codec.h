@@ -44,7 +44,8 @@ typedef enum frame_codec_result {
     FRAME_CODEC_OBS_ID = 10,       ///< a landmark id outside 0..EXPLORE_MAX_LANDMARK_ID
     FRAME_CODEC_OBS_RANGE = 11,    ///< an observation range or range bound outside 0..FRAME_CODEC_MAX_LENGTH_M
     FRAME_CODEC_OBS_ANGLE = 12,    ///< a bearing/heading outside [−π, π] or an angle bound outside [0, π]
-    FRAME_CODEC_RESULT_COUNT = 13, ///< number of codes (not a code)
+    FRAME_CODEC_TRAILING = 13,     ///< bytes after a whole sensor_frame_t (frame_codec_decode)
+    FRAME_CODEC_RESULT_COUNT = 14, ///< number of codes (not a code)
 } frame_codec_result_t;
 
 /// Largest length accepted for odometry increments and landmark ranges and their bounds, m.
@@ -53,6 +54,14 @@ typedef enum frame_codec_result {
 /// Slack added before rounding a bound up, in core units (mm or BAM): far above the double
 /// rounding error of any accepted value (< 1e-9 units), far below one unit.
 #define FRAME_CODEC_EPSILON_UNITS 1e-6
+
+/// Decode one packet of `size` bytes from the sensor channel into *out: FRAME_CODEC_DECODE when
+/// it is no sensor_frame_t (LCM's decoder refuses it: another type, too short), FRAME_CODEC_TRAILING
+/// when bytes follow a whole sensor_frame_t (a sender that does not write this schema, or a
+/// damaged or forged packet: its fields cannot be trusted), else FRAME_CODEC_OK. *out is
+/// decoded whenever the result is not FRAME_CODEC_DECODE (so its seq is readable). Fixed arrays
+/// only: nothing to free.
+frame_codec_result_t frame_codec_decode(const void *data, size_t size, explore_sensor_frame_t *out);
 
 /// Convert and check one decoded wire frame. On FRAME_CODEC_OK `out` holds the frame in core
 /// units, every entry beyond a count zeroed. On any other result `out` is zeroed except

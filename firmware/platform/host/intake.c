@@ -7,7 +7,6 @@
 #include "intake.h"
 
 #include <inttypes.h>
-#include <limits.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -59,15 +58,16 @@ intake_verdict_t intake_packet(intake_t *in, const void *data, size_t size, uint
 {
     in->stats.packets++;
     explore_sensor_frame_t wire;
-    if (size > (size_t)INT_MAX ||
-        explore_sensor_frame_t_decode(data, 0, (int)size, &wire) < 0) {
+    frame_codec_result_t r = frame_codec_decode(data, size, &wire);
+    if (r == FRAME_CODEC_DECODE) {
         int64_t seq = -1;
         int64_t utime = 0;
         bool readable = frame_codec_peek_seq(data, size, &seq, &utime);
         return refuse(in, FRAME_CODEC_DECODE, readable, seq, utime, size, state, stop);
     }
-    frame_codec_result_t r = frame_codec_to_core(&wire, frame);
-    explore_sensor_frame_t_decode_cleanup(&wire); /* fixed arrays: frees nothing */
+    if (r == FRAME_CODEC_OK) {
+        r = frame_codec_to_core(&wire, frame);
+    }
     if (r != FRAME_CODEC_OK) {
         return refuse(in, r, true, wire.seq, wire.utime, size, state, stop);
     }

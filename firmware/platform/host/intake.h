@@ -44,8 +44,9 @@ typedef enum intake_verdict {
 } intake_verdict_t;
 
 /// Take one packet of `size` bytes from the sensor channel: decode it as an
-/// explore.sensor_frame_t and convert it with frame_codec_to_core. A packet refused (LCM decode
-/// failed, or a check failed) is counted by reason, reported while fewer than log_limit have
+/// explore.sensor_frame_t (frame_codec_decode: no bytes may follow it) and convert it with
+/// frame_codec_to_core. A packet refused (LCM decode failed, bytes after the frame, or a check
+/// failed) is counted by reason, reported while fewer than log_limit have
 /// been, and — when its seq can be read (frame_codec_peek_seq for an undecodable one) —
 /// answered by *stop: frame_codec_stop_cmd with `state` (the explorer's current state) and
 /// packets_rejected as intake_packets_rejected() (this packet included).
