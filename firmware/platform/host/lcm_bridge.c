@@ -335,6 +335,17 @@ void lcm_bridge_format_stats(const lcm_bridge_t *b, char *buf, size_t size)
                    b->intake.stats.packets, st->frames, st->commands, st->watchdog_stops,
                    b->intake.stats.rejected, st->core_rejected, st->publish_errors);
     intake_format_reasons(&b->intake, buf, size);
+    /* what the core's frame rule saw (frame.h): refusals by kind, gaps, new sequences */
+    const explorer_counters_t *c = explorer_counters(&b->explorer);
+    const size_t used = strlen(buf);
+    if (used < size) {
+        (void)snprintf(buf + used, size - used,
+                       " core_repeated=%" PRIu32 " core_out_of_sequence=%" PRIu32
+                       " core_time_backwards=%" PRIu32 " seq_gaps=%" PRIu32 " frames_missed=%" PRIu32
+                       " seq_resyncs=%" PRIu32 " obs_rejected=%" PRIu32 " obs_repeated=%" PRIu32,
+                       c->frames_repeated, c->frames_out_of_sequence, c->frames_time_backwards,
+                       c->seq_gaps, c->frames_missed, c->seq_resyncs, c->obs_rejected, c->obs_repeated);
+    }
 }
 
 void lcm_bridge_close(lcm_bridge_t *b)

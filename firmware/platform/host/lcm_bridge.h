@@ -108,7 +108,10 @@ int lcm_bridge_publish_telemetry(lcm_bridge_t *b);
 int lcm_bridge_publish_watchdog_stop(lcm_bridge_t *b);
 
 /// The one-line summary printed at exit: "packets=... frames=... commands=... watchdog=...
-/// rejected=... rejected_decode=... ..." (every reason, also zero ones, so scripts can parse it).
+/// rejected=... rejected_decode=... ..." (every reason, also zero ones, so scripts can parse it),
+/// then the core's frame-rule counters (explorer_counters_t, frame.h): "core_repeated=...
+/// core_out_of_sequence=... core_time_backwards=... seq_gaps=... frames_missed=... seq_resyncs=...
+/// obs_rejected=... obs_repeated=...".
 void lcm_bridge_format_stats(const lcm_bridge_t *b, char *buf, size_t size);
 
 /// Leave LCM. Safe on a bridge whose init failed.

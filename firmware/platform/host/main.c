@@ -14,6 +14,12 @@
  * --watchdog-ms, one stop goes out (lcm_bridge_publish_watchdog_stop) and a line says so; the
  * watchdog re-arms with the next answer. It stays far above a lockstep run's gaps (0.1 to
  * 100 ms), so a lockstep log never holds a watchdog stop.
+ *
+ * Peer timeout (a dead or stopped simulator ends the firmware too): once a packet has arrived on
+ * the sensor channel, if none arrives for --peer-timeout-ms, one more stop goes out, a line on
+ * stderr says so, and the process exits with status 3 (reason=peer-timeout in the exit line).
+ * Before the first packet it waits for as long as it takes (the simulator may still be loading
+ * its world; --exit-after-idle bounds that wait).
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -38,6 +44,12 @@
 /* Watchdog default and limits, ms; 0 switches it off. */
 #define WATCHDOG_DEFAULT_MS 500
 #define WATCHDOG_MAX_MS 600000
+/* Peer timeout default and limits, ms; 0 switches it off. A lockstep simulator sends a frame
+ * at least every --timeout-ms (1 s by default) while it runs. */
+#define PEER_TIMEOUT_DEFAULT_MS 5000
+#define PEER_TIMEOUT_MAX_MS 600000
+/* Exit status when the simulator fell silent (0 clean, 1 LCM failed, 2 bad usage). */
+#define EXIT_PEER_TIMEOUT 3
 #define STR(x) OPTIONS_STR(x)
 
 static volatile sig_atomic_t stop_signal = 0;
@@ -104,17 +116,24 @@ static void usage(FILE *out)
         "                          'explore-firmware: watchdog: ...'; re-armed by the next frame\n"
         "                          (default " STR(WATCHDOG_DEFAULT_MS) ", 0: off, at most "
         STR(WATCHDOG_MAX_MS) ")\n"
+        "  --peer-timeout-ms MS    once a packet has arrived on the sensor channel, if none comes\n"
+        "                          for MS ms: publish a stop, print 'explore-firmware: peer\n"
+        "                          timeout: ...' on stderr and exit with status 3 (default "
+        STR(PEER_TIMEOUT_DEFAULT_MS) ",\n"
+        "                          0: never, at most " STR(PEER_TIMEOUT_MAX_MS) ")\n"
         "  --max-frames N          exit after answering N frames (default 0: no limit)\n"
         "  --exit-after-idle S     exit when no packet arrived for S seconds (default 0: never)\n"
         "  --quiet                 no start-up line, no reports of refused packets (the exit and\n"
         "                          watchdog lines are still printed)\n"
         "  -h, --help              this text\n"
         "\n"
-        "At exit (SIGINT, SIGTERM, --max-frames, --exit-after-idle) one line goes to stdout:\n"
+        "At exit (SIGINT, SIGTERM, --max-frames, --exit-after-idle, --peer-timeout-ms) one line\n"
+        "goes to stdout:\n"
         "  explore-firmware: exit reason=R packets=N frames=N commands=N watchdog=N rejected=N ...\n"
-        "(commands: answers to packets; watchdog: stops sent by the watchdog).\n"
+        "(R: signal, max-frames, idle, peer-timeout, lcm-error; commands: answers to packets;\n"
+        "watchdog: stops sent by the watchdog and at a peer timeout).\n"
         "Exit status: 0 on a clean end, 1 if LCM fails, 2 on bad usage (also a setting the core\n"
-        "refuses).\n",
+        "refuses), 3 when the simulator fell silent (--peer-timeout-ms).\n",
         b.map_every);
 }
 
@@ -122,6 +141,7 @@ typedef struct options {
     lcm_bridge_def_t bridge;
     unsigned long long max_frames;
     uint32_t watchdog_ms;
+    uint32_t peer_timeout_ms;
     double exit_after_idle_s;
     int quiet;
 } options_t;
@@ -132,6 +152,7 @@ static options_t parse_options(int argc, char **argv)
     memset(&o, 0, sizeof o);
     o.bridge = lcm_bridge_default_def();
     o.watchdog_ms = WATCHDOG_DEFAULT_MS;
+    o.peer_timeout_ms = PEER_TIMEOUT_DEFAULT_MS;
     options_explorer_t ex = options_explorer_default();
     options_parser_t p = options_parser("explore-firmware", argc, argv);
     for (p.i = 1; p.i < argc; ++p.i) {
@@ -160,6 +181,9 @@ static options_t parse_options(int argc, char **argv)
         } else if ((v = options_value(&p, "--watchdog-ms")) != NULL) {
             o.watchdog_ms =
                 (uint32_t)options_setting(&p, "--watchdog-ms", v, 0, WATCHDOG_MAX_MS, "ms");
+        } else if ((v = options_value(&p, "--peer-timeout-ms")) != NULL) {
+            o.peer_timeout_ms = (uint32_t)options_setting(&p, "--peer-timeout-ms", v, 0,
+                                                          PEER_TIMEOUT_MAX_MS, "ms");
         } else if ((v = options_value(&p, "--status-every")) != NULL) {
             o.bridge.status_every_frames =
                 (uint32_t)options_count(&p, "--status-every", v, UINT32_MAX);
@@ -194,12 +218,13 @@ int main(int argc, char **argv)
     }
     if (!opt.quiet) {
         printf("explore-firmware: ready url=%s sensor=%s cmd=%s status=%s relations=%s map=%s "
-               "graph=%s mode=%s watchdog_ms=%" PRIu32 " odom=%" PRId32 "pm+%" PRId32 "mm,%" PRId32
-               "pm+%" PRId32 "bam/m+%" PRId32 "bam\n",
+               "graph=%s mode=%s watchdog_ms=%" PRIu32 " peer_timeout_ms=%" PRIu32 " odom=%" PRId32
+               "pm+%" PRId32 "mm,%" PRId32 "pm+%" PRId32 "bam/m+%" PRId32 "bam\n",
                opt.bridge.lcm_url != NULL ? opt.bridge.lcm_url : "(default)",
                opt.bridge.sensor_channel, opt.bridge.cmd_channel, opt.bridge.status_channel,
                opt.bridge.relations_channel, opt.bridge.map_channel, opt.bridge.graph_channel,
-               options_mode_name(opt.bridge.explorer.mode), opt.watchdog_ms, opt.bridge.explorer.odom.trans_permille,
+               options_mode_name(opt.bridge.explorer.mode), opt.watchdog_ms, opt.peer_timeout_ms,
+               opt.bridge.explorer.odom.trans_permille,
                opt.bridge.explorer.odom.trans_mm, opt.bridge.explorer.odom.rot_permille,
                opt.bridge.explorer.odom.rot_bam_per_m, opt.bridge.explorer.odom.rot_bam);
     }
@@ -208,6 +233,7 @@ int main(int argc, char **argv)
     const char *reason = "signal";
     int exit_code = 0;
     const double watchdog_s = (double)opt.watchdog_ms / 1000.0;
+    const double peer_timeout_s = (double)opt.peer_timeout_ms / 1000.0;
     double now = monotonic_s();
     double last_packet_s = now;
     double last_status_s = now;
@@ -256,6 +282,19 @@ int main(int argc, char **argv)
         if (now - last_packet_s >= STATUS_PERIOD_S && now - last_status_s >= STATUS_PERIOD_S) {
             (void)lcm_bridge_publish_telemetry(&bridge);
             last_status_s = now;
+        }
+        if (opt.peer_timeout_ms != 0 && seen_packets > 0 && now - last_packet_s >= peer_timeout_s) {
+            /* the simulator spoke and then fell silent: it is gone (killed, stopped, crashed) */
+            const bool stopped = lcm_bridge_publish_watchdog_stop(&bridge) == 0;
+            fprintf(stderr, "explore-firmware: peer timeout: no packet on %s for %" PRIu32
+                            " ms, the simulator is gone; %s, exiting with status %d\n",
+                    opt.bridge.sensor_channel, opt.peer_timeout_ms,
+                    stopped ? "robot stopped" : "no stop sent (no frame was stepped, or LCM failed)",
+                    EXIT_PEER_TIMEOUT);
+            fflush(stderr);
+            reason = "peer-timeout";
+            exit_code = EXIT_PEER_TIMEOUT;
+            break;
         }
         if (opt.max_frames != 0 && bridge.stats.commands >= opt.max_frames) {
             reason = "max-frames";
