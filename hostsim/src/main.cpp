@@ -27,7 +27,8 @@ void usage(FILE *to)
         "\n"
         "options:\n"
         "  --world FILE          explore-world/1 JSON file (required)\n"
-        "  --out DIR             run directory, created if missing (required)\n"
+        "  --out DIR             run directory, created if missing (required); one that holds a\n"
+        "                        run already (log.lcm or summary.json) is refused, never overwritten\n"
         "  --seed N              seed of all noise (default 1)\n"
         "  --max-sim-time S      end the run after S simulated seconds (default 3600)\n"
         "  --realtime            free-running at wall-clock speed, for watching live\n"
@@ -35,6 +36,10 @@ void usage(FILE *to)
         "  --timeout-ms N        lockstep: wait this long for a command, then stop the robot\n"
         "                        for the period and count a miss (default 1000)\n"
         "  --wait-firmware S     resend the first frame until answered, at most S s (default 10)\n"
+        "  --peer-timeout S      the firmware counts as gone when no command has come for S s of\n"
+        "                        wall time: the robot is stopped and the run ends aborted\n"
+        "                        (default 5; 0 = wait for ever)\n"
+        "  --peer-pid PID        the firmware's process: its death ends the run at once (aborted)\n"
         "  --mode explore|search what the firmware was told to do (for the summary)\n"
         "  --search ID           the searched landmark id (implies --mode search)\n"
         "  --odom-bound-trans-permille N, --odom-bound-trans-mm MM, --odom-bound-rot-permille N,\n"
@@ -50,8 +55,11 @@ void usage(FILE *to)
         "                        drive (back off and turn on bumps) and print periods per second\n"
         "  -h, --help            this text\n"
         "\n"
-        "Exit status: 0 when the run ended (see summary.json's outcome), 1 on a run-time error,\n"
-        "2 on bad usage or a bad world file.\n",
+        "Exit status: 0 when the run ended (see summary.json's outcome) with no problems; 3 when it\n"
+        "ended with problems that summary.json's \"problems\" name (frames refused, a pool of the\n"
+        "core full, commands from a second publisher, log errors, landmarks left undone); 1 on a\n"
+        "run-time error (LCM, files, a firmware that never answered, died or fell silent); 2 on bad\n"
+        "usage, a bad world file or a run directory in use.\n",
         to);
 }
 
@@ -130,6 +138,8 @@ int main(int argc, char **argv)
         else if (a == "--lcm-url") opt.lcm_url = value();
         else if (a == "--timeout-ms") opt.timeout_ms = static_cast<int>(parse_int("--timeout-ms", value(), 1, 600000));
         else if (a == "--wait-firmware") opt.wait_firmware_s = parse_double("--wait-firmware", value(), 0.0, 3600.0);
+        else if (a == "--peer-timeout") opt.peer_timeout_s = parse_double("--peer-timeout", value(), 0.0, 3600.0);
+        else if (a == "--peer-pid") opt.peer_pid = static_cast<long>(parse_int("--peer-pid", value(), 1, 4194304));
         else if (a == "--mode") {
             opt.mode = value();
             if (opt.mode != "explore" && opt.mode != "search") bad("--mode is explore or search, not '" + opt.mode + "'");
@@ -173,5 +183,6 @@ int main(int argc, char **argv)
     }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
+    std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit: the writes fail and are counted, as on a full disk
     return hostsim::run_simulation(world, opt);
 }

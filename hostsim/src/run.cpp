@@ -24,6 +24,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <vector>
 #include <unistd.h>
 
 #include <lcm/lcm-cpp.hpp>
@@ -66,6 +67,13 @@ public:
     }
     uint64_t events() const { return events_; }
     uint64_t errors() const { return errors_; }
+    /// Hand what is buffered to the system (a kill then loses nothing written before).
+    void flush()
+    {
+        if (std::fflush(log_.getFilePtr()) != 0) {
+            errors_++;
+        }
+    }
 
 private:
     lcm::LogFile log_;
@@ -85,6 +93,21 @@ struct Inbox {
     explore::explorer_status_t status;
     uint64_t stale_cmds = 0;
     uint64_t undecodable = 0;
+    // Where the commands came from. Frames are published with seq 1, 2, ...: one command for
+    // each is the firmware's answer; a second one for a frame already answered, or one for a
+    // frame never published, comes from somewhere else (a second publisher on the channel).
+    int64_t published = 0;             ///< the highest seq published
+    std::vector<uint8_t> answered;     ///< answered[seq]: a command for that frame has come
+    bool starting = true;              ///< frame 1 is being resent: its repeated answers are expected
+    uint64_t duplicate_cmds = 0;
+    uint64_t unexpected_cmds = 0;
+    bool any_cmd = false;
+    Clock::time_point last_cmd_time{};
+    // What the answers said about the frames (motion_cmd_t.frame_status and reject_reason).
+    uint64_t refused_bridge = 0;
+    uint64_t refused_core = 0;
+    uint64_t link_failed = 0;
+    std::map<int, uint64_t> refused_by_reason;
 
     static void cmd_cb(const lcm_recv_buf_t *rb, const char *channel, void *user)
     {
@@ -107,7 +130,33 @@ struct Inbox {
             undecodable++;
             return;
         }
+        if (c.seq < 1 || c.seq > published) {
+            unexpected_cmds++;  // for a frame never published: not the firmware's
+            return;
+        }
+        const size_t at = static_cast<size_t>(c.seq);
+        if (answered.size() <= at) {
+            answered.resize(at + 1024, 0);
+        }
+        if (answered[at] != 0) {
+            if (!(starting && c.seq == 1)) {
+                duplicate_cmds++;  // a second answer to one frame
+            }
+            return;
+        }
+        answered[at] = 1;
+        any_cmd = true;
+        last_cmd_time = Clock::now();
         last_cmd = c;
+        switch (c.frame_status) {
+        case explore::motion_cmd_t::FRAME_OK: break;
+        case explore::motion_cmd_t::FRAME_REJECTED_BRIDGE:
+            refused_bridge++;
+            refused_by_reason[c.reject_reason]++;
+            break;
+        case explore::motion_cmd_t::FRAME_REJECTED_CORE: refused_core++; break;
+        default: link_failed++; break;
+        }
         if (c.seq == want_seq) {
             cmd = c;
             got_cmd = true;
@@ -176,11 +225,116 @@ nlohmann::json travel_json(const explore::explorer_status_t &st)
     return t;
 }
 
-void write_summary(const std::string &path, const World &w, const RunOptions &opt, const Simulator &sim,
-                   const Inbox &in, const std::string &outcome, double wall_s, uint64_t misses,
-                   uint64_t frames)
+/// How a run ended, beyond its outcome.
+struct RunEnd {
+    std::string outcome;
+    std::string aborted_reason;      ///< why an aborted run ended; "" otherwise
+    std::string peer = "answering";  ///< the firmware at the end: answering, silent, died, never
+    uint64_t unconfirmed_done = 0;   ///< DONE commands without the firmware's status saying so
+    uint64_t log_errors = 0;         ///< events of log.lcm that could not be written
+};
+
+/// The name of an explorer_status_t.REJECT_* code.
+std::string reject_name(int code)
+{
+    switch (code) {
+    case explore::explorer_status_t::REJECT_DECODE: return "decode";
+    case explore::explorer_status_t::REJECT_NOT_FINITE: return "not_finite";
+    case explore::explorer_status_t::REJECT_SEQ: return "seq";
+    case explore::explorer_status_t::REJECT_UTIME: return "utime";
+    case explore::explorer_status_t::REJECT_ODOMETRY: return "odometry";
+    case explore::explorer_status_t::REJECT_RANGE_COUNT: return "range_count";
+    case explore::explorer_status_t::REJECT_RANGE_MAX: return "range_max";
+    case explore::explorer_status_t::REJECT_BEAM: return "beam";
+    case explore::explorer_status_t::REJECT_OBS_COUNT: return "obs_count";
+    case explore::explorer_status_t::REJECT_OBS_ID: return "obs_id";
+    case explore::explorer_status_t::REJECT_OBS_RANGE: return "obs_range";
+    case explore::explorer_status_t::REJECT_OBS_ANGLE: return "obs_angle";
+    default: return "code_" + std::to_string(code);
+    }
+}
+
+/// A share of the frames that is more than noise: at least 5, and at least 1 %.
+bool significant(uint64_t n, uint64_t frames)
+{
+    return n >= 5 && n * 100 >= frames;
+}
+
+/// The reasons this run could not do its job that its outcome alone does not say
+/// (docs/DESIGN.md#the-run-summary): each {kind, detail}. Empty for a sound run.
+nlohmann::json problems_of(const World &w, const Simulator &sim, const Inbox &in, const RunEnd &end,
+                           uint64_t misses, uint64_t frames)
 {
     using nlohmann::json;
+    json p = json::array();
+    auto add = [&](const char *kind, const std::string &detail) { p.push_back({{"kind", kind}, {"detail", detail}}); };
+    if (!end.aborted_reason.empty() && end.peer != "answering") {
+        add("firmware", end.aborted_reason);
+    }
+    const uint64_t refused = in.refused_bridge + in.refused_core + in.link_failed;
+    if (significant(refused, frames)) {
+        std::string why;
+        for (const auto &[code, n] : in.refused_by_reason) {
+            why += (why.empty() ? "" : ", ") + reject_name(code) + " " + std::to_string(n);
+        }
+        if (in.refused_core > 0) why += (why.empty() ? "" : ", ") + std::string("by the core ") + std::to_string(in.refused_core);
+        if (in.link_failed > 0) why += (why.empty() ? "" : ", ") + std::string("link failed ") + std::to_string(in.link_failed);
+        add("frames_refused", std::to_string(refused) + " of " + std::to_string(frames) + " frames refused (" + why + ")");
+    }
+    if (significant(misses, frames)) {
+        add("lockstep_misses", std::to_string(misses) + " of " + std::to_string(frames) +
+                                   " frames got no command in time (the robot stopped for each)");
+    }
+    if (in.have_status && in.status.pool_full > 0) {
+        add("capacity", "a fixed pool of the core ran out " + std::to_string(in.status.pool_full) +
+                            " times (pool_full): what it could not hold was not explored");
+    }
+    const uint64_t foreign = in.duplicate_cmds + in.unexpected_cmds + end.unconfirmed_done;
+    if (foreign > 0) {
+        add("second_publisher", "commands not from the firmware's answers: " + std::to_string(in.duplicate_cmds) +
+                                    " second answers to a frame, " + std::to_string(in.unexpected_cmds) +
+                                    " for frames never sent, " + std::to_string(end.unconfirmed_done) +
+                                    " DONE without the firmware's status");
+    }
+    if (in.undecodable > 0) {
+        add("undecodable", std::to_string(in.undecodable) + " messages on the command and status channels did not decode");
+    }
+    if (end.log_errors > 0) {
+        add("log", std::to_string(end.log_errors) + " events of log.lcm could not be written (disk full?)");
+    }
+    if (end.outcome == "complete" && in.have_status) {
+        // done by the explorer's word: every landmark vision recognised is in its report, and none
+        // it knows is left merely seen
+        std::set<int> reported;
+        std::string undone;
+        for (int k = 0; k < in.status.landmark_count && k < explore::explorer_status_t::MAX_LANDMARKS; ++k) {
+            const auto &r = in.status.landmarks[static_cast<size_t>(k)];
+            reported.insert(r.id);
+            if (r.state == explore::landmark_report_t::STATE_SEEN || r.state == explore::landmark_report_t::STATE_UNSEEN) {
+                undone += (undone.empty() ? "" : ", ") + std::to_string(r.id);
+            }
+        }
+        if (!undone.empty()) {
+            add("undone", "the explorer finished with landmarks it knows not visited and no reason given: " + undone);
+        }
+        std::string missing;
+        for (int id : sim.seen_landmarks()) {
+            if (reported.count(id) == 0) missing += (missing.empty() ? "" : ", ") + std::to_string(id);
+        }
+        if (!missing.empty()) {
+            add("unreported", "landmarks recognised by vision but not in the explorer's report: " + missing);
+        }
+    }
+    (void)w;
+    return p;
+}
+
+bool write_summary(const std::string &path, const World &w, const RunOptions &opt, const Simulator &sim,
+                   const Inbox &in, const RunEnd &end, double wall_s, uint64_t misses, uint64_t frames,
+                   nlohmann::json *problems_out)
+{
+    using nlohmann::json;
+    const std::string &outcome = end.outcome;
     std::map<int, const explore::landmark_report_t *> reports;
     if (in.have_status) {
         for (int k = 0; k < in.status.landmark_count && k < explore::explorer_status_t::MAX_LANDMARKS; ++k) {
@@ -239,10 +393,48 @@ void write_summary(const std::string &path, const World &w, const RunOptions &op
     s["travel"] = in.have_status ? travel_json(in.status) : json(nullptr);
     s["lcm_url"] = opt.lcm_url;
     s["realtime"] = opt.realtime;
-    std::ofstream f(path + ".tmp");
-    f << s.dump(2) << "\n";
-    f.close();
-    std::filesystem::rename(path + ".tmp", path);  // never a half-written summary
+    s["aborted_reason"] = end.aborted_reason.empty() ? json(nullptr) : json(end.aborted_reason);
+    s["peer"] = end.peer;
+    json by_reason = json::object();
+    for (const auto &[code, n] : in.refused_by_reason) by_reason[reject_name(code)] = n;
+    s["refused"] = {{"bridge", in.refused_bridge}, {"core", in.refused_core}, {"link", in.link_failed},
+                    {"bridge_by_reason", by_reason}};
+    s["pool_full"] = in.have_status ? json(in.status.pool_full) : json(nullptr);
+    s["command_sources"] = {{"second_answers", in.duplicate_cmds}, {"unsent_frames", in.unexpected_cmds},
+                            {"unconfirmed_done", end.unconfirmed_done}};
+    const json problems = problems_of(w, sim, in, end, misses, frames);
+    s["problems"] = problems;
+    if (problems_out != nullptr) *problems_out = problems;
+    {
+        std::ofstream f(path + ".tmp");
+        f << s.dump(2) << "\n";
+        f.close();
+        if (!f) {
+            std::fprintf(stderr, "hostsim: cannot write %s.tmp (disk full?)\n", path.c_str());
+            return false;
+        }
+    }
+    std::error_code ec;
+    std::filesystem::rename(path + ".tmp", path, ec);  // never a half-written summary
+    if (ec) {
+        std::fprintf(stderr, "hostsim: cannot write %s: %s\n", path.c_str(), ec.message().c_str());
+        return false;
+    }
+    return true;
+}
+
+/// The firmware process `pid` has ended (gone, or a zombie its parent has not reaped yet).
+bool process_gone(long pid)
+{
+    if (pid <= 0) return false;
+    std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
+    if (!f) return true;
+    std::string line;
+    std::getline(f, line);
+    const size_t r = line.rfind(')');  // the state follows the command name in parentheses
+    if (r == std::string::npos || r + 2 >= line.size()) return false;
+    const char state = line[r + 2];
+    return state == 'Z' || state == 'X';
 }
 
 /// Landmarks the core reports as visited.
@@ -291,6 +483,11 @@ int run_simulation(const World &world, const RunOptions &opt)
     }
     const std::string log_path = (fs::path(opt.out_dir) / "log.lcm").string();
     const std::string summary_path = (fs::path(opt.out_dir) / "summary.json").string();
+    if (fs::exists(log_path, ec) || fs::exists(summary_path, ec)) {
+        std::fprintf(stderr, "hostsim: %s holds a run already (log.lcm or summary.json): give another --out; "
+                             "nothing was changed\n", opt.out_dir.c_str());
+        return 2;
+    }
     Recorder rec(log_path);
     if (!rec.good()) {
         std::fprintf(stderr, "hostsim: cannot write %s\n", log_path.c_str());
@@ -317,9 +514,10 @@ int run_simulation(const World &world, const RunOptions &opt)
     const auto t0 = Clock::now();
     auto last_progress = t0;
     uint64_t misses = 0, frames = 0;
-    std::string outcome;
+    RunEnd end;
     std::vector<uint8_t> buf;
     int exit_code = 0;
+    auto last_flush = t0;
 
     auto publish = [&](const std::string &channel, const auto &msg) {
         buf.resize(static_cast<size_t>(msg.getEncodedSize()));
@@ -346,6 +544,7 @@ int run_simulation(const World &world, const RunOptions &opt)
         const explore::sensor_frame_t f1 = sim.sense(1);
         const explore::truth_t t1 = sim.truth(1);
         publish(opt.truth_channel, t1);
+        in.published = 1;
         while (!up && !g_stop && Clock::now() < give_up) {
             if (frames == 0) {
                 publish(opt.sensor_channel, f1);  // logged once; the resends are not
@@ -358,17 +557,22 @@ int run_simulation(const World &world, const RunOptions &opt)
         if (!up && !g_stop) {
             std::fprintf(stderr, "hostsim: no answer from the firmware on %s within %.1f s\n",
                          opt.cmd_channel.c_str(), opt.wait_firmware_s);
-            write_summary(summary_path, world, opt, sim, in, "aborted", seconds_since(t0), 0, frames);
+            end.outcome = "aborted";
+            end.peer = "never";
+            end.aborted_reason = "the firmware never answered frame 1";
+            write_summary(summary_path, world, opt, sim, in, end, seconds_since(t0), 0, frames, nullptr);
             return 1;
         }
+        in.starting = false;
     }
 
     for (int64_t k = 1;; ++k) {
         if (k > 1) {
-            if (g_stop) { outcome = "aborted"; break; }
-            if (sim.sim_time_s() >= opt.max_sim_time_s) { outcome = "time_limit"; break; }
+            if (g_stop) { end.outcome = "aborted"; end.aborted_reason = "stopped by a signal"; break; }
+            if (sim.sim_time_s() >= opt.max_sim_time_s) { end.outcome = "time_limit"; break; }
             now_utime = sim.utime();
             publish(opt.truth_channel, sim.truth(k));
+            in.published = k;
             publish(opt.sensor_channel, sim.sense(k));
             frames++;
             const auto deadline = opt.realtime
@@ -376,6 +580,25 @@ int run_simulation(const World &world, const RunOptions &opt)
                 : Clock::now() + std::chrono::milliseconds(opt.timeout_ms);
             if (!await_cmd(k, deadline)) {
                 misses++;
+                // the peer: dead, or silent for longer than the limit, ends the run (the robot stopped)
+                if (process_gone(opt.peer_pid)) {
+                    end.outcome = "aborted";
+                    end.peer = "died";
+                    end.aborted_reason = "the firmware (process " + std::to_string(opt.peer_pid) +
+                                         ") died; the robot was stopped at frame " + std::to_string(k);
+                    break;
+                }
+                const double silent = std::chrono::duration<double>(Clock::now() - in.last_cmd_time).count();
+                if (opt.peer_timeout_s > 0 && silent > opt.peer_timeout_s) {
+                    char text[160];
+                    std::snprintf(text, sizeof text, "the firmware stopped answering: no command for %.1f s "
+                                  "(limit %.1f s); the robot was stopped at frame %lld", silent,
+                                  opt.peer_timeout_s, static_cast<long long>(k));
+                    end.outcome = "aborted";
+                    end.peer = "silent";
+                    end.aborted_reason = text;
+                    break;
+                }
             }
         }
         double v = 0.0, w = 0.0;
@@ -389,8 +612,18 @@ int run_simulation(const World &world, const RunOptions &opt)
         }
         sim.step(v, w);
         if (in.got_cmd && in.cmd.state == explore::motion_cmd_t::STATE_DONE) {
-            outcome = outcome_of(in, opt);
-            break;
+            // the firmware publishes its status before the command of a step that changed its
+            // state: a DONE it did not also report is not its own
+            if (in.have_status && in.status.seq == in.cmd.seq &&
+                in.status.state == explore::motion_cmd_t::STATE_DONE) {
+                end.outcome = outcome_of(in, opt);
+                break;
+            }
+            end.unconfirmed_done++;
+        }
+        if (seconds_since(last_flush) >= 0.05) {  // a kill loses at most the last 50 ms of the log
+            last_flush = Clock::now();
+            rec.flush();
         }
         if (opt.progress && seconds_since(last_progress) >= 0.25) {
             last_progress = Clock::now();
@@ -401,12 +634,28 @@ int run_simulation(const World &world, const RunOptions &opt)
     if (opt.progress) {
         print_progress(sim, world, in, wall, misses, "\n");
     }
+    rec.flush();
+    end.log_errors = rec.errors();
     if (rec.errors() != 0) {
         std::fprintf(stderr, "hostsim: %llu log events could not be written\n",
                      static_cast<unsigned long long>(rec.errors()));
         exit_code = 1;
     }
-    write_summary(summary_path, world, opt, sim, in, outcome, wall, misses, frames);
+    if (!end.aborted_reason.empty() && end.peer != "answering") {
+        std::fprintf(stderr, "hostsim: %s\n", end.aborted_reason.c_str());
+        exit_code = 1;
+    }
+    nlohmann::json problems;
+    if (!write_summary(summary_path, world, opt, sim, in, end, wall, misses, frames, &problems)) {
+        return 1;
+    }
+    if (!problems.empty()) {
+        for (const auto &pr : problems) {
+            std::fprintf(stderr, "hostsim: problem: %s: %s\n", pr["kind"].get<std::string>().c_str(),
+                         pr["detail"].get<std::string>().c_str());
+        }
+        if (exit_code == 0) exit_code = EXIT_PROBLEMS;
+    }
     return exit_code;
 }
 

@@ -21,6 +21,11 @@ struct RunOptions {
     std::string lcm_url;              ///< "" = LCM's default
     int timeout_ms = 1000;            ///< lockstep: longest wait for the command of a frame
     double wait_firmware_s = 10.0;    ///< resend frame 1 until answered, at most this long
+    /// The firmware counts as gone when no command has come for this long (wall time) after it
+    /// first answered: the robot is stopped and the run ends "aborted"; 0 = wait for ever.
+    double peer_timeout_s = 5.0;
+    /// The firmware's process id, when known: its death ends the run at once ("aborted"). -1 = not known.
+    long peer_pid = -1;
     std::string mode = "explore";     ///< explore or search (for the summary)
     int search_target = -1;           ///< landmark id searched for, -1 = none
     bool progress = true;             ///< one-line progress on stderr
@@ -33,9 +38,15 @@ struct RunOptions {
                                   explore::channels::RELATIONS + ").*";
 };
 
-/// Run `world` with `opt`; writes log.lcm and summary.json into opt.out_dir. Returns the
-/// process exit status: 0 when the run ended normally (whatever its outcome), 1 on an error
-/// (LCM unusable, the firmware never answered, files not writable).
+/// Exit status of a run that ended but could not do its job for a reason the summary's
+/// "problems" name (frames refused, a core pool full, a silent or second firmware, log errors).
+constexpr int EXIT_PROBLEMS = 3;
+
+/// Run `world` with `opt`; writes log.lcm and summary.json into opt.out_dir, which must not hold
+/// a run already (no log.lcm, no summary.json). Returns the process exit status: 0 when the run
+/// ended normally (whatever its outcome) with no problems, EXIT_PROBLEMS when it ended with
+/// some, 1 on an error (LCM unusable, the firmware never answered or stopped answering, files not
+/// writable, the run directory in use), each said on stderr and in the summary where there is one.
 int run_simulation(const World &world, const RunOptions &opt);
 
 /// Ask a running simulation to end (from a signal handler): it stops after the current

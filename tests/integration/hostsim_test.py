@@ -13,6 +13,14 @@ Cases:
   no_firmware  without a firmware process hostsim gives up after --wait-firmware, exit 1,
                and still leaves a summary (outcome aborted, travel null)
   bad_world    a broken world file: exit 2 and one line naming the file, element and problem
+  firmware_killed   kill -9 of the firmware mid-run: hostsim ends within seconds, outcome
+               aborted with the reason, exit 1; the log stays readable
+  firmware_stopped  the firmware stopped (SIGSTOP): after --peer-timeout the same, peer silent
+  spoofed_done  a second publisher answers a frame with state DONE: the run does not end on it,
+               it goes on to the time limit and its summary names the second publisher (exit 3)
+  out_in_use   --out on a directory that holds a run: refused (exit 2), the run left as it was
+  full_disk    the log cannot be written (a file-size limit): the errors are counted, exit 1,
+               summary problem "log", the log readable to its last whole record
 """
 from __future__ import annotations
 
@@ -184,8 +192,144 @@ def case_bad_world(args: argparse.Namespace, work: Path) -> None:
     print(f"bad_world: {line}")
 
 
+def _run_async(args: argparse.Namespace, world: str, out: Path, *extra: str) -> subprocess.Popen:
+    cmd = [str(args.hostsim), "--world", str(args.worlds / world), "--out", str(out),
+           "--lcm-url", URL, "--quiet", *extra]
+    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def _check_log_readable(args: argparse.Namespace, log: Path) -> int:
+    frames, _ = read_log(args, log)
+    check(len(frames) >= 5, f"the log holds the frames before the end ({len(frames)})")
+    check(frames == list(range(1, len(frames) + 1)), "the log's frames are whole and in order")
+    return len(frames)
+
+
+def case_firmware_killed(args: argparse.Namespace, work: Path) -> None:
+    fw = Firmware(args.firmware, work)
+    proc = _run_async(args, "fig5_room.json", work / "run", "--peer-pid", str(fw.proc.pid), "--realtime")
+    time.sleep(2.0)
+    fw.proc.kill()  # SIGKILL; left unreaped (a zombie) as a launcher that is waiting for hostsim would
+    t0 = time.monotonic()
+    rc = proc.wait(timeout=30)
+    took = time.monotonic() - t0
+    err = proc.stderr.read() if proc.stderr else ""
+    fw.proc.wait(timeout=10)
+    check(rc == 1, f"hostsim exit {rc} after the firmware died, wanted 1: {err}")
+    check(took < 5.0, f"hostsim took {took:.1f} s to notice the dead firmware")
+    s = json.loads((work / "run" / "summary.json").read_text())
+    check(s["outcome"] == "aborted" and s["peer"] == "died", f"outcome {s['outcome']}, peer {s['peer']}")
+    check("died" in (s["aborted_reason"] or "") and str(fw.proc.pid) in s["aborted_reason"], f"reason {s['aborted_reason']!r}")
+    check(any(p["kind"] == "firmware" for p in s["problems"]), f"problems {s['problems']}")
+    check("died" in err, f"stderr says why: {err!r}")
+    n = _check_log_readable(args, work / "run" / "log.lcm")
+    print(f"firmware_killed: noticed in {took:.2f} s, aborted: {s['aborted_reason']}; {n} frames logged")
+
+
+def case_firmware_stopped(args: argparse.Namespace, work: Path) -> None:
+    fw = Firmware(args.firmware, work)
+    proc = _run_async(args, "fig5_room.json", work / "run", "--peer-timeout", "2", "--timeout-ms", "200")
+    time.sleep(1.0)
+    fw.proc.send_signal(signal.SIGSTOP)
+    t0 = time.monotonic()
+    rc = proc.wait(timeout=30)
+    took = time.monotonic() - t0
+    fw.proc.send_signal(signal.SIGCONT)
+    fw.stop()
+    check(rc == 1, f"hostsim exit {rc} after the firmware stopped, wanted 1")
+    check(1.9 < took < 6.0, f"hostsim ended {took:.1f} s after the firmware stopped (limit 2 s)")
+    s = json.loads((work / "run" / "summary.json").read_text())
+    check(s["outcome"] == "aborted" and s["peer"] == "silent", f"outcome {s['outcome']}, peer {s['peer']}")
+    check("stopped answering" in (s["aborted_reason"] or ""), f"reason {s['aborted_reason']!r}")
+    _check_log_readable(args, work / "run" / "log.lcm")
+    print(f"firmware_stopped: ended {took:.2f} s after SIGSTOP: {s['aborted_reason']}")
+
+
+def case_spoofed_done(args: argparse.Namespace, work: Path) -> None:
+    sys.path.insert(0, str(args.types_python))
+    import lcm
+    import explore
+    import explore_channels
+    fw = Firmware(args.firmware, work)
+    spoof_log = work / "spoofer.out"
+    # the second publisher: answers every 50th frame it hears with a DONE command of its own
+    spoofer = subprocess.Popen([sys.executable, "-c", f"""
+import sys
+sys.path.insert(0, {str(args.types_python)!r})
+import lcm, explore, explore_channels
+lc = lcm.LCM({URL!r})
+sent = 0
+def on_frame(channel, data):
+    global sent
+    f = explore.sensor_frame_t.decode(data)
+    if f.seq % 50 == 0:
+        c = explore.motion_cmd_t()
+        c.seq, c.utime, c.state = f.seq, f.utime, explore.motion_cmd_t.STATE_DONE
+        lc.publish(explore_channels.CMD, c.encode())
+        sent += 1
+        print("spoofed", f.seq, flush=True)
+lc.subscribe(explore_channels.SENSOR, on_frame)
+while True:
+    lc.handle_timeout(100)
+"""], stdout=open(spoof_log, "w"), stderr=subprocess.STDOUT)
+    try:
+        time.sleep(1.0)
+        res = hostsim(args, "fig5_room.json", work / "run", "--max-sim-time", "60")
+    finally:
+        spoofer.kill()
+        spoofer.wait()
+        fw.stop()
+    spoofed = spoof_log.read_text().count("spoofed")
+    check(spoofed >= 5, f"the spoofer sent {spoofed} commands: {spoof_log.read_text()[-500:]}")
+    check(res.returncode == 3, f"hostsim exit {res.returncode}, wanted 3 (problems): {res.stderr}")
+    s = json.loads((work / "run" / "summary.json").read_text())
+    check(s["outcome"] == "time_limit", f"the run ended {s['outcome']} on a spoofed DONE")
+    src = s["command_sources"]
+    check(src["second_answers"] + src["unconfirmed_done"] >= 1, f"command sources {src}")
+    check(any(p["kind"] == "second_publisher" for p in s["problems"]), f"problems {s['problems']}")
+    check("second_publisher" in res.stderr, f"stderr names the problem: {res.stderr!r}")
+    print(f"spoofed_done: {spoofed} spoofed DONE commands; the run went on to the time limit; "
+          f"command sources {src}")
+
+
+def case_out_in_use(args: argparse.Namespace, work: Path) -> None:
+    fw = Firmware(args.firmware, work)
+    res = hostsim(args, "fig5_room.json", work / "run", "--max-sim-time", "5")
+    check(res.returncode == 0, f"the first run: exit {res.returncode}: {res.stderr}")
+    before = {f.name: f.read_bytes() for f in (work / "run").iterdir()}
+    res = hostsim(args, "fig5_room.json", work / "run", "--max-sim-time", "5", "--seed", "2")
+    fw.stop()
+    check(res.returncode == 2, f"hostsim on a used run directory: exit {res.returncode}, wanted 2")
+    check("holds a run already" in res.stderr, f"message: {res.stderr!r}")
+    after = {f.name: f.read_bytes() for f in (work / "run").iterdir()}
+    check(before == after, "the run directory changed")
+    print(f"out_in_use: {res.stderr.strip()}")
+
+
+def case_full_disk(args: argparse.Namespace, work: Path) -> None:
+    import resource
+    fw = Firmware(args.firmware, work)
+    limit = 256 * 1024  # the log reaches it within seconds of simulated time
+    cmd = [str(args.hostsim), "--world", str(args.worlds / "fig5_room.json"), "--out", str(work / "run"),
+           "--lcm-url", URL, "--quiet", "--max-sim-time", "60"]
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=120,
+                         preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit)))
+    fw.stop()
+    check(res.returncode == 1, f"hostsim exit {res.returncode} with its log cut off, wanted 1: {res.stderr}")
+    check("could not be written" in res.stderr, f"stderr: {res.stderr!r}")
+    s = json.loads((work / "run" / "summary.json").read_text())
+    check(any(p["kind"] == "log" for p in s["problems"]), f"problems {s['problems']}")
+    log = work / "run" / "log.lcm"
+    check(log.stat().st_size <= limit, f"log {log.stat().st_size} bytes")
+    n = _check_log_readable(args, log)
+    print(f"full_disk: log cut at {log.stat().st_size} bytes, {n} frames readable, problem: "
+          f"{[p['detail'] for p in s['problems'] if p['kind'] == 'log'][0]}")
+
+
 CASES = {"lockstep": case_lockstep, "determinism": case_determinism, "sigint": case_sigint,
-         "no_firmware": case_no_firmware, "bad_world": case_bad_world}
+         "no_firmware": case_no_firmware, "bad_world": case_bad_world,
+         "firmware_killed": case_firmware_killed, "firmware_stopped": case_firmware_stopped,
+         "spoofed_done": case_spoofed_done, "out_in_use": case_out_in_use, "full_disk": case_full_disk}
 
 
 def main(argv: Optional[List[str]] = None) -> int:

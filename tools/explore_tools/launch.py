@@ -230,7 +230,10 @@ def print_summary(out: Path, summary: dict, picture: Optional[Path]) -> None:
     print(f"run directory      {out}")
     print(f"world              {summary.get('world')}  seed {summary.get('seed')}  mode {summary.get('mode')}"
           + (f" (target {summary['search_target']})" if summary.get("search_target") is not None else ""))
-    print(f"outcome            {summary.get('outcome')}")
+    print(f"outcome            {summary.get('outcome')}"
+          + (f" ({summary['aborted_reason']})" if summary.get("aborted_reason") else ""))
+    for pr in summary.get("problems") or []:
+        print(f"problem            {pr.get('kind')}: {pr.get('detail')}")
     print(f"landmarks          {len(lms)} in the world, {sum(1 for l in lms if l.get('seen'))} seen, "
           f"{visited} visited, {correct} classified correctly")
     for l in lms:
@@ -254,6 +257,22 @@ def print_summary(out: Path, summary: dict, picture: Optional[Path]) -> None:
         print(f"picture            {picture}")
 
 
+def aborted_summary(world: Path, seed: int, url: str, why: str) -> dict:
+    """The summary of a run whose hostsim left none: outcome aborted, the reason, every landmark
+    of the world with nothing known of it (the log, read to its last whole record, still has the
+    commands)."""
+    try:
+        w = worldmod.load(world)
+        lms = [{"id": l.id, "obstacle": l.obstacle, "seen": None, "state": "unknown", "inside_of": None,
+                "reason": "the run was aborted"} for l in w.landmarks]
+        name = w.name
+    except Exception:  # the world is unreadable too: the summary says what it can
+        lms, name = [], world.stem
+    return {"format": "explore-summary/1", "world": name, "world_file": str(world), "seed": seed,
+            "outcome": "aborted", "aborted_reason": why, "landmarks": lms, "lcm_url": url,
+            "problems": [{"kind": "simulator", "detail": why}]}
+
+
 def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, url: str,
             search: Optional[int], max_sim_time: Optional[float], realtime: bool,
             target: str = "host", image: Optional[Path] = None, link: Path = DEFAULT_LINK) -> int:
@@ -273,8 +292,9 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
         fw = start_firmware(firmware, url, out / "firmware.log", fw_args)
     else:
         controller = Controller(target, image or default_image(target), link, url, out, fw_args)
+    peer = fw if controller is None else controller.link  # the process whose answers hostsim awaits
     cmd = [str(hostsim), "--world", str(world), "--seed", str(seed), "--out", str(out), "--lcm-url", url,
-           *odombounds.hostsim_args(bounds)]
+           "--peer-pid", str(peer.pid), *odombounds.hostsim_args(bounds)]
     if search is not None:
         cmd += ["--search", str(search)]
     if max_sim_time is not None:
@@ -296,9 +316,15 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
             qemu_rc = rcs["qemu"]
     summary_path = out / "summary.json"
     if not summary_path.is_file():
-        print(f"explore: hostsim left no summary (exit status {sim.returncode})", file=sys.stderr)
-        return 1
-    summary = json.loads(summary_path.read_text())
+        # hostsim died without its word (killed, crashed): the run is aborted, and says so
+        why = (f"hostsim was killed by signal {-sim.returncode}" if sim.returncode < 0
+               else f"hostsim ended with status {sim.returncode} and no summary")
+        print(f"explore: {why}; writing an aborted summary", file=sys.stderr)
+        summary = aborted_summary(world, seed, url, why)
+        if sim.returncode == 2:  # a usage or world error: hostsim said why; there is no run
+            return 2
+    else:
+        summary = json.loads(summary_path.read_text())
     summary["target"] = target
     try:
         summary["commands_sha256"], summary["commands"] = cmdlog.command_hash(out / "log.lcm")

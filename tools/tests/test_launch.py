@@ -16,6 +16,7 @@ REPO = Path(__file__).resolve().parents[2]
 FIRMWARE = Path(os.environ.get(
     "EXPLORE_FIRMWARE", REPO / "build" / "host" / "firmware" / "platform" / "host" /
     "explore-firmware"))
+HOSTSIM = Path(os.environ.get("EXPLORE_HOSTSIM", REPO / "build" / "host" / "hostsim" / "hostsim"))
 
 
 def _write_log(path: Path, frames, commands) -> None:
@@ -92,3 +93,83 @@ def test_print_summary_planning_line(tmp_path, capsys):
     for s in (dict(summary, travel=None), older):  # no status arrived; an older summary
         launch.print_summary(tmp_path, s, None)
         assert "planning           - (no status from the firmware)" in capsys.readouterr().out
+
+
+def _descendant(root: int, name: str, timeout: float = 20.0) -> int:
+    """The pid of the process called ``name`` (its /proc comm) among ``root``'s descendants."""
+    import time
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        parent = {}
+        comm = {}
+        for d in Path("/proc").iterdir():
+            if d.name.isdigit():
+                try:
+                    stat = (d / "stat").read_text()
+                except OSError:
+                    continue
+                r = stat.rfind(")")
+                parent[int(d.name)] = int(stat[r + 2:].split()[1])
+                comm[int(d.name)] = stat[stat.find("(") + 1:r]
+        for pid, c in comm.items():
+            p = pid
+            while p in parent and p != root and p > 1:
+                p = parent[p]
+            if p == root and c == name[:15]:
+                return pid
+        time.sleep(0.1)
+    raise AssertionError(f"no {name} under process {root}")
+
+
+def _launch_realtime(out: Path) -> subprocess.Popen:
+    assert FIRMWARE.is_file() and HOSTSIM.is_file()
+    return subprocess.Popen(
+        [str(REPO / "tools" / "netns-run"), "--", sys.executable, "-m", "explore_tools.launch",
+         "--world", str(REPO / "hostsim" / "worlds" / "fig5_room.json"), "--realtime", "--out", str(out),
+         "--firmware", str(FIRMWARE), "--hostsim", str(HOSTSIM)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def test_a_killed_hostsim_leaves_an_aborted_summary(tmp_path):
+    """kill -9 of hostsim: no summary of its own, so the launcher writes one (outcome aborted,
+    the signal named), exits non-zero, and the log is read to its last whole record."""
+    import signal
+    import time
+    out = tmp_path / "run"
+    proc = _launch_realtime(out)
+    sim = _descendant(proc.pid, "hostsim")
+    time.sleep(3.0)
+    os.kill(sim, signal.SIGKILL)
+    stdout, stderr = proc.communicate(timeout=60)
+    info = f"stdout:\n{stdout}\nstderr:\n{stderr}"
+    assert proc.returncode == 1, info
+    s = json.loads((out / "summary.json").read_text())
+    assert s["outcome"] == "aborted", info
+    assert "killed by signal 9" in s["aborted_reason"], s
+    assert s["problems"] and s["problems"][0]["kind"] == "simulator"
+    assert len(s["landmarks"]) == 14 and all(l["state"] == "unknown" for l in s["landmarks"])
+    assert s["commands"] >= 10, s  # the commands logged before the kill, hashed from the log
+    assert "aborted (hostsim was killed by signal 9)" in stdout, info
+
+
+def test_a_killed_firmware_ends_the_run_at_once(tmp_path):
+    """kill -9 of explore-firmware: hostsim (given its pid) ends the run within seconds, outcome
+    aborted with the reason; the launcher exits non-zero instead of waiting for the time limit."""
+    import signal
+    import time
+    out = tmp_path / "run"
+    proc = _launch_realtime(out)
+    fw = _descendant(proc.pid, "explore-firmware")
+    _descendant(proc.pid, "hostsim")
+    time.sleep(3.0)
+    os.kill(fw, signal.SIGKILL)
+    t0 = time.monotonic()
+    stdout, stderr = proc.communicate(timeout=60)
+    took = time.monotonic() - t0
+    info = f"stdout:\n{stdout}\nstderr:\n{stderr}"
+    assert proc.returncode == 1, info
+    assert took < 10.0, f"{took:.1f} s after the firmware died\n{info}"
+    s = json.loads((out / "summary.json").read_text())
+    assert s["outcome"] == "aborted" and s["peer"] == "died", s
+    assert f"process {fw}" in s["aborted_reason"], s
+    assert "problem            firmware:" in stdout, info
