@@ -8,6 +8,7 @@ find_package(box2d 2.4 REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 
 add_library(hostsim_lib STATIC
+  src/faults.cpp src/faults.hpp
   src/rng.cpp src/rng.hpp
   src/run.cpp src/run.hpp
   src/sim.cpp src/sim.hpp

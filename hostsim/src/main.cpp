@@ -40,6 +40,13 @@ void usage(FILE *to)
         "                        wall time: the robot is stopped and the run ends aborted\n"
         "                        (default 5; 0 = wait for ever)\n"
         "  --peer-pid PID        the firmware's process: its death ends the run at once (aborted)\n"
+        "  --fault NAME=VALUE    inject a fault, seeded (repeatable; docs/DESIGN.md#fault-injection):\n"
+        "                        frame_drop, frame_duplicate, frame_delay, frame_reorder (probability\n"
+        "                        per frame), frame_delay_ms; sonar_dropout, sonar_garbage\n"
+        "                        (probability per beam), sonar_stuck (beams); vision_miss,\n"
+        "                        vision_misrecognition (probability per sighting); odom_bias_scale,\n"
+        "                        odom_bias_deg_per_m, odom_slip (probability per frame),\n"
+        "                        odom_slip_frac; kidnap_at_s (back to the start pose at that time)\n"
         "  --mode explore|search what the firmware was told to do (for the summary)\n"
         "  --search ID           the searched landmark id (implies --mode search)\n"
         "  --odom-bound-trans-permille N, --odom-bound-trans-mm MM, --odom-bound-rot-permille N,\n"
@@ -140,6 +147,10 @@ int main(int argc, char **argv)
         else if (a == "--wait-firmware") opt.wait_firmware_s = parse_double("--wait-firmware", value(), 0.0, 3600.0);
         else if (a == "--peer-timeout") opt.peer_timeout_s = parse_double("--peer-timeout", value(), 0.0, 3600.0);
         else if (a == "--peer-pid") opt.peer_pid = static_cast<long>(parse_int("--peer-pid", value(), 1, 4194304));
+        else if (a == "--fault") {
+            const std::string why = hostsim::parse_fault(value(), opt.faults);
+            if (!why.empty()) bad(why);
+        }
         else if (a == "--mode") {
             opt.mode = value();
             if (opt.mode != "explore" && opt.mode != "search") bad("--mode is explore or search, not '" + opt.mode + "'");

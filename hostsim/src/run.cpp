@@ -98,6 +98,7 @@ struct Inbox {
     // frame never published, comes from somewhere else (a second publisher on the channel).
     int64_t published = 0;             ///< the highest seq published
     std::vector<uint8_t> answered;     ///< answered[seq]: a command for that frame has come
+    std::vector<uint8_t> extra;        ///< extra[seq]: answers still due to copies the faults sent
     bool starting = true;              ///< frame 1 is being resent: its repeated answers are expected
     uint64_t duplicate_cmds = 0;
     uint64_t unexpected_cmds = 0;
@@ -139,7 +140,9 @@ struct Inbox {
             answered.resize(at + 1024, 0);
         }
         if (answered[at] != 0) {
-            if (!(starting && c.seq == 1)) {
+            if (at < extra.size() && extra[at] > 0) {
+                extra[at]--;  // the answer to a copy of the frame the faults sent
+            } else if (!(starting && c.seq == 1)) {
                 duplicate_cmds++;  // a second answer to one frame
             }
             return;
@@ -331,7 +334,7 @@ nlohmann::json problems_of(const World &w, const Simulator &sim, const Inbox &in
 
 bool write_summary(const std::string &path, const World &w, const RunOptions &opt, const Simulator &sim,
                    const Inbox &in, const RunEnd &end, double wall_s, uint64_t misses, uint64_t frames,
-                   nlohmann::json *problems_out)
+                   const Faults *faults, nlohmann::json *problems_out)
 {
     using nlohmann::json;
     const std::string &outcome = end.outcome;
@@ -405,6 +408,26 @@ bool write_summary(const std::string &path, const World &w, const RunOptions &op
     const json problems = problems_of(w, sim, in, end, misses, frames);
     s["problems"] = problems;
     if (problems_out != nullptr) *problems_out = problems;
+    if (faults != nullptr && faults->spec().any()) {
+        const FaultSpec &f = faults->spec();
+        const FaultCounts &n = faults->counts();
+        s["faults"] = {
+            {"spec", {{"frame_drop", f.frame_drop}, {"frame_duplicate", f.frame_duplicate}, {"frame_delay", f.frame_delay},
+                      {"frame_delay_ms", f.frame_delay_ms}, {"frame_reorder", f.frame_reorder},
+                      {"sonar_dropout", f.sonar_dropout}, {"sonar_garbage", f.sonar_garbage},
+                      {"sonar_stuck", f.sonar_stuck}, {"vision_miss", f.vision_miss},
+                      {"vision_misrecognition", f.vision_misrecognition}, {"odom_bias_scale", f.odom_bias_scale},
+                      {"odom_bias_deg_per_m", f.odom_bias_deg_per_m}, {"odom_slip", f.odom_slip},
+                      {"odom_slip_frac", f.odom_slip_frac}, {"kidnap_at_s", f.kidnap_at_s}}},
+            {"injected", {{"frames_dropped", n.frames_dropped}, {"frames_duplicated", n.frames_duplicated},
+                          {"frames_delayed", n.frames_delayed}, {"frames_reordered", n.frames_reordered},
+                          {"beams_dropped", n.beams_dropped}, {"beams_garbage", n.beams_garbage},
+                          {"beams_stuck", n.beams_stuck}, {"sightings_missed", n.sightings_missed},
+                          {"sightings_misrecognised", n.sightings_misrecognised},
+                          {"frames_slipped", n.frames_slipped}, {"kidnaps", n.kidnaps}}}};
+        // what the core made of it: its relational map's inconsistencies, from the last status
+        s["faults"]["inconsistencies"] = in.have_status ? json(in.status.inconsistencies) : json(nullptr);
+    }
     {
         std::ofstream f(path + ".tmp");
         f << s.dump(2) << "\n";
@@ -500,6 +523,10 @@ int run_simulation(const World &world, const RunOptions &opt)
         return 1;
     }
     Simulator sim(world, opt.seed);
+    Faults faults(opt.faults, opt.seed);
+    if (opt.faults.any()) {
+        sim.inject(&faults);
+    }
     int64_t now_utime = 0;
     Inbox in;
     in.rec = &rec;
@@ -515,6 +542,7 @@ int run_simulation(const World &world, const RunOptions &opt)
     auto last_progress = t0;
     uint64_t misses = 0, frames = 0;
     RunEnd end;
+    explore::sensor_frame_t last_frame{};
     std::vector<uint8_t> buf;
     int exit_code = 0;
     auto last_flush = t0;
@@ -560,7 +588,7 @@ int run_simulation(const World &world, const RunOptions &opt)
             end.outcome = "aborted";
             end.peer = "never";
             end.aborted_reason = "the firmware never answered frame 1";
-            write_summary(summary_path, world, opt, sim, in, end, seconds_since(t0), 0, frames, nullptr);
+            write_summary(summary_path, world, opt, sim, in, end, seconds_since(t0), 0, frames, &faults, nullptr);
             return 1;
         }
         in.starting = false;
@@ -573,12 +601,41 @@ int run_simulation(const World &world, const RunOptions &opt)
             now_utime = sim.utime();
             publish(opt.truth_channel, sim.truth(k));
             in.published = k;
-            publish(opt.sensor_channel, sim.sense(k));
-            frames++;
+            const explore::sensor_frame_t frame = sim.sense(k);
+            const FaultSpec &fs = faults.spec();
+            bool sent = true;
+            if (faults.happens(fs.frame_drop)) {
+                sent = false;  // lost on the bus: no command comes, the robot stops for the period
+                faults.counts().frames_dropped++;
+            } else {
+                if (faults.happens(fs.frame_delay)) {
+                    std::this_thread::sleep_for(std::chrono::microseconds(static_cast<int64_t>(fs.frame_delay_ms * 1000.0)));
+                    faults.counts().frames_delayed++;
+                }
+                publish(opt.sensor_channel, frame);
+                frames++;
+                auto expect_extra = [&](int64_t seq) {
+                    const size_t at = static_cast<size_t>(seq);
+                    if (in.extra.size() <= at) in.extra.resize(at + 1024, 0);
+                    in.extra[at]++;
+                };
+                if (faults.happens(fs.frame_duplicate)) {
+                    publish(opt.sensor_channel, frame);
+                    expect_extra(k);
+                    faults.counts().frames_duplicated++;
+                }
+                if (k > 2 && faults.happens(fs.frame_reorder)) {
+                    publish(opt.sensor_channel, last_frame);  // an old frame, late
+                    expect_extra(k - 1);
+                    faults.counts().frames_reordered++;
+                }
+            }
+            last_frame = frame;
+            in.got_cmd = false;
             const auto deadline = opt.realtime
                 ? t0 + std::chrono::microseconds(now_utime + static_cast<int64_t>(sim.period_s() * 1e6))
                 : Clock::now() + std::chrono::milliseconds(opt.timeout_ms);
-            if (!await_cmd(k, deadline)) {
+            if (sent && !await_cmd(k, deadline)) {
                 misses++;
                 // the peer: dead, or silent for longer than the limit, ends the run (the robot stopped)
                 if (process_gone(opt.peer_pid)) {
@@ -646,7 +703,7 @@ int run_simulation(const World &world, const RunOptions &opt)
         exit_code = 1;
     }
     nlohmann::json problems;
-    if (!write_summary(summary_path, world, opt, sim, in, end, wall, misses, frames, &problems)) {
+    if (!write_summary(summary_path, world, opt, sim, in, end, wall, misses, frames, &faults, &problems)) {
         return 1;
     }
     if (!problems.empty()) {

@@ -8,6 +8,7 @@
 
 #include <explore/channels.hpp>
 
+#include "faults.hpp"
 #include "world.hpp"
 
 namespace hostsim {
@@ -26,6 +27,8 @@ struct RunOptions {
     double peer_timeout_s = 5.0;
     /// The firmware's process id, when known: its death ends the run at once ("aborted"). -1 = not known.
     long peer_pid = -1;
+    /// Faults injected on purpose (--fault; none by default).
+    FaultSpec faults;
     std::string mode = "explore";     ///< explore or search (for the summary)
     int search_target = -1;           ///< landmark id searched for, -1 = none
     bool progress = true;             ///< one-line progress on stderr

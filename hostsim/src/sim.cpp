@@ -203,8 +203,12 @@ struct Simulator::Impl {
     /// Odometry accumulated since the last sense(), in the robot frame at its start.
     double odo_dx = 0.0, odo_dy = 0.0, odo_dth = 0.0;
     std::vector<int> seen;  ///< sorted
+    Faults *faults = nullptr;        ///< injected faults (not owned), or none
+    std::vector<double> stuck_m;     ///< the stuck beams' values (sonar_stuck), -1 until read
+    bool kidnapped = false;
 
     Impl(const World &w, uint64_t seed) : world(w), rng(seed) {}
+    void apply_faults(explore::sensor_frame_t &f);
 
     void build();
     void add_polygon(b2Body *body, const Obstacle &o, std::size_t index);
@@ -404,10 +408,88 @@ Simulator::Simulator(const World &world, uint64_t seed) : impl_(std::make_unique
 
 Simulator::~Simulator() = default;
 
+void Simulator::inject(Faults *faults) {
+    impl_->faults = faults;
+    impl_->stuck_m.assign(static_cast<std::size_t>(faults != nullptr ? faults->spec().sonar_stuck : 0), -1.0);
+}
+
+// The faults of what the sensors report (faults.hpp), drawn from the faults' own generator.
+void Simulator::Impl::apply_faults(explore::sensor_frame_t &f) {
+    const FaultSpec &fs = faults->spec();
+    FaultCounts &n = faults->counts();
+    // odometry: a systematic error, and now and then a slip
+    if (fs.odom_bias_scale != 0.0 || fs.odom_bias_deg_per_m != 0.0) {
+        const double d = std::hypot(f.dx_m, f.dy_m);
+        f.dx_m *= 1.0 + fs.odom_bias_scale;
+        f.dy_m *= 1.0 + fs.odom_bias_scale;
+        f.dtheta_rad = wrap_angle(f.dtheta_rad + fs.odom_bias_deg_per_m * kPi / 180.0 * d);
+    }
+    if (faults->happens(fs.odom_slip)) {
+        const double k = 1.0 + (2.0 * faults->unit() - 1.0) * fs.odom_slip_frac;
+        f.dx_m *= k;
+        f.dy_m *= k;
+        f.dtheta_rad = wrap_angle(f.dtheta_rad * k);
+        n.frames_slipped++;
+    }
+    // vision: misses and another landmark's id
+    int kept = 0;
+    for (int i = 0; i < f.obs_count; ++i) {
+        explore::landmark_observation_t o = f.obs[static_cast<std::size_t>(i)];
+        if (faults->happens(fs.vision_miss)) {
+            n.sightings_missed++;
+            continue;
+        }
+        if (world.landmarks.size() > 1 && faults->happens(fs.vision_misrecognition)) {
+            const std::size_t pick = static_cast<std::size_t>(faults->unit() * static_cast<double>(world.landmarks.size() - 1));
+            std::size_t idx = 0;
+            for (std::size_t j = 0, other = 0; j < world.landmarks.size(); ++j) {
+                if (world.landmarks[j].id == o.id) continue;
+                if (other++ == pick) { idx = j; break; }
+            }
+            o.id = world.landmarks[idx].id;
+            n.sightings_misrecognised++;
+        }
+        f.obs[static_cast<std::size_t>(kept++)] = o;
+    }
+    f.obs_count = static_cast<int16_t>(kept);
+    // sonar: stuck beams (spread round the ring), dropouts and garbage
+    for (int i = 0; i < f.range_count; ++i) {
+        double &r = f.range_m[static_cast<std::size_t>(i)];
+        bool stuck = false;
+        for (std::size_t j = 0; j < stuck_m.size(); ++j) {
+            if (static_cast<int>(j * static_cast<std::size_t>(f.range_count) / stuck_m.size()) == i) {
+                if (stuck_m[j] < 0.0) stuck_m[j] = r;
+                r = stuck_m[j];
+                n.beams_stuck++;
+                stuck = true;
+            }
+        }
+        if (stuck) continue;
+        if (faults->happens(fs.sonar_dropout)) {
+            r = f.range_max_m;
+            n.beams_dropped++;
+        } else if (faults->happens(fs.sonar_garbage)) {
+            r = faults->unit() * f.range_max_m;
+            n.beams_garbage++;
+        }
+    }
+}
+
 void Simulator::step(double v_m_s, double omega_rad_s) {
     Impl &m = *impl_;
     const RobotSpec &rs = m.world.robot;
     const NoiseSpec &ns = m.world.noise;
+
+    // A kidnap: the robot is carried back to its start pose, unseen by its odometry.
+    if (m.faults != nullptr && !m.kidnapped && m.faults->spec().kidnap_at_s >= 0.0 &&
+        sim_time_s() >= m.faults->spec().kidnap_at_s) {
+        m.kidnapped = true;
+        m.robot->SetTransform(to_b2(rs.start.x, rs.start.y), static_cast<float>(rs.start_theta_rad));
+        m.robot->SetLinearVelocity(b2Vec2(0.0f, 0.0f));
+        m.robot->SetAngularVelocity(0.0f);
+        m.update_pose();
+        m.faults->counts().kidnaps++;
+    }
 
     // Control: clamp to the robot's limits, then perturb once for the whole period.
     const double v = clamp_command(v_m_s, rs.max_speed_m_s);
@@ -528,6 +610,9 @@ explore::sensor_frame_t Simulator::sense(int64_t seq) {
     // within the period (a switch sampled at 10 Hz would otherwise miss it).
     f.bumper = m.listener.touching_ > 0 || m.listener.began_since_sense_;
     m.listener.began_since_sense_ = false;
+    if (m.faults != nullptr) {
+        m.apply_faults(f);
+    }
     return f;
 }
 

@@ -9,6 +9,7 @@
 
 #include "explore/sensor_frame_t.hpp"
 #include "explore/truth_t.hpp"
+#include "faults.hpp"
 #include "rng.hpp"
 #include "world.hpp"
 
@@ -59,6 +60,11 @@ public:
     std::vector<int> visible_landmarks() const;
     /// Every landmark seen at least once so far (reported in a sense() frame), ids ascending.
     const std::vector<int> &seen_landmarks() const;
+
+    /// Inject `faults` (not owned; nullptr: none) into what the sensors report from now on: the
+    /// sonar, vision and odometry faults of its spec in sense(), the kidnap in step(). Counted in
+    /// faults->counts(). Landmarks count as seen (seen_landmarks) by what vision truly recognised.
+    void inject(Faults *faults);
 
 private:
     struct Impl;

@@ -234,6 +234,11 @@ def print_summary(out: Path, summary: dict, picture: Optional[Path]) -> None:
           + (f" ({summary['aborted_reason']})" if summary.get("aborted_reason") else ""))
     for pr in summary.get("problems") or []:
         print(f"problem            {pr.get('kind')}: {pr.get('detail')}")
+    faults = summary.get("faults")
+    if isinstance(faults, dict):
+        injected = ", ".join(f"{k} {v}" for k, v in (faults.get("injected") or {}).items() if v)
+        print(f"faults             injected: {injected or 'none yet'}; the relational map's inconsistencies: "
+              f"{faults.get('inconsistencies')}")
     print(f"landmarks          {len(lms)} in the world, {sum(1 for l in lms if l.get('seen'))} seen, "
           f"{visited} visited, {correct} classified correctly")
     for l in lms:
@@ -275,7 +280,8 @@ def aborted_summary(world: Path, seed: int, url: str, why: str) -> dict:
 
 def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, url: str,
             search: Optional[int], max_sim_time: Optional[float], realtime: bool,
-            target: str = "host", image: Optional[Path] = None, link: Path = DEFAULT_LINK) -> int:
+            target: str = "host", image: Optional[Path] = None, link: Path = DEFAULT_LINK,
+            faults: Optional[List[str]] = None) -> int:
     """One exploration run of ``world``, the core on ``target``; returns 0 when it ended
     normally."""
     out.mkdir(parents=True, exist_ok=False)
@@ -301,6 +307,8 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
         cmd += ["--max-sim-time", str(max_sim_time)]
     if realtime:
         cmd += ["--realtime"]
+    for f in faults or []:
+        cmd += ["--fault", f]
     try:
         sim = subprocess.run(cmd)
     except KeyboardInterrupt:  # hostsim got the SIGINT too and wrote its summary
@@ -461,6 +469,9 @@ def main(argv: Optional[List[str]] = None) -> int:
                     "(default: build/cortex-m4f or build/cortex-m3)")
     ap.add_argument("--link", type=Path, default=DEFAULT_LINK,
                     help="the explore-link binary (default: the host-release build)")
+    ap.add_argument("--fault", action="append", metavar="NAME=VALUE", default=[],
+                    help="inject a fault into the simulation, seeded (repeatable): hostsim's --fault, "
+                         "e.g. frame_drop=0.05, vision_misrecognition=0.01, kidnap_at_s=300 (see hostsim --help)")
     ap.add_argument("--frame-source", type=int, metavar="N",
                     help="bring-up: N synthetic frames from explore_tools.framesource instead of the simulator")
     ap.add_argument("--bad-packets", type=int, default=4,
@@ -487,7 +498,8 @@ def main(argv: Optional[List[str]] = None) -> int:
         ap.error(f"run directory {out} exists already; give another --out")
     try:
         return run_sim(args.firmware, args.hostsim, args.world, out, args.seed, args.lcm_url,
-                       args.search, args.max_sim_time, args.realtime, args.target, args.image, args.link)
+                       args.search, args.max_sim_time, args.realtime, args.target, args.image, args.link,
+                       args.fault)
     except RuntimeError as e:
         print(f"explore: {e}", file=sys.stderr)
         return 1
