@@ -7,18 +7,31 @@
 // model, and says where in one line, "FILE: ELEMENT: PROBLEM", so a typo in a hand-written world
 // never turns into a silently different experiment: unknown keys and duplicate keys are errors
 // too. Angles are degrees in the file and radians in World; lengths are metres in both.
+//
+// The loader is also the simulator's boundary against hostile files. Its work and memory are
+// bounded by the limits of world.hpp (file size, nesting depth, counts), checked before the work
+// they bound: the nesting while parsing, the counts before any obstacle is read. Every number has
+// a range (hostsim/worlds/README.md) that keeps the simulation and the sensor frames it sends
+// finite and within the wire's limits. The pairwise checks of the layout and of each contour's
+// simplicity look only at pairs whose bounding boxes meet (a sweep along one axis), so loading
+// grows with the number of obstacles times their near neighbours, not with its square, and
+// refuses the same files with the same messages as checking every pair would.
 #include "world.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <functional>
 #include <initializer_list>
+#include <numeric>
 #include <set>
-#include <sstream>
+#include <string_view>
+#include <unordered_map>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -53,6 +66,41 @@ constexpr double kMaxRangeMax_m = 65.535;
 constexpr int kMinRangeCount = 4;
 constexpr int kMaxRangeCount = 32;  // sensor_frame_t.MAX_RANGE_BEAMS
 constexpr int64_t kMaxLandmarkId = 65535;  // EXPLORE_MAX_LANDMARK_ID
+/// Angles in the file (start heading, facings) lie within two turns either way, degrees.
+constexpr double kMaxAngle_deg = 720.0;
+/// The most the robot may turn in one control period, degrees: the simulator measures the
+/// period's rotation as an angle difference wrapped to (-180°, 180°], so it must stay well
+/// below half a turn (contacts add to the commanded turn).
+constexpr double kMaxTurnPerFrame_deg = 120.0;
+
+/// A numeric field's allowed interval and unit, for the check and its message.
+struct Range {
+    double lo;
+    bool lo_open;  ///< lo itself is outside
+    double hi;
+    bool hi_open;  ///< hi itself is outside
+    const char *unit;  ///< "" for none
+};
+
+// The ranges of hostsim/worlds/README.md. They keep what the simulator sends within the wire's
+// limits (sensor_frame_t, landmark_observation_t): a range bound k_r·r² at most 900 m (the wire
+// takes 1000 m) and an angle bound k_a·r at most 150° (the wire takes 180°) over the largest
+// vision range, and within what explore-firmware accepts (its --robot-radius-mm is 50..2000).
+constexpr Range kCoordinateRange{-kMaxCoordinate_m, false, kMaxCoordinate_m, false, "m"};
+constexpr Range kAngleRange{-kMaxAngle_deg, false, kMaxAngle_deg, false, "°"};
+constexpr Range kRobotRadiusRange{0.05, false, 2.0, false, "m"};
+constexpr Range kMaxSpeedRange{0.01, false, 5.0, false, "m/s"};
+constexpr Range kMaxTurnRange{1.0, false, 720.0, false, "°/s"};
+constexpr Range kVisionRangeRange{0.1, false, 30.0, false, "m"};
+constexpr Range kHalfAngleRange{0.0, true, 180.0, false, "°"};
+constexpr Range kRangeMaxRange{0.1, false, kMaxRangeMax_m, false, "m"};
+constexpr Range kControlRateRange{1.0, false, 100.0, false, "Hz"};
+constexpr Range kKrRange{0.0, false, 1.0, false, "/m"};
+constexpr Range kKaRange{0.0, false, 5.0, false, "°/m"};
+constexpr Range kRangeNoiseRange{0.0, false, 1.0, false, "m"};
+constexpr Range kFractionRange{0.0, false, 1.0, true, ""};
+constexpr Range kOdomRotPerMRange{0.0, false, 10.0, false, "°/m"};
+constexpr Range kCircleRadiusRange{0.01, false, kMaxCoordinate_m, false, "m"};
 
 // ---------------------------------------------------------------------------------------------
 // Small vector algebra (file-local).
@@ -135,6 +183,124 @@ double wrap_pi(double a) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Bounding boxes and the sweep that finds the pairs of them that meet.
+
+struct Box {
+    double x0, y0, x1, y1;  ///< m
+
+    bool meets(const Box &o) const { return x0 <= o.x1 && o.x0 <= x1 && y0 <= o.y1 && o.y0 <= y1; }
+};
+
+Box segment_box(Vec2 a, Vec2 b, double margin) {
+    return Box{std::min(a.x, b.x) - margin, std::min(a.y, b.y) - margin, std::max(a.x, b.x) + margin,
+               std::max(a.y, b.y) + margin};
+}
+
+/// The obstacle's bounding box grown by `margin` on every side. Two contours closer than the
+/// margin have boxes that meet, and so do two obstacles of which one contains a point of the other.
+Box obstacle_box(const Obstacle &o, double margin) {
+    if (o.is_circle) {
+        const double r = o.radius_m + margin;
+        return Box{o.center.x - r, o.center.y - r, o.center.x + r, o.center.y + r};
+    }
+    Box b{INFINITY, INFINITY, -INFINITY, -INFINITY};
+    for (const Vec2 &v : o.polygon) {
+        b.x0 = std::min(b.x0, v.x);
+        b.y0 = std::min(b.y0, v.y);
+        b.x1 = std::max(b.x1, v.x);
+        b.y1 = std::max(b.y1, v.y);
+    }
+    return Box{b.x0 - margin, b.y0 - margin, b.x1 + margin, b.y1 + margin};
+}
+
+/// Calls visit(i, j), i < j, once for every pair of boxes that meet (closed intervals). The boxes
+/// are swept in order of their lower edge along the axis on which they spread most: the work is
+/// n log n plus the pairs that overlap along that axis, where checking every pair is n². The
+/// order of the calls depends on the boxes alone (ties broken by index).
+template <typename Visit>
+void for_each_meeting_pair(const std::vector<Box> &boxes, Visit &&visit) {
+    const size_t n = boxes.size();
+    if (n < 2) {
+        return;
+    }
+    double lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY;
+    for (const Box &b : boxes) {
+        lo_x = std::min(lo_x, b.x0);
+        hi_x = std::max(hi_x, b.x1);
+        lo_y = std::min(lo_y, b.y0);
+        hi_y = std::max(hi_y, b.y1);
+    }
+    const bool along_x = hi_x - lo_x >= hi_y - lo_y;
+    const auto lower = [&](size_t i) { return along_x ? boxes[i].x0 : boxes[i].y0; };
+    const auto upper = [&](size_t i) { return along_x ? boxes[i].x1 : boxes[i].y1; };
+    std::vector<size_t> order(n);
+    std::iota(order.begin(), order.end(), size_t{0});
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+        return lower(a) < lower(b) || (lower(a) == lower(b) && a < b);
+    });
+    for (size_t p = 0; p < n; ++p) {
+        const size_t i = order[p];
+        const double end = upper(i);
+        for (size_t q = p + 1; q < n && lower(order[q]) <= end; ++q) {
+            const size_t j = order[q];
+            if (boxes[i].meets(boxes[j])) {
+                visit(std::min(i, j), std::max(i, j));
+            }
+        }
+    }
+}
+
+/// Whether the contours of a and b come closer than `tol` (m): obstacle_contour_gap(a, b) < tol,
+/// the same answer, but only edges near the other obstacle's box are measured. box_a and box_b
+/// are the obstacles' boxes grown by tol.
+bool contours_within(const Obstacle &a, const Box &box_a, const Obstacle &b, const Box &box_b, double tol) {
+    if (!box_a.meets(box_b)) {
+        return false;
+    }
+    if (a.is_circle && b.is_circle) {
+        return obstacle_contour_gap(a, b) < tol;
+    }
+    // The edges of a polygon whose boxes (grown by tol) meet `other`: the only ones that can
+    // come within tol of a contour inside it.
+    const auto near_edges = [tol](const Obstacle &poly, const Box &other) {
+        std::vector<size_t> edges;
+        const size_t n = poly.polygon.size();
+        for (size_t i = 0; i < n; ++i) {
+            if (segment_box(poly.polygon[i], poly.polygon[(i + 1) % n], tol).meets(other)) {
+                edges.push_back(i);
+            }
+        }
+        return edges;
+    };
+    if (a.is_circle || b.is_circle) {
+        const Obstacle &c = a.is_circle ? a : b;
+        const Obstacle &p = a.is_circle ? b : a;
+        const size_t n = p.polygon.size();
+        for (const size_t i : near_edges(p, a.is_circle ? box_a : box_b)) {
+            if (circle_segment_gap(c.center, c.radius_m, p.polygon[i], p.polygon[(i + 1) % n]) < tol) {
+                return true;
+            }
+        }
+        return false;
+    }
+    const std::vector<size_t> ea = near_edges(a, box_b);
+    if (ea.empty()) {
+        return false;
+    }
+    const std::vector<size_t> eb = near_edges(b, box_a);
+    const size_t na = a.polygon.size();
+    const size_t nb = b.polygon.size();
+    for (const size_t i : ea) {
+        for (const size_t k : eb) {
+            if (segment_distance(a.polygon[i], a.polygon[(i + 1) % na], b.polygon[k], b.polygon[(k + 1) % nb]) < tol) {
+                return true;
+            }
+        }
+    }
+    return false;
+}
+
+// ---------------------------------------------------------------------------------------------
 // Formatting for messages.
 
 std::string num(double v) {
@@ -147,13 +313,37 @@ std::string pt(Vec2 p) { return "(" + num(p.x) + ", " + num(p.y) + ")"; }
 
 std::string in_quotes(const std::string &s) { return "\"" + s + "\""; }
 
+/// Text shortened for a message: at most 40 bytes, cut on a UTF-8 character boundary.
+std::string shortened(const std::string &s) {
+    if (s.size() <= 40) {
+        return s;
+    }
+    size_t cut = 37;
+    while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0u) == 0x80u) {
+        --cut;
+    }
+    return s.substr(0, cut) + "...";
+}
+
 /// A JSON value, shortened, for "got ..." in messages.
 std::string shown(const json &v) {
-    std::string s = v.dump();
-    if (s.size() > 40) {
-        s = s.substr(0, 37) + "...";
+    if (v.is_string()) {
+        return shortened(json(shortened(v.get<std::string>())).dump());
     }
-    return s;
+    return shortened(v.dump());
+}
+
+/// "[lo, hi] unit" for a range's messages.
+std::string range_text(const Range &r) {
+    std::string t = std::string(r.lo_open ? "(" : "[") + num(r.lo) + ", " + num(r.hi) + (r.hi_open ? ")" : "]");
+    if (r.unit[0] == '\0') {
+        return t;
+    }
+    return std::strncmp(r.unit, "°", std::strlen("°")) == 0 ? t + r.unit : t + " " + r.unit;
+}
+
+bool in_range(double v, const Range &r) {
+    return (r.lo_open ? v > r.lo : v >= r.lo) && (r.hi_open ? v < r.hi : v <= r.hi);
 }
 
 std::string obstacle_element(size_t index, const std::string &id) {
@@ -186,72 +376,123 @@ size_t edit_distance(const std::string &a, const std::string &b) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Duplicate keys: nlohmann keeps the last of two equal keys silently, so a parse callback
-// tracks the keys of every open object and the path to it (for the message).
+// Parsing: a SAX handler that builds the tree, with two checks nlohmann's own parser lacks.
+// Duplicate keys: nlohmann keeps the last of two equal keys silently; the handler notes the
+// first duplicate and the path to its object (for the message, each key in it shortened) and
+// keeps the last value as nlohmann would, so that a syntax error further on is still the one
+// reported. Nesting: an array or object that opens deeper than kMaxJsonDepth stops the parse
+// before its contents are read, so the tree of a hostile file never gets deeper than the limit.
+// (nlohmann's callback parser would give the depth too, but it looks through an array's
+// elements each time one of them ends: quadratic in the length of the obstacle list.)
 
-class DuplicateKeyFinder {
+class TreeBuilder : public nlohmann::json_sax<json> {
 public:
-    bool operator()(int /*depth*/, json::parse_event_t event, json &parsed) {
-        switch (event) {
-        case json::parse_event_t::object_start:
-        case json::parse_event_t::array_start:
-            frames_.push_back(Frame{event == json::parse_event_t::array_start, 0, child_path(), "", {}});
-            break;
-        case json::parse_event_t::object_end:
-        case json::parse_event_t::array_end:
-            if (!frames_.empty()) {
-                frames_.pop_back();
-            }
-            break;
-        case json::parse_event_t::key:
-            if (!frames_.empty() && parsed.is_string()) {
-                Frame &f = frames_.back();
-                f.last_key = parsed.get<std::string>();
-                if (!f.keys.insert(f.last_key).second && !found_) {
-                    found_ = true;
-                    where_ = f.path.empty() ? "top level" : f.path;
-                    key_ = f.last_key;
-                }
-            }
-            break;
-        case json::parse_event_t::value:
-            if (!frames_.empty() && frames_.back().is_array) {
-                ++frames_.back().index;
-            }
-            break;
+    bool null() override { return add(json(nullptr)); }
+    bool boolean(bool v) override { return add(json(v)); }
+    bool number_integer(number_integer_t v) override { return add(json(v)); }
+    bool number_unsigned(number_unsigned_t v) override { return add(json(v)); }
+    bool number_float(number_float_t v, const string_t & /*text*/) override { return add(json(v)); }
+    bool string(string_t &v) override { return add(json(std::move(v))); }
+    bool binary(binary_t &v) override { return add(json::binary(std::move(v))); }
+
+    bool start_object(std::size_t /*elements*/) override { return open(json::value_t::object); }
+    bool start_array(std::size_t /*elements*/) override { return open(json::value_t::array); }
+    bool end_object() override { return close(); }
+    bool end_array() override { return close(); }
+
+    bool key(string_t &k) override {
+        Frame &f = frames_.back();
+        if (!found_dup_ && f.value->contains(k)) {
+            found_dup_ = true;
+            dup_where_ = path_of(frames_.size() - 1);
+            dup_key_ = k;
         }
+        f.key = std::move(k);
         return true;
     }
 
-    bool found() const { return found_; }
-    const std::string &where() const { return where_; }
-    const std::string &key() const { return key_; }
+    bool parse_error(std::size_t /*position*/, const std::string & /*last_token*/,
+                     const nlohmann::detail::exception &ex) override {
+        error_ = ex.what();
+        const auto *pe = dynamic_cast<const json::parse_error *>(&ex);
+        error_byte_ = pe != nullptr ? pe->byte : 0;
+        error_positioned_ = pe != nullptr;
+        return false;
+    }
+
+    json root;
+    bool too_deep = false;
+
+    bool found_dup() const { return found_dup_; }
+    const std::string &dup_where() const { return dup_where_; }
+    const std::string &dup_key() const { return dup_key_; }
+    const std::string &error() const { return error_; }
+    /// 1-based offset of the character the parser stopped at (0: not a syntax error).
+    size_t error_byte() const { return error_byte_; }
+    bool error_positioned() const { return error_positioned_; }
 
 private:
     struct Frame {
-        bool is_array;
-        size_t index;  ///< next element's index (arrays)
-        std::string path;
-        std::string last_key;
-        std::set<std::string> keys;
+        json *value;
+        std::string key;  ///< objects: the key of the value that comes next
     };
 
-    /// Path of a container that starts now, and count it as an element of its parent.
-    std::string child_path() {
+    /// Where the next value goes: the root, the end of an array, or under an object's key.
+    json *place(json v) {
         if (frames_.empty()) {
-            return "";
+            root = std::move(v);
+            return &root;
         }
-        Frame &parent = frames_.back();
-        if (parent.is_array) {
-            return parent.path + "[" + std::to_string(parent.index++) + "]";
+        Frame &f = frames_.back();
+        if (f.value->is_array()) {
+            f.value->push_back(std::move(v));
+            return &f.value->back();
         }
-        return parent.path.empty() ? parent.last_key : parent.path + "." + parent.last_key;
+        json &slot = (*f.value)[f.key];
+        slot = std::move(v);
+        return &slot;
+    }
+
+    bool add(json v) {
+        (void)place(std::move(v));
+        return true;
+    }
+
+    bool open(json::value_t type) {
+        if (frames_.size() >= static_cast<size_t>(kMaxJsonDepth)) {
+            too_deep = true;
+            return false;
+        }
+        frames_.push_back(Frame{place(json(type)), ""});
+        return true;
+    }
+
+    bool close() {
+        frames_.pop_back();
+        return true;
+    }
+
+    /// Path of frames_[level] for messages: "" for the top level, else like obstacles[3].circle.
+    std::string path_of(size_t level) const {
+        std::string path;
+        for (size_t i = 1; i <= level; ++i) {
+            const json &parent = *frames_[i - 1].value;
+            if (parent.is_array()) {
+                path += "[" + std::to_string(parent.size() - 1) + "]";
+            } else {
+                path += (path.empty() ? "" : ".") + shortened(frames_[i - 1].key);
+            }
+        }
+        return path;
     }
 
     std::vector<Frame> frames_;
-    bool found_ = false;
-    std::string where_;
-    std::string key_;
+    bool found_dup_ = false;
+    std::string dup_where_;
+    std::string dup_key_;
+    std::string error_;
+    size_t error_byte_ = 0;
+    bool error_positioned_ = false;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -271,7 +512,13 @@ private:
         throw WorldError(msg);
     }
 
-    json parse_json(const std::string &text) const;
+    /// The text's JSON, after its encoding and size are checked (a UTF-8 byte order mark skipped).
+    std::string_view checked_text(const std::string &text) const;
+    json parse_json(std::string_view text) const;
+    [[noreturn]] void fail_too_deep(std::string_view text) const;
+    /// The counts of kMaxObstacles, kMaxPolygonVertices, kMaxTotalVertices and kMaxLandmarks,
+    /// before any obstacle or landmark is read.
+    void check_sizes(const json &root) const;
 
     // Field access: `element` names the object holding `key` in messages.
     void require_object(const json &v, const std::string &element) const;
@@ -279,32 +526,115 @@ private:
                     std::initializer_list<const char *> allowed) const;
     const json &member(const json &obj, const char *key, const std::string &element) const;
     double number(const json &v, const std::string &what, const std::string &element) const;
-    double positive(const json &obj, const char *key, const std::string &element) const;
-    double non_negative(const json &obj, const char *key, const std::string &element) const;
-    double fraction(const json &obj, const char *key, const std::string &element) const;
+    /// A number within `range`; `what` names it in the message.
+    double ranged_value(const json &v, const std::string &what, const Range &range, const std::string &element) const;
+    /// obj[key], a number within `range`.
+    double ranged(const json &obj, const char *key, const Range &range, const std::string &element) const;
     Vec2 point(const json &v, const std::string &what, const std::string &element) const;
     std::string identifier(const json &v, const std::string &what, const std::string &element) const;
 
     void load_robot(const json &j, RobotSpec &robot) const;
     void load_sensors(const json &j, SensorSpec &sensors) const;
     void load_noise(const json &j, NoiseSpec &noise) const;
+    /// The ranges that join fields: one period's turn (robot, sensors, noise).
+    void check_motion(const World &w) const;
     Obstacle load_obstacle(const json &j, size_t index) const;
     void check_polygon(std::vector<Vec2> &poly, const std::string &element) const;
-    void check_start(World &w) const;
-    void check_obstacle_layout(const World &w) const;
+    void check_start(World &w, const std::vector<Box> &boxes) const;
+    void check_obstacle_layout(const World &w, const std::vector<Box> &boxes) const;
     Landmark load_landmark(const json &j, size_t index, const World &w) const;
 
     std::string source_;
 };
 
-json Loader::parse_json(const std::string &text) const {
-    DuplicateKeyFinder dups;
-    json root;
-    try {
-        root = json::parse(text, std::ref(dups));
-    } catch (const json::parse_error &e) {
+std::string_view Loader::checked_text(const std::string &text) const {
+    if (text.size() > kMaxWorldFileBytes) {
+        fail("file", "is " + std::to_string(text.size()) + " bytes, more than the limit of " +
+                         std::to_string(kMaxWorldFileBytes) + " (16 MiB)");
+    }
+    std::string_view t(text);
+    if (t.empty()) {
+        fail("file", "is empty");
+    }
+    // Byte order marks: UTF-8's is allowed and skipped (editors on some systems write it); the
+    // others mean the file is not UTF-8. UTF-32 LE begins like UTF-16 LE, so it is tested first.
+    static const struct {
+        std::string_view bytes;
+        const char *name;
+    } marks[] = {{std::string_view("\xFF\xFE\x00\x00", 4), "UTF-32 (byte order mark FF FE 00 00)"},
+                 {std::string_view("\x00\x00\xFE\xFF", 4), "UTF-32 (byte order mark 00 00 FE FF)"},
+                 {"\xFF\xFE", "UTF-16 (byte order mark FF FE)"},
+                 {"\xFE\xFF", "UTF-16 (byte order mark FE FF)"}};
+    const std::string_view utf8_bom("\xEF\xBB\xBF");
+    if (t.substr(0, utf8_bom.size()) == utf8_bom) {
+        t.remove_prefix(utf8_bom.size());
+        if (t.empty()) {
+            fail("file", "holds only a UTF-8 byte order mark");
+        }
+    } else {
+        for (const auto &m : marks) {
+            if (t.substr(0, m.bytes.size()) == m.bytes) {
+                fail("file", std::string("is ") + m.name + "; a world file is UTF-8");
+            }
+        }
+    }
+    if (t.find_first_not_of(" \t\r\n") == std::string_view::npos) {
+        fail("file", "holds only white space");
+    }
+    return t;
+}
+
+void Loader::fail_too_deep(std::string_view text) const {
+    // The parser stopped at the first array or object that opened too deep; find where it is
+    // (brackets outside strings: the parser read the text up to there without a syntax error).
+    int depth = 0;
+    bool in_string = false;
+    size_t line = 1;
+    size_t line_start = 0;
+    size_t i = 0;
+    for (; i < text.size(); ++i) {
+        const char c = text[i];
+        if (in_string) {
+            if (c == '\\') {
+                ++i;
+            } else if (c == '"') {
+                in_string = false;
+            }
+            continue;
+        }
+        if (c == '\n') {
+            ++line;
+            line_start = i + 1;
+        } else if (c == '"') {
+            in_string = true;
+        } else if (c == '[' || c == '{') {
+            if (++depth > kMaxJsonDepth) {
+                break;
+            }
+        } else if (c == ']' || c == '}') {
+            --depth;
+        }
+    }
+    fail("line " + std::to_string(line) + ", column " + std::to_string(i - line_start + 1),
+         "arrays and objects nested more than " + std::to_string(kMaxJsonDepth) + " deep (the limit)");
+}
+
+json Loader::parse_json(std::string_view text) const {
+    TreeBuilder tree;
+    if (!json::sax_parse(text.begin(), text.end(), &tree)) {
+        if (tree.too_deep) {
+            fail_too_deep(text);
+        }
+        std::string what = tree.error();
+        if (!tree.error_positioned()) {
+            const size_t bracket = what.find("] ");
+            if (bracket != std::string::npos) {
+                what = what.substr(bracket + 2);
+            }
+            fail("JSON", "malformed JSON: " + what);
+        }
         // nlohmann's byte is the 1-based offset of the character it stopped at.
-        const size_t stop = std::min(e.byte > 0 ? e.byte - 1 : 0, text.size());
+        const size_t stop = std::min(tree.error_byte() > 0 ? tree.error_byte() - 1 : 0, text.size());
         size_t line = 1;
         size_t line_start = 0;
         for (size_t i = 0; i < stop; ++i) {
@@ -314,25 +644,17 @@ json Loader::parse_json(const std::string &text) const {
             }
         }
         const size_t column = stop - line_start + 1;
-        std::string what = e.what();
         const size_t colon = what.find(": ", what.find("column"));
         if (colon != std::string::npos) {
             what = what.substr(colon + 2);
         }
-        fail("line " + std::to_string(line) + ", column " + std::to_string(column),
-             "malformed JSON: " + what);
-    } catch (const json::exception &e) {
-        std::string what = e.what();
-        const size_t bracket = what.find("] ");
-        if (bracket != std::string::npos) {
-            what = what.substr(bracket + 2);
-        }
-        fail("JSON", "malformed JSON: " + what);
+        fail("line " + std::to_string(line) + ", column " + std::to_string(column), "malformed JSON: " + what);
     }
-    if (dups.found()) {
-        fail(dups.where(), "duplicate key " + in_quotes(dups.key()) + " (JSON would keep only the last)");
+    if (tree.found_dup()) {
+        fail(tree.dup_where().empty() ? "top level" : tree.dup_where(),
+             "duplicate key " + in_quotes(shortened(tree.dup_key())) + " (JSON would keep only the last)");
     }
-    return root;
+    return std::move(tree.root);
 }
 
 void Loader::require_object(const json &v, const std::string &element) const {
@@ -358,13 +680,16 @@ void Loader::check_keys(const json &obj, const std::string &element,
         for (const char *a : allowed) {
             expected += (expected.empty() ? "" : ", ") + std::string(a);
             const std::string candidate = a;
+            if (key.size() > 2 * candidate.size() + 2) {
+                continue;  // too long to be a typo of it (and the edit distance costs |key|·|candidate|)
+            }
             const size_t d = key.size() >= 3 && candidate.rfind(key, 0) == 0 ? 1 : edit_distance(key, candidate);
             if (d < best) {
                 best = d;
                 suggestion = a;
             }
         }
-        fail(element, "unknown key " + in_quotes(key) +
+        fail(element, "unknown key " + in_quotes(shortened(key)) +
                           (suggestion.empty() ? "" : " (did you mean " + in_quotes(suggestion) + "?)") +
                           "; allowed: " + expected);
     }
@@ -389,35 +714,25 @@ double Loader::number(const json &v, const std::string &what, const std::string 
     return d;
 }
 
-double Loader::positive(const json &obj, const char *key, const std::string &element) const {
-    const double d = number(member(obj, key, element), in_quotes(key), element);
-    if (!(d > 0.0)) {
-        fail(element, in_quotes(key) + " must be positive, got " + num(d));
+double Loader::ranged_value(const json &v, const std::string &what, const Range &range,
+                            const std::string &element) const {
+    const double d = number(v, what, element);
+    if (!in_range(d, range)) {
+        fail(element, what + " must be in " + range_text(range) + ", got " + num(d));
     }
     return d;
 }
 
-double Loader::non_negative(const json &obj, const char *key, const std::string &element) const {
-    const double d = number(member(obj, key, element), in_quotes(key), element);
-    if (d < 0.0) {
-        fail(element, in_quotes(key) + " must be >= 0, got " + num(d));
-    }
-    return d;
-}
-
-double Loader::fraction(const json &obj, const char *key, const std::string &element) const {
-    const double d = non_negative(obj, key, element);
-    if (!(d < 1.0)) {
-        fail(element, in_quotes(key) + " must be a fraction in [0, 1), got " + num(d));
-    }
-    return d;
+double Loader::ranged(const json &obj, const char *key, const Range &range, const std::string &element) const {
+    return ranged_value(member(obj, key, element), in_quotes(key), range, element);
 }
 
 Vec2 Loader::point(const json &v, const std::string &what, const std::string &element) const {
     if (!v.is_array() || v.size() != 2) {
         fail(element, what + " must be [x, y] in metres, got " + shown(v));
     }
-    return Vec2{number(v[0], what + " x", element), number(v[1], what + " y", element)};
+    return Vec2{ranged_value(v[0], what + " x", kCoordinateRange, element),
+                ranged_value(v[1], what + " y", kCoordinateRange, element)};
 }
 
 std::string Loader::identifier(const json &v, const std::string &what, const std::string &element) const {
@@ -427,6 +742,10 @@ std::string Loader::identifier(const json &v, const std::string &what, const std
     const std::string s = v.get<std::string>();
     if (s.empty()) {
         fail(element, what + " must not be empty");
+    }
+    if (s.size() > kMaxIdentifierBytes) {
+        fail(element, what + " " + shown(v) + " is " + std::to_string(s.size()) + " bytes long, more than the limit of " +
+                          std::to_string(kMaxIdentifierBytes));
     }
     for (const char c : s) {
         if (static_cast<unsigned char>(c) < 0x20 || c == '"' || c == 0x7f) {
@@ -444,14 +763,15 @@ void Loader::load_robot(const json &j, RobotSpec &robot) const {
     if (!start.is_array() || start.size() != 3) {
         fail(e, "\"start\" must be [x, y, theta_deg], got " + shown(start));
     }
-    robot.start = Vec2{number(start[0], "\"start\" x", e), number(start[1], "\"start\" y", e)};
-    robot.start_theta_rad = wrap_pi(number(start[2], "\"start\" theta_deg", e) * kDegToRad);
-    robot.radius_m = positive(j, "radius", e);
+    robot.start = Vec2{ranged_value(start[0], "\"start\" x", kCoordinateRange, e),
+                       ranged_value(start[1], "\"start\" y", kCoordinateRange, e)};
+    robot.start_theta_rad = wrap_pi(ranged_value(start[2], "\"start\" theta_deg", kAngleRange, e) * kDegToRad);
+    robot.radius_m = ranged(j, "radius", kRobotRadiusRange, e);
     if (j.contains("max_speed")) {
-        robot.max_speed_m_s = positive(j, "max_speed", e);
+        robot.max_speed_m_s = ranged(j, "max_speed", kMaxSpeedRange, e);
     }
     if (j.contains("max_turn_deg_s")) {
-        robot.max_turn_rad_s = positive(j, "max_turn_deg_s", e) * kDegToRad;
+        robot.max_turn_rad_s = ranged(j, "max_turn_deg_s", kMaxTurnRange, e) * kDegToRad;
     }
 }
 
@@ -460,35 +780,25 @@ void Loader::load_sensors(const json &j, SensorSpec &s) const {
     require_object(j, e);
     check_keys(j, e, {"vision_range", "vision_half_angle_deg", "range_count", "range_max", "control_rate_hz"});
     if (j.contains("vision_range")) {
-        s.vision_range_m = positive(j, "vision_range", e);
+        s.vision_range_m = ranged(j, "vision_range", kVisionRangeRange, e);
     }
     if (j.contains("vision_half_angle_deg")) {
-        const double half = positive(j, "vision_half_angle_deg", e);
-        if (half > 180.0) {
-            fail(e, "\"vision_half_angle_deg\" must be in (0, 180], got " + num(half));
-        }
-        s.vision_half_angle_rad = half * kDegToRad;
+        s.vision_half_angle_rad = ranged(j, "vision_half_angle_deg", kHalfAngleRange, e) * kDegToRad;
     }
     if (j.contains("range_count")) {
         const json &v = j["range_count"];
-        if (!v.is_number_integer() || v.get<int64_t>() < kMinRangeCount || v.get<int64_t>() > kMaxRangeCount) {
+        if (!v.is_number_integer() || (v.is_number_unsigned() && v.get<uint64_t>() > uint64_t{kMaxRangeCount}) ||
+            v.get<int64_t>() < kMinRangeCount || v.get<int64_t>() > kMaxRangeCount) {
             fail(e, "\"range_count\" must be an integer in " + std::to_string(kMinRangeCount) + ".." +
                         std::to_string(kMaxRangeCount) + ", got " + shown(v));
         }
         s.range_count = static_cast<int>(v.get<int64_t>());
     }
     if (j.contains("range_max")) {
-        s.range_max_m = positive(j, "range_max", e);
-        if (s.range_max_m > kMaxRangeMax_m) {
-            fail(e, "\"range_max\" must be at most " + num(kMaxRangeMax_m) + " m (the firmware's limit), got " +
-                        num(s.range_max_m));
-        }
+        s.range_max_m = ranged(j, "range_max", kRangeMaxRange, e);
     }
     if (j.contains("control_rate_hz")) {
-        s.control_rate_hz = positive(j, "control_rate_hz", e);
-        if (s.control_rate_hz > 1000.0) {
-            fail(e, "\"control_rate_hz\" must be at most 1000, got " + num(s.control_rate_hz));
-        }
+        s.control_rate_hz = ranged(j, "control_rate_hz", kControlRateRange, e);
     }
 }
 
@@ -498,28 +808,77 @@ void Loader::load_noise(const json &j, NoiseSpec &n) const {
     check_keys(j, e, {"k_r", "k_a_deg", "range_noise", "odom_trans_frac", "odom_rot_frac", "odom_rot_per_m_deg",
                       "control_v_frac", "control_omega_frac"});
     if (j.contains("k_r")) {
-        n.k_r_per_m = non_negative(j, "k_r", e);
+        n.k_r_per_m = ranged(j, "k_r", kKrRange, e);
     }
     if (j.contains("k_a_deg")) {
-        n.k_a_rad_per_m = non_negative(j, "k_a_deg", e) * kDegToRad;
+        n.k_a_rad_per_m = ranged(j, "k_a_deg", kKaRange, e) * kDegToRad;
     }
     if (j.contains("range_noise")) {
-        n.range_noise_m = non_negative(j, "range_noise", e);
+        n.range_noise_m = ranged(j, "range_noise", kRangeNoiseRange, e);
     }
     if (j.contains("odom_trans_frac")) {
-        n.odom_trans_frac = fraction(j, "odom_trans_frac", e);
+        n.odom_trans_frac = ranged(j, "odom_trans_frac", kFractionRange, e);
     }
     if (j.contains("odom_rot_frac")) {
-        n.odom_rot_frac = fraction(j, "odom_rot_frac", e);
+        n.odom_rot_frac = ranged(j, "odom_rot_frac", kFractionRange, e);
     }
     if (j.contains("odom_rot_per_m_deg")) {
-        n.odom_rot_per_m_rad = non_negative(j, "odom_rot_per_m_deg", e) * kDegToRad;
+        n.odom_rot_per_m_rad = ranged(j, "odom_rot_per_m_deg", kOdomRotPerMRange, e) * kDegToRad;
     }
     if (j.contains("control_v_frac")) {
-        n.control_v_frac = fraction(j, "control_v_frac", e);
+        n.control_v_frac = ranged(j, "control_v_frac", kFractionRange, e);
     }
     if (j.contains("control_omega_frac")) {
-        n.control_omega_frac = fraction(j, "control_omega_frac", e);
+        n.control_omega_frac = ranged(j, "control_omega_frac", kFractionRange, e);
+    }
+}
+
+void Loader::check_motion(const World &w) const {
+    const double turn_deg =
+        w.robot.max_turn_rad_s * kRadToDeg * (1.0 + w.noise.control_omega_frac) / w.sensors.control_rate_hz;
+    if (turn_deg > kMaxTurnPerFrame_deg) {
+        fail("robot", "\"max_turn_deg_s\" " + num(w.robot.max_turn_rad_s * kRadToDeg) + " turns the robot up to " +
+                          num(turn_deg) + "° in one period (control_rate_hz " + num(w.sensors.control_rate_hz) +
+                          ", control_omega_frac " + num(w.noise.control_omega_frac) + "); at most " +
+                          num(kMaxTurnPerFrame_deg) + "° a period");
+    }
+}
+
+void Loader::check_sizes(const json &root) const {
+    const auto obstacles = root.find("obstacles");
+    if (obstacles != root.end() && obstacles->is_array()) {
+        if (obstacles->size() > kMaxObstacles) {
+            fail("obstacles", std::to_string(obstacles->size()) + " obstacles, more than the limit of " +
+                                  std::to_string(kMaxObstacles));
+        }
+        size_t total = 0;
+        for (size_t i = 0; i < obstacles->size(); ++i) {
+            const json &o = (*obstacles)[i];
+            if (!o.is_object()) {
+                continue;
+            }
+            const auto poly = o.find("polygon");
+            if (poly == o.end() || !poly->is_array()) {
+                continue;
+            }
+            const auto id = o.find("id");
+            const bool named = id != o.end() && id->is_string() && id->get_ref<const std::string &>().size() <= kMaxIdentifierBytes;
+            if (poly->size() > kMaxPolygonVertices) {
+                fail(obstacle_element(i, named ? id->get<std::string>() : ""),
+                     "polygon has " + std::to_string(poly->size()) + " vertices, more than the limit of " +
+                         std::to_string(kMaxPolygonVertices));
+            }
+            total += poly->size();
+        }
+        if (total > kMaxTotalVertices) {
+            fail("obstacles", std::to_string(total) + " polygon vertices in all, more than the limit of " +
+                                  std::to_string(kMaxTotalVertices));
+        }
+    }
+    const auto landmarks = root.find("landmarks");
+    if (landmarks != root.end() && landmarks->is_array() && landmarks->size() > kMaxLandmarks) {
+        fail("landmarks", std::to_string(landmarks->size()) + " landmarks, more than the explorer can hold (" +
+                              std::to_string(kMaxLandmarks) + ", EXPLORE_MAX_LANDMARKS): the run could not classify them all");
     }
 }
 
@@ -541,19 +900,33 @@ void Loader::check_polygon(std::vector<Vec2> &poly, const std::string &e) const 
                         num(kMinEdge_m) + " m");
         }
     }
-    // Simple contour: no two non-adjacent edges meet (O(n²), worlds are small). This also
-    // catches an edge folding back over its neighbour: the next edge then starts on it.
+    // Simple contour: no two non-adjacent edges meet. This also catches an edge folding back
+    // over its neighbour: the next edge then starts on it. Only edges whose boxes (grown by the
+    // tolerance) meet can meet; of the pairs that do, the message names the first in the order
+    // (i, k) of the plain double loop.
+    std::vector<Box> boxes(n);
     for (size_t i = 0; i < n; ++i) {
-        for (size_t k = i + 2; k < n; ++k) {
-            if (i == 0 && k == n - 1) {
-                continue;  // adjacent through vertex 0
-            }
-            const Vec2 a = poly[i], b = poly[(i + 1) % n], c = poly[k], d = poly[(k + 1) % n];
-            if (segment_distance(a, b, c, d) < kContactTol_m) {
-                fail(e, "contour is self-intersecting: edge " + std::to_string(i) + " " + pt(a) + "-" + pt(b) +
-                            " meets edge " + std::to_string(k) + " " + pt(c) + "-" + pt(d));
-            }
+        boxes[i] = segment_box(poly[i], poly[(i + 1) % n], kContactTol_m);
+    }
+    bool crossed = false;
+    size_t first_i = 0, first_k = 0;
+    for_each_meeting_pair(boxes, [&](size_t i, size_t k) {
+        if (k == i + 1 || (i == 0 && k == n - 1)) {
+            return;  // adjacent edges share a vertex
         }
+        if (crossed && (first_i < i || (first_i == i && first_k < k))) {
+            return;  // an earlier pair already fails
+        }
+        if (segment_distance(poly[i], poly[(i + 1) % n], poly[k], poly[(k + 1) % n]) < kContactTol_m) {
+            crossed = true;
+            first_i = i;
+            first_k = k;
+        }
+    });
+    if (crossed) {
+        const Vec2 a = poly[first_i], b = poly[(first_i + 1) % n], c = poly[first_k], d = poly[(first_k + 1) % n];
+        fail(e, "contour is self-intersecting: edge " + std::to_string(first_i) + " " + pt(a) + "-" + pt(b) +
+                    " meets edge " + std::to_string(first_k) + " " + pt(c) + "-" + pt(d));
     }
     const double area = polygon_signed_area(poly);
     if (std::fabs(area) < kMinArea_m2) {
@@ -582,7 +955,7 @@ Obstacle Loader::load_obstacle(const json &j, size_t index) const {
     } else if (k == "transparent") {
         o.kind = ObstacleKind::Transparent;
     } else {
-        fail(e, "unknown kind " + in_quotes(k) + "; expected \"opaque\" or \"transparent\"");
+        fail(e, "unknown kind " + shown(kind) + "; expected \"opaque\" or \"transparent\"");
     }
     const bool has_polygon = j.contains("polygon");
     const bool has_circle = j.contains("circle");
@@ -606,12 +979,17 @@ Obstacle Loader::load_obstacle(const json &j, size_t index) const {
         check_keys(c, ce, {"center", "radius"});
         o.is_circle = true;
         o.center = point(member(c, "center", ce), "\"center\"", ce);
-        o.radius_m = positive(c, "radius", ce);
+        o.radius_m = ranged(c, "radius", kCircleRadiusRange, ce);
+        const double reach = std::max(std::fabs(o.center.x), std::fabs(o.center.y)) + o.radius_m;
+        if (reach > kMaxCoordinate_m) {
+            fail(ce, "reaches " + num(reach) + " m from the origin along an axis, more than the limit of " +
+                         num(kMaxCoordinate_m) + " m");
+        }
     }
     return o;
 }
 
-void Loader::check_start(World &w) const {
+void Loader::check_start(World &w, const std::vector<Box> &boxes) const {
     const RobotSpec &r = w.robot;
     const std::string e = "robot";
     // The contour that holds the start is the room's wall (a polygon, or a circle for a round
@@ -635,19 +1013,25 @@ void Loader::check_start(World &w) const {
     }
     if (room >= 0) {
         w.obstacles[static_cast<size_t>(room)].encloses_start = true;
-    } else {
-        // An obstacle that holds all the others is a room wall the robot starts outside of.
-        for (size_t i = 0; i < w.obstacles.size() && w.obstacles.size() > 1; ++i) {
-            const Obstacle &o = w.obstacles[i];
-            bool holds_all = true;
-            for (size_t k = 0; k < w.obstacles.size() && holds_all; ++k) {
-                holds_all = k == i || (obstacle_contains(o, contour_point(w.obstacles[k])) &&
-                                       obstacle_contour_gap(o, w.obstacles[k]) >= kContactTol_m);
+    } else if (w.obstacles.size() > 1) {
+        // An obstacle that holds all the others is a room wall the robot starts outside of. At
+        // most one can (two simple contours that do not touch cannot each hold the other), and
+        // it encloses more area than any other: only the first of the largest needs the test.
+        size_t big = 0;
+        for (size_t i = 1; i < w.obstacles.size(); ++i) {
+            if (enclosed_area(w.obstacles[i]) > enclosed_area(w.obstacles[big])) {
+                big = i;
             }
-            if (holds_all) {
-                fail(e, "start " + pt(r.start) + " is outside the room wall " + obstacle_element(i, o.id) +
-                            " (it encloses every other obstacle)");
-            }
+        }
+        const Obstacle &o = w.obstacles[big];
+        bool holds_all = true;
+        for (size_t k = 0; k < w.obstacles.size() && holds_all; ++k) {
+            holds_all = k == big || (obstacle_contains(o, contour_point(w.obstacles[k])) &&
+                                     !contours_within(o, boxes[big], w.obstacles[k], boxes[k], kContactTol_m));
+        }
+        if (holds_all) {
+            fail(e, "start " + pt(r.start) + " is outside the room wall " + obstacle_element(big, o.id) +
+                        " (it encloses every other obstacle)");
         }
     }
     for (size_t i = 0; i < w.obstacles.size(); ++i) {
@@ -661,38 +1045,85 @@ void Loader::check_start(World &w) const {
     }
 }
 
-void Loader::check_obstacle_layout(const World &w) const {
-    const int room = w.room_index();
-    for (size_t k = 0; k < w.obstacles.size(); ++k) {
+void Loader::check_obstacle_layout(const World &w, const std::vector<Box> &boxes) const {
+    // The rules, in the order a plain loop over every obstacle k and every earlier one i would
+    // check them: k touches the room wall, k lies outside it; then for each i < k (neither the
+    // room): they touch, k lies inside i, k encloses i. The first failure in that order is the
+    // one reported. Only pairs whose boxes (grown by the contact tolerance) meet can fail a pair
+    // rule, so the sweep visits those alone, and the failure with the smallest place in the
+    // order wins.
+    struct Failure {
+        size_t k, phase, i, rule;  ///< phase 0: the room's rules for k; 1: the pair (i, k)
+        bool operator<(const Failure &o) const {
+            return k != o.k ? k < o.k : phase != o.phase ? phase < o.phase : i != o.i ? i < o.i : rule < o.rule;
+        }
+    };
+    bool failed = false;
+    Failure first{0, 0, 0, 0};
+    const auto consider = [&](const Failure &f) {
+        if (!failed || f < first) {
+            failed = true;
+            first = f;
+        }
+    };
+    const int room_i = w.room_index();
+    const size_t none = w.obstacles.size();
+    const size_t room = room_i >= 0 ? static_cast<size_t>(room_i) : none;
+    if (room != none) {
+        // Every obstacle is inside the room: one point of each contour (a contour inside that
+        // does not touch the wall lies inside as a whole).
+        const Obstacle &r = w.obstacles[room];
+        for (size_t k = 0; k < w.obstacles.size(); ++k) {
+            if (k != room && !obstacle_contains(r, contour_point(w.obstacles[k]))) {
+                consider(Failure{k, 0, 0, 1});
+                break;  // the smallest k; the room's touch rule for a smaller k is found below
+            }
+        }
+    }
+    for_each_meeting_pair(boxes, [&](size_t i, size_t k) {
+        const Obstacle &a = w.obstacles[i];
         const Obstacle &b = w.obstacles[k];
-        const std::string e = obstacle_element(k, b.id);
-        if (room >= 0 && static_cast<size_t>(room) != k) {
-            const size_t ri = static_cast<size_t>(room);
-            const Obstacle &r = w.obstacles[ri];
-            if (obstacle_contour_gap(r, b) < kContactTol_m) {
-                fail(e, "touches or crosses the room wall " + obstacle_element(ri, r.id) +
-                            "; make it part of the wall's contour or leave a gap");
+        if (i == room || k == room) {
+            const size_t other = i == room ? k : i;
+            const Failure f{other, 0, 0, 0};
+            if ((!failed || f < first) &&
+                contours_within(w.obstacles[room], boxes[room], w.obstacles[other], boxes[other], kContactTol_m)) {
+                consider(f);
             }
-            if (!obstacle_contains(r, contour_point(b))) {
-                fail(e, "lies outside the room wall " + obstacle_element(ri, r.id));
-            }
+            return;
         }
-        for (size_t i = 0; i < k; ++i) {
-            const Obstacle &a = w.obstacles[i];
-            if (static_cast<int>(i) == room || static_cast<int>(k) == room) {
-                continue;
-            }
-            if (obstacle_contour_gap(a, b) < kContactTol_m) {
-                fail(e, "touches or crosses " + obstacle_element(i, a.id) +
-                            "; obstacles are separate simple contours: merge them into one or leave a gap");
-            }
-            if (obstacle_contains(a, contour_point(b))) {
-                fail(e, "lies inside " + obstacle_element(i, a.id));
-            }
-            if (obstacle_contains(b, contour_point(a))) {
-                fail(e, "encloses " + obstacle_element(i, a.id));
-            }
+        if (failed && !(Failure{k, 1, i, 0} < first)) {
+            return;  // nothing this pair could find comes before the failure already found
         }
+        if (contours_within(a, boxes[i], b, boxes[k], kContactTol_m)) {
+            consider(Failure{k, 1, i, 0});
+        } else if (obstacle_contains(a, contour_point(b))) {
+            consider(Failure{k, 1, i, 1});
+        } else if (obstacle_contains(b, contour_point(a))) {
+            consider(Failure{k, 1, i, 2});
+        }
+    });
+    if (!failed) {
+        return;
+    }
+    const Obstacle &b = w.obstacles[first.k];
+    const std::string e = obstacle_element(first.k, b.id);
+    if (first.phase == 0) {
+        const std::string wall = obstacle_element(room, w.obstacles[room].id);
+        if (first.rule == 0) {
+            fail(e, "touches or crosses the room wall " + wall + "; make it part of the wall's contour or leave a gap");
+        }
+        fail(e, "lies outside the room wall " + wall);
+    }
+    const std::string other = obstacle_element(first.i, w.obstacles[first.i].id);
+    switch (first.rule) {
+    case 0:
+        fail(e, "touches or crosses " + other +
+                    "; obstacles are separate simple contours: merge them into one or leave a gap");
+    case 1:
+        fail(e, "lies inside " + other);
+    default:
+        fail(e, "encloses " + other);
     }
 }
 
@@ -720,7 +1151,7 @@ Landmark Loader::load_landmark(const json &j, size_t index, const World &w) cons
     }
     l.obstacle = identifier(member(j, "obstacle", e), "\"obstacle\"", e);
     l.position = point(member(j, "position", e), "\"position\"", e);
-    const double facing_deg = number(member(j, "facing_deg", e), "\"facing_deg\"", e);
+    const double facing_deg = ranged(j, "facing_deg", kAngleRange, e);
     l.facing_rad = wrap_pi(facing_deg * kDegToRad);
 
     const int oi = w.obstacle_index(l.obstacle);
@@ -776,7 +1207,7 @@ Landmark Loader::load_landmark(const json &j, size_t index, const World &w) cons
 }
 
 World Loader::load(const std::string &text) {
-    const json root = parse_json(text);
+    const json root = parse_json(checked_text(text));
     if (!root.is_object()) {
         fail("top level", std::string("must be a JSON object, got ") + root.type_name());
     }
@@ -790,6 +1221,7 @@ World Loader::load(const std::string &text) {
     }
     check_keys(root, "top level",
                {"format", "name", "description", "robot", "obstacles", "landmarks", "sensors", "noise"});
+    check_sizes(root);
     if (root.contains("name")) {
         w.name = identifier(root["name"], "\"name\"", "top level");
     } else {
@@ -815,22 +1247,30 @@ World Loader::load(const std::string &text) {
     if (root.contains("noise")) {
         load_noise(root["noise"], w.noise);
     }
+    check_motion(w);
 
     const json &obstacles = member(root, "obstacles", "top level");
     if (!obstacles.is_array()) {
         fail("obstacles", std::string("must be an array, got ") + obstacles.type_name());
     }
+    std::unordered_map<std::string, size_t> ids;
+    ids.reserve(obstacles.size());
     for (size_t i = 0; i < obstacles.size(); ++i) {
         Obstacle o = load_obstacle(obstacles[i], i);
-        const int earlier = w.obstacle_index(o.id);
-        if (earlier >= 0) {
+        const auto earlier = ids.emplace(o.id, i);
+        if (!earlier.second) {
             fail(obstacle_element(i, o.id),
-                 "duplicate obstacle id (obstacles[" + std::to_string(earlier) + "] has it too)");
+                 "duplicate obstacle id (obstacles[" + std::to_string(earlier.first->second) + "] has it too)");
         }
         w.obstacles.push_back(std::move(o));
     }
-    check_start(w);
-    check_obstacle_layout(w);
+    std::vector<Box> boxes;
+    boxes.reserve(w.obstacles.size());
+    for (const Obstacle &o : w.obstacles) {
+        boxes.push_back(obstacle_box(o, kContactTol_m));
+    }
+    check_start(w, boxes);
+    check_obstacle_layout(w, boxes);
 
     const json &landmarks = member(root, "landmarks", "top level");
     if (!landmarks.is_array()) {
@@ -946,17 +1386,59 @@ double obstacle_contour_gap(const Obstacle &a, const Obstacle &b) {
     return best;
 }
 
+namespace {
+
+/// The bytes of the file at `path`, at most kMaxWorldFileBytes + 1 of them (more is refused by
+/// the loader with the size it found); throws WorldError for a file that cannot be read, a
+/// directory, or a regular file known to be over the limit before it is read.
+std::string read_world_file(const std::string &path) {
+    const auto file_error = [&path](const std::string &problem) { return WorldError(path + ": file: " + problem); };
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) {
+        throw file_error(std::string("cannot open (") + std::strerror(errno) + ")");
+    }
+    struct Closer {
+        int fd;
+        ~Closer() { (void)::close(fd); }
+    } closer{fd};
+    struct stat st;
+    if (::fstat(fd, &st) != 0) {
+        throw file_error(std::string("cannot read (") + std::strerror(errno) + ")");
+    }
+    if (S_ISDIR(st.st_mode)) {
+        throw file_error("is a directory, not a world file");
+    }
+    if (S_ISREG(st.st_mode) && static_cast<uintmax_t>(st.st_size) > kMaxWorldFileBytes) {
+        throw file_error("is " + std::to_string(static_cast<uintmax_t>(st.st_size)) +
+                         " bytes, more than the limit of " + std::to_string(kMaxWorldFileBytes) + " (16 MiB)");
+    }
+    // Read to the end (a pipe has no size), one byte past the limit at most.
+    std::string text;
+    char buf[65536];
+    while (text.size() <= kMaxWorldFileBytes) {
+        const size_t want = std::min(sizeof buf, kMaxWorldFileBytes + 1 - text.size());
+        const ssize_t got = ::read(fd, buf, want);
+        if (got < 0 && errno == EINTR) {
+            continue;
+        }
+        if (got < 0) {
+            throw file_error(std::string("cannot read (") + std::strerror(errno) + ")");
+        }
+        if (got == 0) {
+            break;
+        }
+        text.append(buf, static_cast<size_t>(got));
+    }
+    if (text.size() > kMaxWorldFileBytes) {
+        throw file_error("is more than " + std::to_string(kMaxWorldFileBytes) + " bytes, the limit (16 MiB)");
+    }
+    return text;
+}
+
+}  // namespace
+
 World load_world(const std::string &path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        throw WorldError(path + ": file: cannot open (" + std::strerror(errno) + ")");
-    }
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad()) {
-        throw WorldError(path + ": file: cannot read (" + std::strerror(errno) + ")");
-    }
-    World w = Loader(path).load(text.str());
+    World w = Loader(path).load(read_world_file(path));
     w.file = path;
     return w;
 }

@@ -3,6 +3,7 @@
 // (the file gives angles in degrees; the loader converts).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -109,16 +110,45 @@ std::string check_odometry_bounds(const World &world, const OdometryBounds &b);
 /// The format tag a world file must carry.
 inline constexpr const char *kWorldFormat = "explore-world/1";
 
+// Limits of a world file (hostsim/worlds/README.md, "Limits"). Sizes are checked before
+// contents, so a file beyond one is refused before the work it would cost is done; each refusal
+// is one line naming the limit and the value found.
+
+/// Largest world file (or text given to parse_world), bytes: 16 MiB.
+inline constexpr std::size_t kMaxWorldFileBytes = std::size_t{16} << 20;
+/// Deepest nesting of JSON arrays and objects (the top-level object is level 1; a world
+/// needs 5). Checked while parsing, so a deeper file never builds its tree.
+inline constexpr int kMaxJsonDepth = 64;
+/// Most obstacles in one world, the room wall included.
+inline constexpr std::size_t kMaxObstacles = 50000;
+/// Most vertices of one polygon, as written (a closing repeat of the first vertex counts).
+inline constexpr std::size_t kMaxPolygonVertices = 1000;
+/// Most polygon vertices of all obstacles together, as written.
+inline constexpr std::size_t kMaxTotalVertices = 250000;
+/// Most landmarks in one world: the explorer's capacity (EXPLORE_MAX_LANDMARKS of
+/// firmware/core/include/explore/config.h). A world with more is refused: the run could
+/// never classify the rest.
+inline constexpr std::size_t kMaxLandmarks = 32;
+/// Longest name or obstacle id, bytes.
+inline constexpr std::size_t kMaxIdentifierBytes = 64;
+/// Every point of a world (start, vertices, circles, landmarks) lies within this distance
+/// of the origin along each axis, m: Box2D's single-precision positions stay well under
+/// a millimetre there.
+inline constexpr double kMaxCoordinate_m = 1000.0;
+
 /// A world file that breaks the format. what() is one line: "FILE: ELEMENT: PROBLEM".
 class WorldError : public std::runtime_error {
 public:
     explicit WorldError(const std::string &msg) : std::runtime_error(msg) {}
 };
 
-/// Load and validate the world in `path`; throws WorldError.
+/// Load and validate the world in `path`; throws WorldError. A missing or unreadable file, a
+/// directory, a file over kMaxWorldFileBytes and an empty file each have their own message
+/// ("FILE: file: PROBLEM"). A UTF-8 byte order mark at the start is skipped.
 World load_world(const std::string &path);
 
-/// Parse and validate a world from JSON text; `source` names it in errors; throws WorldError.
+/// Parse and validate a world from JSON text (UTF-8, an optional byte order mark first);
+/// `source` names it in errors; throws WorldError.
 World parse_world(const std::string &json_text, const std::string &source);
 
 // Geometry of obstacles, as the loader uses it (m). Helpful to the simulator and the tests.

@@ -521,7 +521,9 @@ void test_good_base_world_loads(void **) {
 void test_malformed_json(void **) {
     expect_error("{\n  \"format\": \"explore-world/1\",\n  \"robot\": {\"start\": [1, 1, 0] \"radius\": 0.2}\n}",
                  "line 3, column 39", "malformed JSON: syntax error while parsing object - unexpected string literal");
-    expect_error("", "line 1, column 1", "malformed JSON");
+    expect_error("", "file", "is empty");
+    expect_error(" \n\t ", "file", "holds only white space");
+    expect_error("\n\n  x", "line 3, column 3", "malformed JSON");
     expect_error("{\"format\": \"explore-world/1\", \"name\": \"t\",", "line 1, column 43", "unexpected end of input");
     expect_error(R"({"format": "explore-world/1", "x": 1e999})", "JSON", "number overflow");
     expect_error("[1, 2]", "top level", "must be a JSON object, got array");
@@ -637,9 +639,9 @@ void test_degenerate_contours(void **) {
                  "obstacles[3] \"dup\"", "polygon edge from vertex 1 (6, 5) to vertex 2 (6, 5) is 0 m long");
     expect_error(doc(kRobot, obstacles_with(R"({"id": "dot", "kind": "opaque", "circle": {"center": [6,6], "radius": 0}})"),
                      kGoodLandmarks),
-                 "obstacles[3] \"dot\" circle", "\"radius\" must be positive, got 0");
+                 "obstacles[3] \"dot\" circle", "\"radius\" must be in [0.01, 1000] m, got 0");
     expect_error(doc(R"({"start": [1, 1, 0], "radius": -0.2})", obstacles_with(""), kGoodLandmarks), "robot",
-                 "\"radius\" must be positive, got -0.2");
+                 "\"radius\" must be in [0.05, 2] m, got -0.2");
 }
 
 void test_obstacle_layout(void **) {
@@ -732,16 +734,19 @@ void test_sensor_and_noise_ranges(void **) {
     expect_error(with(R"("sensors": {"range_count": 3}, )"), "sensors", "\"range_count\" must be an integer in 4..32, got 3");
     expect_error(with(R"("sensors": {"range_count": 33}, )"), "sensors", "\"range_count\" must be an integer in 4..32, got 33");
     expect_error(with(R"("sensors": {"range_count": 8.5}, )"), "sensors", "\"range_count\" must be an integer in 4..32");
-    expect_error(with(R"("sensors": {"vision_half_angle_deg": 0}, )"), "sensors", "\"vision_half_angle_deg\" must be positive");
+    expect_error(with(R"("sensors": {"range_count": 18446744073709551615}, )"), "sensors",
+                 "\"range_count\" must be an integer in 4..32, got 18446744073709551615");
+    expect_error(with(R"("sensors": {"vision_half_angle_deg": 0}, )"), "sensors",
+                 "\"vision_half_angle_deg\" must be in (0, 180]°, got 0");
     expect_error(with(R"("sensors": {"vision_half_angle_deg": 181}, )"), "sensors",
-                 "\"vision_half_angle_deg\" must be in (0, 180], got 181");
-    expect_error(with(R"("sensors": {"vision_range": -6}, )"), "sensors", "\"vision_range\" must be positive, got -6");
-    expect_error(with(R"("sensors": {"range_max": 0}, )"), "sensors", "\"range_max\" must be positive, got 0");
-    expect_error(with(R"("sensors": {"range_max": 70}, )"), "sensors", "\"range_max\" must be at most 65.535 m");
-    expect_error(with(R"("sensors": {"control_rate_hz": 0}, )"), "sensors", "\"control_rate_hz\" must be positive");
+                 "\"vision_half_angle_deg\" must be in (0, 180]°, got 181");
+    expect_error(with(R"("sensors": {"vision_range": -6}, )"), "sensors", "\"vision_range\" must be in [0.1, 30] m, got -6");
+    expect_error(with(R"("sensors": {"range_max": 0}, )"), "sensors", "\"range_max\" must be in [0.1, 65.535] m, got 0");
+    expect_error(with(R"("sensors": {"range_max": 70}, )"), "sensors", "\"range_max\" must be in [0.1, 65.535] m, got 70");
+    expect_error(with(R"("sensors": {"control_rate_hz": 0}, )"), "sensors", "\"control_rate_hz\" must be in [1, 100] Hz, got 0");
     expect_error(with(R"("sensors": [], )"), "sensors", "must be an object, got array");
-    expect_error(with(R"("noise": {"k_r": -0.01}, )"), "noise", "\"k_r\" must be >= 0, got -0.01");
-    expect_error(with(R"("noise": {"control_v_frac": 1.0}, )"), "noise", "\"control_v_frac\" must be a fraction in [0, 1), got 1");
+    expect_error(with(R"("noise": {"k_r": -0.01}, )"), "noise", "\"k_r\" must be in [0, 1] /m, got -0.01");
+    expect_error(with(R"("noise": {"control_v_frac": 1.0}, )"), "noise", "\"control_v_frac\" must be in [0, 1), got 1");
     expect_error(with(R"("noise": {"odom_rot_frac": "small"}, )"), "noise", "\"odom_rot_frac\" must be a number, got string");
     parse_ok(with(R"("sensors": {"vision_half_angle_deg": 180, "range_count": 32}, "noise": {"k_r": 0}, )"));
 }
