@@ -36,7 +36,7 @@ typedef struct landmark_obs {
  *     lost (on the bus, or refused before they were stepped). The frame is stepped; the gap is
  *     counted (seq_gaps, frames_missed) and, before the frame's own odometry, every pose box is
  *     widened for the motion the robot may have made unseen: EXPLORE_LOST_MOTION_MARGIN_PCT over
- *     the largest speed and turn rate the core commands (nav_max_speed_mm_s, NAV_MAX_TURN_BAM_S),
+ *     the largest speed and turn rate the core commands (max(cruise_mm_s, 100) mm/s, 10430 BAM/s),
  *     for the missing time max((d - 1) · period_us, utime - t0 - period_us). A frame's odometry
  *     is the motion since the frame before it, however long that took, so a jump of utime alone
  *     loses nothing.
@@ -56,10 +56,10 @@ typedef struct landmark_obs {
  *   - The very first frame after explorer_init is stepped whatever its seq and utime.
  *
  * The bound on unseen motion holds when the robot moves on no command but the core's (each one
- * at most nav_max_speed_mm_s and NAV_MAX_TURN_BAM_S, which explorer_step enforces), stops or holds
- * the last one when frames are lost, and moves at most EXPLORE_LOST_MOTION_MARGIN_PCT faster than
- * commanded (the simulator's control noise is below 100 % of the command: its world loader
- * refuses a fraction of 1 or more).
+ * within those two rates, which explorer_step enforces), stops or holds the last one when frames
+ * are lost, and moves at most EXPLORE_LOST_MOTION_MARGIN_PCT faster than commanded (the
+ * simulator's control noise is below 100 % of the command: its world loader refuses a fraction
+ * of 1 or more).
  */
 
 /**
