@@ -14,6 +14,9 @@ function(hostsim_test name)
 endfunction()
 
 hostsim_test(test_world test_world.cpp)
+# The loader's landmark limit is the core's capacity: the test compares it with config.h (the
+# header only; hostsim itself includes nothing of the firmware).
+target_include_directories(test_world PRIVATE ${PROJECT_SOURCE_DIR}/firmware/core/include)
 # The validator over the whole suite, by itself, so a broken world file is named in CTest's output
 # (`test_world --validate FILE|DIR...` checks any world the same way).
 add_test(NAME hostsim_worlds_valid COMMAND test_world --validate ${EXPLORE_WORLDS_DIR})

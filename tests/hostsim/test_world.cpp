@@ -5,18 +5,29 @@
 //    the robot can reach, the Figure 3 chain, the search target).
 // 2. Every kind of bad file is refused with one line "FILE: ELEMENT: PROBLEM".
 // 3. What loading does to good files: orientation, defaults and overrides, degrees to radians.
+// 4. Hostile files: every limit and range refused with a line naming it and the value found;
+//    files that are not world files (a directory, unreadable, empty, another encoding); the
+//    sweep of the layout and contour checks gives the answers of checking every pair; and the
+//    load time of large worlds, printed as a figure.
 //
 // Run with `--validate PATH...` (files or folders) it is a validator instead: it loads each world
 // and prints "ok" or the error, failing if any world is refused.
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <deque>
 #include <filesystem>
+#include <random>
 #include <string>
+#include <system_error>
 #include <vector>
 
+#include "explore/config.h"
 #include "world.hpp"
 
 // cmocka last: it defines macros (fail, ...) that clash with the standard library's members.
@@ -116,6 +127,16 @@ void expect_error(const std::string &text, const std::string &element, const std
         msg.find('\n') != std::string::npos) {
         fail_msg("got     \"%s\"\nwanted  \"%s...%s...\"", msg.c_str(), prefix.c_str(), problem.c_str());
     }
+}
+
+/// The one-line error load_world gives for the file at `path`, or "" if it accepts it.
+std::string error_of_file(const std::string &path) {
+    try {
+        (void)hostsim::load_world(path);
+    } catch (const WorldError &e) {
+        return e.what();
+    }
+    return "";
 }
 
 World parse_ok(const std::string &text) {
@@ -897,6 +918,599 @@ void test_geometry_helpers(void **) {
     expect_near(hostsim::obstacle_contour_gap(c, c2), 0.3, 1e-12, "nested circles gap");
 }
 
+
+// ---------------------------------------------------------------------------------------------
+// 4. Hostile files.
+
+static_assert(hostsim::kMaxLandmarks == EXPLORE_MAX_LANDMARKS, "the loader refuses what the core cannot hold");
+
+/// A file under the temporary directory (named after this process, so that test runs side by
+/// side do not meet), removed at the end of the test.
+struct TempPath {
+    fs::path path;
+    explicit TempPath(const std::string &name)
+        : path(fs::temp_directory_path() / ("explore_test_world_" + std::to_string(::getpid()) + "_" + name)) {}
+    TempPath(const std::string &name, const std::string &bytes) : TempPath(name) {
+        std::FILE *f = std::fopen(path.string().c_str(), "wb");
+        assert_non_null(f);
+        assert_int_equal(std::fwrite(bytes.data(), 1, bytes.size(), f), bytes.size());
+        assert_int_equal(std::fclose(f), 0);
+    }
+    ~TempPath() {
+        std::error_code ec;
+        fs::remove_all(path, ec);
+    }
+    std::string str() const { return path.string(); }
+};
+
+/// load_world(path) must be refused with exactly `want`.
+void expect_load_error(const std::string &path, const std::string &want) {
+    try {
+        (void)hostsim::load_world(path);
+    } catch (const WorldError &e) {
+        if (want != e.what()) {
+            fail_msg("got     \"%s\"\nwanted  \"%s\"", e.what(), want.c_str());
+        }
+        return;
+    }
+    fail_msg("loaded %s; wanted \"%s\"", path.c_str(), want.c_str());
+}
+
+std::string good_world() { return doc(kRobot, obstacles_with(""), kGoodLandmarks); }
+
+void test_files_that_are_not_worlds(void **) {
+    expect_load_error("/nonexistent/dir/x.json", "/nonexistent/dir/x.json: file: cannot open (No such file or directory)");
+    const TempPath plain("plain.json", good_world());
+    (void)hostsim::load_world(plain.str());
+    expect_load_error(plain.str() + "/x.json", plain.str() + "/x.json: file: cannot open (Not a directory)");
+    const TempPath dir("dir");
+    assert_true(fs::create_directory(dir.path));
+    expect_load_error(dir.str(), dir.str() + ": file: is a directory, not a world file");
+    // /proc/self/mem opens, but reading it at offset 0 fails: nothing is mapped there.
+    expect_load_error("/proc/self/mem", "/proc/self/mem: file: cannot read (Input/output error)");
+    const TempPath empty("empty.json", "");
+    expect_load_error(empty.str(), empty.str() + ": file: is empty");
+    const TempPath blank("blank.json", "\n  \n");
+    expect_load_error(blank.str(), blank.str() + ": file: holds only white space");
+    // One byte over the limit: refused by its size, unread (the file is sparse).
+    const TempPath big("big.json", "");
+    fs::resize_file(big.path, hostsim::kMaxWorldFileBytes + 1);
+    expect_load_error(big.str(), big.str() + ": file: is 16777217 bytes, more than the limit of 16777216 (16 MiB)");
+    // At the limit it is read, and refused for what it holds (zero bytes are not JSON).
+    fs::resize_file(big.path, hostsim::kMaxWorldFileBytes);
+    const std::string msg = error_of_file(big.str());
+    assert_true(msg.rfind(big.str() + ": line 1, column 1: malformed JSON", 0) == 0);
+    // A stream without a size is read up to one byte past the limit.
+    expect_load_error("/dev/zero", "/dev/zero: file: is more than 16777216 bytes, the limit (16 MiB)");
+    // Text handed to parse_world has the same limit.
+    expect_error(std::string(hostsim::kMaxWorldFileBytes + 1, ' '), "file",
+                 "is 16777217 bytes, more than the limit of 16777216 (16 MiB)");
+}
+
+void test_byte_order_marks(void **) {
+    // A UTF-8 byte order mark at the start is skipped, by load_world and parse_world alike
+    // (tools/explore_tools/world.py reads such files the same way).
+    const std::string bom = "\xEF\xBB\xBF";
+    const World plain = parse_ok(good_world());
+    const World marked = parse_ok(bom + good_world());
+    assert_int_equal(marked.obstacles.size(), plain.obstacles.size());
+    assert_int_equal(marked.landmarks.size(), plain.landmarks.size());
+    assert_string_equal(marked.name.c_str(), plain.name.c_str());
+    const TempPath file("bom.json", bom + good_world());
+    assert_int_equal(hostsim::load_world(file.str()).landmarks.size(), plain.landmarks.size());
+    // Positions count from the character after it.
+    expect_error(bom + "{\n  x", "line 2, column 3", "malformed JSON");
+    // Only at the start.
+    expect_error(" " + bom + good_world(), "line 1, column 2", "malformed JSON");
+    expect_error(bom, "file", "holds only a UTF-8 byte order mark");
+    // The other marks: not UTF-8.
+    expect_error(std::string("\xFF\xFE{\0", 4), "file", "is UTF-16 (byte order mark FF FE); a world file is UTF-8");
+    expect_error(std::string("\xFE\xFF\0{", 4), "file", "is UTF-16 (byte order mark FE FF); a world file is UTF-8");
+    expect_error(std::string("\xFF\xFE\0\0{\0\0\0", 8), "file", "is UTF-32 (byte order mark FF FE 00 00)");
+    expect_error(std::string("\0\0\xFE\xFF\0\0\0{", 8), "file", "is UTF-32 (byte order mark 00 00 FE FF)");
+}
+
+std::string nested(size_t depth, char open = '[', char close = ']') {
+    return std::string(depth, open) + std::string(depth, close);
+}
+
+long peak_rss_kb() {
+    struct rusage u;
+    assert_int_equal(getrusage(RUSAGE_SELF, &u), 0);
+    return u.ru_maxrss;
+}
+
+void test_nesting_depth(void **) {
+    const std::string head = R"({"format": "explore-world/1", "description": )";  // 45 characters
+    // 64 levels (the top-level object and 63 arrays) parse: the file is refused for what it holds.
+    expect_error(head + nested(63) + "}", "top level", "\"description\" must be a string, got array");
+    // 65: refused where the 65th level opens, the 64th '['.
+    expect_error(head + nested(64) + "}", "line 1, column 109", "arrays and objects nested more than 64 deep (the limit)");
+    std::string objects;
+    for (int i = 0; i < 64; ++i) {
+        objects += "{\"a\": ";
+    }
+    expect_error(objects + "1" + std::string(64, '}'), "top level", "missing \"format\"");  // 64 objects parse
+    expect_error("{\"a\": " + objects + "1" + std::string(65, '}'), "line 1, column 385",
+                 "arrays and objects nested more than 64 deep (the limit)");
+    // Brackets inside strings are text.
+    expect_error(head + "\"" + nested(1000) + "\\\"]]\", \"x\": " + nested(70) + "}", "line 1, column 2122",
+                 "nested more than 64 deep");
+    // The hostile file: 400 KB of arrays nested 200,000 deep is refused at once, its tree never built.
+    const long rss0 = peak_rss_kb();
+    const auto t0 = std::chrono::steady_clock::now();
+    expect_error(nested(200000), "line 1, column 65", "arrays and objects nested more than 64 deep (the limit)");
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    print_message("arrays nested 200000 deep (400 KB): refused in %.4f s, peak RSS +%ld KB\n", s, peak_rss_kb() - rss0);
+}
+
+void test_count_limits(void **) {
+    // Obstacles: refused by their count before any is read.
+    std::string many = "[{}";
+    for (size_t i = 1; i <= hostsim::kMaxObstacles; ++i) {
+        many += ",{}";
+    }
+    expect_error(doc(kRobot, many + "]", "[]"), "obstacles", "50001 obstacles, more than the limit of 50000");
+    // Vertices of one polygon: 1000 make a valid room (a regular 1000-gon), 1001 are refused.
+    const auto ngon = [](size_t n) {
+        std::string p = "[";
+        for (size_t i = 0; i < n; ++i) {
+            char v[64];
+            const double a = 2 * kPi * static_cast<double>(i) / static_cast<double>(n);
+            std::snprintf(v, sizeof v, "%s[%.17g, %.17g]", i ? ", " : "", 50 * std::cos(a), 50 * std::sin(a));
+            p += v;
+        }
+        return p + "]";
+    };
+    const World round = parse_ok(doc(kRobot, R"([{"id": "hall", "kind": "opaque", "polygon": )" + ngon(1000) + "}]", "[]"));
+    assert_int_equal(round.obstacles[0].polygon.size(), 1000);
+    expect_error(doc(kRobot, R"([{"id": "hall", "kind": "opaque", "polygon": )" + ngon(1001) + "}]", "[]"),
+                 "obstacles[0] \"hall\"", "polygon has 1001 vertices, more than the limit of 1000");
+    // Vertices in all, counted before any obstacle is read: 250 polygons of 1000 pass the count
+    // (and are then refused for their contents), 251 do not.
+    std::string zeros = "[[0,0]";
+    for (size_t i = 1; i < hostsim::kMaxPolygonVertices; ++i) {
+        zeros += ",[0,0]";
+    }
+    zeros += "]";
+    const auto polygons = [&zeros](size_t n) {
+        std::string o = "[";
+        for (size_t i = 0; i < n; ++i) {
+            o += std::string(i ? ", " : "") + R"({"id": "p)" + std::to_string(i) + R"(", "kind": "opaque", "polygon": )" +
+                 zeros + "}";
+        }
+        return o + "]";
+    };
+    expect_error(doc(kRobot, polygons(250), "[]"), "obstacles[0] \"p0\"", "is 0 m long");
+    expect_error(doc(kRobot, polygons(251), "[]"), "obstacles", "251000 polygon vertices in all, more than the limit of 250000");
+    // Landmarks: the explorer's capacity, 32.
+    const auto on_wall = [](size_t n) {
+        std::string l = "[";
+        for (size_t i = 0; i < n; ++i) {
+            char v[128];
+            std::snprintf(v, sizeof v, R"(%s{"id": %zu, "obstacle": "walls", "position": [%.2f, 0], "facing_deg": 90})",
+                          i ? ", " : "", i, 0.25 + 0.3 * static_cast<double>(i));
+            l += v;
+        }
+        return l + "]";
+    };
+    assert_int_equal(parse_ok(doc(kRobot, obstacles_with(""), on_wall(32))).landmarks.size(), 32);
+    expect_error(doc(kRobot, obstacles_with(""), on_wall(33)), "landmarks",
+                 "33 landmarks, more than the explorer can hold (32, EXPLORE_MAX_LANDMARKS): the run could not "
+                 "classify them all");
+    // Names and ids: 64 bytes.
+    const std::string id64(64, 'n');
+    const World long_names = parse_ok(R"({"format": "explore-world/1", "name": ")" + id64 + R"(", "robot": )" + kRobot +
+                                      R"(, "obstacles": )" +
+                                      obstacles_with(R"({"id": ")" + id64 +
+                                                     R"(", "kind": "opaque", "circle": {"center": [6,6], "radius": 0.3}})") +
+                                      R"(, "landmarks": [{"id": 1, "obstacle": ")" + id64 +
+                                      R"(", "position": [6, 6.3], "facing_deg": 90}]})");
+    assert_string_equal(long_names.name.c_str(), id64.c_str());
+    assert_string_equal(long_names.landmarks[0].obstacle.c_str(), id64.c_str());
+    expect_error(doc(kRobot, obstacles_with(R"({"id": ")" + id64 + R"(n", "kind": "opaque", "circle": {"center": [6,6], "radius": 0.3}})"),
+                     kGoodLandmarks),
+                 "obstacles[3]", "\"id\" \"nnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnn... is 65 bytes long, more than the limit of 64");
+    expect_error(R"({"format": "explore-world/1", "name": ")" + id64 + R"(n"})", "top level",
+                 "\"name\" \"nnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnn... is 65 bytes long");
+    // A long unknown key is shortened in the message, and no edit distance is computed for it.
+    expect_error(doc(kRobot, obstacles_with(""), kGoodLandmarks, "\"" + std::string(100000, 'k') + R"(": 1, )"), "top level",
+                 "unknown key \"kkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkk...\"; allowed: ");
+}
+
+void test_numeric_ranges(void **) {
+    const auto robot = [](const std::string &r) { return doc(r, obstacles_with(""), kGoodLandmarks); };
+    const auto with = [](const std::string &extra) { return doc(kRobot, obstacles_with(""), kGoodLandmarks, extra); };
+    // robot
+    expect_error(robot(R"({"start": [1000.5, 1, 0], "radius": 0.2})"), "robot", "\"start\" x must be in [-1000, 1000] m, got 1000.5");
+    expect_error(robot(R"({"start": [1, -1e300, 0], "radius": 0.2})"), "robot", "\"start\" y must be in [-1000, 1000] m, got -1e+300");
+    expect_error(robot(R"({"start": [1, 1, 721], "radius": 0.2})"), "robot", "\"start\" theta_deg must be in [-720, 720]°, got 721");
+    expect_error(robot(R"({"start": [1, 1, 0], "radius": 0.04})"), "robot", "\"radius\" must be in [0.05, 2] m, got 0.04");
+    expect_error(robot(R"({"start": [1, 1, 0], "radius": 2.5})"), "robot", "\"radius\" must be in [0.05, 2] m, got 2.5");
+    expect_error(robot(R"({"start": [1, 1, 0], "radius": 0.2, "max_speed": 0})"), "robot",
+                 "\"max_speed\" must be in [0.01, 5] m/s, got 0");
+    expect_error(robot(R"({"start": [1, 1, 0], "radius": 0.2, "max_speed": 5.5})"), "robot",
+                 "\"max_speed\" must be in [0.01, 5] m/s, got 5.5");
+    expect_error(robot(R"({"start": [1, 1, 0], "radius": 0.2, "max_turn_deg_s": 0.5})"), "robot",
+                 "\"max_turn_deg_s\" must be in [1, 720]°/s, got 0.5");
+    expect_error(robot(R"({"start": [1, 1, 0], "radius": 0.2, "max_turn_deg_s": 800})"), "robot",
+                 "\"max_turn_deg_s\" must be in [1, 720]°/s, got 800");
+    // The bounds themselves are in range.
+    parse_ok(robot(R"({"start": [1, 1, -720], "radius": 0.05, "max_speed": 0.01, "max_turn_deg_s": 1})"));
+    parse_ok(doc(R"({"start": [5, 4, 720], "radius": 2, "max_speed": 5, "max_turn_deg_s": 720})", std::string("[") + kRoom + "]", "[]"));
+    // sensors
+    expect_error(with(R"("sensors": {"vision_range": 0.05}, )"), "sensors", "\"vision_range\" must be in [0.1, 30] m, got 0.05");
+    expect_error(with(R"("sensors": {"vision_range": 1e308}, )"), "sensors", "\"vision_range\" must be in [0.1, 30] m, got 1e+308");
+    expect_error(with(R"("sensors": {"range_max": 0.05}, )"), "sensors", "\"range_max\" must be in [0.1, 65.535] m, got 0.05");
+    expect_error(with(R"("sensors": {"control_rate_hz": 0.5}, )"), "sensors", "\"control_rate_hz\" must be in [1, 100] Hz, got 0.5");
+    expect_error(with(R"("sensors": {"control_rate_hz": 1e-300}, )"), "sensors",
+                 "\"control_rate_hz\" must be in [1, 100] Hz, got 1e-300");
+    expect_error(with(R"("sensors": {"control_rate_hz": 101}, )"), "sensors", "\"control_rate_hz\" must be in [1, 100] Hz, got 101");
+    parse_ok(with(R"("sensors": {"vision_range": 30, "range_max": 0.1, "control_rate_hz": 1}, )"));
+    parse_ok(with(R"("sensors": {"vision_range": 0.1, "range_max": 65.535, "control_rate_hz": 100}, )"));
+    // noise
+    expect_error(with(R"("noise": {"k_r": 1e308}, )"), "noise", "\"k_r\" must be in [0, 1] /m, got 1e+308");
+    expect_error(with(R"("noise": {"k_r": 1.5}, )"), "noise", "\"k_r\" must be in [0, 1] /m, got 1.5");
+    expect_error(with(R"("noise": {"k_a_deg": 5.5}, )"), "noise", "\"k_a_deg\" must be in [0, 5]°/m, got 5.5");
+    expect_error(with(R"("noise": {"range_noise": 1.5}, )"), "noise", "\"range_noise\" must be in [0, 1] m, got 1.5");
+    expect_error(with(R"("noise": {"odom_trans_frac": 1}, )"), "noise", "\"odom_trans_frac\" must be in [0, 1), got 1");
+    expect_error(with(R"("noise": {"odom_rot_frac": -0.1}, )"), "noise", "\"odom_rot_frac\" must be in [0, 1), got -0.1");
+    expect_error(with(R"("noise": {"odom_rot_per_m_deg": 11}, )"), "noise", "\"odom_rot_per_m_deg\" must be in [0, 10]°/m, got 11");
+    expect_error(with(R"("noise": {"control_omega_frac": 1.5}, )"), "noise", "\"control_omega_frac\" must be in [0, 1), got 1.5");
+    parse_ok(with(R"("noise": {"k_r": 1, "k_a_deg": 5, "range_noise": 1, "odom_rot_per_m_deg": 10}, )"));
+    // One period's turn joins three fields: 720°/s at 1 Hz with 5 % control noise is 756°.
+    expect_error(doc(R"({"start": [1, 1, 0], "radius": 0.2, "max_turn_deg_s": 720})", obstacles_with(""), kGoodLandmarks,
+                     R"("sensors": {"control_rate_hz": 1}, )"),
+                 "robot",
+                 "\"max_turn_deg_s\" 720 turns the robot up to 756° in one period (control_rate_hz 1, control_omega_frac "
+                 "0.05); at most 120° a period");
+    expect_error(doc(R"({"start": [1, 1, 0], "radius": 0.2, "max_turn_deg_s": 600})", obstacles_with(""), kGoodLandmarks,
+                     R"("sensors": {"control_rate_hz": 5}, )"),
+                 "robot", "turns the robot up to 126° in one period");
+    parse_ok(doc(R"({"start": [1, 1, 0], "radius": 0.2, "max_turn_deg_s": 500})", obstacles_with(""), kGoodLandmarks,
+                 R"("sensors": {"control_rate_hz": 5}, )"));
+    // obstacles and landmarks
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "far", "kind": "opaque", "polygon": [[1001,5],[1002,5],[1002,6]]})"),
+                     kGoodLandmarks),
+                 "obstacles[3] \"far\"", "polygon vertex 0 x must be in [-1000, 1000] m, got 1001");
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "dot", "kind": "opaque", "circle": {"center": [6,6], "radius": 0.005}})"),
+                     kGoodLandmarks),
+                 "obstacles[3] \"dot\" circle", "\"radius\" must be in [0.01, 1000] m, got 0.005");
+    expect_error(doc(kRobot, obstacles_with(R"({"id": "moon", "kind": "opaque", "circle": {"center": [999,0], "radius": 2}})"),
+                     kGoodLandmarks),
+                 "obstacles[3] \"moon\" circle", "reaches 1001 m from the origin along an axis, more than the limit of 1000 m");
+    expect_error(doc(kRobot, obstacles_with(""), R"([{"id": 1, "obstacle": "desk", "position": [4, 3], "facing_deg": 721}])"),
+                 "landmarks[0] (id 1)", "\"facing_deg\" must be in [-720, 720]°, got 721");
+    expect_error(doc(kRobot, obstacles_with(""), R"([{"id": 1, "obstacle": "desk", "position": [4, 1e9], "facing_deg": 90}])"),
+                 "landmarks[0] (id 1)", "\"position\" y must be in [-1000, 1000] m, got 1e+09");
+    // JSON has no NaN or infinity; a number too large for a double is refused by the parser.
+    expect_error(with(R"("noise": {"k_r": NaN}, )"), "line 1, column 61", "malformed JSON: syntax error while parsing value - invalid literal");
+    expect_error(with(R"("noise": {"k_r": -1e999}, )"), "JSON", "number overflow");
+}
+
+void test_contacts_at_the_tolerance(void **) {
+    // Contours closer than 1 mm touch; the boxes the sweep compares must not miss such pairs.
+    const auto pair = [](const std::string &a, const std::string &b) {
+        return doc(kRobot, std::string("[") + kRoom + ", " + a + ", " + b + "]", "[]");
+    };
+    const std::string box = R"({"id": "a", "kind": "opaque", "polygon": [[3,3],[4,3],[4,4],[3,4]]})";
+    const char *const touch = "touches or crosses obstacles[1] \"a\"";
+    // A shared edge, a shared corner, 0.5 mm apart: touching. 1.5 mm apart: separate.
+    expect_error(pair(box, R"({"id": "b", "kind": "opaque", "polygon": [[4,3],[5,3],[5,4],[4,4]]})"), "obstacles[2] \"b\"", touch);
+    expect_error(pair(box, R"({"id": "b", "kind": "opaque", "polygon": [[4,4],[5,4],[5,5],[4,5]]})"), "obstacles[2] \"b\"", touch);
+    expect_error(pair(box, R"({"id": "b", "kind": "opaque", "polygon": [[4.0005,3],[5,3],[5,4],[4.0005,4]]})"),
+                 "obstacles[2] \"b\"", touch);
+    expect_error(pair(box, R"({"id": "b", "kind": "opaque", "polygon": [[4.0005,4.0005],[5,4.0005],[5,5],[4.0005,5]]})"),
+                 "obstacles[2] \"b\"", touch);
+    parse_ok(pair(box, R"({"id": "b", "kind": "opaque", "polygon": [[4.0015,3],[5,3],[5,4],[4.0015,4]]})"));
+    parse_ok(pair(box, R"({"id": "b", "kind": "opaque", "polygon": [[4.0015,4.0015],[5,4.0015],[5,5],[4.0015,5]]})"));
+    // A circle tangent to the box, 0.5 mm off it, 1.5 mm off it; two circles the same way.
+    expect_error(pair(box, R"({"id": "b", "kind": "opaque", "circle": {"center": [3.5, 4.5], "radius": 0.5}})"),
+                 "obstacles[2] \"b\"", touch);
+    expect_error(pair(box, R"({"id": "b", "kind": "opaque", "circle": {"center": [3.5, 4.5005], "radius": 0.5}})"),
+                 "obstacles[2] \"b\"", touch);
+    parse_ok(pair(box, R"({"id": "b", "kind": "opaque", "circle": {"center": [3.5, 4.5015], "radius": 0.5}})"));
+    const std::string disc = R"({"id": "a", "kind": "opaque", "circle": {"center": [5, 5], "radius": 1}})";
+    expect_error(pair(disc, R"({"id": "b", "kind": "opaque", "circle": {"center": [7.0005, 5], "radius": 1}})"),
+                 "obstacles[2] \"b\"", touch);
+    parse_ok(pair(disc, R"({"id": "b", "kind": "opaque", "circle": {"center": [7.0015, 5], "radius": 1}})"));
+    // The room wall, from inside: 0.5 mm off it touches, 1.5 mm does not.
+    expect_error(pair(box, R"({"id": "b", "kind": "opaque", "polygon": [[9,6],[9.9995,6],[9.9995,7],[9,7]]})"),
+                 "obstacles[2] \"b\"", "touches or crosses the room wall obstacles[0] \"walls\"");
+    parse_ok(pair(box, R"({"id": "b", "kind": "opaque", "polygon": [[9,6],[9.9985,6],[9.9985,7],[9,7]]})"));
+    // Within one contour: a notch down to 0.5 mm above the bottom edge meets it; 1.5 mm does not.
+    const auto notch = [](const char *depth) {
+        return std::string(R"({"id": "b", "kind": "opaque", "polygon": [[6,3],[9,3],[9,6],[7,6],[7,)") + depth +
+               R"(],[6.5,6],[6,3]]})";
+    };
+    expect_error(pair(box, notch("3.0005")), "obstacles[2] \"b\"",
+                 "contour is self-intersecting: edge 0 (6, 3)-(9, 3) meets edge 3 (7, 6)-(7, 3.0005)");
+    parse_ok(pair(box, notch("3.0015")));
+}
+
+// The layout rules and the contour's simplicity, checked over every pair as a plain double loop
+// (the rules of world.cpp without its sweep), to compare the loader's answers with.
+
+Vec2 point_of(const Obstacle &o) { return o.is_circle ? Vec2{o.center.x + o.radius_m, o.center.y} : o.polygon.front(); }
+
+std::string element_of(const std::vector<Obstacle> &obs, size_t i) {
+    return "obstacles[" + std::to_string(i) + "] \"" + obs[i].id + "\"";
+}
+
+/// The first layout failure as "ELEMENT: PROBLEM" (the room wall is obs[room], or none for -1), or "".
+std::string layout_by_every_pair(const std::vector<Obstacle> &obs, int room) {
+    const double tol = 0.001;
+    for (size_t k = 0; k < obs.size(); ++k) {
+        const std::string e = element_of(obs, k) + ": ";
+        if (room >= 0 && static_cast<size_t>(room) != k) {
+            const Obstacle &r = obs[static_cast<size_t>(room)];
+            if (hostsim::obstacle_contour_gap(r, obs[k]) < tol) {
+                return e + "touches or crosses the room wall " + element_of(obs, static_cast<size_t>(room)) +
+                       "; make it part of the wall's contour or leave a gap";
+            }
+            if (!hostsim::obstacle_contains(r, point_of(obs[k]))) {
+                return e + "lies outside the room wall " + element_of(obs, static_cast<size_t>(room));
+            }
+        }
+        for (size_t i = 0; i < k; ++i) {
+            if (static_cast<int>(i) == room || static_cast<int>(k) == room) {
+                continue;
+            }
+            if (hostsim::obstacle_contour_gap(obs[i], obs[k]) < tol) {
+                return e + "touches or crosses " + element_of(obs, i) +
+                       "; obstacles are separate simple contours: merge them into one or leave a gap";
+            }
+            if (hostsim::obstacle_contains(obs[i], point_of(obs[k]))) {
+                return e + "lies inside " + element_of(obs, i);
+            }
+            if (hostsim::obstacle_contains(obs[k], point_of(obs[i]))) {
+                return e + "encloses " + element_of(obs, i);
+            }
+        }
+    }
+    return "";
+}
+
+/// Without a room: the first obstacle that holds all the others (the start is outside it), as
+/// the robot's failure, or "".
+std::string start_outside_by_every_pair(const std::vector<Obstacle> &obs, Vec2 start) {
+    for (size_t i = 0; i < obs.size() && obs.size() > 1; ++i) {
+        bool holds_all = true;
+        for (size_t k = 0; k < obs.size() && holds_all; ++k) {
+            holds_all = k == i || (hostsim::obstacle_contains(obs[i], point_of(obs[k])) &&
+                                   hostsim::obstacle_contour_gap(obs[i], obs[k]) >= 0.001);
+        }
+        if (holds_all) {
+            char p[64];
+            std::snprintf(p, sizeof p, "(%.6g, %.6g)", start.x, start.y);
+            return std::string("robot: start ") + p + " is outside the room wall " + element_of(obs, i) +
+                   " (it encloses every other obstacle)";
+        }
+    }
+    return "";
+}
+
+std::string obstacle_json(const Obstacle &o) {
+    char buf[128];
+    std::string j = R"({"id": ")" + o.id + R"(", "kind": "opaque", )";
+    if (o.is_circle) {
+        std::snprintf(buf, sizeof buf, R"("circle": {"center": [%.17g, %.17g], "radius": %.17g}})", o.center.x, o.center.y,
+                      o.radius_m);
+        return j + buf;
+    }
+    j += "\"polygon\": [";
+    for (size_t i = 0; i < o.polygon.size(); ++i) {
+        std::snprintf(buf, sizeof buf, "%s[%.17g, %.17g]", i ? ", " : "", o.polygon[i].x, o.polygon[i].y);
+        j += buf;
+    }
+    return j + "]}";
+}
+
+std::string world_json(const std::vector<Obstacle> &obs) {
+    std::string list = "[";
+    for (size_t i = 0; i < obs.size(); ++i) {
+        list += (i ? ", " : "") + obstacle_json(obs[i]);
+    }
+    return doc(kRobot, list + "]", "[]");
+}
+
+void test_layout_sweep_matches_every_pair(void **) {
+    // Random worlds full of crossings, touches (shared edges), nesting and obstacles outside the
+    // room: the loader's verdict, word for word, is the plain loop's.
+    std::mt19937_64 rng(20240613);
+    const auto uniform = [&rng](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+    size_t refused = 0, by_kind[6] = {0, 0, 0, 0, 0, 0};
+    for (int world = 0; world < 400; ++world) {
+        std::vector<Obstacle> obs;
+        const bool with_room = world % 4 != 3;
+        const size_t count = 2 + static_cast<size_t>(rng() % 10);
+        for (size_t n = 0; n < count; ++n) {
+            Obstacle o;
+            o.id = "o" + std::to_string(n);
+            // Centres at least 3 m from the origin's corner keep every contour clear of the start
+            // (1, 1); beyond 14 m they cross the room wall or lie outside it.
+            Vec2 c{uniform(3.0, 16.0), uniform(3.0, 16.0)};
+            double size = uniform(0.2, 2.0);
+            const unsigned how = static_cast<unsigned>(rng() % 6);
+            if (world % 5 == 0) {
+                // Apart: one obstacle to a cell of a 2 m grid, most of these worlds are accepted.
+                c = Vec2{3.0 + 2.0 * static_cast<double>(n % 6), 3.0 + 2.0 * static_cast<double>(n / 6)};
+                size = uniform(0.2, 1.2);
+            } else if (!obs.empty() && how < 2) {
+                // Around the centre of an earlier one, smaller (inside it) or larger (around it).
+                const Obstacle &e = obs[rng() % obs.size()];
+                c = e.is_circle ? e.center : Vec2{(e.polygon[0].x + e.polygon[2].x) / 2, (e.polygon[0].y + e.polygon[2].y) / 2};
+                size = how == 0 ? uniform(0.05, 0.3) : uniform(3.0, 6.0);
+            } else if (!obs.empty() && how == 2) {
+                c = point_of(obs[rng() % obs.size()]);  // on an earlier contour
+            } else if (how == 3) {
+                c.x = std::round(c.x * 2) / 2;  // on a half-metre grid: shared edges and corners
+                c.y = std::round(c.y * 2) / 2;
+                size = 0.5 * static_cast<double>(1 + rng() % 3);
+            }
+            c.x = std::max(c.x, 3.0);
+            c.y = std::max(c.y, 3.0);
+            size = std::min(size, 2 * (std::min(c.x, c.y) - 1.6));  // still clear of the start
+            if (rng() % 3 == 0) {
+                o.is_circle = true;
+                o.center = c;
+                o.radius_m = size / 2;
+            } else {
+                const double w = size, h = rng() % 2 ? size : size * uniform(0.3, 1.0);
+                const double a = rng() % 2 ? 0.0 : uniform(0.0, kPi);
+                const double ca = std::cos(a), sa = std::sin(a);
+                for (const Vec2 d : {Vec2{-w / 2, -h / 2}, Vec2{w / 2, -h / 2}, Vec2{w / 2, h / 2}, Vec2{-w / 2, h / 2}}) {
+                    o.polygon.push_back(Vec2{c.x + ca * d.x - sa * d.y, c.y + sa * d.x + ca * d.y});
+                }
+            }
+            obs.push_back(o);
+        }
+        int room = -1;
+        if (with_room) {
+            Obstacle r;
+            r.id = "walls";
+            r.polygon = {{0, 0}, {14, 0}, {14, 14}, {0, 14}};
+            room = static_cast<int>(rng() % (obs.size() + 1));
+            obs.insert(obs.begin() + room, r);
+        } else if (world % 8 == 7) {
+            // An open world with a wall around all but the start.
+            Obstacle r;
+            r.id = "walls";
+            r.polygon = {{1.5, 1.5}, {25, 1.5}, {25, 25}, {1.5, 25}};
+            obs.insert(obs.begin() + static_cast<long>(rng() % (obs.size() + 1)), r);
+        }
+        std::string want;
+        if (!with_room) {
+            want = start_outside_by_every_pair(obs, Vec2{1, 1});
+        }
+        if (want.empty()) {
+            want = layout_by_every_pair(obs, room);
+        }
+        const std::string got = error_of(world_json(obs));
+        const std::string want_line = want.empty() ? "" : "bad.json: " + want;
+        if (got != want_line) {
+            fail_msg("world %d:\ngot     \"%s\"\nwanted  \"%s\"", world, got.c_str(), want_line.c_str());
+        }
+        if (!want.empty()) {
+            ++refused;
+            const char *kinds[] = {"touches or crosses the room", "lies outside", "touches or crosses obstacles",
+                                   "lies inside", "encloses obstacles", "is outside the room wall"};
+            for (size_t k = 0; k < 6; ++k) {
+                by_kind[k] += want.find(kinds[k]) != std::string::npos ? 1u : 0u;
+            }
+        }
+    }
+    print_message("400 random worlds, %zu accepted, %zu refused: %zu touch the wall, %zu outside it, %zu touch, %zu inside, "
+                  "%zu enclose, %zu start outside\n",
+                  400 - refused, refused, by_kind[0], by_kind[1], by_kind[2], by_kind[3], by_kind[4], by_kind[5]);
+    for (const size_t k : by_kind) {
+        assert_true(k > 0);  // every rule was reached
+    }
+    assert_true(refused < 360);  // and many worlds pass them all
+}
+
+void test_contour_sweep_matches_every_pair(void **) {
+    // Random polygons, simple (vertices by angle about a centre) or not (a few swapped): the
+    // first crossing the loader names is the plain loop's first (i, k).
+    std::mt19937_64 rng(7);
+    const auto uniform = [&rng](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+    size_t crossed = 0, simple = 0;
+    for (int poly = 0; poly < 400; ++poly) {
+        const size_t n = 4 + static_cast<size_t>(rng() % 40);
+        std::vector<double> angles(n);
+        for (double &a : angles) {
+            a = uniform(0, 2 * kPi);
+        }
+        std::sort(angles.begin(), angles.end());
+        Obstacle o;
+        o.id = "p";
+        for (const double a : angles) {
+            const double r = uniform(0.5, 3.0);
+            o.polygon.push_back(Vec2{6 + r * std::cos(a), 6 + r * std::sin(a)});
+        }
+        for (size_t swaps = rng() % 3; swaps > 0; --swaps) {
+            std::swap(o.polygon[rng() % n], o.polygon[rng() % n]);
+        }
+        bool short_edge = false;
+        for (size_t i = 0; i < n; ++i) {
+            const Vec2 a = o.polygon[i], b = o.polygon[(i + 1) % n];
+            short_edge = short_edge || std::hypot(b.x - a.x, b.y - a.y) < 0.02;
+        }
+        if (short_edge) {
+            continue;  // refused before the crossing test
+        }
+        long first_i = -1, first_k = -1;
+        for (size_t i = 0; i < n && first_i < 0; ++i) {
+            for (size_t k = i + 2; k < n; ++k) {
+                if (i == 0 && k == n - 1) {
+                    continue;
+                }
+                Obstacle s1, s2;  // two one-edge "polygons": their contour gap is the edges' distance
+                s1.polygon = {o.polygon[i], o.polygon[(i + 1) % n]};
+                s2.polygon = {o.polygon[k], o.polygon[(k + 1) % n]};
+                if (hostsim::obstacle_contour_gap(s1, s2) < 0.001) {
+                    first_i = static_cast<long>(i);
+                    first_k = static_cast<long>(k);
+                    break;
+                }
+            }
+        }
+        Obstacle room;
+        room.id = "walls";
+        room.polygon = {{0, 0}, {16, 0}, {16, 16}, {0, 16}};
+        const std::string got = error_of(world_json({room, o}));
+        if (first_i >= 0) {
+            ++crossed;
+            const std::string want = "contour is self-intersecting: edge " + std::to_string(first_i) + " (";
+            const std::string want_k = " meets edge " + std::to_string(first_k) + " (";
+            if (got.find("bad.json: obstacles[1] \"p\": " + want) != 0 || got.find(want_k) == std::string::npos) {
+                fail_msg("polygon %d: got \"%s\", wanted edges %ld and %ld", poly, got.c_str(), first_i, first_k);
+            }
+        } else {
+            ++simple;
+            if (got.find("self-intersecting") != std::string::npos) {
+                fail_msg("polygon %d: got \"%s\", wanted no crossing", poly, got.c_str());
+            }
+        }
+    }
+    print_message("random polygons: %zu with crossings, %zu simple\n", crossed, simple);
+    assert_true(crossed > 50 && simple > 50);
+}
+
+/// A room holding `n` obstacles on a 1.5 m grid, two boxes to every circle.
+std::string grid_world(size_t n) {
+    const size_t side = static_cast<size_t>(std::ceil(std::sqrt(static_cast<double>(n + 1))));
+    const double pitch = 1.5, extent = static_cast<double>(side) * pitch;
+    char buf[256];
+    std::snprintf(buf, sizeof buf, R"([{"id": "walls", "kind": "opaque", "polygon": [[-1,-1],[%g,-1],[%g,%g],[-1,%g]]})",
+                  extent + 1, extent + 1, extent + 1, extent + 1);
+    std::string list = buf;
+    for (size_t k = 0, cell = 1; k < n; ++k, ++cell) {  // cell 0 holds the start
+        const double x = static_cast<double>(cell % side) * pitch + 0.5, y = static_cast<double>(cell / side) * pitch + 0.5;
+        if (k % 3 == 2) {
+            std::snprintf(buf, sizeof buf, R"(, {"id": "c%zu", "kind": "transparent", "circle": {"center": [%g, %g], "radius": 0.25}})",
+                          k, x + 0.25, y + 0.25);
+        } else {
+            std::snprintf(buf, sizeof buf, R"(, {"id": "b%zu", "kind": "opaque", "polygon": [[%g,%g],[%g,%g],[%g,%g],[%g,%g]]})", k,
+                          x, y, x + 0.5, y, x + 0.5, y + 0.5, x, y + 0.5);
+        }
+        list += buf;
+    }
+    return doc(R"({"start": [0, 0, 0], "radius": 0.2})", list + "]", "[]");
+}
+
+void test_large_worlds_load_time(void **) {
+    // A figure, not an assertion: the load time grows about linearly with the obstacles.
+    for (const size_t n : {5000u, 10000u, 20000u}) {
+        const std::string text = grid_world(n);
+        const auto t0 = std::chrono::steady_clock::now();
+        const World w = parse_ok(text);
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        assert_int_equal(w.obstacles.size(), n + 1);
+        assert_int_equal(w.room_index(), 0);
+        print_message("%zu obstacles (%zu KB of JSON): loaded in %.3f s\n", n, text.size() / 1024, s);
+    }
+}
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -1006,6 +1620,15 @@ int main(int argc, char **argv) {
         cmocka_unit_test(test_overrides_and_units),
         cmocka_unit_test(test_geometry_helpers),
         cmocka_unit_test(test_odometry_bounds_cover_the_noise),
+        cmocka_unit_test(test_files_that_are_not_worlds),
+        cmocka_unit_test(test_byte_order_marks),
+        cmocka_unit_test(test_nesting_depth),
+        cmocka_unit_test(test_count_limits),
+        cmocka_unit_test(test_numeric_ranges),
+        cmocka_unit_test(test_contacts_at_the_tolerance),
+        cmocka_unit_test(test_layout_sweep_matches_every_pair),
+        cmocka_unit_test(test_contour_sweep_matches_every_pair),
+        cmocka_unit_test(test_large_worlds_load_time),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
