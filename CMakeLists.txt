@@ -33,6 +33,8 @@
 #   EXPLORE_SANITIZE    AddressSanitizer + UndefinedBehaviorSanitizer        default OFF
 #   EXPLORE_BUILD_TESTS build and register the tests                         default ON at top level
 #   EXPLORE_PYTHON      the Python interpreter of the project's venv         default .venv/bin/python
+#   EXPLORE_FUZZ        the libFuzzer targets of tests/fuzz, everything      default OFF
+#                       instrumented, ASan + UBSan (clang; tools/fuzz)
 #
 # LCM (host builds): the lcm CMake package, found through lcm_DIR or CMAKE_PREFIX_PATH, else in
 # the lcm wheel of the project's venv (.venv/lib/python3*/site-packages/lib/lcm/cmake).
@@ -59,6 +61,7 @@ option(EXPLORE_WERROR "Treat warnings as errors" OFF)
 option(EXPLORE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(EXPLORE_BUILD_TESTS "Build and register the tests" ${PROJECT_IS_TOP_LEVEL})
 set(EXPLORE_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH "Python of the project venv")
+option(EXPLORE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang, ASan + UBSan)" OFF)
 
 set(CMAKE_C_STANDARD 99)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -79,6 +82,10 @@ target_compile_options(explore_warnings INTERFACE
 if(EXPLORE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(EXPLORE_FUZZ)
+  include(tests/fuzz/instrument.cmake)
 endif()
 
 if(EXPLORE_BUILD_TESTS)
@@ -190,6 +197,9 @@ else()
   add_subdirectory(hostsim)
   if(EXPLORE_BUILD_TESTS)
     add_subdirectory(tests)
+  endif()
+  if(EXPLORE_FUZZ)
+    add_subdirectory(tests/fuzz)
   endif()
 endif()
 
