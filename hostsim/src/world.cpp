@@ -382,6 +382,8 @@ size_t edit_distance(const std::string &a, const std::string &b) {
 // keeps the last value as nlohmann would, so that a syntax error further on is still the one
 // reported. Nesting: an array or object that opens deeper than kMaxJsonDepth stops the parse
 // before its contents are read, so the tree of a hostile file never gets deeper than the limit.
+// Values: the parse stops past kMaxJsonValues, so the tree never gets larger than that either
+// (a file of 16 MiB of empty objects would take some 600 MB; the limit stops it at 250 MB).
 // (nlohmann's callback parser would give the depth too, but it looks through an array's
 // elements each time one of them ends: quadratic in the length of the obstacle list.)
 
@@ -422,6 +424,7 @@ public:
 
     json root;
     bool too_deep = false;
+    bool too_many = false;
 
     bool found_dup() const { return found_dup_; }
     const std::string &dup_where() const { return dup_where_; }
@@ -453,7 +456,19 @@ private:
         return &slot;
     }
 
+    /// Counts a value; false (stop) past kMaxJsonValues.
+    bool count() {
+        if (++values_ > kMaxJsonValues) {
+            too_many = true;
+            return false;
+        }
+        return true;
+    }
+
     bool add(json v) {
+        if (!count()) {
+            return false;
+        }
         (void)place(std::move(v));
         return true;
     }
@@ -461,6 +476,9 @@ private:
     bool open(json::value_t type) {
         if (frames_.size() >= static_cast<size_t>(kMaxJsonDepth)) {
             too_deep = true;
+            return false;
+        }
+        if (!count()) {
             return false;
         }
         frames_.push_back(Frame{place(json(type)), ""});
@@ -487,6 +505,7 @@ private:
     }
 
     std::vector<Frame> frames_;
+    size_t values_ = 0;
     bool found_dup_ = false;
     std::string dup_where_;
     std::string dup_key_;
@@ -624,6 +643,10 @@ json Loader::parse_json(std::string_view text) const {
     if (!json::sax_parse(text.begin(), text.end(), &tree)) {
         if (tree.too_deep) {
             fail_too_deep(text);
+        }
+        if (tree.too_many) {
+            fail("file", "holds more than " + std::to_string(kMaxJsonValues) +
+                             " JSON values (numbers, strings, arrays, objects...), the limit");
         }
         std::string what = tree.error();
         if (!tree.error_positioned()) {

@@ -119,6 +119,10 @@ inline constexpr std::size_t kMaxWorldFileBytes = std::size_t{16} << 20;
 /// Deepest nesting of JSON arrays and objects (the top-level object is level 1; a world
 /// needs 5). Checked while parsing, so a deeper file never builds its tree.
 inline constexpr int kMaxJsonDepth = 64;
+/// Most JSON values (numbers, strings, booleans, nulls, arrays and objects, each counted once)
+/// in one file: twice what the largest world the other limits allow needs, and a bound on the
+/// memory of the parsed tree (some 250 MB at most) whatever the file holds.
+inline constexpr std::size_t kMaxJsonValues = 2000000;
 /// Most obstacles in one world, the room wall included.
 inline constexpr std::size_t kMaxObstacles = 50000;
 /// Most vertices of one polygon, as written (a closing repeat of the first vertex counts).

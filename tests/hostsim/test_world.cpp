@@ -1098,6 +1098,17 @@ void test_count_limits(void **) {
     expect_error(doc(kRobot, obstacles_with(""), on_wall(33)), "landmarks",
                  "33 landmarks, more than the explorer can hold (32, EXPLORE_MAX_LANDMARKS): the run could not "
                  "classify them all");
+    // JSON values in all: the root, "format", the array and its zeros.
+    const auto values = [](size_t n) {
+        std::string t = R"({"format": "explore-world/1", "x": [0)";
+        for (size_t i = 4; i < n; ++i) {
+            t += ",0";
+        }
+        return t + "]}";
+    };
+    expect_error(values(hostsim::kMaxJsonValues), "top level", "unknown key \"x\"");
+    expect_error(values(hostsim::kMaxJsonValues + 1), "file",
+                 "holds more than 2000000 JSON values (numbers, strings, arrays, objects...), the limit");
     // Names and ids: 64 bytes.
     const std::string id64(64, 'n');
     const World long_names = parse_ok(R"({"format": "explore-world/1", "name": ")" + id64 + R"(", "robot": )" + kRobot +
