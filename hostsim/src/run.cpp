@@ -253,6 +253,7 @@ std::string reject_name(int code)
     case explore::explorer_status_t::REJECT_OBS_ID: return "obs_id";
     case explore::explorer_status_t::REJECT_OBS_RANGE: return "obs_range";
     case explore::explorer_status_t::REJECT_OBS_ANGLE: return "obs_angle";
+    case explore::explorer_status_t::REJECT_TRAILING: return "trailing";
     default: return "code_" + std::to_string(code);
     }
 }
@@ -403,6 +404,13 @@ bool write_summary(const std::string &path, const World &w, const RunOptions &op
     s["refused"] = {{"bridge", in.refused_bridge}, {"core", in.refused_core}, {"link", in.link_failed},
                     {"bridge_by_reason", by_reason}};
     s["pool_full"] = in.have_status ? json(in.status.pool_full) : json(nullptr);
+    // the core's frame rule (frame.h), from the last status
+    s["frame_rule"] = in.have_status
+        ? json({{"repeated", in.status.frames_repeated}, {"out_of_sequence", in.status.frames_out_of_sequence},
+                {"time_backwards", in.status.frames_time_backwards}, {"seq_gaps", in.status.seq_gaps},
+                {"frames_missed", in.status.frames_missed}, {"seq_resyncs", in.status.seq_resyncs},
+                {"obs_repeated", in.status.obs_repeated}})
+        : json(nullptr);
     s["command_sources"] = {{"second_answers", in.duplicate_cmds}, {"unsent_frames", in.unexpected_cmds},
                             {"unconfirmed_done", end.unconfirmed_done}};
     const json problems = problems_of(w, sim, in, end, misses, frames);

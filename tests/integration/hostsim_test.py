@@ -228,7 +228,7 @@ def case_firmware_killed(args: argparse.Namespace, work: Path) -> None:
 
 def case_firmware_stopped(args: argparse.Namespace, work: Path) -> None:
     fw = Firmware(args.firmware, work)
-    proc = _run_async(args, "fig5_room.json", work / "run", "--peer-timeout", "2", "--timeout-ms", "200")
+    proc = _run_async(args, "fig5_room.json", work / "run", "--peer-timeout", "2", "--realtime")
     time.sleep(1.0)
     fw.proc.send_signal(signal.SIGSTOP)
     t0 = time.monotonic()

@@ -45,7 +45,7 @@ from pathlib import Path
 from typing import Callable, List, NoReturn, Optional, Sequence, Tuple
 
 URL = "udpm://239.255.76.67:7667?ttl=0"
-LINK_VERSION = 1
+LINK_VERSION = 2
 FRAME, CMD, STATUS, HELLO, TEXT, CONFIG = 1, 2, 3, 4, 5, 6
 #: The explorer's options, shared by explore-firmware and explore-link (options.c).
 EXPLORER_OPTIONS = ("--mode", "--search", "--robot-radius-mm", "--standoff-mm", "--cruise-mm-s",
@@ -376,7 +376,7 @@ class Scripted:
         self.send(HELLO, struct.pack("<BBIII", version, 0, 1000000, 131072, 2000), version)
 
     def status(self) -> None:
-        st = bytearray(179)
+        st = bytearray(207)  # the fixed part of a STATUS (docs/LINK.md), no plan, no landmarks
         struct.pack_into("<qq", st, 0, 0, -1)
         struct.pack_into("<i", st, 20, -1)
         struct.pack_into("<i", st, 171, -1)
@@ -421,9 +421,9 @@ def case_faults(args: argparse.Namespace, work: Path) -> None:
         s.status()
 
     # Another protocol version: named, exit 1.
-    res, _ = link_against("version", lambda s: (s.hello(version=2), time.sleep(1.0)),
+    res, _ = link_against("version", lambda s: (s.hello(version=LINK_VERSION + 1), time.sleep(1.0)),
                           "--replay", log, "--hello-timeout", "3")
-    check(res.returncode == 1 and "speaks link protocol version 2" in res.stderr,
+    check(res.returncode == 1 and f"speaks link protocol version {LINK_VERSION + 1}" in res.stderr,
           f"version: exit {res.returncode}: {res.stderr}")
 
     # A refused CONFIG: its TEXT printed, exit 2.

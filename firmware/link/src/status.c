@@ -24,11 +24,13 @@
  * landmark_count u8, search_target i32, 4 counters, inconsistencies, pool_full,
  * 12 travel counters, 4 controller counters, the receiver's packets, bytes, refused,
  * refused_by[1 .. LINK_ERR_COUNT - 1], gaps, lost (u32 each), then the travel report's mode u8,
- * stage u8, stage_count u8, waypoint u16, waypoint_count u16, target_id i32, plan_cost_mm u32. */
+ * stage u8, stage_count u8, waypoint u16, waypoint_count u16, target_id i32, plan_cost_mm u32,
+ * then the 7 counters of the core's frame rule (u32 each). */
 #define STATUS_REFUSED_BY 8u
-#define STATUS_FIXED_BYTES (24u + 4u * (4u + 2u + 12u + 4u + 3u + STATUS_REFUSED_BY + 2u) + 15u)
+#define STATUS_RULE_COUNTERS 7u
+#define STATUS_FIXED_BYTES (24u + 4u * (4u + 2u + 12u + 4u + 3u + STATUS_REFUSED_BY + 2u) + 15u + 4u * STATUS_RULE_COUNTERS)
 #define STATUS_OFFSET_LANDMARK_COUNT 19u
-#define STATUS_OFFSET_STAGE_COUNT (STATUS_FIXED_BYTES - 13u)
+#define STATUS_OFFSET_STAGE_COUNT (STATUS_FIXED_BYTES - 13u - 4u * STATUS_RULE_COUNTERS)
 #define STATUS_PLAN_BYTES 2u
 /* id u16, state u8, reason u8, inside_of i32, closest_mm i32, travels u8, looks u8, circuits u8,
  * travel_frames u32 */
@@ -42,7 +44,7 @@
 #if EXPLORE_MAX_LANDMARKS > 255 || EXPLORE_MAX_PLAN_STEPS > 255
 #error "a STATUS's counts are one byte: EXPLORE_MAX_LANDMARKS and EXPLORE_MAX_PLAN_STEPS must be at most 255"
 #endif
-typedef char link_check_status_fixed[(STATUS_FIXED_BYTES == 179u) ? 1 : -1];
+typedef char link_check_status_fixed[(STATUS_FIXED_BYTES == 207u) ? 1 : -1];
 /* A new refusal reason changes the layout (and so the protocol version). */
 typedef char link_check_status_refused_by[(STATUS_REFUSED_BY == (unsigned)LINK_ERR_COUNT - 1u) ? 1 : -1];
 
@@ -128,6 +130,29 @@ static void get_counters(link_reader_t *r, explorer_counters_t *c)
     c->frames_rejected = link_get_u32(r);
     c->obs_rejected = link_get_u32(r);
     c->beams_rejected = link_get_u32(r);
+}
+
+/* The frame rule's counters (explorer_counters_t, frame.h), after the fixed part's travel report. */
+static void put_rule_counters(link_writer_t *w, const explorer_counters_t *c)
+{
+    link_put_u32(w, c->frames_repeated);
+    link_put_u32(w, c->frames_out_of_sequence);
+    link_put_u32(w, c->frames_time_backwards);
+    link_put_u32(w, c->seq_gaps);
+    link_put_u32(w, c->frames_missed);
+    link_put_u32(w, c->seq_resyncs);
+    link_put_u32(w, c->obs_repeated);
+}
+
+static void get_rule_counters(link_reader_t *r, explorer_counters_t *c)
+{
+    c->frames_repeated = link_get_u32(r);
+    c->frames_out_of_sequence = link_get_u32(r);
+    c->frames_time_backwards = link_get_u32(r);
+    c->seq_gaps = link_get_u32(r);
+    c->frames_missed = link_get_u32(r);
+    c->seq_resyncs = link_get_u32(r);
+    c->obs_repeated = link_get_u32(r);
 }
 
 static void put_travel_counters(link_writer_t *w, const explorer_travel_counters_t *t)
@@ -223,6 +248,7 @@ size_t link_status_put(const link_status_t *s, uint8_t *out, size_t cap)
     link_put_u16(&w, t->waypoint_count);
     link_put_i32(&w, t->target_id);
     link_put_u32(&w, t->plan_cost_mm);
+    put_rule_counters(&w, &s->counters);
     for (uint32_t k = 0; k < t->stage_count; ++k) {
         link_put_u16(&w, t->landmark_id[k]);
     }
@@ -297,6 +323,7 @@ link_error_t link_status_get(const uint8_t *in, size_t n, link_status_t *out)
     t->waypoint_count = link_get_u16(&r);
     t->target_id = link_get_i32(&r);
     t->plan_cost_mm = link_get_u32(&r);
+    get_rule_counters(&r, &out->counters);
     for (uint32_t k = 0; k < stages; ++k) {
         t->landmark_id[k] = link_get_u16(&r);
     }

@@ -188,6 +188,13 @@ void telemetry_status_from_link(const link_status_t *st, const telemetry_host_t 
     msg->frames_rejected = (int64_t)st->counters.frames_rejected;
     msg->obs_rejected = (int64_t)st->counters.obs_rejected;
     msg->beams_rejected = (int64_t)st->counters.beams_rejected;
+    msg->frames_repeated = (int64_t)st->counters.frames_repeated;
+    msg->frames_out_of_sequence = (int64_t)st->counters.frames_out_of_sequence;
+    msg->frames_time_backwards = (int64_t)st->counters.frames_time_backwards;
+    msg->seq_gaps = (int64_t)st->counters.seq_gaps;
+    msg->frames_missed = (int64_t)st->counters.frames_missed;
+    msg->seq_resyncs = (int64_t)st->counters.seq_resyncs;
+    msg->obs_repeated = (int64_t)st->counters.obs_repeated;
     msg->inconsistencies = (int64_t)st->inconsistencies;
     msg->pool_full = (int64_t)st->pool_full;
 

@@ -43,7 +43,7 @@
 #include "explore/frame.h"
 
 /// Protocol version: the first byte of every packet. A packet of another version is refused.
-#define LINK_VERSION 1u
+#define LINK_VERSION 2u
 
 /// Bytes before the payload (version, type, seq, length) and of the CRC after it.
 #define LINK_HEADER_BYTES 8u
