@@ -340,6 +340,8 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
         summary["commands_sha256"] = None
         print(f"explore: could not hash the command stream: {e}", file=sys.stderr)
     summary["firmware_exit_status"] = fw_rc
+    if fw_rc == 3:  # explore-firmware's own watchdog: the simulator fell silent (--peer-timeout-ms)
+        summary["firmware_exit_reason"] = "the simulator fell silent (explore-firmware's peer timeout)"
     summary["odometry_bounds"] = bounds
     if controller is None:
         summary["firmware_last_line"] = _last_line(out / "firmware.log")
