@@ -236,7 +236,11 @@ def main(argv: Optional[List[str]] = None) -> int:
         if not (args.run_dir / need).is_file():
             print(f"plot: {args.run_dir / need} is missing", file=sys.stderr)
             return 2
-    print(draw_run(args.run_dir, args.world, args.png))
+    try:
+        print(draw_run(args.run_dir, args.world, args.png))
+    except (OSError, ValueError) as e:  # a world file that is not one (world.WorldFileError), a bad summary
+        print(f"plot: {e}", file=sys.stderr)
+        return 2
     return 0
 
 

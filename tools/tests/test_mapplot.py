@@ -1,6 +1,8 @@
 """Local-map (Figure 4) and place-graph pictures of a real recorded run."""
 from __future__ import annotations
 
+import codecs
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -55,3 +57,19 @@ def test_log_without_maps_is_an_error(tmp_path):
 def test_help():
     res = subprocess.run([sys.executable, "-m", "explore_tools.mapplot", "--help"], capture_output=True, text=True)
     assert res.returncode == 0 and "--landmark" in res.stdout
+
+
+def test_bom_world_draws_the_place_graph(recorded_run, tmp_path):
+    # A world file with a UTF-8 byte order mark is read as hostsim reads it: the mark skipped.
+    world = tmp_path / "bom_world.json"
+    world.write_bytes(codecs.BOM_UTF8 + Path(json.loads((recorded_run / "summary.json").read_text())["world_file"]).read_bytes())
+    out = tmp_path / "pics"
+    assert mapplot.main([str(recorded_run), "--world", str(world), "--out", str(out)]) == 0
+    assert (out / "place_graph.png").read_bytes()[:8] == PNG
+
+
+def test_world_that_is_not_one_exits_2(recorded_run, tmp_path, capsys):
+    utf16 = tmp_path / "utf16.json"
+    utf16.write_bytes(codecs.BOM_UTF16_LE + "{}".encode("utf-16-le"))
+    assert mapplot.main([str(recorded_run), "--world", str(utf16), "--out", str(tmp_path / "pics")]) == 2
+    assert f"mapplot: {utf16}: file: is UTF-16 (byte order mark FF FE); a world file is UTF-8" in capsys.readouterr().err
