@@ -28,6 +28,7 @@
 #include <cstdio>
 #include <cstring>
 #include <initializer_list>
+#include <limits>
 #include <numeric>
 #include <set>
 #include <string_view>
@@ -203,7 +204,8 @@ Box obstacle_box(const Obstacle &o, double margin) {
         const double r = o.radius_m + margin;
         return Box{o.center.x - r, o.center.y - r, o.center.x + r, o.center.y + r};
     }
-    Box b{INFINITY, INFINITY, -INFINITY, -INFINITY};
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    Box b{inf, inf, -inf, -inf};
     for (const Vec2 &v : o.polygon) {
         b.x0 = std::min(b.x0, v.x);
         b.y0 = std::min(b.y0, v.y);
@@ -223,7 +225,8 @@ void for_each_meeting_pair(const std::vector<Box> &boxes, Visit &&visit) {
     if (n < 2) {
         return;
     }
-    double lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY;
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    double lo_x = inf, hi_x = -inf, lo_y = inf, hi_y = -inf;
     for (const Box &b : boxes) {
         lo_x = std::min(lo_x, b.x0);
         hi_x = std::max(hi_x, b.x1);
@@ -1256,7 +1259,7 @@ World Loader::load(const std::string &text) {
         }
         const size_t dot = stem.rfind('.');
         if (dot != std::string::npos && dot > 0) {
-            stem = stem.substr(0, dot);
+            stem.resize(dot);
         }
         w.name = stem.empty() ? "world" : stem;
     }
