@@ -17,7 +17,7 @@ public:
     double symmetric(double bound);
 
 private:
-    uint64_t s_[4];
+    uint64_t s_[4] = {0, 0, 0, 0};
 };
 
 }  // namespace hostsim

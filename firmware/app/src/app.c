@@ -293,9 +293,12 @@ void app_fault_notice(const char *line)
 void app_init(app_t *a, const app_def_t *d)
 {
     EXPLORE_ASSERT(a != NULL && d != NULL);
-    EXPLORE_ASSERT(d->cpu == LINK_CPU_HOST || d->cpu == LINK_CPU_CORTEX_M4F ||
+    EXPLORE_ASSERT(d == NULL || d->cpu == LINK_CPU_HOST || d->cpu == LINK_CPU_CORTEX_M4F ||
                    d->cpu == LINK_CPU_CORTEX_M3);
-    EXPLORE_ASSERT(d->watchdog_ms <= APP_WATCHDOG_MS_MAX);
+    EXPLORE_ASSERT(d == NULL || d->watchdog_ms <= APP_WATCHDOG_MS_MAX);
+    if (a == NULL || d == NULL) {
+        return; /* without assertions: nothing to start */
+    }
     memset(a, 0, sizeof *a);
     a->def = *d;
     link_rx_init(&a->rx);

@@ -24,6 +24,9 @@ static void begin_one_pair(explorer_impl_t *ex)
 {
     explore_maps_t *m = &ex->maps;
     const uint32_t count = relmap_count(&m->relmap);
+    if (count == 0u) {
+        return; /* no relation, no pair (the caller asks only when there is one) */
+    }
     if (ex->edges_slot == MAPS_NO_SLOT) {
         for (uint32_t k = 0; k < m->landmark_count; ++k) {
             if (ex->edges_todo[k]) {

@@ -137,6 +137,7 @@ static void run(graph_plan_scratch_t *s, const graph_plan_graph_t *g, uint32_t g
         uint32_t u = s->open[best];
         s->open_count = (uint16_t)(s->open_count - 1u);
         s->open[best] = s->open[s->open_count];
+        /* cppcheck-suppress arrayIndexOutOfBoundsCond ; u is an open node (< n), never NO_GOAL */
         s->settled[u] = 1u;
         if (u == goal) {
             return;

@@ -221,6 +221,7 @@ static bool near_obstacle(grid_plan_scratch_t *s, const polar_geometry_t *geom, 
 /* True when cell a comes before cell b: smaller cost, then smaller index. */
 static bool key_before(const grid_plan_scratch_t *s, uint32_t a, uint32_t b)
 {
+    /* cppcheck-suppress arrayIndexThenCheck ; a < b orders two valid cells, it is no bound check */
     return s->dist[a] < s->dist[b] || (s->dist[a] == s->dist[b] && a < b);
 }
 
@@ -351,7 +352,7 @@ static uint32_t entry_factor(grid_plan_scratch_t *s, const grid_plan_def_t *def,
                              const polar_geometry_t *geom, const polar_grid_t *grid, uint32_t cell)
 {
     /* polar_grid_is_occupied and polar_grid_is_free, read in place (cell is in range) */
-    const int32_t occ = grid->occ[cell];
+    const int32_t occ = grid->occ[cell]; /* NOLINT(bugprone-signed-char-misuse): a log-odds number */
     if (occ >= POLAR_OCCUPIED_MIN) {
         return 0u;
     }

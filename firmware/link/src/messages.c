@@ -230,7 +230,7 @@ link_error_t link_hello_get(const uint8_t *in, size_t n, link_hello_t *out)
     X(circuit_wall_share_pct) X(circuit_lap_bam) X(circuit_max_attempts) X(inside_side_min_bam) \
     X(inside_side_max_bam) X(inside_beam_margin_mm) X(inside_beam_follow_pct) X(search_confirm)
 
-#define LINK_ONE(field) +1
+#define LINK_ONE(field) +1 /* NOLINT(bugprone-macro-parentheses): a term of a sum, (+1) would not parse */
 #define LINK_TUNING_COUNT (0 LINK_TUNING_FIELDS(LINK_ONE))
 
 /* The list is the whole struct: a tunable added to explorer_tuning_t must be added above (and

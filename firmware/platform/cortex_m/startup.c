@@ -45,6 +45,7 @@ bool cortex_m_stack_guard_intact(void)
 
 uint32_t cortex_m_stack_unused_bytes(void)
 {
+    /* cppcheck-suppress comparePointers ; the linker's two ends of one region, one array to it */
     const uint32_t words = (uint32_t)(_stack_top - _stack_bottom);
     const uint32_t first = 1u; /* above the guard */
     uint32_t k = first;

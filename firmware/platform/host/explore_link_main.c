@@ -171,10 +171,8 @@ static options_t parse_options(int argc, char **argv)
             exit(0);
         } else if (strcmp(argv[p.i], "--quiet") == 0) {
             o.quiet = true;
-        } else if (options_explorer_arg(&p, &ex)) {
-            continue;
-        } else if (link_device_tty_arg(&p, &o.tty)) {
-            continue;
+        } else if (options_explorer_arg(&p, &ex) || link_device_tty_arg(&p, &o.tty)) {
+            continue; /* an option of the explorer's or of the tty, taken */
         } else if ((v = options_value(&p, "--socket")) != NULL) {
             if (link_device_parse_socket("explore-link", "--socket", v, &o.socket) != 0) {
                 exit(2);

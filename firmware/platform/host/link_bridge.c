@@ -346,7 +346,7 @@ __attribute__((format(printf, 3, 4))) static void append(char *buf, size_t size,
     }
     va_list ap;
     va_start(ap, fmt);
-    (void)vsnprintf(buf + used, size - used, fmt, ap);
+    (void)vsnprintf(buf + used, size - used, fmt, ap); /* NOLINT(clang-analyzer-valist.Uninitialized): va_start above */
     va_end(ap);
 }
 

@@ -129,7 +129,7 @@ const link_replay_cmd_t *link_replay_find(const link_replay_t *r, int64_t seq)
 
 static bool same_double(double a, double b)
 {
-    return memcmp(&a, &b, sizeof a) == 0;
+    return memcmp(&a, &b, sizeof a) == 0; /* NOLINT(bugprone-suspicious-memory-comparison): bit for bit (-0, NaN) on purpose */
 }
 
 bool link_replay_compare(const uint8_t recorded[LINK_REPLAY_CMD_BYTES],
