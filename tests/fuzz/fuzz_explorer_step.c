@@ -319,6 +319,12 @@ static void check_views(const explorer_t *ex, const snapshot_t *s, const explore
     }
 }
 
+/* A landmark id the core takes (EXPLORE_MAX_LANDMARK_ID may be the whole of uint16_t). */
+static bool id_ok(uint32_t id)
+{
+    return id <= (uint32_t)EXPLORE_MAX_LANDMARK_ID;
+}
+
 /* What must hold between the snapshot before a step and the one after it. */
 static void check_step(const snapshot_t *b, const snapshot_t *a, const explorer_def_t *def,
                        const sensor_frame_t *f, rule_t *rule, explore_status_t rc,
@@ -371,7 +377,7 @@ static void check_step(const snapshot_t *b, const snapshot_t *a, const explorer_
     uint32_t bad_obs = 0, repeated = 0, bad_beams = 0;
     for (uint32_t i = 0; i < f->obs_count; ++i) {
         const landmark_obs_t *o = &f->obs[i];
-        if (o->id > EXPLORE_MAX_LANDMARK_ID || o->range_mm < 0 || o->range_bound_mm < 0) {
+        if (!id_ok(o->id) || o->range_mm < 0 || o->range_bound_mm < 0) {
             bad_obs++;
             continue;
         }
@@ -440,7 +446,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         const char *t = getenv("FUZZ_TRACE");
         trace = t != NULL && t[0] == '1';
     }
-    fuzz_reader_t r = fuzz_reader(data, size);
+    fuzz_reader_t r = fuzz_reader_init(data, size);
     const frame_stream_header_t h = frame_stream_read_header(&r);
     const explorer_def_t def = frame_stream_def(&h);
     const bool twin = (h.options & FRAME_STREAM_OPT_TWIN) != 0u;

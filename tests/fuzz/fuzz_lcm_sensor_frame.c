@@ -358,10 +358,13 @@ size_t LLVMFuzzerCustomMutator(uint8_t *data, size_t size, size_t max_size, unsi
         /* the fields in use more often than the ones beyond the counts */
         uint32_t field = rng_next(&rng) % FIELD_COUNT;
         if (rng_next(&rng) % 2u == 0u) {
-            if (field >= 41u && w.obs_count > 0 && w.obs_count <= 16) {
-                field = 41u + 7u * (rng_next(&rng) % (uint32_t)w.obs_count) + (field - 41u) % 7u;
-            } else if (field >= 7u && field < 39u && w.range_count > 0 && w.range_count <= 32) {
-                field = 7u + rng_next(&rng) % (uint32_t)w.range_count;
+            const uint32_t obs = w.obs_count > 0 && w.obs_count <= 16 ? (uint32_t)w.obs_count : 0u;
+            const uint32_t beams = w.range_count > 0 && w.range_count <= 32 ? (uint32_t)w.range_count : 0u;
+            if (field >= 41u && obs > 0u) {
+                const uint32_t which = rng_next(&rng) % obs;
+                field = 41u + 7u * which + (field - 41u) % 7u;
+            } else if (field >= 7u && field < 39u && beams > 0u) {
+                field = 7u + rng_next(&rng) % beams;
             }
         }
         mutate_field(&w, field, &rng);

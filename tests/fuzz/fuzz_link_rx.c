@@ -209,7 +209,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     static uint8_t body[LINK_MAX_WIRE + 2048u];
     static uint8_t wire[2u * (LINK_MAX_WIRE + 2048u)];
     static link_packet_t got;
-    fuzz_reader_t r = fuzz_reader(data, size);
+    fuzz_reader_t r = fuzz_reader_init(data, size);
     link_rx_init(&g_rx);
     memset(&g_ref, 0, sizeof g_ref);
     while (fuzz_left(&r) > 0u) {

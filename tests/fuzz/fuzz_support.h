@@ -36,7 +36,7 @@ typedef struct fuzz_reader {
     size_t n;                    ///< bytes left
 } fuzz_reader_t;
 
-static inline fuzz_reader_t fuzz_reader(const uint8_t *data, size_t size)
+static inline fuzz_reader_t fuzz_reader_init(const uint8_t *data, size_t size)
 {
     fuzz_reader_t r;
     r.p = data;
