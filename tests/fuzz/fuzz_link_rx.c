@@ -109,7 +109,7 @@ static int ref_packet(ref_rx_t *r)
     if (ref_crc32(dec, n - 4u) != le32(&dec[n - 4u])) {
         return ref_refuse(r, LINK_ERR_CRC);
     }
-    if (dec[0] != 1u) {
+    if (dec[0] != (uint8_t)LINK_VERSION) { /* the protocol version of the build */
         return ref_refuse(r, LINK_ERR_VERSION);
     }
     if (dec[1] < 1u || dec[1] > 6u) {
