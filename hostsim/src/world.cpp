@@ -15,7 +15,8 @@
 // finite and within the wire's limits. The pairwise checks of the layout and of each contour's
 // simplicity look only at pairs whose bounding boxes meet (a sweep along one axis), so loading
 // grows with the number of obstacles times their near neighbours, not with its square, and
-// refuses the same files with the same messages as checking every pair would.
+// refuses the same files with the same messages as checking every pair would; those pairs are
+// counted, and limited, before they are tested.
 #include "world.hpp"
 
 #include <fcntl.h>
@@ -215,8 +216,9 @@ Box obstacle_box(const Obstacle &o, double margin) {
     return Box{b.x0 - margin, b.y0 - margin, b.x1 + margin, b.y1 + margin};
 }
 
-/// Calls visit(i, j), i < j, once for every pair of boxes that meet (closed intervals). The boxes
-/// are swept in order of their lower edge along the axis on which they spread most: the work is
+/// Calls visit(i, j), i < j, for every pair of boxes that meet (closed intervals), until it
+/// returns false. The boxes are swept in order of their lower edge along the axis on which they
+/// overlap least (the sum of their extents over the spread of the whole set): the work is
 /// n log n plus the pairs that overlap along that axis, where checking every pair is n². The
 /// order of the calls depends on the boxes alone (ties broken by index).
 template <typename Visit>
@@ -226,14 +228,17 @@ void for_each_meeting_pair(const std::vector<Box> &boxes, Visit &&visit) {
         return;
     }
     constexpr double inf = std::numeric_limits<double>::infinity();
-    double lo_x = inf, hi_x = -inf, lo_y = inf, hi_y = -inf;
+    double lo_x = inf, hi_x = -inf, lo_y = inf, hi_y = -inf, sum_x = 0.0, sum_y = 0.0;
     for (const Box &b : boxes) {
         lo_x = std::min(lo_x, b.x0);
         hi_x = std::max(hi_x, b.x1);
         lo_y = std::min(lo_y, b.y0);
         hi_y = std::max(hi_y, b.y1);
+        sum_x += b.x1 - b.x0;
+        sum_y += b.y1 - b.y0;
     }
-    const bool along_x = hi_x - lo_x >= hi_y - lo_y;
+    // sum_x / spread_x <= sum_y / spread_y, without dividing (spreads are positive: boxes are grown).
+    const bool along_x = sum_x * (hi_y - lo_y) <= sum_y * (hi_x - lo_x);
     const auto lower = [&](size_t i) { return along_x ? boxes[i].x0 : boxes[i].y0; };
     const auto upper = [&](size_t i) { return along_x ? boxes[i].x1 : boxes[i].y1; };
     std::vector<size_t> order(n);
@@ -246,11 +251,18 @@ void for_each_meeting_pair(const std::vector<Box> &boxes, Visit &&visit) {
         const double end = upper(i);
         for (size_t q = p + 1; q < n && lower(order[q]) <= end; ++q) {
             const size_t j = order[q];
-            if (boxes[i].meets(boxes[j])) {
-                visit(std::min(i, j), std::max(i, j));
+            if (boxes[i].meets(boxes[j]) && !visit(std::min(i, j), std::max(i, j))) {
+                return;
             }
         }
     }
+}
+
+/// The number of pairs of boxes that meet, counted up to limit + 1.
+size_t meeting_pairs(const std::vector<Box> &boxes, size_t limit) {
+    size_t pairs = 0;
+    for_each_meeting_pair(boxes, [&](size_t, size_t) { return ++pairs <= limit; });
+    return pairs;
 }
 
 /// Whether the contours of a and b come closer than `tol` (m): obstacle_contour_gap(a, b) < tol,
@@ -934,20 +946,26 @@ void Loader::check_polygon(std::vector<Vec2> &poly, const std::string &e) const 
     for (size_t i = 0; i < n; ++i) {
         boxes[i] = segment_box(poly[i], poly[(i + 1) % n], kContactTol_m);
     }
+    if (meeting_pairs(boxes, kMaxEdgePairs) > kMaxEdgePairs) {
+        fail(e, "more than " + std::to_string(kMaxEdgePairs) +
+                    " pairs of polygon edges whose bounding boxes meet, the limit (long edges side by side: "
+                    "split them)");
+    }
     bool crossed = false;
     size_t first_i = 0, first_k = 0;
     for_each_meeting_pair(boxes, [&](size_t i, size_t k) {
         if (k == i + 1 || (i == 0 && k == n - 1)) {
-            return;  // adjacent edges share a vertex
+            return true;  // adjacent edges share a vertex
         }
         if (crossed && (first_i < i || (first_i == i && first_k < k))) {
-            return;  // an earlier pair already fails
+            return true;  // an earlier pair already fails
         }
         if (segment_distance(poly[i], poly[(i + 1) % n], poly[k], poly[(k + 1) % n]) < kContactTol_m) {
             crossed = true;
             first_i = i;
             first_k = k;
         }
+        return true;
     });
     if (crossed) {
         const Vec2 a = poly[first_i], b = poly[(first_i + 1) % n], c = poly[first_k], d = poly[(first_k + 1) % n];
@@ -1116,10 +1134,10 @@ void Loader::check_obstacle_layout(const World &w, const std::vector<Box> &boxes
                 contours_within(w.obstacles[room], boxes[room], w.obstacles[other], boxes[other], kContactTol_m)) {
                 consider(f);
             }
-            return;
+            return true;
         }
         if (failed && !(Failure{k, 1, i, 0} < first)) {
-            return;  // nothing this pair could find comes before the failure already found
+            return true;  // nothing this pair could find comes before the failure already found
         }
         if (contours_within(a, boxes[i], b, boxes[k], kContactTol_m)) {
             consider(Failure{k, 1, i, 0});
@@ -1128,6 +1146,7 @@ void Loader::check_obstacle_layout(const World &w, const std::vector<Box> &boxes
         } else if (obstacle_contains(b, contour_point(a))) {
             consider(Failure{k, 1, i, 2});
         }
+        return true;
     });
     if (!failed) {
         return;
@@ -1294,6 +1313,12 @@ World Loader::load(const std::string &text) {
     boxes.reserve(w.obstacles.size());
     for (const Obstacle &o : w.obstacles) {
         boxes.push_back(obstacle_box(o, kContactTol_m));
+    }
+    // The work of the pair checks is bounded before it is done.
+    if (meeting_pairs(boxes, kMaxObstaclePairs) > kMaxObstaclePairs) {
+        fail("obstacles", "more than " + std::to_string(kMaxObstaclePairs) +
+                              " pairs of obstacles whose bounding boxes meet, the limit (long obstacles side by side: "
+                              "split them)");
     }
     check_start(w, boxes);
     check_obstacle_layout(w, boxes);

@@ -133,6 +133,13 @@ inline constexpr std::size_t kMaxTotalVertices = 250000;
 /// firmware/core/include/explore/config.h). A world with more is refused: the run could
 /// never classify the rest.
 inline constexpr std::size_t kMaxLandmarks = 32;
+/// Most pairs of obstacles whose bounding boxes (grown by the 1 mm contact tolerance) meet: the
+/// pairs the layout rules test one by one (a room of boxes apart has one pair per obstacle, with
+/// the wall). It bounds the load time of a hostile world of long thin obstacles side by side.
+inline constexpr std::size_t kMaxObstaclePairs = 1000000;
+/// Most pairs of edges of one polygon whose bounding boxes meet (the same, for the test that
+/// its contour is simple; a regular 1000-gon has 2000).
+inline constexpr std::size_t kMaxEdgePairs = 100000;
 /// Longest name or obstacle id, bytes.
 inline constexpr std::size_t kMaxIdentifierBytes = 64;
 /// Every point of a world (start, vertices, circles, landmarks) lies within this distance

@@ -1098,6 +1098,30 @@ void test_count_limits(void **) {
     expect_error(doc(kRobot, obstacles_with(""), on_wall(33)), "landmarks",
                  "33 landmarks, more than the explorer can hold (32, EXPLORE_MAX_LANDMARKS): the run could not "
                  "classify them all");
+    // Pairs whose bounding boxes meet, counted before they are tested one by one: 1500 long
+    // diagonal bars side by side (1.4 mm apart, none touching) meet in 1,125,750 pairs.
+    std::string bars = R"([{"id": "walls", "kind": "opaque", "polygon": [[-5,-5],[400,-5],[400,110],[-5,110]]})";
+    for (int i = 0; i < 1500; ++i) {
+        char b[160];
+        const double x = 1 + i * 0.0135;
+        std::snprintf(b, sizeof b, R"(, {"id": "bar%d", "kind": "opaque", "polygon": [[%.4f,0],[%.4f,0],[%.4f,100],[%.4f,100]]})", i,
+                      x, x + 0.011, x + 100.011, x + 100);
+        bars += b;
+    }
+    expect_error(doc(R"({"start": [-4, 50, 0], "radius": 0.2})", bars + "]", "[]"), "obstacles",
+                 "more than 1000000 pairs of obstacles whose bounding boxes meet, the limit (long obstacles side by "
+                 "side: split them)");
+    // The same within one polygon: a zigzag of 1000 long edges side by side.
+    std::string zigzag = R"([{"id": "zig", "kind": "opaque", "polygon": [)";
+    for (int i = 0; i < 500; ++i) {
+        char v[96];
+        const double x = 1 + i * 0.03;
+        std::snprintf(v, sizeof v, i % 2 == 0 ? "%s[%.2f,1],[%.2f,51]" : "%s[%.2f,51],[%.2f,1]", i ? "," : "",
+                      i % 2 == 0 ? x : x + 50, i % 2 == 0 ? x + 50 : x);
+        zigzag += v;
+    }
+    expect_error(doc(R"({"start": [-4, 50, 0], "radius": 0.2})", zigzag + "]}]", "[]"), "obstacles[0] \"zig\"",
+                 "more than 100000 pairs of polygon edges whose bounding boxes meet, the limit");
     // JSON values in all: the root, "format", the array and its zeros.
     const auto values = [](size_t n) {
         std::string t = R"({"format": "explore-world/1", "x": [0)";
