@@ -402,7 +402,10 @@ size_t edit_distance(const std::string &a, const std::string &b) {
 // (nlohmann's callback parser would give the depth too, but it looks through an array's
 // elements each time one of them ends: quadratic in the length of the obstacle list.)
 
-class TreeBuilder : public nlohmann::json_sax<json> {
+// The implicit destructor frees the tree through nlohmann's basic_json destructor, which
+// clang-tidy sees reach an allocation (its iterative destroy keeps a stack); that destructor is
+// noexcept by nlohmann's design, as in every json object.
+class TreeBuilder : public nlohmann::json_sax<json> {  // NOLINT(bugprone-exception-escape): see above
 public:
     bool null() override { return add(json(nullptr)); }
     bool boolean(bool v) override { return add(json(v)); }
