@@ -71,7 +71,8 @@ def bounds_for(world: dict) -> Dict[str, int]:
 
 
 def load_bounds(world_path: Path) -> Dict[str, int]:
-    return bounds_for(json.loads(Path(world_path).read_text()))
+    from explore_tools import world as worldmod  # read as hostsim reads it (a byte order mark skipped)
+    return bounds_for(worldmod.read_json(Path(world_path)))
 
 
 def firmware_args(b: Dict[str, int]) -> List[str]:

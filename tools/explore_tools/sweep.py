@@ -80,19 +80,19 @@ LAUNCH_PARAM = "max_sim_time"
 #: world keys a sweep may set: (lower bound, lower inclusive, upper bound, upper inclusive)
 #: as hostsim/worlds/README.md gives them
 WORLD_PARAMS: Dict[str, Tuple[float, bool, Optional[float], bool]] = {
-    "noise.k_r": (0.0, True, None, False),
-    "noise.k_a_deg": (0.0, True, None, False),
-    "noise.range_noise": (0.0, True, None, False),
+    "noise.k_r": (0.0, True, 1.0, True),
+    "noise.k_a_deg": (0.0, True, 5.0, True),
+    "noise.range_noise": (0.0, True, 1.0, True),
     "noise.odom_trans_frac": (0.0, True, 1.0, False),
     "noise.odom_rot_frac": (0.0, True, 1.0, False),
-    "noise.odom_rot_per_m_deg": (0.0, True, None, False),
+    "noise.odom_rot_per_m_deg": (0.0, True, 10.0, True),
     "noise.control_v_frac": (0.0, True, 1.0, False),
     "noise.control_omega_frac": (0.0, True, 1.0, False),
-    "robot.max_speed": (0.0, False, None, False),
-    "robot.max_turn_deg_s": (0.0, False, None, False),
-    "sensors.vision_range": (0.0, False, None, False),
+    "robot.max_speed": (0.01, True, 5.0, True),
+    "robot.max_turn_deg_s": (1.0, True, 720.0, True),
+    "sensors.vision_range": (0.1, True, 30.0, True),
     "sensors.vision_half_angle_deg": (0.0, False, 180.0, True),
-    "sensors.range_max": (0.0, False, 65.535, True),
+    "sensors.range_max": (0.1, True, 65.535, True),
 }
 PARAMS = dict(WORLD_PARAMS, **{LAUNCH_PARAM: (0.0, False, None, False)})
 
@@ -230,11 +230,12 @@ def plan_grid(worlds: Sequence[Tuple[str, Path, str, Optional[int]]], seeds: Seq
 
 def world_text(world_file: Path, values: Dict[str, float]) -> str:
     """The world file, or a copy with each world parameter in ``values`` set."""
-    text = Path(world_file).read_text()
+    text = Path(world_file).read_text(encoding="utf-8")
     world_values = {k: v for k, v in values.items() if k in WORLD_PARAMS}
     if not world_values:
-        return text
-    doc = json.loads(text)
+        return text[1:] if text.startswith("\ufeff") else text  # a byte order mark is skipped, as hostsim does
+    from explore_tools import world as worldmod
+    doc = worldmod.read_json(Path(world_file))
     for key, v in world_values.items():
         section, field = key.split(".", 1)
         doc.setdefault(section, {})[field] = v
