@@ -90,6 +90,48 @@ void frame_stream_read_frame(fuzz_reader_t *r, frame_stream_t *s, sensor_frame_t
     s->last_utime = f->utime;
 }
 
+static int32_t clamp_i32(int32_t v, int32_t lo, int32_t hi)
+{
+    return v < lo ? lo : (v > hi ? hi : v);
+}
+
+void frame_stream_wire_range(sensor_frame_t *f)
+{
+    if (f->utime < 0) {
+        f->utime = 0;
+    }
+    f->odom_dx_mm = clamp_i32(f->odom_dx_mm, -FRAME_STREAM_WIRE_MAX_MM, FRAME_STREAM_WIRE_MAX_MM);
+    f->odom_dy_mm = clamp_i32(f->odom_dy_mm, -FRAME_STREAM_WIRE_MAX_MM, FRAME_STREAM_WIRE_MAX_MM);
+    if (f->range_count > EXPLORE_MAX_RANGE_BEAMS) {
+        f->range_count = EXPLORE_MAX_RANGE_BEAMS;
+    }
+    if (f->range_count == 0u) {
+        f->range_max_mm = 0u;
+        memset(f->range_mm, 0, sizeof f->range_mm);
+    } else if (f->range_max_mm == 0u) {
+        f->range_max_mm = 1u;
+    }
+    for (uint32_t i = 0; i < f->range_count; ++i) {
+        if (f->range_mm[i] > f->range_max_mm) {
+            f->range_mm[i] = f->range_max_mm;
+        }
+    }
+    if (f->obs_count > EXPLORE_MAX_OBSERVATIONS) {
+        f->obs_count = EXPLORE_MAX_OBSERVATIONS;
+    }
+    for (uint32_t i = 0; i < f->obs_count; ++i) {
+        landmark_obs_t *o = &f->obs[i];
+        o->range_mm = clamp_i32(o->range_mm, 0, FRAME_STREAM_WIRE_MAX_MM);
+        o->range_bound_mm = clamp_i32(o->range_bound_mm, 0, FRAME_STREAM_WIRE_MAX_BOUND_MM);
+        if (o->bearing_bound_bam > FRAME_STREAM_WIRE_MAX_ANGLE_BOUND_BAM) {
+            o->bearing_bound_bam = (uint16_t)FRAME_STREAM_WIRE_MAX_ANGLE_BOUND_BAM;
+        }
+        if (o->heading_bound_bam > FRAME_STREAM_WIRE_MAX_ANGLE_BOUND_BAM) {
+            o->heading_bound_bam = (uint16_t)FRAME_STREAM_WIRE_MAX_ANGLE_BOUND_BAM;
+        }
+    }
+}
+
 /* ---- writing ------------------------------------------------------------------------------ */
 
 static uint8_t *put_u8(uint8_t *p, uint8_t v)

@@ -6,7 +6,9 @@
  * Layout, every field little-endian:
  *   header (14 bytes)
  *     u8  mode            explorer_mode_t, taken modulo 3
- *     u8  options         bit 0: step a twin explorer beside the first and compare (determinism)
+ *     u8  options         bit 0: step a twin explorer beside the first and compare (determinism);
+ *                         bit 1: wire range, every frame clamped to what frame_codec_to_core
+ *                         makes of a wire frame it accepts (frame_stream_wire_range)
  *     u16 search_target   landmark id searched for (search mode)
  *     u16 cruise_mm_s     0: the default; else given to explorer_init as it is
  *     u16 robot_radius_mm 0: the default; likewise
@@ -41,6 +43,14 @@
 #define FRAME_STREAM_HEADER_BYTES 14u
 
 #define FRAME_STREAM_OPT_TWIN 0x01u
+#define FRAME_STREAM_OPT_WIRE 0x02u
+
+/// Largest odometry increment and observation range the host bridge passes, mm
+/// (FRAME_CODEC_MAX_LENGTH_M, 1000 m), and the largest bounds it makes of them (a bound is rounded
+/// outward: at most one unit more than the value's, plus the value's rounding).
+#define FRAME_STREAM_WIRE_MAX_MM 1000000
+#define FRAME_STREAM_WIRE_MAX_BOUND_MM (FRAME_STREAM_WIRE_MAX_MM + 2)
+#define FRAME_STREAM_WIRE_MAX_ANGLE_BOUND_BAM 32770u
 
 #define FRAME_STREAM_BUMPER 0x01u
 #define FRAME_STREAM_SEQ 0x02u
@@ -76,6 +86,12 @@ frame_stream_t frame_stream_start(const explorer_def_t *def);
 
 /// Read one frame into *f (every entry beyond the counts read zero).
 void frame_stream_read_frame(fuzz_reader_t *r, frame_stream_t *s, sensor_frame_t *f);
+
+/// Clamp *f to what the host bridge can deliver: utime >= 0; |dx|, |dy| <= 1000 m; at most
+/// EXPLORE_MAX_RANGE_BEAMS beams (and a ring's maximum of at least 1 mm) and
+/// EXPLORE_MAX_OBSERVATIONS observations; beams within range_max_mm; observation ranges
+/// 0..1000 m, their bounds within what outward rounding makes of 1000 m and π.
+void frame_stream_wire_range(sensor_frame_t *f);
 
 /// Write the header into out (FRAME_STREAM_HEADER_BYTES bytes of room); returns the bytes written.
 size_t frame_stream_put_header(const frame_stream_header_t *h, uint8_t *out);

@@ -26,6 +26,9 @@
  *     a step (log-odds within ±64);
  *   - with the header's twin option, a second explorer (its storage filled with garbage before
  *     explorer_init) gets the same frames and must answer every one the same, bit for bit.
+ * With the header's wire option every frame is first clamped to what the host bridge can deliver
+ * (frame_stream_wire_range); FUZZ_WIRE_ONLY=1 in the environment skips every input without it,
+ * so a long run can explore past a bug that needs values beyond the wire's.
  */
 #include <stdbool.h>
 #include <stddef.h>
@@ -441,20 +444,26 @@ static void trace_frame(uint32_t step, const sensor_frame_t *f, explore_status_t
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    static int trace = -1;
+    static int trace = -1, wire_only = -1;
     if (trace < 0) {
         const char *t = getenv("FUZZ_TRACE");
+        const char *w = getenv("FUZZ_WIRE_ONLY");
         trace = t != NULL && t[0] == '1';
+        wire_only = w != NULL && w[0] == '1';
     }
     fuzz_reader_t r = fuzz_reader_init(data, size);
     const frame_stream_header_t h = frame_stream_read_header(&r);
     const explorer_def_t def = frame_stream_def(&h);
     const bool twin = (h.options & FRAME_STREAM_OPT_TWIN) != 0u;
+    const bool wire = (h.options & FRAME_STREAM_OPT_WIRE) != 0u;
+    if (wire_only && !wire) {
+        return -1; /* FUZZ_WIRE_ONLY: only what the host bridge can deliver */
+    }
     memset(&g_ex, 0, sizeof g_ex);
     if (trace) {
-        fprintf(stderr, "definition: mode %d search_target %u cruise %d mm/s radius %d mm standoff %d mm period %u us%s\n",
+        fprintf(stderr, "definition: mode %d search_target %u cruise %d mm/s radius %d mm standoff %d mm period %u us%s%s\n",
                 (int)def.mode, def.search_target, def.cruise_mm_s, def.robot_radius_mm, def.standoff_mm,
-                def.period_us, twin ? ", twin" : "");
+                def.period_us, twin ? ", twin" : "", wire ? ", wire range" : "");
     }
     if (explorer_init(&g_ex, &def) != EXPLORE_OK) {
         return -1; /* a definition init refuses: not worth keeping in the corpus */
@@ -474,6 +483,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     for (uint32_t step = 1; fuzz_left(&r) > 0u; ++step) {
         sensor_frame_t f;
         frame_stream_read_frame(&r, &stream, &f);
+        if (wire) {
+            frame_stream_wire_range(&f);
+        }
         motion_cmd_t cmd;
         memset(&cmd, 0x5A, sizeof cmd);
         const explore_status_t rc = explorer_step(&g_ex, &f, &cmd);

@@ -191,6 +191,9 @@ static void step_corpus(void)
         if (k % 5u == 2u) {
             h.options = FRAME_STREAM_OPT_TWIN;
         }
+        if (k % 2u == 1u) {
+            h.options |= FRAME_STREAM_OPT_WIRE; /* the run's frames are within it anyway */
+        }
         size_t n = frame_stream_put_header(&h, g_buf);
         const explorer_def_t def = frame_stream_def(&h);
         frame_stream_t s = frame_stream_start(&def);
