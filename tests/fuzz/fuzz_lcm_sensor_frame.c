@@ -30,6 +30,7 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "explore_channels.h"
 #include "explore_sensor_frame_t.h"
 #include "frame_codec.h"
 #include "fuzz_support.h"
@@ -161,7 +162,7 @@ static void check_accepted(const explore_sensor_frame_t *w, const sensor_frame_t
 static void check_packet(const uint8_t *packet, size_t size)
 {
     static intake_t in;
-    intake_init(&in, "fuzz", "EXPLORE_SENSOR", 0);
+    intake_init(&in, "fuzz", EXPLORE_CHANNEL_SENSOR, 0);
     const uint8_t state = (uint8_t)(size % 8u);
     sensor_frame_t frame;
     explore_motion_cmd_t stop;

@@ -26,7 +26,9 @@ def _scalar(typename: str, n: int) -> Any:
     if typename in ("int8_t", "byte"):
         return (n * 7) % 100 - (0 if typename == "byte" else 50)
     if typename in ("int16_t", "int32_t", "int64_t"):
-        return {"int16_t": 1000, "int32_t": 100000, "int64_t": 10**12}[typename] + n
+        if typename == "int16_t":
+            return 1000 + n % 30000  # within the type however deep the nesting made n
+        return {"int32_t": 100000, "int64_t": 10**12}[typename] + n
     if typename == "float":
         return n + 0.25  # exact in binary32
     if typename == "double":
