@@ -179,14 +179,22 @@ nav_cmd_t nav_go_toward(const nav_def_t *def, int32_t dist_mm, int32_t bearing_b
                      (int32_t)imath_shr_floor(s * dist_mm, TRIG_SHIFT));
 }
 
-/* The point estimate composed with one increment, exactly (rounded down): it has no bound. */
+/* The point estimate composed with one increment, exactly (rounded down): it has no bound. One
+ * that would leave ±NAV_ESTIMATE_LIMIT_MM of its landmark is dropped (valid = 0) rather than
+ * wrapped: the landmark is then as unknown as one never seen. */
 static void estimate_odometry(nav_estimate_t *e, int32_t dx_mm, int32_t dy_mm, int32_t dtheta_bam)
 {
     const int64_t c = trig_cos(e->theta_bam), s = trig_sin(e->theta_bam);
     int64_t dx, dy;
     imath_rotate_q15(c, s, dx_mm, dy_mm, &dx, &dy);
-    e->x_mm += (int32_t)dx;
-    e->y_mm += (int32_t)dy;
+    const int64_t x = (int64_t)e->x_mm + dx, y = (int64_t)e->y_mm + dy;
+    if (x > NAV_ESTIMATE_LIMIT_MM || x < -NAV_ESTIMATE_LIMIT_MM || y > NAV_ESTIMATE_LIMIT_MM ||
+        y < -NAV_ESTIMATE_LIMIT_MM) {
+        e->valid = 0;
+        return;
+    }
+    e->x_mm = (int32_t)x;
+    e->y_mm = (int32_t)y;
     e->theta_bam = trig_wrap_bam(e->theta_bam + dtheta_bam);
 }
 

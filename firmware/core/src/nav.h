@@ -89,6 +89,10 @@ typedef struct nav_track {
     nav_estimate_t est;          ///< the unbounded point estimate (kept when `valid` drops)
 } nav_track_t;
 
+/// Farthest a point estimate may be from its landmark, mm (1000 km); one carried farther is
+/// dropped, so no sum of increments overflows its `int32_t`.
+#define NAV_ESTIMATE_LIMIT_MM 1000000000
+
 /// Largest position width a track may grow to before it is dropped, mm.
 #define NAV_TRACK_MAX_WIDTH_MM 6000
 
