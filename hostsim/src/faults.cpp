@@ -3,6 +3,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <map>
@@ -50,34 +51,51 @@ bool FaultSpec::any() const
            odom_bias_scale != 0 || odom_bias_deg_per_m != 0 || odom_slip > 0 || kidnap_at_s >= 0;
 }
 
+bool fault_known(const std::string &name) { return settings().count(name) != 0; }
+
+std::string fault_names()
+{
+    std::string names;
+    for (const auto &[name, s] : settings()) names += (names.empty() ? "" : ", ") + name;
+    return names;
+}
+
+std::string set_fault(const std::string &name, double v, FaultSpec &spec)
+{
+    const auto it = settings().find(name);
+    if (it == settings().end()) {
+        return "unknown fault '" + name + "' (names: " + fault_names() + ")";
+    }
+    const Setting &s = it->second;
+    if (!std::isfinite(v) || v < s.lo || v > s.hi || (s.integer && v != std::floor(v))) {
+        char text[128];
+        std::snprintf(text, sizeof text, "%s: %g is not %s %g..%g", name.c_str(), v,
+                      s.integer ? "a whole number in" : "in", s.lo, s.hi);
+        return text;
+    }
+    s.set(spec, v);
+    return "";
+}
+
 std::string parse_fault(const std::string &text, FaultSpec &spec)
 {
     const size_t eq = text.find('=');
-    std::string names;
-    for (const auto &[name, s] : settings()) names += (names.empty() ? "" : ", ") + name;
     if (eq == std::string::npos) {
-        return "--fault wants NAME=VALUE, not '" + text + "' (names: " + names + ")";
+        return "--fault wants NAME=VALUE, not '" + text + "' (names: " + fault_names() + ")";
     }
     const std::string name = text.substr(0, eq);
     const std::string value = text.substr(eq + 1);
-    const auto it = settings().find(name);
-    if (it == settings().end()) {
-        return "--fault: unknown fault '" + name + "' (names: " + names + ")";
+    if (settings().find(name) == settings().end()) {
+        return "--fault: unknown fault '" + name + "' (names: " + fault_names() + ")";
     }
-    const Setting &s = it->second;
     errno = 0;
     char *end = nullptr;
     const double v = std::strtod(value.c_str(), &end);
     if (value.empty() || end == nullptr || *end != '\0' || errno != 0 || !std::isfinite(v)) {
         return "--fault " + name + ": '" + value + "' is not a number";
     }
-    if (v < s.lo || v > s.hi || (s.integer && v != std::floor(v))) {
-        char range[96];
-        std::snprintf(range, sizeof range, "%s %g..%g", s.integer ? "a whole number in" : "in", s.lo, s.hi);
-        return "--fault " + name + ": " + value + " is not " + range;
-    }
-    s.set(spec, v);
-    return "";
+    const std::string why = set_fault(name, v, spec);
+    return why.empty() ? why : "--fault " + why;
 }
 
 Faults::Faults(const FaultSpec &spec, uint64_t seed) : spec_(spec), rng_(seed ^ 0xFA017FA017FA017Full) {}

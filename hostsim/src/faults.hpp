@@ -34,8 +34,18 @@ struct FaultSpec {
     bool any() const;
 };
 
+/// Set the fault `name` of `spec` to `value`: "" when the name is known and the value within its
+/// range, else the message ("NAME: VALUE is not in LO..HI", "unknown fault 'NAME' (names: ...)").
+std::string set_fault(const std::string &name, double value, FaultSpec &spec);
+
 /// Parse one "NAME=VALUE" of --fault into `spec`; "" when it is good, else the message.
 std::string parse_fault(const std::string &text, FaultSpec &spec);
+
+/// Whether `name` is a fault's name.
+bool fault_known(const std::string &name);
+
+/// The faults' names, sorted, joined by ", " (for messages).
+std::string fault_names();
 
 /// What was injected, counted.
 struct FaultCounts {

@@ -46,7 +46,8 @@ void usage(FILE *to)
         "                        (probability per beam), sonar_stuck (beams); vision_miss,\n"
         "                        vision_misrecognition (probability per sighting); odom_bias_scale,\n"
         "                        odom_bias_deg_per_m, odom_slip (probability per frame),\n"
-        "                        odom_slip_frac; kidnap_at_s (back to the start pose at that time)\n"
+        "                        odom_slip_frac; kidnap_at_s (back to the start pose at that time).\n"
+        "                        A world's \"faults\" block sets the same names; --fault overrides\n"
         "  --mode explore|search what the firmware was told to do (for the summary)\n"
         "  --search ID           the searched landmark id (implies --mode search)\n"
         "  --odom-bound-trans-permille N, --odom-bound-trans-mm MM, --odom-bound-rot-permille N,\n"
@@ -148,8 +149,11 @@ int main(int argc, char **argv)
         else if (a == "--peer-timeout") opt.peer_timeout_s = parse_double("--peer-timeout", value(), 0.0, 3600.0);
         else if (a == "--peer-pid") opt.peer_pid = static_cast<long>(parse_int("--peer-pid", value(), 1, 4194304));
         else if (a == "--fault") {
-            const std::string why = hostsim::parse_fault(value(), opt.faults);
+            hostsim::FaultSpec checked;
+            const std::string text = value();
+            const std::string why = hostsim::parse_fault(text, checked);
             if (!why.empty()) bad(why);
+            opt.faults.push_back(text);
         }
         else if (a == "--mode") {
             opt.mode = value();

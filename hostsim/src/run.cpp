@@ -531,8 +531,12 @@ int run_simulation(const World &world, const RunOptions &opt)
         return 1;
     }
     Simulator sim(world, opt.seed);
-    Faults faults(opt.faults, opt.seed);
-    if (opt.faults.any()) {
+    FaultSpec fault_spec = world.faults;  // the world's block, then --fault over it
+    for (const std::string &text : opt.faults) {
+        parse_fault(text, fault_spec);      // checked when the option was read
+    }
+    Faults faults(fault_spec, opt.seed);
+    if (fault_spec.any()) {
         sim.inject(&faults);
     }
     int64_t now_utime = 0;

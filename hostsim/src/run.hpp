@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <explore/channels.hpp>
 
@@ -27,8 +28,9 @@ struct RunOptions {
     double peer_timeout_s = 5.0;
     /// The firmware's process id, when known: its death ends the run at once ("aborted"). -1 = not known.
     long peer_pid = -1;
-    /// Faults injected on purpose (--fault; none by default).
-    FaultSpec faults;
+    /// Faults injected on purpose: the --fault settings ("NAME=VALUE", each checked when given),
+    /// applied over the world's "faults" block (none by default).
+    std::vector<std::string> faults;
     std::string mode = "explore";     ///< explore or search (for the summary)
     int search_target = -1;           ///< landmark id searched for, -1 = none
     bool progress = true;             ///< one-line progress on stderr

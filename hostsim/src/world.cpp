@@ -573,6 +573,7 @@ private:
     void load_robot(const json &j, RobotSpec &robot) const;
     void load_sensors(const json &j, SensorSpec &sensors) const;
     void load_noise(const json &j, NoiseSpec &noise) const;
+    void load_faults(const json &j, FaultSpec &faults) const;
     /// The ranges that join fields: one period's turn (robot, sensors, noise).
     void check_motion(const World &w) const;
     Obstacle load_obstacle(const json &j, size_t index) const;
@@ -840,6 +841,24 @@ void Loader::load_sensors(const json &j, SensorSpec &s) const {
     }
     if (j.contains("control_rate_hz")) {
         s.control_rate_hz = ranged(j, "control_rate_hz", kControlRateRange, e);
+    }
+}
+
+void Loader::load_faults(const json &j, FaultSpec &f) const {
+    const std::string e = "faults";
+    require_object(j, e);
+    for (const auto &item : j.items()) {
+        const std::string &key = item.key();
+        if (!fault_known(key)) {
+            fail(e, "unknown key " + in_quotes(shortened(key)) + "; allowed: " + fault_names());
+        }
+        if (!item.value().is_number()) {
+            fail(e, in_quotes(key) + " must be a number, got " + item.value().type_name() + " " + shown(item.value()));
+        }
+        const std::string why = set_fault(key, item.value().get<double>(), f);
+        if (!why.empty()) {
+            fail(e, why);
+        }
     }
 }
 
@@ -1268,7 +1287,7 @@ World Loader::load(const std::string &text) {
         fail("format", shown(*fmt) + " is not supported (expected \"" + std::string(kWorldFormat) + "\")");
     }
     check_keys(root, "top level",
-               {"format", "name", "description", "robot", "obstacles", "landmarks", "sensors", "noise"});
+               {"format", "name", "description", "robot", "obstacles", "landmarks", "sensors", "noise", "faults"});
     check_sizes(root);
     if (root.contains("name")) {
         w.name = identifier(root["name"], "\"name\"", "top level");
@@ -1294,6 +1313,9 @@ World Loader::load(const std::string &text) {
     }
     if (root.contains("noise")) {
         load_noise(root["noise"], w.noise);
+    }
+    if (root.contains("faults")) {
+        load_faults(root["faults"], w.faults);
     }
     check_motion(w);
 

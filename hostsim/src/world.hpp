@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "faults.hpp"
+
 namespace hostsim {
 
 struct Vec2 {
@@ -78,6 +80,9 @@ struct World {
     std::vector<Landmark> landmarks;
     SensorSpec sensors;
     NoiseSpec noise;
+    /// Faults injected into every run of the world (its "faults" block, with hostsim's --fault
+    /// names and ranges; none by default). --fault options override them one by one.
+    FaultSpec faults;
 
     /// Index of obstacle `id` in `obstacles`, or -1.
     int obstacle_index(const std::string &id) const;

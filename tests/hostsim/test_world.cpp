@@ -1623,6 +1623,35 @@ void test_odometry_bounds_cover_the_noise(void **) {
     assert_string_equal(hostsim::check_odometry_bounds(w, wide).c_str(), "");
 }
 
+/// A world's "faults" block: the names and ranges of hostsim's --fault, each checked; absent, no
+/// fault; --fault settings go over it one by one.
+void test_faults_block(void **) {
+    const auto with = [](const std::string &extra) { return doc(kRobot, obstacles_with(""), kGoodLandmarks, extra); };
+    World w = parse_ok(with(""));
+    assert_false(w.faults.any());
+    w = parse_ok(with(R"("faults": {"frame_drop": 0.05, "sonar_stuck": 2, "odom_bias_scale": -0.03, "kidnap_at_s": 200}, )"));
+    assert_true(w.faults.any());
+    expect_near(w.faults.frame_drop, 0.05, 0, "frame_drop");
+    assert_int_equal(w.faults.sonar_stuck, 2);
+    expect_near(w.faults.odom_bias_scale, -0.03, 0, "odom_bias_scale");
+    expect_near(w.faults.kidnap_at_s, 200, 0, "kidnap_at_s");
+    expect_near(w.faults.vision_miss, 0, 0, "vision_miss stays off");
+    // --fault over the block: the named setting changes, the others stay
+    hostsim::FaultSpec spec = w.faults;
+    assert_string_equal(hostsim::parse_fault("frame_drop=0.2", spec).c_str(), "");
+    expect_near(spec.frame_drop, 0.2, 0, "frame_drop overridden");
+    assert_int_equal(spec.sonar_stuck, 2);
+
+    expect_error(with(R"("faults": [0.1], )"), "faults", "must be an object, got array");
+    expect_error(with(R"("faults": {"frame_dorp": 0.1}, )"), "faults", "unknown key \"frame_dorp\"; allowed: frame_delay");
+    expect_error(with(R"("faults": {"frame_drop": "often"}, )"), "faults", "\"frame_drop\" must be a number, got string");
+    expect_error(with(R"("faults": {"frame_drop": true}, )"), "faults", "\"frame_drop\" must be a number, got boolean");
+    expect_error(with(R"("faults": {"frame_drop": 1.5}, )"), "faults", "frame_drop: 1.5 is not in 0..1");
+    expect_error(with(R"("faults": {"sonar_stuck": 2.5}, )"), "faults", "sonar_stuck: 2.5 is not a whole number in 0..64");
+    expect_error(with(R"("faults": {"odom_bias_deg_per_m": -50}, )"), "faults", "odom_bias_deg_per_m: -50 is not in -45..45");
+    expect_error(with(R"("faults": {"kidnap_at_s": 1e308}, )"), "faults", "kidnap_at_s: 1e+308 is not in 0..1e+07");
+}
+
 int main(int argc, char **argv) {
     if (argc >= 2 && std::strcmp(argv[1], "--validate") == 0) {
         return validate(argc, argv);
@@ -1649,6 +1678,7 @@ int main(int argc, char **argv) {
         cmocka_unit_test(test_landmark_checks),
         cmocka_unit_test(test_start_checks),
         cmocka_unit_test(test_sensor_and_noise_ranges),
+        cmocka_unit_test(test_faults_block),
         cmocka_unit_test(test_load_world_errors_name_the_file),
         cmocka_unit_test(test_polygons_become_counter_clockwise),
         cmocka_unit_test(test_defaults_when_absent),

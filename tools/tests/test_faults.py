@@ -81,3 +81,31 @@ def test_fault_over_the_suite(fault, tmp_path):
                     f"correct {correct:2d}  inconsistencies {s['faults']['inconsistencies']}  problems "
                     f"{[p['kind'] for p in s['problems']]}")
     print(f"\n{fault} ({', '.join(settings)}):\n  " + "\n  ".join(rows))
+
+
+def test_world_faults_block_and_fault_options_over_it(tmp_path):
+    """A world's "faults" block injects its faults into every run of it; a --fault setting goes
+    over the block's for its name alone, and the summary records what was in force."""
+    assert FIRMWARE.is_file() and HOSTSIM.is_file(), f"the sanitized builds are missing under {ASAN}"
+    world = json.loads((REPO / "hostsim" / "worlds" / "fig5_room.json").read_text(encoding="utf-8-sig"))
+    world["faults"] = {"vision_miss": 0.2, "frame_drop": 0.05, "sonar_stuck": 1}
+    path = tmp_path / "faulty.json"
+    path.write_text(json.dumps(world))
+    cmd_extra = ["frame_drop=0"]
+    res = _run(world=path, settings=cmd_extra, out=tmp_path / "run", port=7790)
+    info = f"stdout:\n{res.stdout[-2500:]}\nstderr:\n{res.stderr[-2500:]}"
+    assert res.returncode in (0, 1), info
+    s = json.loads((tmp_path / "run" / "summary.json").read_text())
+    spec, injected = s["faults"]["spec"], s["faults"]["injected"]
+    assert spec["vision_miss"] == 0.2 and spec["sonar_stuck"] == 1, spec
+    assert spec["frame_drop"] == 0, spec          # the option over the block
+    assert injected["sightings_missed"] > 0 and injected["beams_stuck"] > 0, injected
+    assert injected["frames_dropped"] == 0, injected
+
+    # a bad block is refused before the run, in one line naming the file and the block
+    world["faults"] = {"frame_drop": 2}
+    path.write_text(json.dumps(world))
+    res = subprocess.run([str(HOSTSIM), "--world", str(path), "--out", str(tmp_path / "bad")],
+                         capture_output=True, text=True, timeout=60)
+    assert res.returncode == 2, res
+    assert res.stderr.strip().splitlines()[-1].endswith("faulty.json: faults: frame_drop: 2 is not in 0..1"), res.stderr
