@@ -73,6 +73,15 @@ void check_world(const hostsim::World &w)
     for (double f : {n.odom_trans_frac, n.odom_rot_frac, n.control_v_frac, n.control_omega_frac}) {
         FUZZ_CHECK(in(f, 0.0, 1.0) && f < 1.0);
     }
+    const hostsim::FaultSpec &f = w.faults;  // the "faults" block: hostsim --fault's ranges
+    for (double p : {f.frame_drop, f.frame_duplicate, f.frame_delay, f.frame_reorder, f.sonar_dropout, f.sonar_garbage,
+                     f.vision_miss, f.vision_misrecognition, f.odom_slip, f.odom_slip_frac}) {
+        FUZZ_CHECK(in(p, 0.0, 1.0));
+    }
+    FUZZ_CHECK(in(f.frame_delay_ms, 0.0, 10000.0));
+    FUZZ_CHECK(f.sonar_stuck >= 0 && f.sonar_stuck <= 64);
+    FUZZ_CHECK(in(f.odom_bias_scale, -0.5, 0.5) && in(f.odom_bias_deg_per_m, -45.0, 45.0));
+    FUZZ_CHECK(f.kidnap_at_s == -1.0 || in(f.kidnap_at_s, 0.0, 1e7));
     // the most the robot may turn in one period
     FUZZ_CHECK(w.robot.max_turn_rad_s * (1.0 + n.control_omega_frac) / s.control_rate_hz <= 120.0 * kDeg * (1.0 + kEps));
 
