@@ -59,6 +59,8 @@ void usage(FILE *to)
         "                        odom_rot_frac <= rot/1000, odom_rot_per_m_deg within\n"
         "                        rot-bam-per-m plus what rot-bam - 1 covers over one frame\n"
         "  --quiet               no progress line\n"
+        "  --check               no run: load and check the world (with --fault and the odometry\n"
+        "                        bounds) and say so; exit 0 when good, 2 with its one line when not\n"
         "  --bench-physics N     no LCM: time N periods of physics and sensing under a scripted\n"
         "                        drive (back off and turn on bumps) and print periods per second\n"
         "  -h, --help            this text\n"
@@ -130,6 +132,7 @@ int main(int argc, char **argv)
 {
     hostsim::RunOptions opt;
     long long bench_periods = 0;
+    bool check_only = false;
     hostsim::OdometryBounds bounds;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -172,11 +175,12 @@ int main(int argc, char **argv)
             bounds.rot_bam_per_m = static_cast<int>(parse_int("--odom-bound-rot-bam-per-m", value(), 0, 65536));
         else if (a == "--odom-bound-rot-bam")
             bounds.rot_bam = static_cast<int>(parse_int("--odom-bound-rot-bam", value(), 1, 16384));
+        else if (a == "--check") check_only = true;
         else if (a == "--bench-physics") bench_periods = parse_int("--bench-physics", value(), 1, 100000000);
         else bad("unknown option '" + a + "'");
     }
     if (opt.world_file.empty()) bad("--world FILE is required");
-    if (opt.out_dir.empty() && bench_periods == 0) bad("--out DIR is required");
+    if (opt.out_dir.empty() && bench_periods == 0 && !check_only) bad("--out DIR is required");
     if (opt.mode == "search" && opt.search_target < 0) bad("--mode search needs --search ID");
 
     hostsim::World world;
@@ -192,6 +196,13 @@ int main(int argc, char **argv)
                              "bounds that cover it (tools/explore derives them from the world)\n",
                      uncovered.c_str());
         return 2;
+    }
+    if (check_only) {
+        hostsim::FaultSpec faults = world.faults;
+        for (const std::string &text : opt.faults) hostsim::parse_fault(text, faults);
+        std::printf("hostsim: %s: a good world: %zu obstacles, %zu landmarks%s\n", opt.world_file.c_str(),
+                    world.obstacles.size(), world.landmarks.size(), faults.any() ? ", faults injected" : "");
+        return 0;
     }
     if (bench_periods > 0) {
         return bench_physics(world, opt.seed, bench_periods);

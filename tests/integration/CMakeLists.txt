@@ -38,6 +38,20 @@ foreach(case lockstep determinism sigint no_firmware bad_world
             --worlds ${PROJECT_SOURCE_DIR}/hostsim/worlds --types-python ${EXPLORE_LCMTYPES_PYTHON_DIR})
   set_tests_properties(integration_hostsim_${case} PROPERTIES TIMEOUT 180 LABELS integration)
 endforeach()
+# Hostile input (tests/integration/hostile_test.py): a world nested 200 000 deep, numbers out of
+# range, 40 landmarks, a directory as the world (refused before the run by hostsim and the
+# launcher), 20 000 obstacles, foreign seq numbers mid-run, a flood of 10 000 frames, time going
+# backwards, trailing bytes, an id seen 16 times, frames dropped on the bus: each handled and
+# counted as docs/DESIGN.md says.
+foreach(case deep_nesting bad_numbers many_obstacles wedge_seq flood frame_rules dropped_frames)
+  add_test(NAME integration_hostile_${case}
+    COMMAND ${PROJECT_SOURCE_DIR}/tools/netns-run -- ${EXPLORE_PYTHON}
+            ${CMAKE_CURRENT_SOURCE_DIR}/hostile_test.py ${case}
+            --hostsim $<TARGET_FILE:hostsim> --firmware $<TARGET_FILE:explore-firmware>
+            --worlds ${PROJECT_SOURCE_DIR}/hostsim/worlds --types-python ${EXPLORE_LCMTYPES_PYTHON_DIR}
+            --tools ${PROJECT_SOURCE_DIR}/tools)
+  set_tests_properties(integration_hostile_${case} PROPERTIES TIMEOUT 300 LABELS integration)
+endforeach()
 add_test(NAME integration_hostsim_help COMMAND hostsim --help)
 set_tests_properties(integration_hostsim_help PROPERTIES PASS_REGULAR_EXPRESSION "--max-sim-time" LABELS integration)
 

@@ -284,7 +284,6 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
             faults: Optional[List[str]] = None) -> int:
     """One exploration run of ``world``, the core on ``target``; returns 0 when it ended
     normally."""
-    out.mkdir(parents=True, exist_ok=False)
     fw_args = ["--mode", "search", "--search", str(search)] if search is not None else ["--mode", "explore"]
     # odometry bounds that cover the world's noise, for the core and (so that it checks them) hostsim
     try:
@@ -293,6 +292,15 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
         print(f"explore: {world}: cannot read its noise block ({e})", file=sys.stderr)
         return 2
     fw_args += odombounds.firmware_args(bounds)
+    # the world, the faults and the bounds checked before anything starts: a bad world is
+    # refused with hostsim's one line and leaves no run directory
+    check = subprocess.run([str(hostsim), "--check", "--world", str(world), *odombounds.hostsim_args(bounds),
+                            *[a for f in (faults or []) for a in ("--fault", f)]],
+                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    if check.returncode != 0:
+        sys.stderr.write(check.stderr)
+        return 2 if check.returncode == 2 else 1
+    out.mkdir(parents=True, exist_ok=False)
     controller: Optional[Controller] = None
     if target == "host":
         fw = start_firmware(firmware, url, out / "firmware.log", fw_args)
@@ -493,7 +501,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         return run_loop(args.firmware, out, args.frame_source, args.seed, args.lcm_url, args.bad_packets)
     if not args.hostsim.is_file():
         ap.error(f"no hostsim binary at {args.hostsim}; build the host-release preset")
-    if not args.world.is_file():
+    if not args.world.exists():
         ap.error(f"no world file at {args.world}")
     out = args.out or _default_out(args.world.stem, args.seed)
     if out.exists():
