@@ -96,7 +96,8 @@ def test_print_summary_planning_line(tmp_path, capsys):
 
 
 def _descendant(root: int, name: str, timeout: float = 20.0) -> int:
-    """The pid of the process called ``name`` (its /proc comm) among ``root``'s descendants."""
+    """The pid of the process called ``name`` (its /proc comm) among ``root``'s descendants (not
+    the launcher's short ``hostsim --check`` of the world before the run)."""
     import time
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -116,7 +117,12 @@ def _descendant(root: int, name: str, timeout: float = 20.0) -> int:
             while p in parent and p != root and p > 1:
                 p = parent[p]
             if p == root and c == name[:15]:
-                return pid
+                try:
+                    argv = (Path("/proc") / str(pid) / "cmdline").read_bytes().split(b"\0")
+                except OSError:
+                    continue
+                if b"--check" not in argv:
+                    return pid
         time.sleep(0.1)
     raise AssertionError(f"no {name} under process {root}")
 
