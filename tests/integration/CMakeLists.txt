@@ -27,10 +27,10 @@ set_tests_properties(integration_firmware_bad_option PROPERTIES TIMEOUT 120 LABE
 
 # hostsim and explore-firmware over real LCM in a private namespace (tools/netns-run): lockstep,
 # determinism of the whole run's log, SIGINT, a missing firmware, a bad world; a firmware killed
-# or stopped mid-run, a second publisher's DONE, a run directory in use, a log that cannot be
+# or stopped mid-run, a simulator killed mid-run (the firmware's watchdog), a second publisher's DONE, a run directory in use, a log that cannot be
 # written.
 foreach(case lockstep determinism sigint no_firmware bad_world
-             firmware_killed firmware_stopped spoofed_done out_in_use full_disk)
+             firmware_killed firmware_stopped simulator_killed spoofed_done out_in_use full_disk)
   add_test(NAME integration_hostsim_${case}
     COMMAND ${PROJECT_SOURCE_DIR}/tools/netns-run -- ${EXPLORE_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/hostsim_test.py ${case}

@@ -16,6 +16,8 @@ Cases:
   firmware_killed   kill -9 of the firmware mid-run: hostsim ends within seconds, outcome
                aborted with the reason, exit 1; the log stays readable
   firmware_stopped  the firmware stopped (SIGSTOP): after --peer-timeout the same, peer silent
+  simulator_killed  kill -9 of hostsim mid-run: the firmware's watchdog publishes a stop and
+               exits 3 after its --peer-timeout-ms
   spoofed_done  a second publisher answers a frame with state DONE: the run does not end on it,
                it goes on to the time limit and its summary names the second publisher (exit 3)
   out_in_use   --out on a directory that holds a run: refused (exit 2), the run left as it was
@@ -245,6 +247,46 @@ def case_firmware_stopped(args: argparse.Namespace, work: Path) -> None:
     print(f"firmware_stopped: ended {took:.2f} s after SIGSTOP: {s['aborted_reason']}")
 
 
+def case_simulator_killed(args: argparse.Namespace, work: Path) -> None:
+    sys.path.insert(0, str(args.types_python))
+    import lcm
+    import explore
+    import explore_channels
+    cmds: List[object] = []
+    lc = lcm.LCM(URL)
+    lc.subscribe(explore_channels.CMD, lambda _, d: cmds.append(explore.motion_cmd_t.decode(d)))
+    log = work / "firmware.out"
+    with open(log, "w") as out:
+        fw = subprocess.Popen([str(args.firmware), "--lcm-url", URL, "--peer-timeout-ms", "1000"],
+                              stdout=out, stderr=subprocess.STDOUT)
+    deadline = time.monotonic() + 10
+    while "explore-firmware: ready" not in log.read_text():
+        check(fw.poll() is None and time.monotonic() < deadline, f"explore-firmware did not start: {log.read_text()}")
+        time.sleep(0.02)
+    proc = _run_async(args, "fig5_room.json", work / "run", "--realtime")
+    t_end = time.monotonic() + 3.0
+    while time.monotonic() < t_end:
+        lc.handle_timeout(50)
+    moving = sum(1 for c in cmds if c.v_m_s != 0.0 or c.omega_rad_s != 0.0)
+    proc.kill()  # SIGKILL of the simulator
+    proc.wait(timeout=10)
+    t0 = time.monotonic()
+    while fw.poll() is None and time.monotonic() - t0 < 10:
+        lc.handle_timeout(50)
+    took = time.monotonic() - t0
+    for _ in range(10):
+        lc.handle_timeout(20)
+    rc = fw.wait(timeout=5)
+    text = log.read_text()
+    check(moving > 0, "the robot never moved before the simulator was killed")
+    check(rc == 3, f"explore-firmware exit {rc} with its simulator dead, wanted 3: {text[-800:]}")
+    check(0.9 < took < 3.0, f"explore-firmware ended {took:.2f} s after the simulator died (limit 1 s)")
+    check("peer timeout" in text and "reason=peer-timeout" in text, f"firmware said: {text[-800:]}")
+    last = cmds[-1]
+    check(last.v_m_s == 0.0 and last.omega_rad_s == 0.0, f"the last command is not a stop: {last.v_m_s} {last.omega_rad_s}")
+    print(f"simulator_killed: explore-firmware published a stop and exited 3 {took:.2f} s after kill -9 of hostsim")
+
+
 def case_spoofed_done(args: argparse.Namespace, work: Path) -> None:
     sys.path.insert(0, str(args.types_python))
     import lcm
@@ -329,7 +371,8 @@ def case_full_disk(args: argparse.Namespace, work: Path) -> None:
 CASES = {"lockstep": case_lockstep, "determinism": case_determinism, "sigint": case_sigint,
          "no_firmware": case_no_firmware, "bad_world": case_bad_world,
          "firmware_killed": case_firmware_killed, "firmware_stopped": case_firmware_stopped,
-         "spoofed_done": case_spoofed_done, "out_in_use": case_out_in_use, "full_disk": case_full_disk}
+         "simulator_killed": case_simulator_killed, "spoofed_done": case_spoofed_done,
+         "out_in_use": case_out_in_use, "full_disk": case_full_disk}
 
 
 def main(argv: Optional[List[str]] = None) -> int:
