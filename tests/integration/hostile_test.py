@@ -323,8 +323,7 @@ def case_frame_rules(args: argparse.Namespace, work: Path) -> None:
     pub.publish(ch.SENSOR, _frame(explore, 5, 500_000).encode())
     ls.wait_cmd(5)
     s = ls.final_status(fw)
-    from explore_tools import lcmtypes  # noqa: E402
-    trailing = lcmtypes.explorer_status_t.REJECT_TRAILING
+    trailing = explore.explorer_status_t.REJECT_TRAILING
     check(s.frames_time_backwards == 1, f"time backwards {s.frames_time_backwards}")
     check(s.packets_rejected_by_reason[trailing] == 1, f"trailing {list(s.packets_rejected_by_reason)}")
     check(s.obs_repeated == 16, f"ids repeated {s.obs_repeated}")  # every report of the id
