@@ -156,7 +156,9 @@ def _inside(tmp_path: Path, shot: Path) -> None:
 
     for tool in ("Xvfb", "xwd", "java", "javac"):
         assert shutil.which(tool), f"{tool} is not installed (tools/bootstrap)"
-    jar = spy.DEFAULT_JAR
+    # the jar of the build under test (EXPLORE_BUILD), else the default one
+    build = os.environ.get("EXPLORE_BUILD")
+    jar = Path(build) / "lcm_types" / "explore_types.jar" if build else spy.DEFAULT_JAR
     assert jar.is_file(), f"{jar} missing: build the host preset"
     names = set(zipfile.ZipFile(jar).namelist())
     for tn in lcmtypes.TYPE_NAMES:
@@ -175,7 +177,7 @@ def _inside(tmp_path: Path, shot: Path) -> None:
         env.pop("WAYLAND_DISPLAY", None)
         # the launcher's own JVM options (lcm-spy's defaults) plus the table probe
         env["LCM_JVM_OPT"] = f"-Xmx128m -Xms64m -javaagent:{probe}"
-        proc = subprocess.Popen([sys.executable, "-m", "explore_tools.spy", "--lcm-url", URL],
+        proc = subprocess.Popen([sys.executable, "-m", "explore_tools.spy", "--lcm-url", URL, "--jar", str(jar)],
                                 cwd=REPO / "tools", env=env, stdout=open(spy_log, "w"),
                                 stderr=subprocess.STDOUT, start_new_session=True)
         m = _wait_for(spy_log, r"Found (\d+) LCM types", 40, proc)
