@@ -68,11 +68,10 @@ def test_fault_over_the_suite(fault, tmp_path):
         injected = s["faults"]["injected"]
         if counter is not None:
             assert injected[counter] > 0, (injected, info)
-        if s["outcome"] != "complete":
-            # the report says why not: every landmark left over has its reason
-            for l in s["landmarks"]:
-                if l["state"] != "visited":
-                    assert l["reason"], (l, info)
+        # complete or not, the report says why: every landmark left over has its reason
+        for l in s["landmarks"]:
+            if l["state"] != "visited":
+                assert l["reason"], (l, info)
         if fault == "vision_misrecognition":
             assert s["faults"]["inconsistencies"] > 0, (s["faults"], info)
         visited = sum(1 for l in s["landmarks"] if l["state"] == "visited")
