@@ -403,6 +403,12 @@ bool write_summary(const std::string &path, const World &w, const RunOptions &op
     for (const auto &[code, n] : in.refused_by_reason) by_reason[reject_name(code)] = n;
     s["refused"] = {{"bridge", in.refused_bridge}, {"core", in.refused_core}, {"link", in.link_failed},
                     {"bridge_by_reason", by_reason}};
+    {
+        double l = 0.0, r = 0.0, wb = 0.0;
+        if (sim.wheel_errors(&l, &r, &wb)) {  // the systematic odometry error this run drew
+            s["odometry_systematic"] = {{"wheel_left_frac", l}, {"wheel_right_frac", r}, {"wheelbase_frac", wb}};
+        }
+    }
     s["pool_full"] = in.have_status ? json(in.status.pool_full) : json(nullptr);
     // the core's frame rule (frame.h), from the last status
     s["frame_rule"] = in.have_status

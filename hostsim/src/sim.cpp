@@ -206,8 +206,22 @@ struct Simulator::Impl {
     Faults *faults = nullptr;        ///< injected faults (not owned), or none
     std::vector<double> stuck_m;     ///< the stuck beams' values (sonar_stuck), -1 until read
     bool kidnapped = false;
+    /// Systematic odometry error (NoiseSpec::odom_wheel_*): the wheels' radius errors and the
+    /// wheelbase error, drawn once from a generator of their own (none drawn when both are off,
+    /// so that the run is the ordinary one bit for bit).
+    bool wheels = false;
+    double wheel_left_frac = 0.0, wheel_right_frac = 0.0, wheelbase_frac = 0.0;
 
-    Impl(const World &w, uint64_t seed) : world(w), rng(seed) {}
+    Impl(const World &w, uint64_t seed) : world(w), rng(seed) {
+        const NoiseSpec &n = w.noise;
+        if (n.odom_wheel_radius_frac > 0.0 || n.odom_wheelbase_frac > 0.0) {
+            Rng sys(seed ^ 0x5E1F0D0B1A5ull);
+            wheels = true;
+            wheel_left_frac = sys.symmetric(n.odom_wheel_radius_frac);
+            wheel_right_frac = sys.symmetric(n.odom_wheel_radius_frac);
+            wheelbase_frac = sys.symmetric(n.odom_wheelbase_frac);
+        }
+    }
     void apply_faults(explore::sensor_frame_t &f);
 
     void build();
@@ -538,9 +552,19 @@ void Simulator::step(double v_m_s, double omega_rad_s) {
     const double dist = std::hypot(tdx, tdy);
     const double e_t = m.rng.symmetric(ns.odom_trans_frac);
     const double e_r = m.rng.symmetric(ns.odom_rot_frac * std::fabs(tdth) + ns.odom_rot_per_m_rad * dist);
-    const double idx = tdx * (1.0 + e_t);
+    // The wheels: each wheel's travel (the forward motion and the turn's share of the wheelbase
+    // b) scaled by its radius error, the turn measured over the wheelbase the odometry assumes.
+    double fdx = tdx, fdth = tdth;
+    if (m.wheels) {
+        const double b = 2.0 * m.world.robot.radius_m;
+        const double dl = (tdx - tdth * b / 2.0) * (1.0 + m.wheel_left_frac);
+        const double dr = (tdx + tdth * b / 2.0) * (1.0 + m.wheel_right_frac);
+        fdx = (dl + dr) / 2.0;
+        fdth = (dr - dl) / (b * (1.0 + m.wheelbase_frac));
+    }
+    const double idx = fdx * (1.0 + e_t);
     const double idy = tdy * (1.0 + e_t);
-    const double idth = tdth + e_r;
+    const double idth = fdth + e_r;
     // Compose onto what has accumulated since the last frame.
     const double ca = std::cos(m.odo_dth), sa = std::sin(m.odo_dth);
     m.odo_dx += ca * idx - sa * idy;
@@ -646,6 +670,13 @@ int64_t Simulator::utime() const {
 int Simulator::contacts() const { return impl_->listener.contacts_; }
 
 double Simulator::path_length_m() const { return impl_->path_m; }
+
+bool Simulator::wheel_errors(double *left_frac, double *right_frac, double *wheelbase_frac) const {
+    *left_frac = impl_->wheel_left_frac;
+    *right_frac = impl_->wheel_right_frac;
+    *wheelbase_frac = impl_->wheelbase_frac;
+    return impl_->wheels;
+}
 
 double Simulator::period_s() const { return impl_->period_s; }
 

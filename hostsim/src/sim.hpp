@@ -56,6 +56,9 @@ public:
     int contacts() const;
     double path_length_m() const;      ///< true distance travelled
     double period_s() const;           ///< 1 / control rate
+    /// The systematic odometry error drawn for this run (NoiseSpec::odom_wheel_*): left and right
+    /// wheel radius and wheelbase, fractions; false when the world has none.
+    bool wheel_errors(double *left_frac, double *right_frac, double *wheelbase_frac) const;
     /// Ids of the landmarks recognisable from the current true pose (no noise).
     std::vector<int> visible_landmarks() const;
     /// Every landmark seen at least once so far (reported in a sense() frame), ids ascending.

@@ -102,6 +102,8 @@ constexpr Range kKaRange{0.0, false, 5.0, false, "°/m"};
 constexpr Range kRangeNoiseRange{0.0, false, 1.0, false, "m"};
 constexpr Range kFractionRange{0.0, false, 1.0, true, ""};
 constexpr Range kOdomRotPerMRange{0.0, false, 10.0, false, "°/m"};
+constexpr Range kWheelRadiusRange{0.0, false, 0.05, false, ""};
+constexpr Range kWheelbaseRange{0.0, false, 0.1, false, ""};
 constexpr Range kCircleRadiusRange{0.01, false, kMaxCoordinate_m, false, "m"};
 
 // ---------------------------------------------------------------------------------------------
@@ -866,7 +868,7 @@ void Loader::load_noise(const json &j, NoiseSpec &n) const {
     const std::string e = "noise";
     require_object(j, e);
     check_keys(j, e, {"k_r", "k_a_deg", "range_noise", "odom_trans_frac", "odom_rot_frac", "odom_rot_per_m_deg",
-                      "control_v_frac", "control_omega_frac"});
+                      "control_v_frac", "control_omega_frac", "odom_wheel_radius_frac", "odom_wheelbase_frac"});
     if (j.contains("k_r")) {
         n.k_r_per_m = ranged(j, "k_r", kKrRange, e);
     }
@@ -890,6 +892,12 @@ void Loader::load_noise(const json &j, NoiseSpec &n) const {
     }
     if (j.contains("control_omega_frac")) {
         n.control_omega_frac = ranged(j, "control_omega_frac", kFractionRange, e);
+    }
+    if (j.contains("odom_wheel_radius_frac")) {
+        n.odom_wheel_radius_frac = ranged(j, "odom_wheel_radius_frac", kWheelRadiusRange, e);
+    }
+    if (j.contains("odom_wheelbase_frac")) {
+        n.odom_wheelbase_frac = ranged(j, "odom_wheelbase_frac", kWheelbaseRange, e);
     }
 }
 
@@ -1527,39 +1535,89 @@ World parse_world(const std::string &json_text, const std::string &source) {
 
 namespace hostsim {
 
+OdometryErrorTerms odometry_error_terms(const World &world)
+{
+    const NoiseSpec &n = world.noise;
+    OdometryErrorTerms t;
+    const double w = n.odom_wheel_radius_frac, e = n.odom_wheelbase_frac;
+    const double b = 2.0 * world.robot.radius_m;
+    // dx = ((1 + e_l)·d_l + (1 + e_r)·d_r) / 2 · (1 + e_t), d_l,r = dx_true ∓ dθ·b/2
+    t.trans_frac = n.odom_trans_frac + w * (1.0 + n.odom_trans_frac);
+    // dθ = ((1 + e_r)·d_r - (1 + e_l)·d_l) / (b·(1 + e_b)) + e_θ
+    t.rot_frac = n.odom_rot_frac + (w + e) / (1.0 - e);
+    t.rot_per_m_rad = n.odom_rot_per_m_rad + 2.0 * w / (b * (1.0 - e));
+    t.frame_m = world.robot.max_speed_m_s * (1.0 + n.control_v_frac) / world.sensors.control_rate_hz;
+    const double turn_rad = world.robot.max_turn_rad_s * (1.0 + n.control_omega_frac) / world.sensors.control_rate_hz;
+    t.trans_abs_m = w * turn_rad * b / 2.0 * (1.0 + n.odom_trans_frac);  // a turn's share of dx
+    return t;
+}
+
 std::string check_odometry_bounds(const World &world, const OdometryBounds &b)
 {
     constexpr double kBamToRad = 2.0 * kPi / 65536.0;
     const NoiseSpec &n = world.noise;
+    const OdometryErrorTerms t = odometry_error_terms(world);
+    const bool wheels = n.odom_wheel_radius_frac > 0.0 || n.odom_wheelbase_frac > 0.0;
     const std::string where = (world.file.empty() ? world.name : world.file) + ": ";
-    char buf[512];
+    char with[160] = "";
+    char buf[640];
     const double trans_bound = b.trans_permille / 1000.0;
-    if (n.odom_trans_frac > trans_bound) {
+    if (wheels) {
+        std::snprintf(with, sizeof with, " with odom_wheel_radius_frac %g and odom_wheelbase_frac %g",
+                      n.odom_wheel_radius_frac, n.odom_wheelbase_frac);
+    }
+    if (t.trans_frac > trans_bound) {
         std::snprintf(buf, sizeof buf,
-                      "noise.odom_trans_frac %g exceeds the explorer's odometry bound %g "
+                      "noise.odom_trans_frac %g%s (%g in all) exceeds the explorer's odometry bound %g "
                       "(--odom-bound-trans-permille %d)",
-                      n.odom_trans_frac, trans_bound, b.trans_permille);
+                      n.odom_trans_frac, with, t.trans_frac, trans_bound, b.trans_permille);
+        if (!wheels) {
+            std::snprintf(buf, sizeof buf,
+                          "noise.odom_trans_frac %g exceeds the explorer's odometry bound %g "
+                          "(--odom-bound-trans-permille %d)",
+                          n.odom_trans_frac, trans_bound, b.trans_permille);
+        }
+        return where + buf;
+    }
+    if (t.trans_abs_m * 1000.0 > b.trans_mm - 1) {
+        std::snprintf(buf, sizeof buf,
+                      "noise.odom_wheel_radius_frac %g turns up to %g mm of one frame's turn into dx, more than "
+                      "the explorer's constant odometry bound less 1 mm (--odom-bound-trans-mm %d)",
+                      n.odom_wheel_radius_frac, t.trans_abs_m * 1000.0, b.trans_mm);
         return where + buf;
     }
     const double rot_bound = b.rot_permille / 1000.0;
-    if (n.odom_rot_frac > rot_bound) {
-        std::snprintf(buf, sizeof buf,
-                      "noise.odom_rot_frac %g exceeds the explorer's odometry bound %g "
-                      "(--odom-bound-rot-permille %d)",
-                      n.odom_rot_frac, rot_bound, b.rot_permille);
+    if (t.rot_frac > rot_bound) {
+        if (wheels) {
+            std::snprintf(buf, sizeof buf,
+                          "noise.odom_rot_frac %g%s (%g in all) exceeds the explorer's odometry bound %g "
+                          "(--odom-bound-rot-permille %d)",
+                          n.odom_rot_frac, with, t.rot_frac, rot_bound, b.rot_permille);
+        } else {
+            std::snprintf(buf, sizeof buf,
+                          "noise.odom_rot_frac %g exceeds the explorer's odometry bound %g "
+                          "(--odom-bound-rot-permille %d)",
+                          n.odom_rot_frac, rot_bound, b.rot_permille);
+        }
         return where + buf;
     }
     // The most one frame travels; the constant term, less one BAM for rounding, covers the
     // part of the per-metre noise above the per-metre bound over that distance.
-    const double frame_m = world.robot.max_speed_m_s * (1.0 + n.control_v_frac) / world.sensors.control_rate_hz;
     const double per_m_bound =
-        b.rot_bam_per_m * kBamToRad + (frame_m > 0.0 ? (b.rot_bam - 1) * kBamToRad / frame_m : 0.0);
-    if (n.odom_rot_per_m_rad > per_m_bound) {
+        b.rot_bam_per_m * kBamToRad + (t.frame_m > 0.0 ? (b.rot_bam - 1) * kBamToRad / t.frame_m : 0.0);
+    if (t.rot_per_m_rad > per_m_bound) {
         std::snprintf(buf, sizeof buf,
-                      "noise.odom_rot_per_m_deg %g exceeds the explorer's odometry bound %g deg/m "
+                      "noise.odom_rot_per_m_deg %g%s (%g deg/m in all) exceeds the explorer's odometry bound %g deg/m "
                       "(--odom-bound-rot-bam-per-m %d with --odom-bound-rot-bam %d over at most %g m a frame)",
-                      n.odom_rot_per_m_rad * kRadToDeg, per_m_bound * kRadToDeg, b.rot_bam_per_m, b.rot_bam,
-                      frame_m);
+                      n.odom_rot_per_m_rad * kRadToDeg, with, t.rot_per_m_rad * kRadToDeg, per_m_bound * kRadToDeg,
+                      b.rot_bam_per_m, b.rot_bam, t.frame_m);
+        if (!wheels) {
+            std::snprintf(buf, sizeof buf,
+                          "noise.odom_rot_per_m_deg %g exceeds the explorer's odometry bound %g deg/m "
+                          "(--odom-bound-rot-bam-per-m %d with --odom-bound-rot-bam %d over at most %g m a frame)",
+                          n.odom_rot_per_m_rad * kRadToDeg, per_m_bound * kRadToDeg, b.rot_bam_per_m, b.rot_bam,
+                          t.frame_m);
+        }
         return where + buf;
     }
     return "";

@@ -70,6 +70,11 @@ struct NoiseSpec {
     double odom_rot_per_m_rad = 0.01; ///< extra |e| of the rotation increment per metre travelled
     double control_v_frac = 0.05;     ///< |e| of the applied forward speed, fraction of the command
     double control_omega_frac = 0.05; ///< |e| of the applied turn rate, fraction of the command
+    /// Systematic odometry error (Borenstein's UMBmark): each wheel's radius is off by a fraction
+    /// drawn once per run, uniform within ±this, and the wheelbase the odometry assumes (twice the
+    /// robot's radius) by one within ±odom_wheelbase_frac. Off (0) by default.
+    double odom_wheel_radius_frac = 0.0;
+    double odom_wheelbase_frac = 0.0;
 };
 
 struct World {
@@ -103,6 +108,20 @@ struct OdometryBounds {
     int rot_bam_per_m = 100;
     int rot_bam = 20;
 };
+
+/// The most the simulated odometry of `world` is off by in one frame, in the terms of the core's
+/// bounds: a fraction of the translation, an absolute translation (a turn's share through
+/// unequal wheels), m, a fraction of the rotation and a rotation per metre; and the most one
+/// frame travels, m. The random noise plus the systematic (wheel radius, wheelbase) error at
+/// its worst.
+struct OdometryErrorTerms {
+    double trans_frac = 0.0;
+    double trans_abs_m = 0.0;
+    double rot_frac = 0.0;
+    double rot_per_m_rad = 0.0;
+    double frame_m = 0.0;
+};
+OdometryErrorTerms odometry_error_terms(const World &world);
 
 /// Whether the explorer, configured with `b`, bounds the world's odometry noise on every
 /// frame: "" when it does, else one line naming the noise field, its value and the limit.

@@ -70,6 +70,7 @@ void check_world(const hostsim::World &w)
     FUZZ_CHECK(in(n.k_a_rad_per_m, 0.0, 5.0 * kDeg));
     FUZZ_CHECK(in(n.range_noise_m, 0.0, 1.0));
     FUZZ_CHECK(in(n.odom_rot_per_m_rad, 0.0, 10.0 * kDeg));
+    FUZZ_CHECK(in(n.odom_wheel_radius_frac, 0.0, 0.05) && in(n.odom_wheelbase_frac, 0.0, 0.1));
     for (double f : {n.odom_trans_frac, n.odom_rot_frac, n.control_v_frac, n.control_omega_frac}) {
         FUZZ_CHECK(in(f, 0.0, 1.0) && f < 1.0);
     }

@@ -1193,6 +1193,19 @@ void test_numeric_ranges(void **) {
     expect_error(with(R"("noise": {"odom_rot_per_m_deg": 11}, )"), "noise", "\"odom_rot_per_m_deg\" must be in [0, 10]°/m, got 11");
     expect_error(with(R"("noise": {"control_omega_frac": 1.5}, )"), "noise", "\"control_omega_frac\" must be in [0, 1), got 1.5");
     parse_ok(with(R"("noise": {"k_r": 1, "k_a_deg": 5, "range_noise": 1, "odom_rot_per_m_deg": 10}, )"));
+    expect_error(with(R"("noise": {"odom_wheel_radius_frac": 0.06}, )"), "noise", "\"odom_wheel_radius_frac\" must be in [0, 0.05], got 0.06");
+    expect_error(with(R"("noise": {"odom_wheelbase_frac": -0.01}, )"), "noise", "\"odom_wheelbase_frac\" must be in [0, 0.1], got -0.01");
+    {
+        const World w = parse_ok(with(R"("noise": {"odom_wheel_radius_frac": 0.05, "odom_wheelbase_frac": 0.1}, )"));
+        assert_true(w.noise.odom_wheel_radius_frac == 0.05 && w.noise.odom_wheelbase_frac == 0.1);
+        // at their worst, in the core's terms: w(1 + t) more of the translation, (w + e)/(1 - e)
+        // of the rotation, 2w/(b(1 - e)) per metre (b = 2 · robot radius)
+        const hostsim::OdometryErrorTerms t = hostsim::odometry_error_terms(w);
+        expect_near(t.trans_frac, 0.02 + 0.05 * 1.02, 1e-12, "trans_frac");
+        expect_near(t.rot_frac, 0.02 + 0.15 / 0.9, 1e-12, "rot_frac");
+        expect_near(t.rot_per_m_rad, 0.01 + 0.1 / (2.0 * w.robot.radius_m * 0.9), 1e-12, "rot_per_m");
+        assert_false(hostsim::check_odometry_bounds(w, hostsim::OdometryBounds{}).empty());
+    }
     // One period's turn joins three fields: 720°/s at 1 Hz with 5 % control noise is 756°.
     expect_error(doc(R"({"start": [1, 1, 0], "radius": 0.2, "max_turn_deg_s": 720})", obstacles_with(""), kGoodLandmarks,
                      R"("sensors": {"control_rate_hz": 1}, )"),

@@ -73,3 +73,54 @@ def test_launcher_runs_larger_noise_with_matching_bounds(tmp_path):
     _, n = cmdlog.command_hash(out / "log.lcm")
     assert n > 200, n
     assert lcmtypes.channels.CMD
+
+
+def test_systematic_wheel_error_bounds_agree_with_hostsim(tmp_path):
+    """The wheel radius and wheelbase errors at their worst: the bounds the launcher derives
+    cover them by hostsim's own rule, and one step tighter in the term they set does not."""
+    for w, e in ((0.005, 0.01), (0.0, 0.02), (0.01, 0.01), (0.05, 0.1)):
+        world = _noisy_world(tmp_path, odom_wheel_radius_frac=w, odom_wheelbase_frac=e)
+        b = odombounds.load_bounds(world)
+        noise = odombounds.world_noise(json.loads(world.read_text()))
+        assert odombounds.covered(noise, b) is None
+        res = subprocess.run([str(HOSTSIM), "--check", "--world", str(world), *odombounds.hostsim_args(b)],
+                             capture_output=True, text=True, timeout=30)
+        assert res.returncode == 0, (w, e, b, res.stderr)
+        assert b["rot_permille"] > odombounds.DEFAULTS["rot_permille"], b  # the rotation term grew
+        tight = dict(b, rot_permille=b["rot_permille"] - 1)
+        assert odombounds.covered(noise, tight) == "odom_rot_frac"
+        res = subprocess.run([str(HOSTSIM), "--check", "--world", str(world), *odombounds.hostsim_args(tight)],
+                             capture_output=True, text=True, timeout=30)
+        assert res.returncode == 2 and "odom_wheel_radius_frac" in res.stderr, res.stderr
+    # out of range: refused by the loader
+    world = _noisy_world(tmp_path, odom_wheel_radius_frac=0.06)
+    res = subprocess.run([str(HOSTSIM), "--check", "--world", str(world)], capture_output=True, text=True, timeout=30)
+    assert res.returncode == 2 and '"odom_wheel_radius_frac" must be in [0, 0.05], got 0.06' in res.stderr, res.stderr
+
+
+def test_systematic_wheel_error_makes_dead_reckoning_drift(tmp_path, recorded_run):
+    """A run with wheel errors: drawn once, seeded, recorded in the summary; the core's bounds
+    (derived by the launcher) hold; and dead reckoning drifts far more than with the default,
+    zero-mean noise alone (explore_tools.drift), over the same 200 simulated seconds."""
+    from explore_tools import drift
+    world = _noisy_world(tmp_path, odom_wheel_radius_frac=0.01, odom_wheelbase_frac=0.02)
+    runs = []
+    for k in (1, 2):
+        out = tmp_path / f"run{k}"
+        res = subprocess.run(
+            [str(REPO / "tools" / "netns-run"), "--", sys.executable, "-m", "explore_tools.launch",
+             "--world", str(world), "--seed", "1", "--max-sim-time", "200", "--out", str(out),
+             "--firmware", str(FIRMWARE), "--hostsim", str(HOSTSIM)],
+            capture_output=True, text=True, timeout=300)
+        assert res.returncode == 0, f"stdout:\n{res.stdout[-2000:]}\nstderr:\n{res.stderr[-2000:]}"
+        runs.append(json.loads((out / "summary.json").read_text()))
+    sys_err = runs[0]["odometry_systematic"]
+    assert runs[1]["odometry_systematic"] == sys_err  # the same seed draws the same errors
+    assert abs(sys_err["wheel_left_frac"]) <= 0.01 and abs(sys_err["wheel_right_frac"]) <= 0.01
+    assert abs(sys_err["wheelbase_frac"]) <= 0.02 and sys_err["wheel_left_frac"] != sys_err["wheel_right_frac"]
+    assert runs[0]["relation_containment"] == 1.0, runs[0].get("relation_containment")
+    assert "odometry_systematic" not in json.loads((recorded_run / "summary.json").read_text())
+    with_wheels = drift.dead_reckoning(tmp_path / "run1" / "log.lcm")
+    plain = drift.dead_reckoning(recorded_run / "log.lcm")
+    assert with_wheels.path_m > 20 and plain.path_m > 20
+    assert with_wheels.error_per_m > 3 * plain.error_per_m, (with_wheels, plain)
