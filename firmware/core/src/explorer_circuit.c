@@ -29,11 +29,12 @@ static void integrate_circuit_odometry(explorer_impl_t *ex, const sensor_frame_t
     const int32_t c = trig_cos(ex->circuit_th_bam), s = trig_sin(ex->circuit_th_bam);
     int64_t dx, dy;
     imath_rotate_q15(c, s, f->odom_dx_mm, f->odom_dy_mm, &dx, &dy);
-    ex->circuit_x_mm += (int32_t)dx;
-    ex->circuit_y_mm += (int32_t)dy;
+    /* sums of increments, saturated: a real circuit ends far from the limits, any frame may not */
+    ex->circuit_x_mm = imath_add_sat_i32(ex->circuit_x_mm, dx);
+    ex->circuit_y_mm = imath_add_sat_i32(ex->circuit_y_mm, dy);
     ex->circuit_th_bam = trig_wrap_bam(ex->circuit_th_bam + f->odom_dtheta_bam);
-    ex->circuit_turn_bam += f->odom_dtheta_bam;
-    ex->circuit_path_mm += (int32_t)imath_hypot_mm(f->odom_dx_mm, f->odom_dy_mm);
+    ex->circuit_turn_bam = imath_add_sat_i32(ex->circuit_turn_bam, f->odom_dtheta_bam);
+    ex->circuit_path_mm = imath_add_sat_i32(ex->circuit_path_mm, imath_hypot_mm(f->odom_dx_mm, f->odom_dy_mm));
 }
 
 nav_cmd_t explorer_approach(explorer_impl_t *ex, const sensor_frame_t *f)

@@ -25,7 +25,7 @@ nav_cmd_t explorer_reactive_travel(explorer_impl_t *ex, const sensor_frame_t *f,
     const int32_t d = dist_mm, b = bearing_bam;
     const int32_t ahead = nav_range_toward(f, b);
     if (ex->bug_following) {
-        ex->bug_path_mm += (int32_t)imath_hypot_mm(f->odom_dx_mm, f->odom_dy_mm);
+        ex->bug_path_mm = imath_add_sat_i32(ex->bug_path_mm, imath_hypot_mm(f->odom_dx_mm, f->odom_dy_mm));
     }
     if (!ex->bug_following && ex_blocked_ahead(ex, f) && d > ex->nav.follow_mm + tu->approach_extra_mm) {
         ex->bug_following = 1; /* something in the way: round it, bug-style */

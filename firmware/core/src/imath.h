@@ -79,6 +79,15 @@ void imath_rotate_q15(int64_t c, int64_t s, int64_t x, int64_t y, int64_t *out_x
 /* ---- clamping ----------------------------------------------------------------------------- */
 
 /// v limited to lo .. hi (lo <= hi).
+/// a + b held within int32_t (saturated at its ends): for sums of per-frame increments (a
+/// distance travelled, a turn) that a real run never takes near the limits but an input that
+/// can hold any value could.
+static inline int32_t imath_add_sat_i32(int32_t a, int64_t b)
+{
+    const int64_t s = (int64_t)a + b;
+    return s > INT32_MAX ? INT32_MAX : s < INT32_MIN ? INT32_MIN : (int32_t)s;
+}
+
 static inline int32_t imath_clamp_i32(int32_t v, int32_t lo, int32_t hi)
 {
     return v < lo ? lo : (v > hi ? hi : v);
