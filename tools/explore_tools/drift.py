@@ -83,6 +83,11 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     if not log.is_file():
         print(f"explore-drift: no log at {log}", file=sys.stderr)
         return 2
+    try:
+        from explore_tools import lcmtypes  # noqa: F401  (the generated types, or a message)
+    except Exception as e:  # LcmTypesNotBuilt: its message says how to build them
+        print(f"explore-drift: {e}", file=sys.stderr)
+        return 2
     d = dead_reckoning(log)
     if d.frames == 0:
         print(f"explore-drift: {log}: no frame with both odometry and truth", file=sys.stderr)
