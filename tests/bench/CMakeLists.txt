@@ -16,3 +16,8 @@ if(EXPLORE_HAVE_CALLGRIND_H)
   add_executable(step_cost step_cost.c)
   target_link_libraries(step_cost PRIVATE explore::host_codec explore::core explore::lcmtypes_c lcm explore::warnings)
 endif()
+
+# lcm_rtt: the raw LCM round trip of a sensor-frame-sized message between two processes
+# (explore_tools.bench: the ceiling of the lockstep loop).
+add_executable(lcm_rtt lcm_rtt.c)
+target_link_libraries(lcm_rtt PRIVATE explore::lcmtypes_c lcm explore::warnings)

@@ -244,6 +244,7 @@ def plot(f: Fig3, png: Path, title: str = "") -> None:
     ax[1].plot(ks, series("glob1_width_m"), "s--", label="global map 1 → k+1: bound width")
     ax[1].set_xlabel("k")
     ax[1].set_ylabel("m")
+    ax[1].set_yscale("log")
     ax[1].set_title("landmark 1 to landmark k+1")
     ax[1].legend(fontsize=8)
     if title:

@@ -88,6 +88,8 @@ WORLD_PARAMS: Dict[str, Tuple[float, bool, Optional[float], bool]] = {
     "noise.odom_rot_per_m_deg": (0.0, True, 10.0, True),
     "noise.control_v_frac": (0.0, True, 1.0, False),
     "noise.control_omega_frac": (0.0, True, 1.0, False),
+    "noise.odom_wheel_radius_frac": (0.0, True, 0.05, True),
+    "noise.odom_wheelbase_frac": (0.0, True, 0.1, True),
     "robot.max_speed": (0.01, True, 5.0, True),
     "robot.max_turn_deg_s": (1.0, True, 720.0, True),
     "sensors.vision_range": (0.1, True, 30.0, True),
