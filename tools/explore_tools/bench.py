@@ -248,7 +248,11 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--quick", action="store_true", help="the CI mode: fewer worlds and round trips (about a minute)")
     ap.add_argument("--out", type=Path, default=REPO / "runs" / "bench", help="report directory (default runs/bench)")
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="Dask workers of the noise sweep")
+    ap.add_argument("--build", type=Path, help="the build whose programs to run (default build/host-release)")
     args = ap.parse_args(argv)
+    global BUILD
+    if args.build is not None:
+        BUILD = args.build.resolve()
     for part in (FIRMWARE, HOSTSIM, LCM_RTT):
         if not _bin(*part).is_file():
             print(f"tools/bench: {_bin(*part)} is not built (cmake --preset host-release && cmake --build "
