@@ -28,7 +28,6 @@ import argparse
 import json
 import os
 import resource
-import signal
 import subprocess
 import sys
 import tempfile
@@ -37,7 +36,7 @@ import time
 from pathlib import Path
 from typing import Callable, Dict, List, NoReturn, Optional
 
-URL = "udpm://239.255.76.67:7667?ttl=0"
+from hostsim_test import URL, Firmware  # the firmware in the background (this folder's hostsim tests)
 
 
 def fail(msg: str) -> NoReturn:
@@ -70,25 +69,6 @@ def run_measured(cmd: List[str], timeout: float, env: Optional[Dict[str, str]] =
         out.seek(0)
         err.seek(0)
         return proc.returncode, out.read(), err.read(), took, usage.ru_maxrss / 1024.0
-
-
-class Firmware:
-    """explore-firmware in the background, ready when constructed."""
-
-    def __init__(self, binary: Path, work: Path, *extra: str) -> None:
-        self.log = work / "firmware.out"
-        out = open(self.log, "w")
-        self.proc = subprocess.Popen([str(binary), "--lcm-url", URL, *extra], stdout=out, stderr=subprocess.STDOUT)
-        out.close()
-        deadline = time.monotonic() + 10
-        while "explore-firmware: ready" not in self.log.read_text():
-            if self.proc.poll() is not None or time.monotonic() > deadline:
-                fail(f"explore-firmware did not start: {self.log.read_text()}")
-            time.sleep(0.02)
-
-    def stop(self) -> int:
-        self.proc.send_signal(signal.SIGTERM)
-        return self.proc.wait(timeout=10)
 
 
 def types(args: argparse.Namespace):

@@ -58,10 +58,10 @@ def check(cond: bool, msg: str) -> None:
 class Firmware:
     """explore-firmware in the background, ready when constructed."""
 
-    def __init__(self, binary: Path, work: Path) -> None:
+    def __init__(self, binary: Path, work: Path, *extra: str) -> None:
         self.log = work / "firmware.out"
         out = open(self.log, "w")
-        self.proc = subprocess.Popen([str(binary), "--lcm-url", URL], stdout=out, stderr=subprocess.STDOUT)
+        self.proc = subprocess.Popen([str(binary), "--lcm-url", URL, *extra], stdout=out, stderr=subprocess.STDOUT)
         out.close()
         deadline = time.monotonic() + 10
         while "explore-firmware: ready" not in self.log.read_text():
