@@ -123,7 +123,10 @@ static int ref_packet(ref_rx_t *r)
     if (r->have_seq && seq != r->next_seq) {
         r->stats.gaps++;
         const uint32_t ahead = seq - r->next_seq;
-        r->stats.lost += ahead < 0x80000000u ? ahead : 0u;
+        const uint32_t add = ahead < 0x80000000u ? ahead : 0u;
+        /* the counters stop at 2^32 - 1 instead of wrapping ("Receiving"): two jumps of nearly
+         * 2^31 each can reach it */
+        r->stats.lost = UINT32_MAX - r->stats.lost < add ? UINT32_MAX : r->stats.lost + add;
     }
     r->have_seq = true;
     r->next_seq = seq + 1u;
