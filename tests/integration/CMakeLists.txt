@@ -29,7 +29,7 @@ set_tests_properties(integration_firmware_bad_option PROPERTIES TIMEOUT 120 LABE
 # determinism of the whole run's log, SIGINT, a missing firmware, a bad world; a firmware killed
 # or stopped mid-run, a simulator killed mid-run (the firmware's watchdog), a second publisher's DONE, a run directory in use, a log that cannot be
 # written.
-foreach(case lockstep determinism sigint no_firmware bad_world
+foreach(case lockstep determinism sigint sigterm no_firmware bad_world
              firmware_killed firmware_stopped simulator_killed spoofed_done out_in_use full_disk)
   add_test(NAME integration_hostsim_${case}
     COMMAND ${PROJECT_SOURCE_DIR}/tools/netns-run -- ${EXPLORE_PYTHON}

@@ -9,7 +9,9 @@ Cases:
                miss, summary.json complete (with the travel object of planning counters) and
                ungraded (raw facts per landmark, inside_of; grading is explore_tools.grade's)
   determinism  the same seed twice gives byte-identical logs; another seed does not
-  sigint       a real-time run stopped by SIGINT still writes summary.json (outcome aborted)
+  sigint       a real-time run stopped by SIGINT still writes summary.json (outcome aborted),
+               and its log is whole to its last record
+  sigterm      the same for SIGTERM
   no_firmware  without a firmware process hostsim gives up after --wait-firmware, exit 1,
                and still leaves a summary (outcome aborted, travel null)
   bad_world    a broken world file: exit 2 and one line naming the file, element and problem
@@ -147,22 +149,30 @@ def case_determinism(args: argparse.Namespace, work: Path) -> None:
     print(f"determinism: seed 7 twice -> {digests[0][:16]}, seed 8 -> {digests[2][:16]}")
 
 
-def case_sigint(args: argparse.Namespace, work: Path) -> None:
+def _stopped_by(args: argparse.Namespace, work: Path, sig: int, name: str) -> None:
     fw = Firmware(args.firmware, work)
     cmd = [str(args.hostsim), "--world", str(args.worlds / "fig5_room.json"), "--out",
            str(work / "run"), "--lcm-url", URL, "--quiet", "--realtime"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(2.0)
-    proc.send_signal(signal.SIGINT)
+    proc.send_signal(sig)
     rc = proc.wait(timeout=20)
     fw.stop()
-    check(rc == 0, f"hostsim exit {rc} after SIGINT: {proc.stderr.read() if proc.stderr else ''}")
+    check(rc == 0, f"hostsim exit {rc} after {name}: {proc.stderr.read() if proc.stderr else ''}")
     s = json.loads((work / "run" / "summary.json").read_text())
     check(s["outcome"] == "aborted", f"outcome {s['outcome']}")
     check(0.5 < s["sim_time_s"] < 10.0, f"real-time run simulated {s['sim_time_s']} s in about 2 s")
-    frames, _ = read_log(args, work / "run" / "log.lcm")
-    check(len(frames) >= 5, "the log holds the frames sent before the signal")
-    print(f"sigint: stopped after {s['sim_time_s']} s simulated, summary written, {len(frames)} frames logged")
+    frames = _check_log_readable(args, work / "run" / "log.lcm")
+    print(f"{name.lower()}: stopped after {s['sim_time_s']} s simulated, summary written, {frames} frames logged, "
+          f"the log whole")
+
+
+def case_sigint(args: argparse.Namespace, work: Path) -> None:
+    _stopped_by(args, work, signal.SIGINT, "SIGINT")
+
+
+def case_sigterm(args: argparse.Namespace, work: Path) -> None:
+    _stopped_by(args, work, signal.SIGTERM, "SIGTERM")
 
 
 def case_no_firmware(args: argparse.Namespace, work: Path) -> None:
@@ -368,7 +378,7 @@ def case_full_disk(args: argparse.Namespace, work: Path) -> None:
           f"{[p['detail'] for p in s['problems'] if p['kind'] == 'log'][0]}")
 
 
-CASES = {"lockstep": case_lockstep, "determinism": case_determinism, "sigint": case_sigint,
+CASES = {"lockstep": case_lockstep, "determinism": case_determinism, "sigint": case_sigint, "sigterm": case_sigterm,
          "no_firmware": case_no_firmware, "bad_world": case_bad_world,
          "firmware_killed": case_firmware_killed, "firmware_stopped": case_firmware_stopped,
          "simulator_killed": case_simulator_killed, "spoofed_done": case_spoofed_done,
