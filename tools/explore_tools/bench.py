@@ -358,7 +358,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     say("noise sweep")
     base_kr, base_ka = 0.01, 2.0
     vis = [0.5, 3.0] if args.quick else [0.5, 1.0, 1.5, 2.0, 3.0]
-    sweep_worlds = ["fig5_room"] if args.quick else ["fig5_room", "office", "concave"]
+    # the full sweep: two suite worlds and the 20 generated worlds of the concave family
+    # (explore-worldgen, the sweep's generator seeds 1000-1019): worlds nobody tuned for
+    sweep_worlds = ["fig5_room"] if args.quick else ["fig5_room", "office", "concave:20"]
     seeds = "1" if args.quick else "1-2"
     rows_v = sweep(out / "sweep-vision", sweep_worlds, seeds, "noise.k_r=" + ",".join(f"{base_kr * m:g}" for m in vis),
                    args.workers)
@@ -379,7 +381,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                         round(statistics.median(rs), 3) if rs else None])
         return res
     md += ["## 4. Where the method breaks", "",
-           f"explore-sweep on a Dask LocalCluster ({args.workers} workers) over {', '.join(sweep_worlds)}, seeds "
+           f"explore-sweep on a Dask LocalCluster ({args.workers} workers) over {', '.join(sweep_worlds)} "
+           f"(FAMILY:K: the first K generated worlds of the family, explore-worldgen seeds 1000 on), seeds "
            f"{seeds}. Success: complete, every landmark visited and correctly classified.", "",
            "Vision error (k_r, times the paper's 0.01 /m; k_a stays 2°/m):", "",
            table(["k_r ×", "runs", "success rate", "path / bound (median)"], agg(rows_v, "noise.k_r", base_kr)), "",
