@@ -1,6 +1,6 @@
-"""Dead reckoning of a recorded run: the frames' odometry (EXPLORE_SENSOR's dx, dy, dθ)
+"""Dead reckoning of a recorded run: the odometry of the sensor frames (dx, dy, dθ)
 integrated from the true start pose, against the true pose hostsim logged for the same frame
-(EXPLORE_TRUTH): how far odometry alone would have carried a global-frame estimate off.
+on the truth channel: how far odometry alone would have carried a global-frame estimate off.
 
     python -m explore_tools.drift RUN_DIR [--json FILE]
 
@@ -84,7 +84,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         print(f"explore-drift: no log at {log}", file=sys.stderr)
         return 2
     try:
-        from explore_tools import lcmtypes  # noqa: F401  (the generated types, or a message)
+        from explore_tools import lcmtypes
+        lcmtypes.channels  # noqa: B018  (loads the generated types, or raises with a message)
     except Exception as e:  # LcmTypesNotBuilt: its message says how to build them
         print(f"explore-drift: {e}", file=sys.stderr)
         return 2

@@ -265,7 +265,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         print(f"explore-fig3: {args.run} is not a run directory (summary.json, log.lcm)", file=sys.stderr)
         return 2
     try:
-        from explore_tools import lcmtypes  # noqa: F401  (the generated types, or a message)
+        from explore_tools import lcmtypes
+        lcmtypes.channels  # noqa: B018  (loads the generated types, or raises with a message)
     except Exception as e:  # LcmTypesNotBuilt: its message says how to build them
         print(f"explore-fig3: {e}", file=sys.stderr)
         return 2

@@ -29,9 +29,18 @@ import lcm
 
 from explore_tools import lcmtypes
 
-SENSOR_CHANNEL = lcmtypes.channels.SENSOR
-CMD_CHANNEL = lcmtypes.channels.CMD
-STATUS_CHANNEL = lcmtypes.channels.STATUS
+#: The channel constants of this module (SENSOR_CHANNEL...) → their lcmtypes.channels names:
+#: read from the generated types on first use (PEP 562 __getattr__ below), so that importing
+#: the module and ``--help`` need no build.
+_CHANNEL_CONSTANTS: Dict[str, str] = {
+    "SENSOR_CHANNEL": "SENSOR", "CMD_CHANNEL": "CMD", "STATUS_CHANNEL": "STATUS"}
+
+
+def __getattr__(name: str) -> str:
+    if name in _CHANNEL_CONSTANTS:
+        value = globals()[name] = getattr(lcmtypes.channels, _CHANNEL_CONSTANTS[name])
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 PERIOD_US = 100_000                   #: control period, µs (10 Hz, the simulator's default)
 RANGE_BEAMS = 16                      #: beams of the synthetic ring (capacity: 32)
@@ -299,8 +308,13 @@ def _percentile(sorted_values: Sequence[float], q: float) -> float:
 class LockstepRunner:
     """Publishes a schedule and waits for each answer, on one LCM connection."""
 
-    def __init__(self, lcm_url: Optional[str] = None, sensor_channel: str = SENSOR_CHANNEL,
-                 cmd_channel: str = CMD_CHANNEL, status_channel: str = STATUS_CHANNEL):
+    def __init__(self, lcm_url: Optional[str] = None, sensor_channel: Optional[str] = None,
+                 cmd_channel: Optional[str] = None, status_channel: Optional[str] = None):
+        """The channels default to the project's (lcmtypes.channels SENSOR, CMD, STATUS)."""
+        ch = lcmtypes.channels
+        sensor_channel = ch.SENSOR if sensor_channel is None else sensor_channel
+        cmd_channel = ch.CMD if cmd_channel is None else cmd_channel
+        status_channel = ch.STATUS if status_channel is None else status_channel
         self.lc = lcm.LCM(lcm_url) if lcm_url else lcm.LCM()
         self.sensor_channel = sensor_channel
         self.status_channel = status_channel
@@ -392,14 +406,15 @@ class LockstepRunner:
 
 
 def run(frames: int = 100, seed: int = 1, timeout_ms: int = 200, bad_packets: int = 0,
-        lcm_url: Optional[str] = None, sensor_channel: str = SENSOR_CHANNEL,
-        cmd_channel: str = CMD_CHANNEL, status_channel: str = STATUS_CHANNEL,
+        lcm_url: Optional[str] = None, sensor_channel: Optional[str] = None,
+        cmd_channel: Optional[str] = None, status_channel: Optional[str] = None,
         wait_firmware_s: float = 0.0) -> Report:
-    """Build the schedule and run it in lockstep against whatever answers on the bus."""
+    """Build the schedule and run it in lockstep against whatever answers on the bus (on the
+    project's channels unless others are given)."""
     schedule = build_schedule(frames, seed, bad_packets)
     runner = LockstepRunner(lcm_url, sensor_channel, cmd_channel, status_channel)
     if wait_firmware_s > 0 and not runner.wait_for_firmware(wait_firmware_s):
-        raise TimeoutError(f"no status message on {status_channel} within {wait_firmware_s} s: "
+        raise TimeoutError(f"no status message on {runner.status_channel} within {wait_firmware_s} s: "
                            "is explore-firmware running on this LCM URL?")
     return runner.run(schedule, timeout_ms)
 
@@ -422,9 +437,15 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--bad-packets", type=int, default=0, metavar="K",
                    help="also inject K malformed packets, cycling through "
                         f"{', '.join(BAD_KINDS)} (default 0)")
-    p.add_argument("--sensor-channel", default=SENSOR_CHANNEL)
-    p.add_argument("--cmd-channel", default=CMD_CHANNEL)
-    p.add_argument("--status-channel", default=STATUS_CHANNEL)
+    # None: the project's channels, read from the generated types only when running
+    p.add_argument("--sensor-channel", default=None, metavar="NAME",
+                   help="publish the frames here (default: the project's sensor channel, "
+                        "lcm_types/channels.json's SENSOR)")
+    p.add_argument("--cmd-channel", default=None, metavar="NAME",
+                   help="read the answers here (default: the project's command channel, CMD)")
+    p.add_argument("--status-channel", default=None, metavar="NAME",
+                   help="wait for the firmware's status here (default: the project's status "
+                        "channel, STATUS)")
     p.add_argument("--wait-firmware", type=float, default=0.0, metavar="S",
                    help="first wait up to S seconds for the firmware's status message "
                         "(default 0: start at once)")
@@ -447,6 +468,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except TimeoutError as e:
         print(f"framesource: {e}", file=sys.stderr)
         return 1
+    except lcmtypes.LcmTypesNotBuilt as e:  # its message says how to build them
+        print(f"framesource: {e}", file=sys.stderr)
+        return 2
     if not args.quiet:
         print(rep.line(), flush=True)
     if args.json:

@@ -42,7 +42,7 @@ import time
 from pathlib import Path
 from typing import Dict, List, Optional
 
-from explore_tools import cmdlog, grade, loopreport, odombounds, stepcost
+from explore_tools import cmdlog, grade, odombounds, stepcost
 from explore_tools import world as worldmod
 from explore_tools.report import tried_text
 
@@ -415,6 +415,8 @@ def run_loop(firmware: Path, out: Path, frames: int, seed: int, url: str, bad_pa
         fw_rc = _stop(fw, signal.SIGTERM, "explore-firmware")
         _wait_quiet(out / "log.lcm")  # let the logger write the last messages
         _stop(logger, signal.SIGINT, "lcm-logger")
+    # Imported here: it needs the generated LCM types, which --help must not.
+    from explore_tools import loopreport
     rep = loopreport.read_loop(out / "log.lcm")
     loopreport.draw(rep, out / "loop.png")
     fw_stats = [ln for ln in (out / "firmware.log").read_text().splitlines() if ln.strip()]

@@ -22,7 +22,7 @@ import os
 import sys
 import time
 from pathlib import Path
-from typing import Dict, List, Optional, Tuple
+from typing import Callable, Dict, List, Optional, Tuple
 
 import lcm
 
@@ -31,35 +31,53 @@ from explore_tools import plot
 from explore_tools import world as worldmod
 
 DEFAULT_URL = "udpm://239.255.76.67:7667?ttl=0"
-TRUTH_CHANNEL = lcmtypes.channels.TRUTH
-CMD_CHANNEL = lcmtypes.channels.CMD
-SENSOR_CHANNEL = lcmtypes.channels.SENSOR
 
-#: motion_cmd_t.STATE_* value → lower-case name ("travel", "circumnavigate"...).
-STATE_NAMES: Dict[int, str] = {
-    getattr(lcmtypes.motion_cmd_t, a): a[len("STATE_"):].lower()
-    for a in dir(lcmtypes.motion_cmd_t) if a.startswith("STATE_")
+
+def state_names() -> Dict[int, str]:
+    """motion_cmd_t.STATE_* value → lower-case name ("travel", "circumnavigate"...)."""
+    return {getattr(lcmtypes.motion_cmd_t, a): a[len("STATE_"):].lower()
+            for a in dir(lcmtypes.motion_cmd_t) if a.startswith("STATE_")}
+
+
+#: This module's constants taken from the generated types (TRUTH_CHANNEL, CMD_CHANNEL,
+#: SENSOR_CHANNEL: the channel names; STATE_NAMES: state_names()), made on first use by the
+#: PEP 562 __getattr__ below, so that importing the module and ``--help`` need no build.
+_LAZY: Dict[str, Callable[[], object]] = {
+    "TRUTH_CHANNEL": lambda: lcmtypes.channels.TRUTH,
+    "CMD_CHANNEL": lambda: lcmtypes.channels.CMD,
+    "SENSOR_CHANNEL": lambda: lcmtypes.channels.SENSOR,
+    "STATE_NAMES": state_names,
 }
+
+
+def __getattr__(name: str) -> object:
+    if name in _LAZY:
+        value = globals()[name] = _LAZY[name]()
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 class LiveState:
     """What the view knows from the bus so far."""
 
     def __init__(self, trail_max: int = 20000):
+        ch = lcmtypes.channels
+        self.truth_channel, self.cmd_channel, self.sensor_channel = ch.TRUTH, ch.CMD, ch.SENSOR
+        self.state_names = state_names()
         self.pose: Optional[Tuple[float, float, float]] = None
         self.trail: List[Tuple[float, float]] = []
         self.trail_max = trail_max
         self.state: Optional[int] = None
         self.landmarks: List[int] = []      # ids recognised in the latest sensor frame
         self.sim_time_s: Optional[float] = None
-        self.counts = {TRUTH_CHANNEL: 0, CMD_CHANNEL: 0, SENSOR_CHANNEL: 0}
+        self.counts = {self.truth_channel: 0, self.cmd_channel: 0, self.sensor_channel: 0}
 
     def on_truth(self, channel: str, data: bytes) -> None:
         try:
             t = lcmtypes.truth_t.decode(data)
         except Exception:
             return
-        self.counts[TRUTH_CHANNEL] += 1
+        self.counts[self.truth_channel] += 1
         self.pose = (t.x_m, t.y_m, t.theta_rad)
         self.sim_time_s = t.utime * 1e-6
         if not self.trail or (self.trail[-1][0] - t.x_m) ** 2 + (self.trail[-1][1] - t.y_m) ** 2 > 1e-6:
@@ -71,7 +89,7 @@ class LiveState:
             c = lcmtypes.motion_cmd_t.decode(data)
         except Exception:
             return
-        self.counts[CMD_CHANNEL] += 1
+        self.counts[self.cmd_channel] += 1
         self.state = c.state
 
     def on_sensor(self, channel: str, data: bytes) -> None:
@@ -79,7 +97,7 @@ class LiveState:
             f = lcmtypes.sensor_frame_t.decode(data)
         except Exception:
             return
-        self.counts[SENSOR_CHANNEL] += 1
+        self.counts[self.sensor_channel] += 1
         n = max(0, min(f.obs_count, len(f.obs)))
         self.landmarks = [f.obs[i].id for i in range(n)]
 
@@ -87,7 +105,7 @@ class LiveState:
     def state_name(self) -> Optional[str]:
         if self.state is None:
             return None
-        return STATE_NAMES.get(self.state, f"state {self.state}")
+        return self.state_names.get(self.state, f"state {self.state}")
 
     def snapshot(self) -> dict:
         return {"pose": list(self.pose) if self.pose else None, "state": self.state,
@@ -149,7 +167,7 @@ class LiveView:
         self.lm_rays.set_data(rx, ry)
         self.lm_axes.set_data(ax_x, ax_y)
         state = s.state_name or "no command yet"
-        t = f"t = {s.sim_time_s:.1f} s" if s.sim_time_s is not None else f"waiting for {TRUTH_CHANNEL}"
+        t = f"t = {s.sim_time_s:.1f} s" if s.sim_time_s is not None else f"waiting for {s.truth_channel}"
         lms = ", ".join(str(i) for i in s.landmarks) if s.landmarks else "none"
         self.ax.set_title(f"{self.w.name} — state: {state.upper()} — {t} — landmark: {lms}")
 
@@ -170,9 +188,9 @@ def run(world_file: Path, url: str, frames_dir: Optional[Path], max_seconds: Opt
     w = worldmod.load(world_file)
     state = LiveState()
     lc = lcm.LCM(url)
-    lc.subscribe(TRUTH_CHANNEL, state.on_truth)
-    lc.subscribe(CMD_CHANNEL, state.on_cmd)
-    lc.subscribe(SENSOR_CHANNEL, state.on_sensor)
+    lc.subscribe(state.truth_channel, state.on_truth)
+    lc.subscribe(state.cmd_channel, state.on_cmd)
+    lc.subscribe(state.sensor_channel, state.on_sensor)
     view = LiveView(w, plt)
     if headless:
         frames_dir.mkdir(parents=True, exist_ok=True)
@@ -222,8 +240,8 @@ def run(world_file: Path, url: str, frames_dir: Optional[Path], max_seconds: Opt
         plt.close("all")
     if headless:
         print(f"explore-live: {n} frames in {frames_dir} "
-              f"({state.counts[TRUTH_CHANNEL]} truth, {state.counts[CMD_CHANNEL]} cmd, "
-              f"{state.counts[SENSOR_CHANNEL]} sensor messages)")
+              f"({state.counts[state.truth_channel]} truth, {state.counts[state.cmd_channel]} cmd, "
+              f"{state.counts[state.sensor_channel]} sensor messages)")
     return 0
 
 
@@ -231,8 +249,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap = argparse.ArgumentParser(
         prog="python -m explore_tools.live",
         description="Live view of a run on the LCM bus: world, true pose and trail "
-                    f"({TRUTH_CHANNEL}), explorer state ({CMD_CHANNEL}), recognised landmark "
-                    f"({SENSOR_CHANNEL}). Interactive, or headless PNG frames with --frames-dir.")
+                    "(the truth channel, lcm_types/channels.json's TRUTH), explorer state (the "
+                    "command channel, CMD), recognised landmark (the sensor channel, SENSOR). "
+                    "Interactive, or headless PNG frames with --frames-dir.")
     ap.add_argument("--world", type=Path, required=True, help="the run's world file (explore-world/1)")
     ap.add_argument("--lcm-url", default=os.environ.get("EXPLORE_LCM_URL", DEFAULT_URL),
                     help=f"LCM URL (default $EXPLORE_LCM_URL or {DEFAULT_URL})")
@@ -247,7 +266,11 @@ def main(argv: Optional[List[str]] = None) -> int:
         ap.error("--interval must be > 0")
     if not args.world.is_file():
         ap.error(f"no world file {args.world}")
-    return run(args.world, args.lcm_url, args.frames_dir, args.max_seconds, args.interval)
+    try:
+        return run(args.world, args.lcm_url, args.frames_dir, args.max_seconds, args.interval)
+    except lcmtypes.LcmTypesNotBuilt as e:  # its message says how to build them
+        print(f"explore-live: {e}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

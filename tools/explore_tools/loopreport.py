@@ -20,8 +20,17 @@ import lcm
 
 from explore_tools import lcmtypes
 
-SENSOR_CHANNEL = lcmtypes.channels.SENSOR
-CMD_CHANNEL = lcmtypes.channels.CMD
+#: The channel constants of this module (SENSOR_CHANNEL, CMD_CHANNEL) → their lcmtypes.channels
+#: names: read from the generated types on first use (PEP 562 __getattr__ below), so that
+#: importing the module and ``--help`` need no build.
+_CHANNEL_CONSTANTS: Dict[str, str] = {"SENSOR_CHANNEL": "SENSOR", "CMD_CHANNEL": "CMD"}
+
+
+def __getattr__(name: str) -> str:
+    if name in _CHANNEL_CONSTANTS:
+        value = globals()[name] = getattr(lcmtypes.channels, _CHANNEL_CONSTANTS[name])
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 @dataclass
@@ -47,9 +56,14 @@ class LoopReport:
         return d
 
 
-def read_loop(log_path: Path, sensor_channel: str = SENSOR_CHANNEL,
-              cmd_channel: str = CMD_CHANNEL) -> LoopReport:
-    """Pair frames and commands of the LCM log at ``log_path`` by sequence number."""
+def read_loop(log_path: Path, sensor_channel: Optional[str] = None,
+              cmd_channel: Optional[str] = None) -> LoopReport:
+    """Pair frames and commands of the LCM log at ``log_path`` by sequence number (on the
+    project's sensor and command channels unless others are given)."""
+    if sensor_channel is None:
+        sensor_channel = lcmtypes.channels.SENSOR
+    if cmd_channel is None:
+        cmd_channel = lcmtypes.channels.CMD
     frame_t = lcmtypes.explore.sensor_frame_t
     cmd_t = lcmtypes.explore.motion_cmd_t
     sent: Dict[int, int] = {}
@@ -123,7 +137,11 @@ def main(argv: Optional[List[str]] = None) -> int:
     if not log.is_file():
         print(f"loopreport: no LCM log at {log}", file=sys.stderr)
         return 2
-    rep = read_loop(log)
+    try:
+        rep = read_loop(log)
+    except lcmtypes.LcmTypesNotBuilt as e:  # its message says how to build them
+        print(f"loopreport: {e}", file=sys.stderr)
+        return 2
     png = args.png or args.run_dir / "loop.png"
     draw(rep, png)
     if args.json:

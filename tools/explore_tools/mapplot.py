@@ -239,7 +239,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     try:
         for p in draw(args.run_dir, args.landmark, args.out, args.world):
             print(p)
-    except (MapPlotError, OSError, ValueError) as e:
+    except (MapPlotError, OSError, ValueError, lcmtypes.LcmTypesNotBuilt) as e:
         print(f"mapplot: {e}", file=sys.stderr)
         return 2
     return 0

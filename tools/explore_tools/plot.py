@@ -17,7 +17,7 @@ import json
 import math
 import sys
 from pathlib import Path
-from typing import Dict, List, Optional, Tuple
+from typing import Callable, Dict, List, Optional, Tuple
 
 import lcm
 
@@ -28,8 +28,11 @@ STATE_COLOURS = {"visited": "tab:green", "unreachable": "tab:orange", "lost": "t
                  "unseen": "tab:gray", "seen": "tab:blue"}
 
 
-def true_path(log: Path, channel: str = lcmtypes.channels.TRUTH) -> List[Tuple[float, float, float]]:
-    """(x, y, theta) of every truth message in the log, in order."""
+def true_path(log: Path, channel: Optional[str] = None) -> List[Tuple[float, float, float]]:
+    """(x, y, theta) of every truth message in the log, in order (on ``channel``, default the
+    project's truth channel)."""
+    if channel is None:
+        channel = lcmtypes.channels.TRUTH
     truth_t = lcmtypes.explore.truth_t
     out: List[Tuple[float, float, float]] = []
     for ev in lcm.EventLog(str(log), "r"):
@@ -74,9 +77,31 @@ def _inside(poly: List[Tuple[float, float]], x: float, y: float) -> bool:
 
 STATE_ORDER = ["visited", "seen", "unreachable", "lost", "unseen"]
 
-#: motion_cmd_t states: travelling between obstacles vs following a boundary
-TRAVEL_STATES = (lcmtypes.motion_cmd_t.STATE_TRAVEL, lcmtypes.motion_cmd_t.STATE_APPROACH)
-CIRCUMNAVIGATE_STATE = lcmtypes.motion_cmd_t.STATE_CIRCUMNAVIGATE
+
+def travel_states() -> Tuple[int, int]:
+    """The motion_cmd_t states of travelling between obstacles (TRAVEL, APPROACH)."""
+    return (lcmtypes.motion_cmd_t.STATE_TRAVEL, lcmtypes.motion_cmd_t.STATE_APPROACH)
+
+
+def circumnavigate_state() -> int:
+    """The motion_cmd_t state of following a boundary (CIRCUMNAVIGATE)."""
+    return lcmtypes.motion_cmd_t.STATE_CIRCUMNAVIGATE
+
+
+#: This module's constants taken from the generated types, made on first use by the PEP 562
+#: __getattr__ below, so that importing the module and ``--help`` need no build:
+#: TRAVEL_STATES = travel_states(), CIRCUMNAVIGATE_STATE = circumnavigate_state().
+_LAZY: Dict[str, Callable[[], object]] = {
+    "TRAVEL_STATES": travel_states,
+    "CIRCUMNAVIGATE_STATE": circumnavigate_state,
+}
+
+
+def __getattr__(name: str) -> object:
+    if name in _LAZY:
+        value = globals()[name] = _LAZY[name]()
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def _events(log: Path, channels) -> List[Tuple[str, bytes]]:
@@ -139,13 +164,15 @@ def commanded_states(run_dir: Path) -> Dict[int, int]:
 
 def _segments(seqs: List[int], pos: Dict[int, Tuple[float, float, float]], states: Dict[int, int]):
     """Split the true path into runs of one drawing class: 'travel', 'circ' or 'other'."""
+    travel, circumnavigate = travel_states(), circumnavigate_state()
+
     def cls(seq: int, last: str) -> str:
         s = states.get(seq)
         if s is None:
             return last
-        if s in TRAVEL_STATES:
+        if s in travel:
             return "travel"
-        if s == CIRCUMNAVIGATE_STATE:
+        if s == circumnavigate:
             return "circ"
         return "other"
     runs: List[Tuple[str, List[Tuple[float, float]]]] = []
@@ -238,7 +265,8 @@ def main(argv: Optional[List[str]] = None) -> int:
             return 2
     try:
         print(draw_run(args.run_dir, args.world, args.png))
-    except (OSError, ValueError) as e:  # a world file that is not one (world.WorldFileError), a bad summary
+    except (OSError, ValueError, lcmtypes.LcmTypesNotBuilt) as e:  # a world file that is not one
+        # (world.WorldFileError), a bad summary, the LCM types not built (the message says how)
         print(f"plot: {e}", file=sys.stderr)
         return 2
     return 0
