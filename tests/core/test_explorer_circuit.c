@@ -159,6 +159,13 @@ static void test_inside_test(void **state)
      * (more than 2 × follow + 300 mm = 1000 mm) */
     assert_true(inside_from(ex, 1500, 0, -SCRIPT_DEG(90), 1000));
     assert_false(inside_from(ex, 1500, 0, -SCRIPT_DEG(90), 1100));
+    /* seen through a transparent obstacle: the beam meets the boundary followed, near, and the
+     * landmark lies far beyond it (more than 2 × the beam + 300 mm), on another obstacle */
+    assert_false(inside_from(ex, 3000, 0, -SCRIPT_DEG(90), 300));
+    assert_false(inside_from(ex, 1300, 0, -SCRIPT_DEG(90), 450));
+    /* ... but within that share it lies on the boundary the beam met (the back of a pocket too
+     * narrow for the beam) */
+    assert_true(inside_from(ex, 1200, 0, -SCRIPT_DEG(90), 450));
     /* the side is a tunable */
     explorer_def_t wide = explorer_default_def();
     wide.tuning.inside_side_min_bam = SCRIPT_DEG(5);

@@ -342,8 +342,10 @@ def run_dask(specs: List[Dict[str, Any]], params: Sequence[str], workers: Option
         engine = f"Dask cluster at {scheduler} ({n} workers when submitted)"
     else:
         n = workers or os.cpu_count() or 1
+        # A run's failure comes back through its future; a worker's heartbeat lost on a busy
+        # machine (or at shutdown) is no news, so the workers' own logs are kept quiet.
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                               dashboard_address=":0", silence_logs=logging.ERROR)
+                               dashboard_address=":0", silence_logs=logging.CRITICAL)
         client = Client(cluster)
         engine = f"Dask LocalCluster, {n} worker processes × 1 thread"
     started = time.monotonic() - t0

@@ -5,7 +5,8 @@
  * landmark's closest approach and, there, the inside test: a landmark is inside the circled
  * obstacle when it lay on the boundary side of the robot and the range beam towards it met the
  * boundary no farther than the landmark, and near the robot (the boundary followed, not another
- * obstacle across a gap). Closure is decided in the frame of the landmark seen at the circuit's
+ * obstacle across a gap), and the landmark lay not far beyond where the beam met it (not on
+ * another obstacle seen through a transparent one). Closure is decided in the frame of the landmark seen at the circuit's
  * start (its track, corrected by every sighting), with odometry alone as the fallback when that
  * landmark is out of view; a full turn of heading is required either way, and two full turns
  * close a circuit whatever the position estimates say.
@@ -81,7 +82,13 @@ bool explorer_landmark_inside(const explorer_impl_t *ex, const sensor_frame_t *f
     const int32_t beam = nav_range_toward(f, a);
     const bool beam_meets_it = beam <= o->range_mm + tu->inside_beam_margin_mm &&
                                beam <= ex->nav.follow_mm * tu->inside_beam_follow_pct / 100 + tu->inside_beam_margin_mm;
-    return on_boundary_side && beam_meets_it;
+    /* ... and the landmark lies on that boundary, not far behind it: vision sees through a
+     * transparent obstacle, the range ring does not, and a landmark on another obstacle across
+     * the room then lies beyond the boundary the beam met (a pocket too narrow for the ring's
+     * beam keeps its landmark within the same share) */
+    const bool on_that_boundary = (int64_t)o->range_mm <=
+                                  (int64_t)beam * tu->inside_beam_follow_pct / 100 + tu->inside_beam_margin_mm;
+    return on_boundary_side && beam_meets_it && on_that_boundary;
 }
 
 /* True when landmark l's closest approach came in the circuit's last lap: within

@@ -44,7 +44,7 @@
  *   motion_cmd_t       47 bytes;
  *   explorer_status_t  < 1 KiB (fixed arrays);
  *   relation_set_t     8 + 8 (utime) + 4 (count) + 64 per relation (2 int32, 6 double, 2 int32):
- *                      8212 bytes at EXPLORE_MAX_RELATIONS = 128;
+ *                      16404 bytes at EXPLORE_MAX_RELATIONS = 256;
  *   local_map_t        8 + 8 (utime) + 4 (id) + 3·2 (rings, sectors, edge count) + 4 per edge
  *                      + 4 (cell count) + 4 (scale) + 3 per cell + 1 (place count):
  *                      3175 bytes at 16 rings × 64 sectors;
@@ -52,7 +52,7 @@
  *                      + 12 per edge (2 int16, float, int32) + 2 per plan step:
  *                      2838 bytes at 64 places, 160 edges, 32 plan steps.
  * A configuration that outgrows the buffer does not compile: grow TX_BUFFER_BYTES then. */
-#define TX_BUFFER_BYTES 16384
+#define TX_BUFFER_BYTES 20480
 #define RELATION_WIRE_BYTES 64
 #define RELATION_SET_HEADER_BYTES 20
 #define LOCAL_MAP_WIRE_BYTES (35 + 4 * (EXPLORE_GRID_RINGS + 1) + 3 * EXPLORE_GRID_CELLS)
