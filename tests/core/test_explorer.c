@@ -172,7 +172,7 @@ static const tunable_t tunables[] = {
     T(lookout_mm, 0, 10000, 1500),
     T(lookout_step_mm, 0, 10000, 1000),
     T(lookout_reach_mm, 100, 5000, 600),
-    T(looks_max, 1, 255, 2),
+    T(looks_max, 1, 255, 4),
     T(frontier_max_trips, 0, 255, 12),
     T(frontier_trip_max_frames, 1, 60000, 900),
     T(frontier_range_mm, 500, 20000, 8000),

@@ -79,11 +79,29 @@ static void test_blind_goal_is_a_lookout_in_front_and_looks_make_it_lost(void **
     assert_true(explorer_blind_goal(explorer_impl(ex), t, &d, &b));
     assert_in_range(d, 1450, 1550);
     assert_true(b > SCRIPT_DEG(170) || b < -SCRIPT_DEG(170));
-    /* at the second lookout, not seen there either: lost, for not being where it should be */
+    /* at the second lookout, not seen there either: the third lies 1.5 m out, 45° to the left of
+     * its facing (the robot at the landmark, facing along its facing: ahead and to the left) */
     t->track.est.x_mm = 2500;
     t->track.est.y_mm = 300;
     assert_false(explorer_blind_goal(explorer_impl(ex), t, &d, &b));
     assert_int_equal(t->looks, 2);
+    assert_int_equal(t->state, EXPLORER_LANDMARK_SEEN);
+    t->track.est.x_mm = 0;
+    t->track.est.y_mm = 0;
+    t->track.est.theta_bam = 0; /* at the landmark, heading along its facing */
+    assert_true(explorer_blind_goal(explorer_impl(ex), t, &d, &b));
+    assert_in_range(d, 1450, 1550);
+    assert_in_range(b, SCRIPT_DEG(43), SCRIPT_DEG(47));
+    t->looks = 3; /* the fourth: 45° to the right */
+    assert_true(explorer_blind_goal(explorer_impl(ex), t, &d, &b));
+    assert_in_range(d, 1450, 1550);
+    assert_in_range(b, -SCRIPT_DEG(47), -SCRIPT_DEG(43));
+    /* at the fourth lookout, not seen there either: lost, for not being where it should be */
+    t->track.est.x_mm = 1061;
+    t->track.est.y_mm = -1061;
+    t->track.est.theta_bam = 0;
+    assert_false(explorer_blind_goal(explorer_impl(ex), t, &d, &b));
+    assert_int_equal(t->looks, 4);
     assert_int_equal(t->state, EXPLORER_LANDMARK_LOST);
     assert_int_equal(t->reason, EXPLORER_REASON_NOT_REACQUIRED);
     /* seen again after all: to visit once more, and its lookouts start again in front of it */

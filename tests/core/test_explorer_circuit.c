@@ -166,6 +166,20 @@ static void test_inside_test(void **state)
     /* ... but within that share it lies on the boundary the beam met (the back of a pocket too
      * narrow for the beam) */
     assert_true(inside_from(ex, 1200, 0, -SCRIPT_DEG(90), 450));
+    /* at a corner of what is followed: the beam nearest the landmark's direction passes the
+     * corner by, its neighbour meets the boundary */
+    sensor_frame_t f = script_frame(100, 3000);
+    script_see(&f, 5, 500, 0, -SCRIPT_DEG(90));
+    assert_false(explorer_landmark_inside(explorer_impl_const(ex), &f, &f.obs[0]));
+    const int beam = SCRIPT_BEAMS * 3 / 4; /* the one towards -90°, the landmark */
+    f.range_mm[beam + 1] = 450;          /* the next one */
+    assert_true(explorer_landmark_inside(explorer_impl_const(ex), &f, &f.obs[0]));
+    f.range_mm[beam + 1] = 3000;
+    f.range_mm[beam - 1] = 450;          /* the one before */
+    assert_true(explorer_landmark_inside(explorer_impl_const(ex), &f, &f.obs[0]));
+    f.range_mm[beam - 1] = 3000;
+    f.range_mm[beam + 2] = 450; /* two beams away: not the landmark's boundary */
+    assert_false(explorer_landmark_inside(explorer_impl_const(ex), &f, &f.obs[0]));
     /* the side is a tunable */
     explorer_def_t wide = explorer_default_def();
     wide.tuning.inside_side_min_bam = SCRIPT_DEG(5);
@@ -196,6 +210,39 @@ static void test_record_keeps_the_closest_approach(void **state)
     assert_int_equal(explorer_impl(ex)->lm[0].closest_mm, 400);
     assert_int_equal(explorer_impl(ex)->lm[0].closest_inside, 1);
     assert_int_equal(explorer_impl(ex)->maps.landmark_count, 2);
+}
+
+/* A circuit whose closure went unseen on its first lap: the landmark passed about as close a
+ * lap later is taken from that pass, and so counts in the last lap. */
+static void test_record_renews_a_lap_later(void **state)
+{
+    (void)state;
+    const explorer_def_t def = explorer_default_def();
+    explorer_t *ex = circling(&def);
+    sensor_frame_t f = script_frame(100, 3000); /* first lap: the beam met nothing near */
+    script_see(&f, 5, 400, 0, -SCRIPT_DEG(90));
+    explorer_record_closest(explorer_impl(ex), &f);
+    assert_int_equal(explorer_impl(ex)->lm[0].closest_inside, 0);
+    /* half a lap on, a little farther: not renewed */
+    explorer_impl(ex)->circuit_turn_bam = -SCRIPT_DEG(180);
+    f = script_frame(101, 450);
+    script_see(&f, 5, 450, 0, -SCRIPT_DEG(90));
+    explorer_record_closest(explorer_impl(ex), &f);
+    assert_int_equal(explorer_impl(ex)->lm[0].closest_mm, 400);
+    assert_int_equal(explorer_impl(ex)->lm[0].closest_inside, 0);
+    /* a lap on, more than a quarter farther: not renewed */
+    explorer_impl(ex)->circuit_turn_bam = -SCRIPT_DEG(360);
+    f = script_frame(102, 450);
+    script_see(&f, 5, 520, 0, -SCRIPT_DEG(90));
+    explorer_record_closest(explorer_impl(ex), &f);
+    assert_int_equal(explorer_impl(ex)->lm[0].closest_mm, 400);
+    /* a lap on, within a quarter: renewed, with this pass's inside test and turn */
+    f = script_frame(103, 450);
+    script_see(&f, 5, 480, 0, -SCRIPT_DEG(90));
+    explorer_record_closest(explorer_impl(ex), &f);
+    assert_int_equal(explorer_impl(ex)->lm[0].closest_mm, 480);
+    assert_int_equal(explorer_impl(ex)->lm[0].closest_inside, 1);
+    assert_int_equal(explorer_impl(ex)->lm[0].closest_turn_bam, -SCRIPT_DEG(360));
 }
 
 static void test_finish_classifies_and_gives_up(void **state)
@@ -304,6 +351,7 @@ int main(void)
         cmocka_unit_test(test_closure_in_the_anchor_frame),
         cmocka_unit_test(test_inside_test),
         cmocka_unit_test(test_record_keeps_the_closest_approach),
+        cmocka_unit_test(test_record_renews_a_lap_later),
         cmocka_unit_test(test_finish_classifies_and_gives_up),
         cmocka_unit_test(test_circumnavigate_step),
         cmocka_unit_test(test_approach_begins_the_circuit),

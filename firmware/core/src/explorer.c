@@ -98,7 +98,7 @@ explorer_def_t explorer_default_def(void)
     t->lookout_mm = 1500;
     t->lookout_step_mm = 1000;
     t->lookout_reach_mm = 600;
-    t->looks_max = 2;
+    t->looks_max = 4;
     t->approach_extra_mm = 450;
     t->approach_max_frames = 300;
     t->approach_contact_extra_mm = 100;

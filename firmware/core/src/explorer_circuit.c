@@ -72,6 +72,21 @@ void explorer_begin_circuit(explorer_impl_t *ex)
     explorer_set_state(ex, EXPLORER_STATE_CIRCUMNAVIGATE);
 }
 
+/* The range ring towards angle a (robot frame, BAM): the nearest reading of the beam closest to a
+ * and its two neighbours. A landmark at the corner of what is followed lies between beams; the
+ * one beam nearest its direction may pass the corner by and read open space. */
+static int32_t beam_near(const sensor_frame_t *f, int32_t a)
+{
+    int32_t beam = nav_range_toward(f, a);
+    if (f->range_count > 0u) {
+        const int32_t step = (int32_t)(65536u / f->range_count);
+        const int32_t left = nav_range_toward(f, a + step), right = nav_range_toward(f, a - step);
+        beam = left < beam ? left : beam;
+        beam = right < beam ? right : beam;
+    }
+    return beam;
+}
+
 bool explorer_landmark_inside(const explorer_impl_t *ex, const sensor_frame_t *f, const landmark_obs_t *o)
 {
     const explorer_tuning_t *tu = &ex->def.tuning;
@@ -79,7 +94,7 @@ bool explorer_landmark_inside(const explorer_impl_t *ex, const sensor_frame_t *f
     const bool on_boundary_side = a <= -tu->inside_side_min_bam && a >= -tu->inside_side_max_bam; /* the right: the followed side */
     /* the beam towards it ends at the landmark (on the boundary it lies on), and that
      * boundary is the one followed: near the robot, not another obstacle across a gap */
-    const int32_t beam = nav_range_toward(f, a);
+    const int32_t beam = beam_near(f, a);
     const bool beam_meets_it = beam <= o->range_mm + tu->inside_beam_margin_mm &&
                                beam <= ex->nav.follow_mm * tu->inside_beam_follow_pct / 100 + tu->inside_beam_margin_mm;
     /* ... and the landmark lies on that boundary, not far behind it: vision sees through a
@@ -115,7 +130,13 @@ void explorer_record_closest(explorer_impl_t *ex, const sensor_frame_t *f)
             continue;
         }
         explorer_landmark_t *l = &ex->lm[slot];
-        if (l->closest_mm >= 0 && o->range_mm >= l->closest_mm) {
+        /* a closer approach, or one about as close (within a quarter) a lap later: a circuit
+         * whose closure was not seen on its first lap passes its landmarks again, and the last
+         * lap is the one that counts */
+        const int64_t lapped = (int64_t)ex->circuit_turn_bam - l->closest_turn_bam;
+        const bool again = (lapped < 0 ? -lapped : lapped) > (int64_t)ex->def.tuning.circuit_lap_bam / 2 &&
+                           (int64_t)o->range_mm <= (int64_t)l->closest_mm + l->closest_mm / 4;
+        if (l->closest_mm >= 0 && o->range_mm >= l->closest_mm && !again) {
             continue;
         }
         const bool inside = explorer_landmark_inside(ex, f, o);

@@ -120,14 +120,16 @@ nav_cmd_t explorer_circumnavigate(explorer_impl_t *ex, const sensor_frame_t *f);
 
 /// The inside test for observation `o` of frame `f` (§3): the landmark lies on the boundary
 /// side (the right, between -inside_side_max_bam and -inside_side_min_bam) and the beam
-/// towards it reads no more than its range + inside_beam_margin_mm and no more than
+/// towards it (the nearest reading of the beam closest to its direction and that beam's two
+/// neighbours) reads no more than its range + inside_beam_margin_mm and no more than
 /// follow × inside_beam_follow_pct / 100 + inside_beam_margin_mm, and the landmark lies no
 /// farther than beam × inside_beam_follow_pct / 100 + inside_beam_margin_mm (on the boundary the
 /// beam met, not far behind it: seen through a transparent obstacle).
 bool explorer_landmark_inside(const explorer_impl_t *ex, const sensor_frame_t *f, const landmark_obs_t *o);
 
 /// Keep, for every known landmark in view, its closest approach this circuit and the inside
-/// test's answer there.
+/// test's answer there; a pass about as close (within a quarter) more than half of
+/// circuit_lap_bam later takes its place, so that the last lap's pass is the one kept.
 void explorer_record_closest(explorer_impl_t *ex, const sensor_frame_t *f);
 
 /// True when the circuit has closed: long enough, along a boundary for enough of its frames,

@@ -392,8 +392,20 @@ bool explorer_blind_goal(explorer_impl_t *ex, explorer_landmark_t *t, int32_t *d
 {
     const explorer_tuning_t *tu = &ex->def.tuning;
     int32_t dx = 0, dy = 0;
-    const int32_t out_mm = tu->lookout_mm + (int32_t)t->looks * tu->lookout_step_mm;
-    (void)nav_track_estimate_to_robot(&t->track, out_mm, 0, &dx, &dy);
+    /* The lookouts in turn: in front of it along its facing, then lookout_step_mm farther, then
+     * to either side of the facing (45° left, 45° right, farther out by lookout_step_mm at each
+     * pair): the one in front may lie behind a wall beside the landmark, or across a doorway. */
+    int32_t lx, ly;
+    if (t->looks < 2u) {
+        lx = tu->lookout_mm + (int32_t)t->looks * tu->lookout_step_mm;
+        ly = 0;
+    } else {
+        const int32_t out_mm = tu->lookout_mm + (int32_t)((t->looks - 2u) / 2u) * tu->lookout_step_mm;
+        const int32_t side = (t->looks & 1u) == 0u ? 8192 : -8192; /* ±45°, BAM */
+        lx = (int32_t)(((int64_t)out_mm * trig_cos(side)) >> 15);
+        ly = (int32_t)(((int64_t)out_mm * trig_sin(side)) >> 15);
+    }
+    (void)nav_track_estimate_to_robot(&t->track, lx, ly, &dx, &dy);
     *dist_mm = (int32_t)imath_hypot_mm(dx, dy);
     *bearing_bam = geom_atan2_bam(dy, dx);
     if (*dist_mm >= tu->lookout_reach_mm) {

@@ -61,9 +61,9 @@ typedef struct explorer_tuning {
     int32_t blind_charge_mm;         ///< selection: added to the weighed distance of such a landmark, mm (default 2000, 0..100000)
     int32_t carry_every_frames;      ///< frames between two carries of its pose through the relational map, frames (default 10, 1..1000)
     int32_t lookout_mm;              ///< its lookout lies this far in front of it (along its facing), mm (default 1500, 0..10000)
-    int32_t lookout_step_mm;         ///< ... this much farther at each further look, mm (default 1000, 0..10000)
+    int32_t lookout_step_mm;         ///< ... the second this much farther, then 45° to either side of the facing, farther by this at each pair, mm (default 1000, 0..10000)
     int32_t lookout_reach_mm;        ///< a lookout counts as reached this near, mm (default 600, 100..5000)
-    int32_t looks_max;               ///< lookouts reached without seeing it before it is lost, count (default 2, 1..255)
+    int32_t looks_max;               ///< lookouts reached without seeing it before it is lost, count (default 4, 1..255)
     /* frontier trips: looking for landmarks not yet seen, once none is left to visit */
     int32_t frontier_max_trips;      ///< trips in a row that find no new landmark before exploration ends, count (default 12, 0..255; 0: none)
     int32_t frontier_trip_max_frames; ///< frames of one trip before it is given up, frames (default 900, 1..60000)
