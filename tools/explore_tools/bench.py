@@ -91,6 +91,18 @@ def physics_us(world: Path, periods: int) -> float:
     return 1e6 / float(re.search(r"periods_per_s=([0-9.]+)", out).group(1))
 
 
+def firmware_costs(summary: dict) -> Dict[str, float]:
+    """explore-firmware's own wall-clock costs per stepped frame, µs, from its exit line in the
+    run's summary: the core (step_ns) and the whole handling of a sensor packet (handler_ns)."""
+    line = summary.get("firmware_last_line") or ""
+    fields = dict(f.split("=", 1) for f in line.split() if "=" in f)
+    frames = int(fields.get("frames", 0) or 0)
+    if frames <= 0 or "step_ns" not in fields or "handler_ns" not in fields:
+        return {"core_us": float("nan"), "handler_us": float("nan")}
+    return {"core_us": int(fields["step_ns"]) / frames / 1000.0,
+            "handler_us": int(fields["handler_ns"]) / frames / 1000.0}
+
+
 def loop_latency(out: Path, frames: int) -> Dict[str, float]:
     """Frame → command round trips of the firmware alone (the launcher's bring-up loop)."""
     res = subprocess.run([sys.executable, "-m", "explore_tools.launch", "--firmware", str(_bin(*FIRMWARE)),
@@ -289,7 +301,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         speed_rows.append([name, s.get("outcome"), rtf, round(step_us, 1), round(ceiling, 0), round(rtf / ceiling, 3)])
     fig5_rtf = float(runs["fig5_room"].get("real_time_factor") or 0.0)
     step_us = 1e5 / fig5_rtf
-    rest = max(0.0, step_us - phys - rtt["p50_us"])
+    fw = firmware_costs(runs["fig5_room"])
+    core_us, fw_io_us = fw["core_us"], fw["handler_us"] - fw["core_us"]
+    rest = max(0.0, step_us - phys - rtt["p50_us"] - fw["handler_us"])
     md += ["## 1. Speed against the ceiling of LCM", "",
            f"Baseline: the raw LCM round trip of a sensor-frame-sized message ({int(rtt['bytes'])} bytes) between "
            f"two processes over udpm (tests/bench/lcm_rtt.c, {int(rtt['count'])} round trips): p50 "
@@ -298,12 +312,21 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
            table(["world", "outcome", "real-time factor", "µs per period", "ceiling", "ratio (goal ≥ 0.8)"],
                  speed_rows), "",
            f"Where a period's {step_us:.0f} µs go (Figure 5 world; hostsim --bench-physics for physics and sensing "
-           f"alone, the round trip above for the transport, the rest is the core, encoding and decoding, the log "
-           f"and the lockstep's bookkeeping):", "",
+           f"alone; explore-firmware's own clock, in the same run, for the core (explorer_step) and for the rest of "
+           f"its handling of a frame; the round trip above for the transport; what is left is hostsim's encoding, "
+           f"decoding and log and the lockstep's bookkeeping):", "",
            table(["part", "µs", "share"],
-                 [["physics + sensing", round(phys, 1), f"{100 * phys / step_us:.0f} %"],
+                 [["physics + sensing (hostsim)", round(phys, 1), f"{100 * phys / step_us:.0f} %"],
+                  ["core (explorer_step)", round(core_us, 1), f"{100 * core_us / step_us:.0f} %"],
+                  ["firmware decode + encode + publish + telemetry", round(fw_io_us, 1),
+                   f"{100 * fw_io_us / step_us:.0f} %"],
                   ["transport (LCM round trip, p50)", rtt["p50_us"], f"{100 * rtt['p50_us'] / step_us:.0f} %"],
-                  ["core + encode/decode + log + bookkeeping", round(rest, 1), f"{100 * rest / step_us:.0f} %"]]), ""]
+                  ["hostsim encode/decode + log + bookkeeping", round(rest, 1), f"{100 * rest / step_us:.0f} %"]]), ""]
+    floor_us = rtt["p50_us"] + phys + core_us
+    md += [f"A lockstep period cannot cost less than the round trip, the physics and the core one after "
+           f"another: {floor_us:.1f} µs, at best {1e5 / floor_us:.0f}× real time, a ratio of "
+           f"{rtt['p50_us'] / floor_us:.2f} to the ceiling, with every encoding, decoding and log for free. "
+           f"This run's period is {step_us / floor_us:.2f}× that floor.", ""]
     say("frame → command latency (the firmware alone)")
     lat = loop_latency(out / "runs" / "loop", 2000 if args.quick else 10000)
     say("loss at 10x the design rate")
@@ -358,9 +381,10 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     say("noise sweep")
     base_kr, base_ka = 0.01, 2.0
     vis = [0.5, 3.0] if args.quick else [0.5, 1.0, 1.5, 2.0, 3.0]
-    # the full sweep: two suite worlds and the 20 generated worlds of the concave family
-    # (explore-worldgen, the sweep's generator seeds 1000-1019): worlds nobody tuned for
-    sweep_worlds = ["fig5_room"] if args.quick else ["fig5_room", "office", "concave:20"]
+    # the full sweep: two suite worlds and 4 generated worlds of each family (explore-worldgen,
+    # the sweep's generator seeds 1000-1003): worlds nobody tuned for, of every kind
+    families = ("rooms", "hall", "clutter", "concave", "mixed")
+    sweep_worlds = ["fig5_room"] if args.quick else ["fig5_room", "office", *(f"{f}:4" for f in families)]
     seeds = "1" if args.quick else "1-2"
     rows_v = sweep(out / "sweep-vision", sweep_worlds, seeds, "noise.k_r=" + ",".join(f"{base_kr * m:g}" for m in vis),
                    args.workers)
@@ -392,6 +416,23 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
            table(["wheel radius ±", "runs", "success rate", "path / bound (median)"],
                  agg(rows_d, "noise.odom_wheel_radius_frac", 1.0)), "",
            "![drift sweep](sweep_drift.png)", ""]
+    # success and efficiency by kind of world, at today's noise (the drift sweep's wheel error 0)
+    base = [r for r in rows_d if float(r["noise.odom_wheel_radius_frac"]) == 0.0]
+    kinds: Dict[str, List[dict]] = {}
+    for r in base:
+        kind = r["world"].split("-")[0] if r["world"].split("-")[0] in families else r["world"]
+        kinds.setdefault(kind, []).append(r)
+    kind_rows = []
+    for kind, g in kinds.items():
+        rs = [r["path_ratio"] for r in g if r["path_ratio"] is not None]
+        kind_rows.append([kind, len(g), round(statistics.mean(r["success"] for r in g), 3),
+                          round(statistics.median(rs), 2) if rs else None])
+    all_rs = [r["path_ratio"] for r in base if r["path_ratio"] is not None]
+    md += ["By kind of world, at today's noise (the drift sweep's runs without wheel error; generated "
+           "families by name):", "",
+           table(["world or family", "runs", "success rate", "path / bound (median)"], kind_rows), "",
+           f"Median path / bound over these {len(all_rs)} runs: "
+           f"**{statistics.median(all_rs) if all_rs else float('nan'):.2f}** (target ≤ 1.5).", ""]
     md += [f"Report made in {time.monotonic() - t_start:.0f} s.", ""]
     (out / "report.md").write_text("\n".join(md))
     print("\n".join(md))

@@ -33,6 +33,7 @@
 #include <inttypes.h>
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 
 #include "explore_explorer_status_t.h"
 #include "explore_local_map_t.h"
@@ -115,10 +116,28 @@ static uint8_t current_state(const lcm_bridge_t *b)
     return (uint8_t)explorer_state(&b->explorer);
 }
 
+/* The monotonic clock, ns: what the costs of a step are measured with (they are reported,
+ * never used for anything the core does). */
+static uint64_t now_ns(void)
+{
+    struct timespec ts;
+    (void)clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+}
+
+static void handle_sensor_packet(lcm_bridge_t *b, const lcm_recv_buf_t *rbuf);
+
 static void on_sensor_packet(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
     lcm_bridge_t *b = (lcm_bridge_t *)user;
     (void)channel;
+    const uint64_t t0 = now_ns();
+    handle_sensor_packet(b, rbuf);
+    b->stats.handler_ns += now_ns() - t0;
+}
+
+static void handle_sensor_packet(lcm_bridge_t *b, const lcm_recv_buf_t *rbuf)
+{
 
     sensor_frame_t frame;
     explore_motion_cmd_t cmd;
@@ -135,7 +154,9 @@ static void on_sensor_packet(const lcm_recv_buf_t *rbuf, const char *channel, vo
 
     motion_cmd_t out;
     const explorer_state_t before = explorer_state(&b->explorer);
+    const uint64_t t0 = now_ns();
     explore_status_t st = explorer_step(&b->explorer, &frame, &out);
+    b->stats.step_ns += now_ns() - t0;
     EXPLORE_ASSERT(st == EXPLORE_OK || st == EXPLORE_ERR_BAD_INPUT);
 
     frame_codec_cmd_to_wire(&out, frame.utime, &cmd);
@@ -345,6 +366,12 @@ void lcm_bridge_format_stats(const lcm_bridge_t *b, char *buf, size_t size)
                        " seq_resyncs=%" PRIu32 " obs_rejected=%" PRIu32 " obs_repeated=%" PRIu32,
                        c->frames_repeated, c->frames_out_of_sequence, c->frames_time_backwards,
                        c->seq_gaps, c->frames_missed, c->seq_resyncs, c->obs_rejected, c->obs_repeated);
+    }
+    /* what the steps cost in wall time: the core alone, and all of a sensor packet's handling */
+    const size_t used2 = strlen(buf);
+    if (used2 < size) {
+        (void)snprintf(buf + used2, size - used2, " step_ns=%" PRIu64 " handler_ns=%" PRIu64, st->step_ns,
+                       st->handler_ns);
     }
 }
 

@@ -59,6 +59,8 @@ typedef struct lcm_bridge_stats {
     uint64_t commands;           ///< commands published in answer to packets (watchdog stops not included)
     uint64_t watchdog_stops;     ///< stops published by lcm_bridge_publish_watchdog_stop
     uint64_t publish_errors;     ///< lcm_publish failures (commands or telemetry)
+    uint64_t step_ns;            ///< wall time inside explorer_step, summed over every frame, ns
+    uint64_t handler_ns;         ///< wall time handling sensor packets (decode, step, encode, publish), ns
 } lcm_bridge_stats_t;
 
 /// One bridge. Treat as opaque apart from `stats` and `intake.stats` (packets received, refused
