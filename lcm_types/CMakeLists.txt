@@ -24,6 +24,7 @@
 # share/java.
 
 set(EXPLORE_LCM_FILES
+  explore/control_t.lcm
   explore/explorer_status_t.lcm
   explore/landmark_observation_t.lcm
   explore/landmark_report_t.lcm

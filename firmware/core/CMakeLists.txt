@@ -15,6 +15,7 @@ set(EXPLORE_CORE_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "")
 set(EXPLORE_CORE_SOURCES
   src/explorer.c
   src/explorer_circuit.c
+  src/explorer_control.c
   src/explorer_frontier.c
   src/explorer_memory.c
   src/explorer_perceive.c

@@ -59,6 +59,12 @@ void usage(FILE *to)
         "                        odom_rot_frac <= rot/1000, odom_rot_per_m_deg within\n"
         "                        rot-bam-per-m plus what rot-bam - 1 covers over one frame\n"
         "  --quiet               no progress line\n"
+        "  --control SCRIPT      scripted operator commands in simulated time, e.g.\n"
+        "                        \"t=120 pause; t=150 resume; t=400 return_home\" (commands:\n"
+        "                        explore, search ID, pause, resume, stop, return_home, estop,\n"
+        "                        reset), each sent on the control channel before the first frame\n"
+        "                        at or after its time, and its answer awaited\n"
+        "  --control-source NAME the source the scripted commands carry (default hostsim)\n"
         "  --check               no run: load and check the world (with --fault and the odometry\n"
         "                        bounds) and say so; exit 0 when good, 2 with its one line when not\n"
         "  --bench-physics N     no LCM: time N periods of physics and sensing under a scripted\n"
@@ -176,6 +182,11 @@ int main(int argc, char **argv)
         else if (a == "--odom-bound-rot-bam")
             bounds.rot_bam = static_cast<int>(parse_int("--odom-bound-rot-bam", value(), 1, 16384));
         else if (a == "--check") check_only = true;
+        else if (a == "--control") {
+            std::string error;
+            if (!hostsim::parse_control_script(value(), &opt.control, &error)) bad(error);
+        }
+        else if (a == "--control-source") opt.control_source = value();
         else if (a == "--bench-physics") bench_periods = parse_int("--bench-physics", value(), 1, 100000000);
         else bad("unknown option '" + a + "'");
     }

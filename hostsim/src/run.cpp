@@ -30,6 +30,7 @@
 #include <lcm/lcm-cpp.hpp>
 #include <nlohmann/json.hpp>
 
+#include "explore/control_t.hpp"
 #include "explore/explorer_status_t.hpp"
 #include "explore/landmark_report_t.hpp"
 #include "explore/motion_cmd_t.hpp"
@@ -205,6 +206,7 @@ std::string reason_text(int8_t r)
     case explore::landmark_report_t::REASON_CAPACITY: return "a fixed pool of the core ran out";
     case explore::landmark_report_t::REASON_INCONSISTENT: return "its relations were inconsistent";
     case explore::landmark_report_t::REASON_GAVE_UP: return "its obstacle circled without finding it inside, too often";
+    case explore::landmark_report_t::REASON_STOPPED: return "still to visit when the operator stopped the run";
     default: return "reason code " + std::to_string(r);
     }
 }
@@ -234,6 +236,8 @@ struct RunEnd {
     std::string aborted_reason;      ///< why an aborted run ended; "" otherwise
     std::string peer = "answering";  ///< the firmware at the end: answering, silent, died, never
     uint64_t unconfirmed_done = 0;   ///< DONE commands without the firmware's status saying so
+    uint64_t control_unanswered = 0; ///< scripted control steps the firmware did not answer
+    uint64_t control_steps = 0;      ///< scripted control steps sent (--control; those due before the end)
     uint64_t log_errors = 0;         ///< events of log.lcm that could not be written
 };
 
@@ -299,6 +303,19 @@ nlohmann::json problems_of(const World &w, const Simulator &sim, const Inbox &in
                                     " second answers to a frame, " + std::to_string(in.unexpected_cmds) +
                                     " for frames never sent, " + std::to_string(end.unconfirmed_done) +
                                     " DONE without the firmware's status");
+    }
+    if (end.control_unanswered > 0) {
+        add("control", std::to_string(end.control_unanswered) + " of " + std::to_string(end.control_steps) +
+                           " scripted control steps were not answered by the firmware");
+    } else if (in.have_status && in.status.control_accepted + in.status.control_refused <
+                                     static_cast<int64_t>(end.control_steps)) {
+        add("control", "the firmware answered " +
+                           std::to_string(in.status.control_accepted + in.status.control_refused) + " of the " +
+                           std::to_string(end.control_steps) + " scripted control steps");
+    }
+    if (in.have_status && in.status.control_foreign + in.status.control_malformed > 0) {
+        add("control_refused", std::to_string(in.status.control_foreign) + " control commands from another source and " +
+                                   std::to_string(in.status.control_malformed) + " malformed ones refused");
     }
     if (in.undecodable > 0) {
         add("undecodable", std::to_string(in.undecodable) + " messages on the command and status channels did not decode");
@@ -410,6 +427,21 @@ bool write_summary(const std::string &path, const World &w, const RunOptions &op
         }
     }
     s["pool_full"] = in.have_status ? json(in.status.pool_full) : json(nullptr);
+    if (in.have_status) {
+        static const char *const home_names[] = {"none", "going", "arrived", "failed"};
+        const int hs = in.status.home_state;
+        const auto &start = w.robot.start;
+        const auto &p = sim.pose();
+        s["control"] = {{"scripted", opt.control.size()}, {"sent", end.control_steps}, {"accepted", in.status.control_accepted},
+                        {"refused", in.status.control_refused}, {"malformed", in.status.control_malformed},
+                        {"foreign", in.status.control_foreign}, {"paused", in.status.paused},
+                        {"estop", in.status.estop}, {"stopped", in.status.stopped}};
+        s["home"] = {{"state", hs >= 0 && hs <= 3 ? home_names[hs] : "unknown"},
+                     {"landmark", in.status.home_id},
+                     {"dist_m", in.status.home_dist_m < 0 ? json(nullptr) : json(std::round(in.status.home_dist_m * 1000.0) / 1000.0)},
+                     {"bound_m", in.status.home_dist_m < 0 ? json(nullptr) : json(std::round(in.status.home_bound_m * 1000.0) / 1000.0)},
+                     {"true_dist_m", std::round(std::hypot(p.x_m - start.x, p.y_m - start.y) * 1000.0) / 1000.0}};
+    }
     // the core's frame rule (frame.h), from the last status
     s["frame_rule"] = in.have_status
         ? json({{"repeated", in.status.frames_repeated}, {"out_of_sequence", in.status.frames_out_of_sequence},
@@ -495,9 +527,18 @@ void print_progress(const Simulator &sim, const World &world, const Inbox &in, d
                  static_cast<unsigned long long>(misses), end);
 }
 
+const char *control_name(int cmd)
+{
+    static const char *const names[] = {"?", "explore", "search", "pause", "resume", "stop", "return_home", "estop", "reset"};
+    return cmd >= 1 && cmd <= 8 ? names[cmd] : "?";
+}
+
 std::string outcome_of(const Inbox &in, const RunOptions &opt)
 {
     if (!in.have_status) return "complete";
+    if (in.status.stopped) return "stopped";  // an operator's stop: what is left says so
+    if (in.status.home_state == explore::explorer_status_t::HOME_ARRIVED) return "returned_home";
+    if (in.status.home_state == explore::explorer_status_t::HOME_FAILED) return "home_failed";
     if (opt.mode == "search") {
         if (in.status.search_result == explore::explorer_status_t::SEARCH_FOUND) return "target_found";
         if (in.status.search_result == explore::explorer_status_t::SEARCH_ABSENT) return "target_absent";
@@ -508,6 +549,50 @@ std::string outcome_of(const Inbox &in, const RunOptions &opt)
 }  // namespace
 
 void request_stop() { g_stop = true; }
+
+bool parse_control_script(const std::string &text, std::vector<ControlStep> *out, std::string *error)
+{
+    using C = explore::control_t;
+    static const std::map<std::string, int8_t> cmds = {
+        {"explore", int8_t{C::CMD_EXPLORE}}, {"search", int8_t{C::CMD_SEARCH}}, {"pause", int8_t{C::CMD_PAUSE}},
+        {"resume", int8_t{C::CMD_RESUME}}, {"stop", int8_t{C::CMD_STOP}}, {"return_home", int8_t{C::CMD_RETURN_HOME}},
+        {"estop", int8_t{C::CMD_ESTOP}}, {"reset", int8_t{C::CMD_RESET}}};
+    out->clear();
+    std::stringstream all(text);
+    std::string step;
+    int n = 0;
+    while (std::getline(all, step, ';')) {
+        ++n;
+        std::stringstream words(step);
+        std::string t, name, extra;
+        if (!(words >> t)) continue;  // an empty step (a trailing ';')
+        auto fail = [&](const std::string &why) {
+            *error = "control step " + std::to_string(n) + " ('" + step + "'): " + why;
+            return false;
+        };
+        if (t.rfind("t=", 0) != 0) return fail("must start with t=SECONDS");
+        char *end = nullptr;
+        const double s = std::strtod(t.c_str() + 2, &end);
+        if (end == t.c_str() + 2 || *end != '\0' || !std::isfinite(s) || s < 0.0 || s > 1e7)
+            return fail("the time must be seconds in 0..1e7");
+        if (!(words >> name)) return fail("no command after the time");
+        auto it = cmds.find(name);
+        if (it == cmds.end())
+            return fail("unknown command (explore, search ID, pause, resume, stop, return_home, estop, reset)");
+        ControlStep c;
+        c.utime = static_cast<int64_t>(std::llround(s * 1e6));
+        c.cmd = it->second;
+        if (c.cmd == explore::control_t::CMD_SEARCH) {
+            long long id = 0;
+            if (!(words >> id) || id < 1 || id > 65535) return fail("search needs a landmark id in 1..65535");
+            c.arg = static_cast<int32_t>(id);
+        }
+        if (words >> extra) return fail("unexpected '" + extra + "'");
+        if (!out->empty() && c.utime < out->back().utime) return fail("earlier than the step before");
+        out->push_back(c);
+    }
+    return true;
+}
 
 int run_simulation(const World &world, const RunOptions &opt)
 {
@@ -560,6 +645,7 @@ int run_simulation(const World &world, const RunOptions &opt)
     auto last_progress = t0;
     uint64_t misses = 0, frames = 0;
     RunEnd end;
+    size_t next_control = 0;
     explore::sensor_frame_t last_frame{};
     std::vector<uint8_t> buf;
     int exit_code = 0;
@@ -617,6 +703,28 @@ int run_simulation(const World &world, const RunOptions &opt)
             if (g_stop) { end.outcome = "aborted"; end.aborted_reason = "stopped by a signal"; break; }
             if (sim.sim_time_s() >= opt.max_sim_time_s) { end.outcome = "time_limit"; break; }
             now_utime = sim.utime();
+            // scripted control due by now: published before this frame, each answer awaited so
+            // that the firmware has taken it before the frame (deterministic)
+            while (next_control < opt.control.size() && opt.control[next_control].utime <= now_utime) {
+                explore::control_t c;
+                c.utime = now_utime;
+                c.seq = static_cast<int64_t>(next_control + 1);
+                c.source = opt.control_source;
+                c.cmd = opt.control[next_control].cmd;
+                c.arg = opt.control[next_control].arg;
+                publish(opt.control_channel, c);
+                ++next_control;
+                end.control_steps++;
+                const auto deadline = Clock::now() + std::chrono::milliseconds(opt.timeout_ms);
+                while (!g_stop && !(in.have_status && in.status.control_seq >= c.seq) && Clock::now() < deadline) {
+                    if (lcm.handleTimeout(20) < 0) break;
+                }
+                if (!(in.have_status && in.status.control_seq >= c.seq)) {
+                    std::fprintf(stderr, "hostsim: control step %lld (%s at %.1f s) not answered by the firmware\n",
+                                 static_cast<long long>(c.seq), control_name(c.cmd), static_cast<double>(now_utime) / 1e6);
+                    end.control_unanswered++;
+                }
+            }
             publish(opt.truth_channel, sim.truth(k));
             in.published = k;
             const explore::sensor_frame_t frame = sim.sense(k);

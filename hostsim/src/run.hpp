@@ -14,6 +14,19 @@
 
 namespace hostsim {
 
+/// One step of a run's scripted control (--control): at simulated time utime, command cmd
+/// (explore::control_t::CMD_*) with argument arg (a search's landmark id).
+struct ControlStep {
+    int64_t utime = 0;
+    int8_t cmd = 0;
+    int32_t arg = 0;
+};
+
+/// Parse a control script: steps "t=SECONDS COMMAND [ID]" separated by ';' (COMMAND: explore,
+/// search ID, pause, resume, stop, return_home, estop, reset), in non-decreasing time. On an
+/// error, false and *error says which step and why.
+bool parse_control_script(const std::string &text, std::vector<ControlStep> *out, std::string *error);
+
 struct RunOptions {
     std::string world_file;
     uint64_t seed = 1;
@@ -38,6 +51,11 @@ struct RunOptions {
     std::string cmd_channel = explore::channels::CMD;
     std::string status_channel = explore::channels::STATUS;
     std::string truth_channel = explore::channels::TRUTH;
+    std::string control_channel = explore::channels::CONTROL;
+    /// Scripted control: each step published on control_channel (source control_source, seq 1,
+    /// 2, ...) just before the first frame at or after its time, and its answer awaited.
+    std::vector<ControlStep> control;
+    std::string control_source = "hostsim";
     /// Channels of the core's other telemetry, logged as they come.
     std::string telemetry_regex = std::string("(") + explore::channels::MAP + "|" + explore::channels::GRAPH + "|" +
                                   explore::channels::RELATIONS + ").*";

@@ -30,6 +30,7 @@ explore_core_test(test_explorer_circuit INTERNAL test_explorer_circuit.c explore
 explore_core_test(test_explorer_reactive INTERNAL test_explorer_reactive.c explorer_script.c)
 explore_core_test(test_explorer_frontier INTERNAL test_explorer_frontier.c explorer_script.c)
 explore_core_test(test_explorer_blind INTERNAL test_explorer_blind.c explorer_script.c)
+explore_core_test(test_explorer_control INTERNAL test_explorer_control.c explorer_script.c)
 explore_core_test(test_nav INTERNAL test_nav.c explorer_script.c)
 explore_core_test(test_frame_rules INTERNAL test_frame_rules.c explorer_script.c)
 target_link_libraries(test_frame_rules PRIVATE m) # the true pose is worked out in double precision

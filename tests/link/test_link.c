@@ -491,17 +491,17 @@ static void test_packet_spec_example(void **state)
     uint8_t payload[32];
     const size_t n = link_hello_put(&h, payload, sizeof payload);
     assert_int_equal(n, 14);
-    /* version 2 (LINK_VERSION): a version of its own would give other bytes */
-    assert_int_equal(LINK_VERSION, 2);
-    const uint8_t want[] = {0x03, 0x02, 0x04, 0x01, 0x01, 0x01, 0x02, 0x0E, 0x03, 0x02, 0x01, 0x04,
-                            0x7A, 0x03, 0x0A, 0x01, 0x02, 0x02, 0x03, 0xD0, 0x07, 0x01, 0x05, 0xA5,
-                            0xA2, 0xBD, 0x84, 0x00};
+    /* version 3 (LINK_VERSION): a version of its own would give other bytes */
+    assert_int_equal(LINK_VERSION, 3);
+    const uint8_t want[] = {0x03, 0x03, 0x04, 0x01, 0x01, 0x01, 0x02, 0x0E, 0x03, 0x03, 0x01, 0x04,
+                            0x7A, 0x03, 0x0A, 0x01, 0x02, 0x02, 0x03, 0xD0, 0x07, 0x01, 0x05, 0x13,
+                            0x27, 0x9A, 0x0E, 0x00};
     const size_t w = link_packet_encode(LINK_TYPE_HELLO, 0, payload, (uint16_t)n, wire, sizeof wire);
     assert_int_equal(w, sizeof want);
     assert_memory_equal(wire, want, sizeof want);
-    const uint8_t body[] = {0x02, 0x04, 0x00, 0x00, 0x00, 0x00, 0x0E, 0x00, 0x02, 0x01, 0x00,
+    const uint8_t body[] = {0x03, 0x04, 0x00, 0x00, 0x00, 0x00, 0x0E, 0x00, 0x03, 0x01, 0x00,
                             0x7A, 0x03, 0x0A, 0x00, 0x00, 0x02, 0x00, 0xD0, 0x07, 0x00, 0x00};
-    assert_int_equal(link_crc32(0, body, sizeof body), 0x84BDA2A5u);
+    assert_int_equal(link_crc32(0, body, sizeof body), 0x0E9A2713u);
 }
 
 static void expect_refusal(const uint8_t *w, size_t n, link_error_t why)
@@ -1198,7 +1198,7 @@ static void test_status_from_real_explorer_round_trip(void **state)
 
     uint8_t buf[LINK_MAX_PAYLOAD];
     const size_t n = link_status_put(&st, buf, sizeof buf);
-    assert_int_equal(n, 207u + 2u * st.travel.stage_count + 19u * st.landmark_count);
+    assert_int_equal(n, 233u + 2u * st.travel.stage_count + 19u * st.landmark_count);
     link_status_t back;
     memset(&back, 0x55, sizeof back);
     assert_int_equal(link_status_get(buf, n, &back), LINK_OK);
@@ -1267,7 +1267,7 @@ static void test_status_full_landmark_pool(void **state)
     assert_int_equal(st.inconsistencies, mc.inconsistencies);
     uint8_t buf[LINK_MAX_PAYLOAD];
     const size_t n = link_status_put(&st, buf, sizeof buf);
-    assert_int_equal(n, 207u + 2u * st.travel.stage_count + 19u * EXPLORE_MAX_LANDMARKS);
+    assert_int_equal(n, 233u + 2u * st.travel.stage_count + 19u * EXPLORE_MAX_LANDMARKS);
     link_status_t back;
     assert_int_equal(link_status_get(buf, n, &back), LINK_OK);
     assert_status_equal(&st, &back);
@@ -1346,7 +1346,7 @@ static void test_status_largest_and_refusals(void **state)
     (void)state;
     link_status_t s = full_status();
     uint8_t buf[LINK_MAX_PAYLOAD + 64];
-    const size_t max = 207u + 2u * EXPLORE_MAX_PLAN_STEPS + 19u * EXPLORE_MAX_LANDMARKS;
+    const size_t max = 233u + 2u * EXPLORE_MAX_PLAN_STEPS + 19u * EXPLORE_MAX_LANDMARKS;
     assert_true(max <= LINK_MAX_PAYLOAD);
     const size_t n = link_status_put(&s, buf, sizeof buf);
     assert_int_equal(n, max);
@@ -1390,10 +1390,11 @@ static void test_status_largest_and_refusals(void **state)
     buf[166] = EXPLORE_MAX_PLAN_STEPS;
     assert_int_equal(link_status_get(buf, n, &g), LINK_OK);
     /* codes outside their enums */
-    const size_t code_at[] = {16, 17, 18, 164, 207u + 2u * EXPLORE_MAX_PLAN_STEPS + 2u,
-                              207u + 2u * EXPLORE_MAX_PLAN_STEPS + 3u};
+    const size_t code_at[] = {16, 17, 18, 164, 211, 212, 214, 233u + 2u * EXPLORE_MAX_PLAN_STEPS + 2u,
+                              233u + 2u * EXPLORE_MAX_PLAN_STEPS + 3u};
     const uint8_t bad[] = {EXPLORER_STATE_FAULT + 1, EXPLORER_MODE_HOLD + 1, EXPLORER_SEARCH_ABSENT + 1,
-                           EXPLORER_TRAVEL_FRONTIER + 1, EXPLORER_LANDMARK_LOST + 1, EXPLORER_REASON_GAVE_UP + 1};
+                           EXPLORER_TRAVEL_HOME + 1, EXPLORER_CTL_RESET + 1, EXPLORER_CTL_REFUSED_NO_HOME + 1,
+                           EXPLORER_HOME_FAILED + 1, EXPLORER_LANDMARK_LOST + 1, EXPLORER_REASON_STOPPED + 1};
     for (size_t k = 0; k < sizeof bad; ++k) {
         const uint8_t keep = buf[code_at[k]];
         buf[code_at[k]] = bad[k];

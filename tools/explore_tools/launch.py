@@ -251,6 +251,14 @@ def print_summary(out: Path, summary: dict, picture: Optional[Path]) -> None:
     print(f"time               {summary.get('sim_time_s', 0):.1f} s simulated in {summary.get('wall_time_s', 0):.2f} s "
           f"({summary.get('real_time_factor', 0):.0f}x real time), {summary.get('lockstep_misses', 0)} lockstep misses")
     print(f"planning           {_planning_line(summary.get('travel'))}")
+    ctl, home = summary.get("control") or {}, summary.get("home") or {}
+    if ctl.get("sent") or ctl.get("accepted") or ctl.get("refused"):
+        print(f"control            {ctl.get('sent', 0)} scripted commands sent, {ctl.get('accepted', 0)} accepted, "
+              f"{ctl.get('refused', 0)} refused; paused {ctl.get('paused')}, estop {ctl.get('estop')}")
+    if home.get("state") not in (None, "none"):
+        dist = "unknown" if home.get("dist_m") is None else f"{home['dist_m']:.2f} m ± {home['bound_m']:.2f} m"
+        print(f"home               {home['state']}: by the relational map {dist} from the start "
+              f"(landmark {home.get('landmark')}'s frame); truly {home.get('true_dist_m', float('nan')):.2f} m")
     target = summary.get("target", "host")
     print(f"core               on {target}, command stream sha256 {str(summary.get('commands_sha256'))[:16]}... "
           f"({summary.get('commands', 0)} commands)")
@@ -281,7 +289,7 @@ def aborted_summary(world: Path, seed: int, url: str, why: str) -> dict:
 def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, url: str,
             search: Optional[int], max_sim_time: Optional[float], realtime: bool,
             target: str = "host", image: Optional[Path] = None, link: Path = DEFAULT_LINK,
-            faults: Optional[List[str]] = None) -> int:
+            faults: Optional[List[str]] = None, control: Optional[str] = None) -> int:
     """One exploration run of ``world``, the core on ``target``; returns 0 when it ended
     normally."""
     fw_args = ["--mode", "search", "--search", str(search)] if search is not None else ["--mode", "explore"]
@@ -292,10 +300,13 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
         print(f"explore: {world}: cannot read its noise block ({e})", file=sys.stderr)
         return 2
     fw_args += odombounds.firmware_args(bounds)
+    ctl_args = ["--control", control] if control else []
+    if control:
+        fw_args += ["--control-source", "hostsim"]  # the scripted commands' source, and only it
     # the world, the faults and the bounds checked before anything starts: a bad world is
     # refused with hostsim's one line and leaves no run directory
     check = subprocess.run([str(hostsim), "--check", "--world", str(world), *odombounds.hostsim_args(bounds),
-                            *[a for f in (faults or []) for a in ("--fault", f)]],
+                            *[a for f in (faults or []) for a in ("--fault", f)], *ctl_args],
                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     if check.returncode != 0:
         sys.stderr.write(check.stderr)
@@ -317,6 +328,7 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
         cmd += ["--realtime"]
     for f in faults or []:
         cmd += ["--fault", f]
+    cmd += ctl_args
     try:
         sim = subprocess.run(cmd)
     except KeyboardInterrupt:  # hostsim got the SIGINT too and wrote its summary
@@ -484,6 +496,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap.add_argument("--fault", action="append", metavar="NAME=VALUE", default=[],
                     help="inject a fault into the simulation, seeded (repeatable): hostsim's --fault, "
                          "e.g. frame_drop=0.05, vision_misrecognition=0.01, kidnap_at_s=300 (see hostsim --help)")
+    ap.add_argument("--control", metavar="SCRIPT",
+                    help="operator commands in simulated time, e.g. \"t=120 pause; t=150 resume; "
+                         "t=400 return_home\" (explore, search ID, pause, resume, stop, return_home, estop, "
+                         "reset; hostsim's --control)")
     ap.add_argument("--frame-source", type=int, metavar="N",
                     help="bring-up: N synthetic frames from explore_tools.framesource instead of the simulator")
     ap.add_argument("--bad-packets", type=int, default=4,
@@ -491,6 +507,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     args = ap.parse_args(argv)
     if args.target != "host" and args.frame_source is not None:
         ap.error("--frame-source runs on the host firmware only")
+    if args.target != "host" and args.control:
+        ap.error("--control reaches the host firmware only: the serial link does not carry control yet")
     if args.target == "host" and not args.firmware.is_file():
         ap.error(f"no firmware binary at {args.firmware}; build it with "
                  "'cmake --preset host-release && cmake --build --preset host-release'")
@@ -511,7 +529,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     try:
         return run_sim(args.firmware, args.hostsim, args.world, out, args.seed, args.lcm_url,
                        args.search, args.max_sim_time, args.realtime, args.target, args.image, args.link,
-                       args.fault)
+                       args.fault, args.control)
     except RuntimeError as e:
         print(f"explore: {e}", file=sys.stderr)
         return 1

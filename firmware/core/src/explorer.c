@@ -236,6 +236,8 @@ explore_status_t explorer_init(explorer_t *handle, const explorer_def_t *def)
     ex->anchor = MAPS_NO_SLOT;
     ex->edges_slot = MAPS_NO_SLOT;
     ex->frontier_slot = MAPS_NO_SLOT;
+    ex->home_slot = MAPS_NO_SLOT;
+    ex->ctl.home_dist_mm = -1;
     ex->nav.follow_mm = def->robot_radius_mm + def->standoff_mm;
     ex->nav.cruise_mm_s = def->cruise_mm_s;
     for (uint32_t k = 0; k < EXPLORE_MAX_LANDMARKS; ++k) {
@@ -410,6 +412,9 @@ static nav_cmd_t think(explorer_impl_t *ex, const sensor_frame_t *f)
     const explorer_tuning_t *tu = &ex->def.tuning;
     nav_cmd_t stop = {0, 0};
     ex->state_frames++;
+    if (ex->ctl.home == EXPLORER_HOME_GOING) {
+        return explorer_home_step(ex, f); /* an operator's return home (explorer_control.c) */
+    }
     if (search_decided(ex)) {
         explorer_set_state(ex, EXPLORER_STATE_DONE);
     }
@@ -573,6 +578,13 @@ explore_status_t explorer_step(explorer_t *handle, const sensor_frame_t *frame, 
         carry_lost_motion(ex, lost, dt_us);
     }
     explorer_perceive(ex, frame);
+    ex_home_track(ex, frame);
+    if (ex_control_holds(ex)) {
+        /* paused or estopped: still, perception going on, the state as it was */
+        explorer_upkeep(ex);
+        out->state = (uint8_t)EXPLORER_STATE_STOPPED;
+        return EXPLORE_OK;
+    }
     const nav_cmd_t c = think(ex, frame);
     explorer_upkeep(ex);
     /* never faster than nav's largest speed and turn rate: the bound of what lost frames hide */

@@ -165,6 +165,18 @@ nav_cmd_t explorer_wander(explorer_impl_t *ex, const sensor_frame_t *f);
 /// frontier_max_trips trips in a row found no new landmark: exploration is over.
 bool explorer_frontier_begin(explorer_impl_t *ex);
 
+/// True while an estop or a pause holds the robot still (explorer_control.c): the step perceives
+/// and answers with a stop.
+bool ex_control_holds(const explorer_impl_t *ex);
+
+/// Keep the start (home): carried by odometry until a landmark with a pose box is in view, then
+/// placed in its frame once; afterwards the robot's distance from it and the bound, for the
+/// control status. Every stepped frame, after perception.
+void ex_home_track(explorer_impl_t *ex, const sensor_frame_t *f);
+
+/// One step of a return home (ctl.home GOING): to within lookout_reach_mm of the start, then DONE.
+nav_cmd_t explorer_home_step(explorer_impl_t *ex, const sensor_frame_t *f);
+
 /// One step of a frontier trip: follow the path, replanning when the way is blocked; back to
 /// SELECT (stop) when a landmark to visit shows up, at the goal, or when the trip cannot go on
 /// (then its goal is not tried again).

@@ -25,12 +25,17 @@
  * 12 travel counters, 4 controller counters, the receiver's packets, bytes, refused,
  * refused_by[1 .. LINK_ERR_COUNT - 1], gaps, lost (u32 each), then the travel report's mode u8,
  * stage u8, stage_count u8, waypoint u16, waypoint_count u16, target_id i32, plan_cost_mm u32,
- * then the 7 counters of the core's frame rule (u32 each). */
+ * then the 7 counters of the core's frame rule (u32 each), then the control channel's status
+ * (explorer_control_status_t): last_seq u32, last_cmd u8, last_result u8, flags u8 (bit 0
+ * paused, 1 estop, 2 stopped, 3 home_known), home u8, home_id u16, accepted u32, refused u32,
+ * home_dist_mm i32, home_bound_mm i32. */
 #define STATUS_REFUSED_BY 8u
 #define STATUS_RULE_COUNTERS 7u
-#define STATUS_FIXED_BYTES (24u + 4u * (4u + 2u + 12u + 4u + 3u + STATUS_REFUSED_BY + 2u) + 15u + 4u * STATUS_RULE_COUNTERS)
+#define STATUS_CONTROL_BYTES 26u
+#define STATUS_FIXED_BYTES \
+    (24u + 4u * (4u + 2u + 12u + 4u + 3u + STATUS_REFUSED_BY + 2u) + 15u + 4u * STATUS_RULE_COUNTERS + STATUS_CONTROL_BYTES)
 #define STATUS_OFFSET_LANDMARK_COUNT 19u
-#define STATUS_OFFSET_STAGE_COUNT (STATUS_FIXED_BYTES - 13u - 4u * STATUS_RULE_COUNTERS)
+#define STATUS_OFFSET_STAGE_COUNT (STATUS_FIXED_BYTES - 13u - 4u * STATUS_RULE_COUNTERS - STATUS_CONTROL_BYTES)
 #define STATUS_PLAN_BYTES 2u
 /* id u16, state u8, reason u8, inside_of i32, closest_mm i32, travels u8, looks u8, circuits u8,
  * travel_frames u32 */
@@ -44,7 +49,7 @@
 #if EXPLORE_MAX_LANDMARKS > 255 || EXPLORE_MAX_PLAN_STEPS > 255
 #error "a STATUS's counts are one byte: EXPLORE_MAX_LANDMARKS and EXPLORE_MAX_PLAN_STEPS must be at most 255"
 #endif
-typedef char link_check_status_fixed[(STATUS_FIXED_BYTES == 207u) ? 1 : -1];
+typedef char link_check_status_fixed[(STATUS_FIXED_BYTES == 233u) ? 1 : -1];
 /* A new refusal reason changes the layout (and so the protocol version). */
 typedef char link_check_status_refused_by[(STATUS_REFUSED_BY == (unsigned)LINK_ERR_COUNT - 1u) ? 1 : -1];
 
@@ -114,6 +119,40 @@ void link_status_from_explorer(const explorer_t *ex, link_status_t *st)
         st->travel.target_id = -1; /* not at a valid explorer: report no travel */
     }
     st->travel_counters = *explorer_travel_counters(ex);
+    st->control = *explorer_control_status(ex);
+}
+
+static void put_control(link_writer_t *w, const explorer_control_status_t *c)
+{
+    link_put_u32(w, c->last_seq);
+    link_put_u8(w, c->last_cmd);
+    link_put_u8(w, c->last_result);
+    link_put_u8(w, (uint8_t)((c->paused ? 1u : 0u) | (c->estop ? 2u : 0u) | (c->stopped ? 4u : 0u) |
+                             (c->home_known ? 8u : 0u)));
+    link_put_u8(w, c->home);
+    link_put_u16(w, c->home_id);
+    link_put_u32(w, c->accepted);
+    link_put_u32(w, c->refused);
+    link_put_i32(w, c->home_dist_mm);
+    link_put_i32(w, c->home_bound_mm);
+}
+
+static void get_control(link_reader_t *r, explorer_control_status_t *c)
+{
+    c->last_seq = link_get_u32(r);
+    c->last_cmd = link_get_u8(r);
+    c->last_result = link_get_u8(r);
+    const uint8_t flags = link_get_u8(r);
+    c->paused = (uint8_t)(flags & 1u);
+    c->estop = (uint8_t)((flags >> 1) & 1u);
+    c->stopped = (uint8_t)((flags >> 2) & 1u);
+    c->home_known = (uint8_t)((flags >> 3) & 1u);
+    c->home = link_get_u8(r);
+    c->home_id = link_get_u16(r);
+    c->accepted = link_get_u32(r);
+    c->refused = link_get_u32(r);
+    c->home_dist_mm = link_get_i32(r);
+    c->home_bound_mm = link_get_i32(r);
 }
 
 static void put_counters(link_writer_t *w, const explorer_counters_t *c)
@@ -249,6 +288,7 @@ size_t link_status_put(const link_status_t *s, uint8_t *out, size_t cap)
     link_put_i32(&w, t->target_id);
     link_put_u32(&w, t->plan_cost_mm);
     put_rule_counters(&w, &s->counters);
+    put_control(&w, &s->control);
     for (uint32_t k = 0; k < t->stage_count; ++k) {
         link_put_u16(&w, t->landmark_id[k]);
     }
@@ -273,12 +313,13 @@ static bool status_codes_ok(const link_status_t *s)
 {
     if (s->state > (uint8_t)EXPLORER_STATE_FAULT || s->mode > (uint8_t)EXPLORER_MODE_HOLD ||
         s->search_result > (uint8_t)EXPLORER_SEARCH_ABSENT ||
-        s->travel.mode > (uint8_t)EXPLORER_TRAVEL_FRONTIER) {
+        s->travel.mode > (uint8_t)EXPLORER_TRAVEL_HOME || s->control.last_cmd > (uint8_t)EXPLORER_CTL_RESET ||
+        s->control.last_result > (uint8_t)EXPLORER_CTL_REFUSED_NO_HOME || s->control.home > (uint8_t)EXPLORER_HOME_FAILED) {
         return false;
     }
     for (uint32_t k = 0; k < s->landmark_count; ++k) {
         if (s->landmarks[k].state > (uint8_t)EXPLORER_LANDMARK_LOST ||
-            s->landmarks[k].reason > (uint8_t)EXPLORER_REASON_GAVE_UP) {
+            s->landmarks[k].reason > (uint8_t)EXPLORER_REASON_STOPPED) {
             return false;
         }
     }
@@ -324,6 +365,7 @@ link_error_t link_status_get(const uint8_t *in, size_t n, link_status_t *out)
     t->target_id = link_get_i32(&r);
     t->plan_cost_mm = link_get_u32(&r);
     get_rule_counters(&r, &out->counters);
+    get_control(&r, &out->control);
     for (uint32_t k = 0; k < stages; ++k) {
         t->landmark_id[k] = link_get_u16(&r);
     }

@@ -35,6 +35,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "explore_control_t.h"
 #include "explore_explorer_status_t.h"
 #include "explore_local_map_t.h"
 #include "explore_place_graph_t.h"
@@ -45,7 +46,7 @@
  *   motion_cmd_t       47 bytes;
  *   explorer_status_t  < 1 KiB (fixed arrays);
  *   relation_set_t     8 + 8 (utime) + 4 (count) + 64 per relation (2 int32, 6 double, 2 int32):
- *                      16404 bytes at EXPLORE_MAX_RELATIONS = 256;
+ *                      15380 bytes at EXPLORE_MAX_RELATIONS = 240;
  *   local_map_t        8 + 8 (utime) + 4 (id) + 3·2 (rings, sectors, edge count) + 4 per edge
  *                      + 4 (cell count) + 4 (scale) + 3 per cell + 1 (place count):
  *                      3175 bytes at 16 rings × 64 sectors;
@@ -78,6 +79,8 @@ lcm_bridge_def_t lcm_bridge_default_def(void)
     def.sensor_channel = EXPLORE_CHANNEL_SENSOR;
     def.cmd_channel = EXPLORE_CHANNEL_CMD;
     def.status_channel = EXPLORE_CHANNEL_STATUS;
+    def.control_channel = EXPLORE_CHANNEL_CONTROL;
+    def.control_source = "explore-ctl";
     def.relations_channel = EXPLORE_CHANNEL_RELATIONS;
     def.map_channel = EXPLORE_CHANNEL_MAP;
     def.graph_channel = EXPLORE_CHANNEL_GRAPH;
@@ -180,6 +183,42 @@ static void handle_sensor_packet(lcm_bridge_t *b, const lcm_recv_buf_t *rbuf)
     publish_cmd(b, &cmd);
 }
 
+static int publish_status(lcm_bridge_t *b);
+
+/* An operator's command: taken only from the configured source, passed to the core, answered
+ * in a status published at once (the answer comes before any later command's or frame's). */
+static void on_control_packet(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    lcm_bridge_t *b = (lcm_bridge_t *)user;
+    (void)channel;
+    explore_control_t c;
+    memset(&c, 0, sizeof c);
+    const int n = explore_control_t_decode(rbuf->data, 0, (int)rbuf->data_size, &c);
+    if (n < 0 || (uint32_t)n != rbuf->data_size || c.seq < 0 || c.seq > (int64_t)UINT32_MAX) {
+        if (n >= 0) {
+            explore_control_t_decode_cleanup(&c);
+        }
+        b->stats.control_malformed++;
+        fprintf(stderr, "explore-firmware: control packet refused: %s\n",
+                n < 0 ? "not a control_t" : (uint32_t)n != rbuf->data_size ? "bytes after the control_t"
+                                                                            : "seq outside 0..2^32-1");
+        (void)publish_status(b);
+        return;
+    }
+    if (c.source == NULL || b->def.control_source == NULL || strcmp(c.source, b->def.control_source) != 0) {
+        b->stats.control_foreign++;
+        fprintf(stderr, "explore-firmware: control from '%s' refused (taken only from '%s')\n",
+                c.source != NULL ? c.source : "", b->def.control_source != NULL ? b->def.control_source : "");
+        explore_control_t_decode_cleanup(&c);
+        (void)publish_status(b);
+        return;
+    }
+    explorer_control_result_t r = EXPLORER_CTL_NONE;
+    (void)explorer_control(&b->explorer, (uint32_t)c.seq, (uint32_t)(uint8_t)c.cmd, c.arg, &r);
+    explore_control_t_decode_cleanup(&c);
+    (void)publish_status(b);
+}
+
 int lcm_bridge_init(lcm_bridge_t *b, const lcm_bridge_def_t *def)
 {
     memset(b, 0, sizeof *b);
@@ -209,6 +248,15 @@ int lcm_bridge_init(lcm_bridge_t *b, const lcm_bridge_def_t *def)
         return -1;
     }
     (void)lcm_subscription_set_queue_capacity(b->sub, SENSOR_QUEUE_CAPACITY);
+    if (def->control_channel != NULL) {
+        b->ctl_sub = lcm_subscribe(b->lcm, def->control_channel, on_control_packet, b);
+        if (b->ctl_sub == NULL) {
+            fprintf(stderr, "explore-firmware: cannot subscribe to %s\n", def->control_channel);
+            lcm_bridge_close(b);
+            return -1;
+        }
+        (void)lcm_subscription_set_queue_capacity(b->ctl_sub, SENSOR_QUEUE_CAPACITY);
+    }
     return 0;
 }
 
@@ -223,15 +271,18 @@ static int publish_status(lcm_bridge_t *b)
     memset(&host, 0, sizeof host);
     host.utime = b->last_utime;
     host.seq = b->last_seq;
-    host.mode = b->def.explorer.mode;
-    host.search_target = b->def.explorer.mode == EXPLORER_MODE_SEARCH
-                             ? (int32_t)b->def.explorer.search_target
-                             : -1;
+    /* the mode and target now: a control command may have changed them */
+    const explorer_def_t *now = explorer_definition(&b->explorer);
+    host.mode = now->mode;
+    host.search_target = now->mode == EXPLORER_MODE_SEARCH ? (int32_t)now->search_target : -1;
     host.commands = b->stats.commands;
     intake_fill_host(&b->intake, &host);
 
     explore_explorer_status_t s;
     telemetry_fill_status(&b->explorer, &host, &s);
+    /* the core's control status came with the rest (telemetry_fill_status); the bridge's own refusals: */
+    s.control_malformed = (int64_t)b->stats.control_malformed;
+    s.control_foreign = (int64_t)b->stats.control_foreign;
     int n = explore_explorer_status_t_encode(tx_buffer, 0, TX_BUFFER_BYTES, &s);
     EXPLORE_ASSERT(n > 0); /* fixed arrays only: < 1 KiB */
     if (lcm_publish(b->lcm, b->def.status_channel, tx_buffer, (unsigned int)n) != 0) {
@@ -378,6 +429,10 @@ void lcm_bridge_format_stats(const lcm_bridge_t *b, char *buf, size_t size)
 void lcm_bridge_close(lcm_bridge_t *b)
 {
     if (b->lcm != NULL) {
+        if (b->ctl_sub != NULL) {
+            (void)lcm_unsubscribe(b->lcm, b->ctl_sub);
+            b->ctl_sub = NULL;
+        }
         if (b->sub != NULL) {
             (void)lcm_unsubscribe(b->lcm, b->sub);
             b->sub = NULL;

@@ -43,6 +43,8 @@ typedef struct lcm_bridge_def {
     const char *relations_channel; ///< relation_set_t out (with every status)
     const char *map_channel;     ///< local_map_t out: one landmark per publication, round-robin
     const char *graph_channel;   ///< place_graph_t out (with the local map)
+    const char *control_channel; ///< control_t in (operator commands), answered in the status
+    const char *control_source;  ///< the one control_t.source whose commands are taken
     uint32_t status_every_frames;///< publish telemetry after this many frames; 0 = never by count
     /// The local map and the place graph go with every map_every-th telemetry publication that
     /// frames trigger (1 = with each; 0 = never by count). Publications the caller asks for
@@ -61,6 +63,8 @@ typedef struct lcm_bridge_stats {
     uint64_t publish_errors;     ///< lcm_publish failures (commands or telemetry)
     uint64_t step_ns;            ///< wall time inside explorer_step, summed over every frame, ns
     uint64_t handler_ns;         ///< wall time handling sensor packets (decode, step, encode, publish), ns
+    uint64_t control_malformed;  ///< control packets refused: not a control_t, or seq out of range
+    uint64_t control_foreign;    ///< control_t from a source other than def.control_source, refused
 } lcm_bridge_stats_t;
 
 /// One bridge. Treat as opaque apart from `stats` and `intake.stats` (packets received, refused
@@ -69,6 +73,7 @@ typedef struct lcm_bridge {
     lcm_bridge_def_t def;
     lcm_t *lcm;
     lcm_subscription_t *sub;
+    lcm_subscription_t *ctl_sub; ///< the control channel's
     explorer_t explorer;
     intake_t intake;             ///< the sensor channel's packets: decoded, checked, refused
     lcm_bridge_stats_t stats;

@@ -101,7 +101,18 @@ static void usage(FILE *out)
         "                          publication, the landmarks in turn (default "
         EXPLORE_CHANNEL_MAP ")\n"
         "  --graph-channel NAME    place graph out, explore.place_graph_t, with each local map\n"
-        "                          (default " EXPLORE_CHANNEL_GRAPH ")\n");
+        "                          (default " EXPLORE_CHANNEL_GRAPH ")\n"
+        "  --control-channel NAME  operator commands in, explore.control_t, each answered in the\n"
+        "                          status at once (default " EXPLORE_CHANNEL_CONTROL ")\n"
+        "  --control-source NAME   take commands only from this control_t.source; others are\n"
+        "                          refused and counted (default explore-ctl)\n"
+        "  --snapshot FILE         keep the core's state in FILE (versioned, CRC-checked; written\n"
+        "                          whole to FILE.tmp, then renamed) every --snapshot-every frames\n"
+        "                          stepped and at exit\n"
+        "  --snapshot-every N      frames between snapshots (default 50, at least 1)\n"
+        "  --resume FILE           start from the snapshot in FILE (a restart mid-run); one of\n"
+        "                          another version, layout or settings, a corrupt or a truncated\n"
+        "                          one is refused with its reason and exit status 2\n");
     options_explorer_usage(out);
     fprintf(out,
         "  --status-every N        publish status and relations every N frames stepped and on\n"
@@ -140,6 +151,9 @@ static void usage(FILE *out)
 
 typedef struct options {
     lcm_bridge_def_t bridge;
+    const char *snapshot;
+    const char *resume;
+    unsigned long long snapshot_every;
     unsigned long long max_frames;
     uint32_t watchdog_ms;
     uint32_t peer_timeout_ms;
@@ -154,6 +168,7 @@ static options_t parse_options(int argc, char **argv)
     o.bridge = lcm_bridge_default_def();
     o.watchdog_ms = WATCHDOG_DEFAULT_MS;
     o.peer_timeout_ms = PEER_TIMEOUT_DEFAULT_MS;
+    o.snapshot_every = 50;
     options_explorer_t ex = options_explorer_default();
     options_parser_t p = options_parser("explore-firmware", argc, argv);
     for (p.i = 1; p.i < argc; ++p.i) {
@@ -179,6 +194,20 @@ static options_t parse_options(int argc, char **argv)
             o.bridge.map_channel = options_name(&p, "--map-channel", v);
         } else if ((v = options_value(&p, "--graph-channel")) != NULL) {
             o.bridge.graph_channel = options_name(&p, "--graph-channel", v);
+        } else if ((v = options_value(&p, "--control-channel")) != NULL) {
+            o.bridge.control_channel = options_name(&p, "--control-channel", v);
+        } else if ((v = options_value(&p, "--control-source")) != NULL) {
+            o.bridge.control_source = options_name(&p, "--control-source", v);
+        } else if ((v = options_value(&p, "--snapshot")) != NULL) {
+            o.snapshot = v;
+        } else if ((v = options_value(&p, "--snapshot-every")) != NULL) {
+            o.snapshot_every = options_count(&p, "--snapshot-every", v, UINT32_MAX);
+            if (o.snapshot_every == 0) {
+                fprintf(stderr, "explore-firmware: --snapshot-every must be at least 1\n");
+                exit(2);
+            }
+        } else if ((v = options_value(&p, "--resume")) != NULL) {
+            o.resume = v;
         } else if ((v = options_value(&p, "--watchdog-ms")) != NULL) {
             o.watchdog_ms =
                 (uint32_t)options_setting(&p, "--watchdog-ms", v, 0, WATCHDOG_MAX_MS, "ms");
@@ -206,6 +235,51 @@ static options_t parse_options(int argc, char **argv)
     return o;
 }
 
+static uint8_t snapshot_buf[EXPLORER_SNAPSHOT_BYTES];
+
+/* The core's state into `path`, whole or not at all: written to path.tmp, then renamed. */
+static int save_snapshot(const char *path)
+{
+    char tmp[4096];
+    if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp ||
+        explorer_snapshot_save(&bridge.explorer, snapshot_buf, sizeof snapshot_buf) != EXPLORE_OK) {
+        return -1;
+    }
+    FILE *f = fopen(tmp, "wb");
+    if (f == NULL) {
+        return -1;
+    }
+    const size_t n = fwrite(snapshot_buf, 1, sizeof snapshot_buf, f);
+    const int closed = fclose(f);
+    if (n != sizeof snapshot_buf || closed != 0 || rename(tmp, path) != 0) {
+        (void)remove(tmp);
+        return -1;
+    }
+    return 0;
+}
+
+/* Start from the snapshot in `path`: 0, or a message and -1 (nothing loaded). */
+static int load_snapshot(const char *path, const explorer_def_t *def)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        fprintf(stderr, "explore-firmware: --resume %s: cannot open it: %s\n", path, strerror(errno));
+        return -1;
+    }
+    static uint8_t buf[EXPLORER_SNAPSHOT_BYTES + 1u];
+    const size_t n = fread(buf, 1, sizeof buf, f);
+    (void)fclose(f);
+    explorer_snapshot_error_t why = EXPLORER_SNAPSHOT_OK;
+    if (explorer_snapshot_load(&bridge.explorer, def, buf, (uint32_t)n, &why) != EXPLORE_OK) {
+        fprintf(stderr, "explore-firmware: --resume %s: snapshot refused: %s (%zu bytes; a snapshot of this "
+                        "build has %u, format version %u); nothing was loaded\n",
+                path, explorer_snapshot_error_name(why), n, (unsigned)EXPLORER_SNAPSHOT_BYTES,
+                (unsigned)EXPLORER_SNAPSHOT_VERSION);
+        return -1;
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     setvbuf(stdout, NULL, _IOLBF, 0);
@@ -217,6 +291,16 @@ int main(int argc, char **argv)
     if (init != 0) {
         return init == -2 ? 2 : 1; /* -2: the core refused the settings (a usage error) */
     }
+    if (opt.resume != NULL) {
+        if (load_snapshot(opt.resume, &opt.bridge.explorer) != 0) {
+            lcm_bridge_close(&bridge);
+            return 2;
+        }
+        const explorer_counters_t *c = explorer_counters(&bridge.explorer);
+        printf("explore-firmware: resumed from %s: %" PRIu32 " frames stepped, %" PRIu32 " landmarks\n",
+               opt.resume, c->frames, explorer_landmark_count(&bridge.explorer));
+    }
+    uint64_t snapshot_frames = 0;
     if (!opt.quiet) {
         printf("explore-firmware: ready url=%s sensor=%s cmd=%s status=%s relations=%s map=%s "
                "graph=%s mode=%s watchdog_ms=%" PRIu32 " peer_timeout_ms=%" PRIu32 " odom=%" PRId32
@@ -258,6 +342,12 @@ int main(int argc, char **argv)
             break;
         }
         now = monotonic_s();
+        if (opt.snapshot != NULL && bridge.stats.frames - snapshot_frames >= opt.snapshot_every) {
+            snapshot_frames = bridge.stats.frames;
+            if (save_snapshot(opt.snapshot) != 0) {
+                fprintf(stderr, "explore-firmware: snapshot to %s failed: %s\n", opt.snapshot, strerror(errno));
+            }
+        }
         if (bridge.intake.stats.packets != seen_packets) {
             seen_packets = bridge.intake.stats.packets;
             last_packet_s = now;
@@ -308,6 +398,9 @@ int main(int argc, char **argv)
     }
 
     (void)lcm_bridge_publish_telemetry(&bridge);
+    if (opt.snapshot != NULL && save_snapshot(opt.snapshot) != 0) {
+        fprintf(stderr, "explore-firmware: snapshot to %s failed at exit: %s\n", opt.snapshot, strerror(errno));
+    }
     char line[1024];
     lcm_bridge_format_stats(&bridge, line, sizeof line);
     printf("explore-firmware: exit reason=%s %s\n", reason, line);

@@ -170,6 +170,19 @@ void telemetry_status_from_link(const link_status_t *st, const telemetry_host_t 
                                 explore_explorer_status_t *msg)
 {
     memset(msg, 0, sizeof *msg);
+    const explorer_control_status_t *cs = &st->control;
+    msg->control_seq = (int64_t)cs->last_seq;
+    msg->control_cmd = (int8_t)cs->last_cmd;
+    msg->control_result = (int8_t)cs->last_result;
+    msg->control_accepted = (int64_t)cs->accepted;
+    msg->control_refused = (int64_t)cs->refused;
+    msg->paused = cs->paused != 0u;
+    msg->estop = cs->estop != 0u;
+    msg->stopped = cs->stopped != 0u;
+    msg->home_state = (int8_t)cs->home;
+    msg->home_id = cs->home_known ? (int32_t)cs->home_id : -1;
+    msg->home_dist_m = cs->home_dist_mm >= 0 ? cs->home_dist_mm / 1000.0 : -1.0;
+    msg->home_bound_m = cs->home_dist_mm >= 0 ? cs->home_bound_mm / 1000.0 : -1.0;
     msg->utime = st->utime;
     msg->seq = st->seq;
     msg->state = (int8_t)st->state;

@@ -160,6 +160,7 @@ typedef enum explorer_reason {
     EXPLORER_REASON_CAPACITY = 4,     ///< a fixed pool of the core ran out
     EXPLORER_REASON_INCONSISTENT = 5, ///< its relations were inconsistent
     EXPLORER_REASON_GAVE_UP = 6,      ///< circumnavigated without finding it inside, too often
+    EXPLORER_REASON_STOPPED = 7,      ///< still to visit when the operator stopped the run
 } explorer_reason_t;
 
 /// One entry of the landmark list.
@@ -205,6 +206,7 @@ typedef enum explorer_travel_mode {
     EXPLORER_TRAVEL_DIRECT = 2,   ///< in sight of the target: straight for it, round anything in the way
     EXPLORER_TRAVEL_REACTIVE = 3, ///< no plan could be made or kept: heading for the target, bug-style
     EXPLORER_TRAVEL_FRONTIER = 4, ///< no landmark left to visit: along a local plan to the edge of the known map, to find more
+    EXPLORER_TRAVEL_HOME = 5,     ///< returning home: along a local plan through the home landmark's grid to the start
 } explorer_travel_mode_t;
 
 /// Counters of planning and replanning (paper §4.3); never reset by explorer_step.
@@ -308,6 +310,103 @@ const explorer_travel_counters_t *explorer_travel_counters(const explorer_t *ex)
 
 /// The current travel plan into *out. EXPLORE_ERR_ARG on NULL.
 explore_status_t explorer_travel(const explorer_t *ex, explorer_travel_report_t *out);
+
+/// Operator commands (explorer_control; values as control_t's CMD_*).
+typedef enum explorer_control_cmd {
+    EXPLORER_CTL_EXPLORE = 1,     ///< explore (again): every reachable landmark; leaves a search, goes on after stop
+    EXPLORER_CTL_SEARCH = 2,      ///< search for landmark `arg` (1..EXPLORE_MAX_LANDMARK_ID)
+    EXPLORER_CTL_PAUSE = 3,       ///< hold still, keep everything; resume goes on where it was
+    EXPLORER_CTL_RESUME = 4,      ///< go on after pause
+    EXPLORER_CTL_STOP = 5,        ///< finish now: DONE, with what is left still to visit reported as stopped
+    EXPLORER_CTL_RETURN_HOME = 6, ///< travel back to the start (through the place graph and the local maps), then DONE
+    EXPLORER_CTL_ESTOP = 7,       ///< halt at once; everything but RESET is refused until then (latched)
+    EXPLORER_CTL_RESET = 8,       ///< clear an estop: hold still, as after pause
+} explorer_control_cmd_t;
+
+/// The answer to one command (values as explorer_status_t's CTL_*).
+typedef enum explorer_control_result {
+    EXPLORER_CTL_NONE = 0,            ///< no command yet
+    EXPLORER_CTL_ACCEPTED = 1,
+    EXPLORER_CTL_REFUSED_UNKNOWN = 2, ///< not a command
+    EXPLORER_CTL_REFUSED_ESTOP = 3,   ///< estop is latched: only reset is taken
+    EXPLORER_CTL_REFUSED_STATE = 4,   ///< not now: resume when not paused, reset without an estop, anything before the first frame
+    EXPLORER_CTL_REFUSED_ARG = 5,     ///< a search id out of range
+    EXPLORER_CTL_REFUSED_SEQ = 6,     ///< its seq is not after the last command's (a replay or a duplicate)
+    EXPLORER_CTL_REFUSED_NO_HOME = 7, ///< return home before the start was placed (no landmark seen yet)
+} explorer_control_result_t;
+
+/// Where the robot is with a return home (values as explorer_status_t's HOME_*).
+typedef enum explorer_home_state {
+    EXPLORER_HOME_NONE = 0,       ///< not asked to
+    EXPLORER_HOME_GOING = 1,      ///< on its way
+    EXPLORER_HOME_ARRIVED = 2,    ///< within lookout_reach_mm of the start by the relational map
+    EXPLORER_HOME_FAILED = 3,     ///< no way back within travel_total_max_frames
+} explorer_home_state_t;
+
+/// The control channel as the core sees it.
+typedef struct explorer_control_status {
+    uint32_t last_seq;           ///< seq of the last command answered (accepted or refused)
+    uint8_t last_cmd;            ///< its explorer_control_cmd_t (0: none yet)
+    uint8_t last_result;         ///< its explorer_control_result_t
+    uint8_t paused;              ///< holding still after pause (or reset), until resume
+    uint8_t estop;               ///< estop latched, until reset
+    uint8_t stopped;             ///< finished by stop
+    uint8_t home;                ///< explorer_home_state_t
+    uint8_t home_known;          ///< the start is placed: home_slot's frame holds it
+    uint16_t home_id;            ///< the landmark whose frame holds the start
+    uint32_t accepted;           ///< commands accepted, ever
+    uint32_t refused;            ///< commands refused, ever
+    int32_t home_dist_mm;        ///< the robot's distance from the start by the relational map, mm (-1: not known)
+    int32_t home_bound_mm;       ///< ... and how far off that can be (the pose box's half diagonal), mm
+} explorer_control_status_t;
+
+/// Take operator command `cmd` (explorer_control_cmd_t) with argument `arg` (the landmark id of a
+/// search) and sequence number `seq`, which must come after the last command's (as frame.h's
+/// rule: (seq - last) mod 2^32 in 1 .. 2^31 - 1; the first command any). The answer goes into
+/// *result and explorer_control_status; refused commands change nothing else. Takes effect from
+/// the next explorer_step. EXPLORE_ERR_ARG on NULL; otherwise EXPLORE_OK, accepted or refused.
+explore_status_t explorer_control(explorer_t *ex, uint32_t seq, uint32_t cmd, int32_t arg,
+                                  explorer_control_result_t *result);
+
+/// The control channel's state of `ex` (NULL on NULL).
+const explorer_control_status_t *explorer_control_status(const explorer_t *ex);
+
+/// Snapshots: the whole state of an explorer as bytes, to survive a restart of the controller.
+/// Layout: a 24-byte header (magic "EXSN", format version u16, header bytes u16, layout u32: a
+/// digest of the core's capacities and state size, state bytes u32, frames stepped u32, flags
+/// u32 reserved 0), the state, and a CRC-32 (IEEE 802.3, reflected, of the header and state),
+/// every integer little-endian. EXPLORER_SNAPSHOT_BYTES in all.
+#define EXPLORER_SNAPSHOT_VERSION 1u
+#define EXPLORER_SNAPSHOT_HEADER_BYTES 24u
+#define EXPLORER_SNAPSHOT_BYTES (EXPLORER_SNAPSHOT_HEADER_BYTES + (uint32_t)sizeof(explorer_t) + 4u)
+
+/// Why a snapshot was refused (explorer_snapshot_load); explorer_snapshot_error_name names them.
+typedef enum explorer_snapshot_error {
+    EXPLORER_SNAPSHOT_OK = 0,
+    EXPLORER_SNAPSHOT_TRUNCATED = 1,  ///< fewer bytes than a snapshot (or more)
+    EXPLORER_SNAPSHOT_MAGIC = 2,      ///< not a snapshot
+    EXPLORER_SNAPSHOT_VERSION_MISMATCH = 3, ///< another format version
+    EXPLORER_SNAPSHOT_LAYOUT = 4,     ///< a core of other capacities or state layout
+    EXPLORER_SNAPSHOT_CRC = 5,        ///< corrupt: the CRC does not match
+    EXPLORER_SNAPSHOT_DEF = 6,        ///< made with other settings (explorer_def_t) than the ones given
+} explorer_snapshot_error_t;
+
+/// The state of `ex` as a snapshot into buf (cap >= EXPLORER_SNAPSHOT_BYTES bytes).
+/// EXPLORE_ERR_ARG on NULL or a buffer too small.
+explore_status_t explorer_snapshot_save(const explorer_t *ex, uint8_t *buf, uint32_t cap);
+
+/// Restore `ex` from snapshot `buf` of `len` bytes made with settings `def`. Checked whole first:
+/// on any error *why says which (when why is not NULL), EXPLORE_ERR_BAD_INPUT is returned and
+/// `ex` is untouched, never half-loaded. EXPLORE_ERR_ARG on NULL.
+explore_status_t explorer_snapshot_load(explorer_t *ex, const explorer_def_t *def, const uint8_t *buf, uint32_t len,
+                                        explorer_snapshot_error_t *why);
+
+/// A short name of a snapshot error ("truncated", "crc", ...).
+const char *explorer_snapshot_error_name(explorer_snapshot_error_t e);
+
+/// CRC-32 (IEEE 802.3, reflected, init and final xor 0xFFFFFFFF) of n bytes, chained from `crc`
+/// (0 to start): what snapshots carry.
+uint32_t explorer_crc32(uint32_t crc, const uint8_t *p, uint32_t n);
 
 /// What one explorer_step did of the costly work (bits of explorer_step_work): for the
 /// instruction-count report (tools: explore-stepcost), which names the work of the costliest

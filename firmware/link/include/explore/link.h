@@ -43,7 +43,7 @@
 #include "explore/frame.h"
 
 /// Protocol version: the first byte of every packet. A packet of another version is refused.
-#define LINK_VERSION 2u
+#define LINK_VERSION 3u
 
 /// Bytes before the payload (version, type, seq, length) and of the CRC after it.
 #define LINK_HEADER_BYTES 8u
@@ -191,6 +191,7 @@ typedef struct link_status {
     explorer_travel_report_t travel;          ///< explorer_travel()
     explorer_travel_counters_t travel_counters; ///< explorer_travel_counters()
     link_controller_stats_t controller;       ///< the controller's link counters
+    explorer_control_status_t control;        ///< explorer_control_status(): the control channel, return home
 } link_status_t;
 
 /// Fill the core's part of *st (every field but utime, seq, mode, search_target and
