@@ -190,6 +190,38 @@ def start_firmware(firmware: Path, url: str, log_path: Path, extra: List[str],
     raise RuntimeError(f"explore-firmware did not get ready within {wait_s} s; see {log_path}")
 
 
+def snapshot_frames(path: Path) -> int:
+    """Frames stepped by the core when the snapshot at ``path`` was made (its header), 0 when
+    there is none yet."""
+    try:
+        with open(path, "rb") as f:
+            head = f.read(24)
+    except OSError:
+        return 0
+    return int.from_bytes(head[16:20], "little") if len(head) == 24 and head[:4] == b"EXSN" else 0
+
+
+def restart_firmware_at(fw: subprocess.Popen, sim: subprocess.Popen, firmware: Path, url: str, out: Path,
+                        fw_args: List[str], snapshot: Path, at_s: float, restarts: List[dict],
+                        period_s: float = 0.1) -> subprocess.Popen:
+    """A restart of the controller mid-run: once the core's snapshot holds ``at_s`` simulated
+    seconds, kill explore-firmware (SIGKILL: nothing is saved at the end) and start a new one from
+    the snapshot (--resume), which goes on from there; the frames since the snapshot are lost to
+    it, and its frame rule counts them. Returns the process now running."""
+    while sim.poll() is None and snapshot_frames(snapshot) * period_s < at_s:
+        time.sleep(0.005)
+    if sim.poll() is not None:
+        return fw
+    fw.kill()
+    fw.wait()
+    frames = snapshot_frames(snapshot)
+    print(f"explore: restart: explore-firmware killed; resuming from its snapshot of frame {frames}",
+          file=sys.stderr)
+    new = start_firmware(firmware, url, out / "firmware-resumed.log", [*fw_args, "--resume", str(snapshot)])
+    restarts.append({"snapshot_frames": frames, "log": "firmware-resumed.log"})
+    return new
+
+
 def _wait_quiet(path: Path, quiet_s: float = 0.5, limit_s: float = 5.0) -> None:
     """Wait until the file at ``path`` has not grown for ``quiet_s`` (at most ``limit_s``)."""
     deadline = time.monotonic() + limit_s
@@ -251,6 +283,9 @@ def print_summary(out: Path, summary: dict, picture: Optional[Path]) -> None:
     print(f"time               {summary.get('sim_time_s', 0):.1f} s simulated in {summary.get('wall_time_s', 0):.2f} s "
           f"({summary.get('real_time_factor', 0):.0f}x real time), {summary.get('lockstep_misses', 0)} lockstep misses")
     print(f"planning           {_planning_line(summary.get('travel'))}")
+    for r in summary.get("restarts") or []:
+        print(f"restart            explore-firmware killed and resumed from its snapshot of frame "
+              f"{r['snapshot_frames']} ({r['log']})")
     ctl, home = summary.get("control") or {}, summary.get("home") or {}
     if ctl.get("sent") or ctl.get("accepted") or ctl.get("refused"):
         print(f"control            {ctl.get('sent', 0)} scripted commands sent, {ctl.get('accepted', 0)} accepted, "
@@ -289,7 +324,8 @@ def aborted_summary(world: Path, seed: int, url: str, why: str) -> dict:
 def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, url: str,
             search: Optional[int], max_sim_time: Optional[float], realtime: bool,
             target: str = "host", image: Optional[Path] = None, link: Path = DEFAULT_LINK,
-            faults: Optional[List[str]] = None, control: Optional[str] = None) -> int:
+            faults: Optional[List[str]] = None, control: Optional[str] = None,
+            restart_at: Optional[float] = None) -> int:
     """One exploration run of ``world``, the core on ``target``; returns 0 when it ended
     normally."""
     fw_args = ["--mode", "search", "--search", str(search)] if search is not None else ["--mode", "explore"]
@@ -313,13 +349,18 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
         return 2 if check.returncode == 2 else 1
     out.mkdir(parents=True, exist_ok=False)
     controller: Optional[Controller] = None
+    snapshot = out / "snapshot.bin"
+    if restart_at is not None:  # the core's state kept on disk, for the restart
+        fw_args += ["--snapshot", str(snapshot), "--snapshot-every", "20"]
     if target == "host":
         fw = start_firmware(firmware, url, out / "firmware.log", fw_args)
     else:
         controller = Controller(target, image or default_image(target), link, url, out, fw_args)
     peer = fw if controller is None else controller.link  # the process whose answers hostsim awaits
     cmd = [str(hostsim), "--world", str(world), "--seed", str(seed), "--out", str(out), "--lcm-url", url,
-           "--peer-pid", str(peer.pid), *odombounds.hostsim_args(bounds)]
+           *odombounds.hostsim_args(bounds)]
+    if restart_at is None:  # (a restart replaces the process: hostsim then goes by its peer timeout)
+        cmd += ["--peer-pid", str(peer.pid)]
     if search is not None:
         cmd += ["--search", str(search)]
     if max_sim_time is not None:
@@ -329,8 +370,15 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
     for f in faults or []:
         cmd += ["--fault", f]
     cmd += ctl_args
+    restarts: List[dict] = []
     try:
-        sim = subprocess.run(cmd)
+        if restart_at is None:
+            sim = subprocess.run(cmd)
+        else:
+            proc = subprocess.Popen(cmd)
+            fw = restart_firmware_at(fw, proc, firmware, url, out, fw_args, snapshot, restart_at, restarts)
+            proc.wait()
+            sim = subprocess.CompletedProcess(cmd, proc.returncode)
     except KeyboardInterrupt:  # hostsim got the SIGINT too and wrote its summary
         sim = subprocess.CompletedProcess(cmd, 130)
     finally:
@@ -354,6 +402,8 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
     else:
         summary = json.loads(summary_path.read_text())
     summary["target"] = target
+    if restart_at is not None:
+        summary["restarts"] = restarts
     try:
         summary["commands_sha256"], summary["commands"] = cmdlog.command_hash(out / "log.lcm")
     except Exception as e:  # no log, or unreadable: the run says so
@@ -364,7 +414,7 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
         summary["firmware_exit_reason"] = "the simulator fell silent (explore-firmware's peer timeout)"
     summary["odometry_bounds"] = bounds
     if controller is None:
-        summary["firmware_last_line"] = _last_line(out / "firmware.log")
+        summary["firmware_last_line"] = _last_line(out / (restarts[-1]["log"] if restarts else "firmware.log"))
     else:
         summary["firmware_last_line"] = _last_line(out / "link.log")
         summary["controller_clock_hz"] = clock_hz
@@ -500,6 +550,9 @@ def main(argv: Optional[List[str]] = None) -> int:
                     help="operator commands in simulated time, e.g. \"t=120 pause; t=150 resume; "
                          "t=400 return_home\" (explore, search ID, pause, resume, stop, return_home, estop, "
                          "reset; hostsim's --control)")
+    ap.add_argument("--restart-at", type=float, metavar="S",
+                    help="restart the controller mid-run: kill explore-firmware once its snapshot holds S "
+                         "simulated seconds and start it again from the snapshot (--resume)")
     ap.add_argument("--frame-source", type=int, metavar="N",
                     help="bring-up: N synthetic frames from explore_tools.framesource instead of the simulator")
     ap.add_argument("--bad-packets", type=int, default=4,
@@ -507,6 +560,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     args = ap.parse_args(argv)
     if args.target != "host" and args.frame_source is not None:
         ap.error("--frame-source runs on the host firmware only")
+    if args.target != "host" and args.restart_at is not None:
+        ap.error("--restart-at restarts the host firmware only")
+    if args.restart_at is not None and args.restart_at <= 0:
+        ap.error("--restart-at must be positive")
     if args.target != "host" and args.control:
         ap.error("--control reaches the host firmware only: the serial link does not carry control yet")
     if args.target == "host" and not args.firmware.is_file():
@@ -529,7 +586,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     try:
         return run_sim(args.firmware, args.hostsim, args.world, out, args.seed, args.lcm_url,
                        args.search, args.max_sim_time, args.realtime, args.target, args.image, args.link,
-                       args.fault, args.control)
+                       args.fault, args.control, args.restart_at)
     except RuntimeError as e:
         print(f"explore: {e}", file=sys.stderr)
         return 1
