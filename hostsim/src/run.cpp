@@ -434,8 +434,8 @@ bool write_summary(const std::string &path, const World &w, const RunOptions &op
         const auto &p = sim.pose();
         s["control"] = {{"scripted", opt.control.size()}, {"sent", end.control_steps}, {"accepted", in.status.control_accepted},
                         {"refused", in.status.control_refused}, {"malformed", in.status.control_malformed},
-                        {"foreign", in.status.control_foreign}, {"paused", in.status.paused},
-                        {"estop", in.status.estop}, {"stopped", in.status.stopped}};
+                        {"foreign", in.status.control_foreign}, {"paused", in.status.paused != 0},
+                        {"estop", in.status.estop != 0}, {"stopped", in.status.stopped != 0}};
         s["home"] = {{"state", hs >= 0 && hs <= 3 ? home_names[hs] : "unknown"},
                      {"landmark", in.status.home_id},
                      {"dist_m", in.status.home_dist_m < 0 ? json(nullptr) : json(std::round(in.status.home_dist_m * 1000.0) / 1000.0)},
