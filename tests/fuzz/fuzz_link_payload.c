@@ -1,6 +1,6 @@
 /*
  * fuzz_link_payload.c — the link's payload decoders (docs/LINK.md, Payloads) straight from the
- * fuzzer: one byte choosing the packet type (modulo 8: the six types and two unknown ones), then
+ * fuzzer: one byte choosing the packet type (modulo 9: the seven types and two unknown ones), then
  * the payload. Each payload is checked by link_check_payload: a decoded one encodes again to the
  * same bytes and holds only allowed values, a refused one leaves its output zero; a decoded
  * CONFIG goes to explorer_init (and, accepted, takes three frames), a decoded FRAME to
@@ -30,6 +30,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (size < 1u || size > 1u + 2u * LINK_MAX_PAYLOAD) {
         return -1;
     }
-    link_check_payload((uint8_t)(data[0] % 8u), data + 1, size - 1u, &g_core);
+    link_check_payload((uint8_t)(data[0] % 9u), data + 1, size - 1u, &g_core);
     return 0;
 }

@@ -118,6 +118,28 @@ static void check_hello(const uint8_t *p, size_t n)
     check_again(p, n, again, link_hello_put(&h, again, sizeof again));
 }
 
+/* CONTROL: decoded exactly, and then to a real explorer as explorer_control takes it: answered,
+ * whatever the command, and the answer one of its codes. */
+static void check_control(const uint8_t *p, size_t n, explorer_t *core)
+{
+    link_control_t c;
+    uint8_t again[LINK_MAX_PAYLOAD];
+    memset(&c, FILL, sizeof c);
+    const link_error_t e = link_control_get(p, n, &c);
+    if (e != LINK_OK) {
+        FUZZ_CHECK(e == LINK_ERR_PAYLOAD && all_zero(&c, sizeof c));
+        return;
+    }
+    check_again(p, n, again, link_control_put(&c, again, sizeof again));
+    const explorer_def_t d = explorer_default_def();
+    FUZZ_CHECK(explorer_init(core, &d) == EXPLORE_OK);
+    explorer_control_result_t r = EXPLORER_CTL_NONE;
+    FUZZ_CHECK(explorer_control(core, c.seq, c.cmd, c.arg, &r) == EXPLORE_OK);
+    FUZZ_CHECK(r >= EXPLORER_CTL_ACCEPTED && r <= EXPLORER_CTL_REFUSED_NO_HOME);
+    const explorer_control_status_t *s = explorer_control_status(core);
+    FUZZ_CHECK(s->accepted + s->refused == 1u && s->last_seq == c.seq);
+}
+
 static void check_config(const uint8_t *p, size_t n, explorer_t *core)
 {
     explorer_def_t d;
@@ -173,6 +195,7 @@ void link_check_payload(uint8_t type, const uint8_t *payload, size_t n, explorer
     case LINK_TYPE_STATUS: check_status(payload, n); break;
     case LINK_TYPE_HELLO: check_hello(payload, n); break;
     case LINK_TYPE_CONFIG: check_config(payload, n, core); break;
+    case LINK_TYPE_CONTROL: check_control(payload, n, core); break;
     default: break; /* TEXT: any bytes; other types have no payload decoder */
     }
 }

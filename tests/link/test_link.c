@@ -546,7 +546,7 @@ static void test_rx_every_refusal(void **state)
     expect_refusal(wire, n, LINK_ERR_VERSION);
 
     /* type */
-    const uint8_t bad_types[] = {0, 7, 0x80, 0xFF};
+    const uint8_t bad_types[] = {0, 8, 0x80, 0xFF};
     for (size_t k = 0; k < sizeof bad_types; ++k) {
         n = raw_packet(LINK_VERSION, bad_types[k], 3, sizeof payload, payload, sizeof payload, 0, -1, wire,
                        sizeof wire);

@@ -425,6 +425,7 @@ static const char *type_name(uint8_t t)
     case LINK_TYPE_HELLO: return "HELLO";
     case LINK_TYPE_TEXT: return "TEXT";
     case LINK_TYPE_CONFIG: return "CONFIG";
+    case LINK_TYPE_CONTROL: return "CONTROL";
     default: return "?";
     }
 }

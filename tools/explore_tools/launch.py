@@ -564,8 +564,6 @@ def main(argv: Optional[List[str]] = None) -> int:
         ap.error("--restart-at restarts the host firmware only")
     if args.restart_at is not None and args.restart_at <= 0:
         ap.error("--restart-at must be positive")
-    if args.target != "host" and args.control:
-        ap.error("--control reaches the host firmware only: the serial link does not carry control yet")
     if args.target == "host" and not args.firmware.is_file():
         ap.error(f"no firmware binary at {args.firmware}; build it with "
                  "'cmake --preset host-release && cmake --build --preset host-release'")

@@ -234,6 +234,26 @@ static void app_on_frame(app_t *a)
     app_arm_watchdog(a, f->seq, f->utime);
 }
 
+/* An operator's command: to the core, answered by a STATUS at once. */
+static void app_on_control(app_t *a)
+{
+    link_control_t c;
+    if (link_control_get(a->packet.payload, a->packet.length, &c) != LINK_OK) {
+        a->stats.controls_refused++;
+        app_send_text(a, "refused a ", "CONTROL", " packet: its payload is not 9 bytes of seq, cmd and arg");
+        return;
+    }
+    if (!a->configured) {
+        a->stats.controls_refused++;
+        app_send_text(a, "refused a ", "CONTROL", " packet: no CONFIG accepted yet");
+        return;
+    }
+    explorer_control_result_t r = EXPLORER_CTL_NONE;
+    (void)explorer_control(&a->explorer, c.seq, c.cmd, c.arg, &r);
+    a->stats.controls++;
+    app_send_status(a);
+}
+
 static const char *app_type_name(uint8_t type)
 {
     switch (type) {
@@ -254,10 +274,13 @@ static void app_on_packet(app_t *a)
     case LINK_TYPE_CONFIG:
         app_on_config(a);
         break;
+    case LINK_TYPE_CONTROL:
+        app_on_control(a);
+        break;
     default:
         a->stats.unexpected++;
         app_send_text(a, "refused a ", app_type_name(a->packet.type),
-                      " packet: the controller takes FRAME and CONFIG only");
+                      " packet: the controller takes FRAME, CONFIG and CONTROL only");
         break;
     }
 }

@@ -189,6 +189,42 @@ size_t link_hello_put(const link_hello_t *h, uint8_t *out, size_t cap)
     return link_writer_done(&w);
 }
 
+#define CONTROL_BYTES 9u
+
+size_t link_control_put(const link_control_t *c, uint8_t *out, size_t cap)
+{
+    if (c == NULL) {
+        return 0;
+    }
+    link_writer_t w;
+    link_writer_init(&w, out, cap);
+    link_put_u32(&w, c->seq);
+    link_put_u8(&w, c->cmd);
+    link_put_i32(&w, c->arg);
+    return link_writer_done(&w);
+}
+
+link_error_t link_control_get(const uint8_t *in, size_t n, link_control_t *out)
+{
+    if (out == NULL) {
+        return LINK_ERR_PAYLOAD;
+    }
+    memset(out, 0, sizeof *out);
+    if (in == NULL || n != CONTROL_BYTES) {
+        return LINK_ERR_PAYLOAD;
+    }
+    link_reader_t r;
+    link_reader_init(&r, in, n);
+    out->seq = link_get_u32(&r);
+    out->cmd = link_get_u8(&r);
+    out->arg = link_get_i32(&r);
+    if (!link_reader_done(&r)) {
+        memset(out, 0, sizeof *out);
+        return LINK_ERR_PAYLOAD;
+    }
+    return LINK_OK;
+}
+
 link_error_t link_hello_get(const uint8_t *in, size_t n, link_hello_t *out)
 {
     if (out == NULL) {

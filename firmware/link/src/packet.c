@@ -105,7 +105,7 @@ static int refuse(link_rx_t *rx, link_error_t why)
 
 static bool type_known(uint8_t type)
 {
-    return type >= (uint8_t)LINK_TYPE_FRAME && type <= (uint8_t)LINK_TYPE_CONFIG;
+    return type >= (uint8_t)LINK_TYPE_FRAME && type <= (uint8_t)LINK_TYPE_CONTROL;
 }
 
 /* A good packet's seq against the one expected. A forward jump (by less than half the seq

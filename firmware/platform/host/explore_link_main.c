@@ -35,6 +35,7 @@
 
 #include "explore/link.h"
 #include "explore_channels.h"
+#include "explore_control_t.h"
 #include "link_bridge.h"
 #include "link_device.h"
 #include "link_replay.h"
@@ -80,6 +81,8 @@ typedef struct options {
     const char *sensor_channel;
     const char *cmd_channel;
     const char *status_channel;
+    const char *control_channel; ///< operator commands in (control_t), forwarded as CONTROL
+    const char *control_source;  ///< the one control_t.source taken
     const char *costs;           ///< --costs FILE
     const char *replay;          ///< --replay LOG
     unsigned long long max_frames;
@@ -120,6 +123,10 @@ static void usage(FILE *out)
         "  --lcm-url URL           LCM provider (default: LCM's own default, $LCM_DEFAULT_URL or\n"
         "                          udpm://239.255.76.67:7667?ttl=0)\n"
         "  --sensor-channel NAME   sensor frames in        (default " EXPLORE_CHANNEL_SENSOR ")\n"
+        "  --control-channel NAME  operator commands in (explore.control_t), passed to the\n"
+        "                          controller as CONTROL packets (default " EXPLORE_CHANNEL_CONTROL ")\n"
+        "  --control-source NAME   take commands only from this control_t.source (default\n"
+        "                          explore-ctl)\n"
         "  --cmd-channel NAME      motion commands out     (default " EXPLORE_CHANNEL_CMD ")\n"
         "  --status-channel NAME   explorer status out     (default " EXPLORE_CHANNEL_STATUS ")\n"
         "\n"
@@ -160,6 +167,8 @@ static options_t parse_options(int argc, char **argv)
     o.hello_timeout_s = HELLO_TIMEOUT_DEFAULT_S;
     o.reply_timeout_ms = REPLY_TIMEOUT_DEFAULT_MS;
     o.sensor_channel = EXPLORE_CHANNEL_SENSOR;
+    o.control_channel = EXPLORE_CHANNEL_CONTROL;
+    o.control_source = "explore-ctl";
     o.cmd_channel = EXPLORE_CHANNEL_CMD;
     o.status_channel = EXPLORE_CHANNEL_STATUS;
     options_explorer_t ex = options_explorer_default();
@@ -187,6 +196,10 @@ static options_t parse_options(int argc, char **argv)
                                                            REPLY_TIMEOUT_MAX_MS, "ms");
         } else if ((v = options_value(&p, "--lcm-url")) != NULL) {
             o.lcm_url = v;
+        } else if ((v = options_value(&p, "--control-channel")) != NULL) {
+            o.control_channel = options_name(&p, "--control-channel", v);
+        } else if ((v = options_value(&p, "--control-source")) != NULL) {
+            o.control_source = options_name(&p, "--control-source", v);
         } else if ((v = options_value(&p, "--sensor-channel")) != NULL) {
             o.sensor_channel = options_name(&p, "--sensor-channel", v);
         } else if ((v = options_value(&p, "--cmd-channel")) != NULL) {
@@ -242,6 +255,9 @@ typedef struct link_main {
     uint64_t costs_lines;
     link_bridge_t bridge;
     bool timeout_reported;       ///< a reply timeout was reported (once)
+    uint64_t control_malformed;  ///< control packets refused: not a control_t, or seq out of range
+    uint64_t control_foreign;    ///< control_t from another source than opt.control_source, refused
+    bool status_seen;            ///< a STATUS came since the flag was cleared (control's answer)
     bool watchdog_reported;      ///< the controller's watchdog stop was reported for this silence
     uint8_t tx[LINK_MAX_WIRE];
     /* --replay */
@@ -345,7 +361,11 @@ static int io_publish_status(void *user, const explore_explorer_status_t *status
         return 0;
     }
     static uint8_t buf[4096]; /* fixed arrays only: < 1 KiB */
-    int n = explore_explorer_status_t_encode(buf, 0, (int)sizeof buf, status);
+    explore_explorer_status_t s = *status;
+    s.control_malformed = (int64_t)a->control_malformed; /* this bridge's own refusals */
+    s.control_foreign = (int64_t)a->control_foreign;
+    a->status_seen = true;
+    int n = explore_explorer_status_t_encode(buf, 0, (int)sizeof buf, &s);
     return publish(a, a->opt.status_channel, buf, n);
 }
 
@@ -601,6 +621,46 @@ static void on_sensor_packet(const lcm_recv_buf_t *rbuf, const char *channel, vo
     wait_answer(a);
 }
 
+/* An operator's command: taken from the configured source only, passed to the controller as a
+ * CONTROL, and its STATUS awaited (published as it comes) so that the answer is out before the
+ * next frame. */
+static void on_control_packet(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    link_main_t *a = user;
+    (void)channel;
+    explore_control_t c;
+    memset(&c, 0, sizeof c);
+    const int n = explore_control_t_decode(rbuf->data, 0, (int)rbuf->data_size, &c);
+    if (n < 0 || (uint32_t)n != rbuf->data_size || c.seq < 0 || c.seq > (int64_t)UINT32_MAX) {
+        if (n >= 0) {
+            explore_control_t_decode_cleanup(&c);
+        }
+        a->control_malformed++;
+        fprintf(stderr, "explore-link: control packet refused: malformed\n");
+        return;
+    }
+    const bool ours = c.source != NULL && strcmp(c.source, a->opt.control_source) == 0;
+    if (!ours) {
+        a->control_foreign++;
+        fprintf(stderr, "explore-link: control from '%s' refused (taken only from '%s')\n",
+                c.source != NULL ? c.source : "", a->opt.control_source);
+        explore_control_t_decode_cleanup(&c);
+        return;
+    }
+    a->status_seen = false;
+    const int sent = link_bridge_send_control(&a->bridge, (uint32_t)c.seq, (uint8_t)c.cmd, c.arg);
+    explore_control_t_decode_cleanup(&c);
+    if (sent != 0) {
+        return;
+    }
+    const double deadline = link_device_now_s() + (double)a->opt.reply_timeout_ms / 1000.0;
+    while (!a->status_seen && !stop_signal && a->fatal == NULL && link_device_now_s() < deadline) {
+        if (pump_link(a, POLL_MS, NULL) < 0) {
+            break;
+        }
+    }
+}
+
 static int run_lcm(link_main_t *a, const char **reason)
 {
     lcm_subscription_t *sub = lcm_subscribe(a->lcm, a->opt.sensor_channel, on_sensor_packet, a);
@@ -610,6 +670,12 @@ static int run_lcm(link_main_t *a, const char **reason)
         return 1;
     }
     (void)lcm_subscription_set_queue_capacity(sub, 256);
+    lcm_subscription_t *ctl = lcm_subscribe(a->lcm, a->opt.control_channel, on_control_packet, a);
+    if (ctl == NULL) {
+        fprintf(stderr, "explore-link: cannot subscribe to %s\n", a->opt.control_channel);
+        *reason = "lcm-error";
+        return 1;
+    }
     const int lcm_fd = lcm_get_fileno(a->lcm);
     double last_packet_s = link_device_now_s();
     uint64_t seen_packets = 0;
@@ -654,6 +720,7 @@ static int run_lcm(link_main_t *a, const char **reason)
         *reason = a->fatal;
         return a->fatal_code;
     }
+    (void)lcm_unsubscribe(a->lcm, ctl);
     (void)lcm_unsubscribe(a->lcm, sub);
     return 0;
 }

@@ -77,6 +77,15 @@ int link_bridge_send_config(link_bridge_t *b)
     return send_packet(b, LINK_TYPE_CONFIG, payload, n);
 }
 
+int link_bridge_send_control(link_bridge_t *b, uint32_t seq, uint8_t cmd, int32_t arg)
+{
+    uint8_t payload[16];
+    const link_control_t c = {seq, cmd, arg};
+    const size_t n = link_control_put(&c, payload, sizeof payload);
+    EXPLORE_ASSERT(n > 0);
+    return send_packet(b, LINK_TYPE_CONTROL, payload, n);
+}
+
 /* The answer to a packet of the sensor channel. */
 static void publish_answer(link_bridge_t *b, explore_motion_cmd_t *cmd)
 {
@@ -279,6 +288,7 @@ static link_bridge_event_t on_packet(link_bridge_t *b, const link_packet_t *pkt)
         return on_text(b, pkt);
     case LINK_TYPE_FRAME:
     case LINK_TYPE_CONFIG:
+    case LINK_TYPE_CONTROL:
         break;
     }
     b->stats.unexpected++;

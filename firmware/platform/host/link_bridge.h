@@ -134,6 +134,10 @@ void link_bridge_init(link_bridge_t *b, const link_bridge_def_t *def, const link
 /// Write the CONFIG packet (def.explorer). 0 on success, -1 when the write failed (counted).
 int link_bridge_send_config(link_bridge_t *b);
 
+/// Send an operator's command to the controller (a CONTROL packet); the controller answers with
+/// a STATUS. 0, or -1 when the write failed (counted).
+int link_bridge_send_control(link_bridge_t *b, uint32_t seq, uint8_t cmd, int32_t arg);
+
 /// Take one packet of the sensor channel. A refused packet is answered at once (a stop,
 /// published; nothing crosses the link); a good frame is written to the link as a FRAME and
 /// waited for (link_bridge_waiting). A frame still waiting for its answer when the next comes

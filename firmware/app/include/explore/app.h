@@ -48,6 +48,8 @@ typedef struct app_stats {
     uint32_t unexpected;          ///< packets of a type the controller does not take, each answered by a TEXT
     uint32_t statuses;            ///< STATUS packets sent
     uint32_t texts;               ///< TEXT packets sent
+    uint32_t controls;            ///< CONTROL packets passed to the core (each answered by a STATUS)
+    uint32_t controls_refused;    ///< CONTROL packets refused (payload, or before a CONFIG), each answered by a TEXT
 } app_stats_t;
 
 /// The application's whole state (caller-owned; see app_run).

@@ -66,6 +66,7 @@ typedef enum link_type {
     LINK_TYPE_HELLO = 4,         ///< controller → computer: once at start
     LINK_TYPE_TEXT = 5,          ///< controller → computer: one line of text
     LINK_TYPE_CONFIG = 6,        ///< computer → controller: the explorer's definition
+    LINK_TYPE_CONTROL = 7,       ///< computer → controller: an operator's command (answered in a STATUS)
 } link_type_t;
 
 /// Why a packet (or a payload) was refused. LINK_OK is 0; the others index
@@ -207,6 +208,13 @@ typedef struct link_hello {
     uint32_t watchdog_ms;        ///< the controller's watchdog period, ms
 } link_hello_t;
 
+/// The CONTROL payload: an operator's command for explorer_control (9 bytes: seq u32, cmd u8, arg i32).
+typedef struct link_control {
+    uint32_t seq;                ///< the command's sequence number (explorer_control's rule)
+    uint8_t cmd;                 ///< explorer_control_cmd_t (any value: the core refuses unknown ones)
+    int32_t arg;                 ///< a search's landmark id; 0 otherwise
+} link_control_t;
+
 #define LINK_CPU_HOST 0u
 #define LINK_CPU_CORTEX_M4F 1u
 #define LINK_CPU_CORTEX_M3 2u
@@ -217,6 +225,7 @@ size_t link_frame_put(const sensor_frame_t *f, uint8_t *out, size_t cap);
 size_t link_cmd_put(const link_cmd_t *c, uint8_t *out, size_t cap);
 size_t link_status_put(const link_status_t *s, uint8_t *out, size_t cap);
 size_t link_hello_put(const link_hello_t *h, uint8_t *out, size_t cap);
+size_t link_control_put(const link_control_t *c, uint8_t *out, size_t cap);
 /// CONFIG: every field of explorer_def_t (mode, search target, geometry, sizes and speeds,
 /// odometry bounds, every tunable in declaration order), int32 each (period_us as uint32).
 size_t link_config_put(const explorer_def_t *d, uint8_t *out, size_t cap);
@@ -229,6 +238,7 @@ link_error_t link_frame_get(const uint8_t *in, size_t n, sensor_frame_t *out);
 link_error_t link_cmd_get(const uint8_t *in, size_t n, link_cmd_t *out);
 link_error_t link_status_get(const uint8_t *in, size_t n, link_status_t *out);
 link_error_t link_hello_get(const uint8_t *in, size_t n, link_hello_t *out);
+link_error_t link_control_get(const uint8_t *in, size_t n, link_control_t *out);
 /// CONFIG's decoder checks the size, and that mode is an explorer_mode_t and search_target
 /// 0..65535 (explorer_def_t could hold no other); explorer_init judges the values.
 link_error_t link_config_get(const uint8_t *in, size_t n, explorer_def_t *out);
