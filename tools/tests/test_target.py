@@ -116,3 +116,23 @@ def test_firmware_in_the_loop_explores_with_the_host_command_stream(host_run, tm
     assert fil["commands_sha256"] == host["commands_sha256"]
     assert fil["commands_sha256"] == cmdlog.command_hash(out / "log.lcm")[0]
     assert fil["step_instructions"]["max"] <= stepcost.MAX_TARGET
+
+
+def test_control_in_the_loop_gives_the_host_command_stream(tmp_path):
+    """A run paused, resumed, estopped, reset and sent home, the commands reaching the emulated
+    controller as CONTROL packets through explore-link: the same command stream as the host's
+    under the same script, and every command answered there as on the host."""
+    script = "t=60 pause; t=70 resume; t=90 estop; t=95 pause; t=100 reset; t=105 resume; t=300 return_home"
+    runs = {}
+    for target in ("host", "qemu-m4f"):
+        out = tmp_path / target
+        res = _launch(out, "--target", target, "--control", script)
+        assert res.returncode == 0, f"{target}:\n{res.stdout[-3000:]}\n{res.stderr[-2000:]}"
+        runs[target] = json.loads((out / "summary.json").read_text())
+    host, fil = runs["host"], runs["qemu-m4f"]
+    assert host["outcome"] == fil["outcome"] == "returned_home"
+    for s in (host, fil):
+        # the pause during the estop refused, the other six taken
+        assert s["control"]["sent"] == 7 and s["control"]["accepted"] == 6 and s["control"]["refused"] == 1, s
+    assert fil["commands_sha256"] == host["commands_sha256"]
+    assert fil["home"] == host["home"]
