@@ -46,6 +46,7 @@ def _bin(*parts: str) -> Path:
 FIRMWARE = ("firmware", "platform", "host", "explore-firmware")
 HOSTSIM = ("hostsim", "hostsim")
 LCM_RTT = ("tests", "bench", "lcm_rtt")
+VALIDATOR = ("tests", "hostsim", "test_world")  # the world loader's check of generated worlds
 
 
 def say(msg: str) -> None:
@@ -234,7 +235,7 @@ def sweep(out: Path, worlds: Sequence[str], seeds: str, param: str, workers: int
     from explore_tools import efficiency
     cmd = [sys.executable, "-m", "explore_tools.sweep", "--worlds", *worlds, "--seeds", seeds, "--param", param,
            "--out", str(out), "--no-netns", "--workers", str(workers), "--base-port", str(URL_PORT + 200),
-           "--firmware", str(_bin(*FIRMWARE)), "--hostsim", str(_bin(*HOSTSIM))]
+           "--firmware", str(_bin(*FIRMWARE)), "--hostsim", str(_bin(*HOSTSIM)), "--validator", str(_bin(*VALIDATOR))]
     res = subprocess.run(cmd, capture_output=True, text=True)
     path = out / "results.csv"
     if not path.is_file():
@@ -256,6 +257,14 @@ def sweep(out: Path, worlds: Sequence[str], seeds: str, param: str, workers: int
 # ---------------------------------------------------------------------------------------------
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
+    try:
+        return _main(argv)
+    except RuntimeError as e:  # a stage that could not run: its reason, not a traceback
+        print(f"tools/bench: {e}", file=sys.stderr)
+        return 1
+
+
+def _main(argv: Optional[Sequence[str]] = None) -> int:
     ap = argparse.ArgumentParser(prog="tools/bench", description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="the CI mode: fewer worlds and round trips (about a minute)")
     ap.add_argument("--out", type=Path, default=REPO / "runs" / "bench", help="report directory (default runs/bench)")
