@@ -136,10 +136,12 @@ def section_sizes(size_tool: str, elf: Path) -> List[Tuple[str, int, int]]:
 
 def memory_use(sections: List[Tuple[str, int, int]]) -> Tuple[int, int, int]:
     """(flash bytes, RAM bytes, stack bytes): flash = sections below 0x20000000 plus .data's
-    load image; RAM = sections at or above it; stack = the section named .stack."""
+    load image; RAM = sections at or above it; stack = the section named .stack. The .snapshot
+    region (controller.ld's SNAPSHOT: flash kept for the explorer's snapshot, no code) is not the
+    image's."""
     flash = ram = stack = 0
     for name, size, addr in sections:
-        if size == 0 or name.startswith((".debug", ".comment", ".ARM.attributes")):
+        if size == 0 or name.startswith((".debug", ".comment", ".ARM.attributes")) or name == ".snapshot":
             continue
         if addr >= 0x20000000:
             ram += size

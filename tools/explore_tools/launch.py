@@ -87,12 +87,14 @@ def default_image(target: str) -> Path:
 
 
 def qemu_command(target: str, image: Path, socket_path: Path, console: Path, icount: bool = True,
-                 time_limit_s: int = QEMU_TIME_LIMIT_S) -> List[str]:
+                 time_limit_s: int = QEMU_TIME_LIMIT_S, monitor: Optional[Path] = None) -> List[str]:
     """The emulator's command line: UART0 on a unix socket QEMU listens on (explore-link
-    connects), semihosting output into ``console``, bounded by ``timeout``."""
+    connects), semihosting output into ``console``, bounded by ``timeout``; with ``monitor``, its
+    monitor on that unix socket (for a reset of the controller)."""
     machine, cpu, _ = TARGETS[target]
+    mon = f"unix:{monitor},server=on,wait=off" if monitor is not None else "none"
     cmd = ["timeout", "--kill-after=5", str(time_limit_s), "qemu-system-arm", "-M", machine, "-cpu", cpu,
-           "-display", "none", "-monitor", "none", "-nodefaults",
+           "-display", "none", "-monitor", mon, "-nodefaults",
            "-chardev", f"socket,id=link,path={socket_path},server=on,wait=off", "-serial", "chardev:link",
            "-chardev", f"file,id=console,path={console}",
            "-semihosting-config", "enable=on,target=native,chardev=console"]
@@ -128,9 +130,11 @@ class Controller:
         self.target = target
         self._dir = tempfile.TemporaryDirectory(prefix="explore-link-")
         sock = Path(self._dir.name) / "uart0.sock"   # short: unix socket paths are limited
+        self.monitor = Path(self._dir.name) / "monitor.sock"
         self.qemu_log = out / "qemu.log"
         with open(self.qemu_log, "w") as log:
-            self.qemu = subprocess.Popen(qemu_command(target, image, sock, out / "controller.log", icount),
+            self.qemu = subprocess.Popen(qemu_command(target, image, sock, out / "controller.log", icount,
+                                                      monitor=self.monitor),
                                          stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
         deadline = time.monotonic() + 10
         while not sock.exists():
@@ -148,6 +152,15 @@ class Controller:
         except RuntimeError:
             self.close()
             raise
+
+    def reset(self) -> None:
+        """A reset of the emulated controller (its reset line, through QEMU's monitor): RAM and the
+        core's state gone, the flash kept, the firmware starting again from the reset vector."""
+        import socket
+        with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as s:
+            s.connect(str(self.monitor))
+            s.sendall(b"system_reset\n")
+            time.sleep(0.1)
 
     def clock_hz(self) -> Optional[int]:
         """The controller's clock rate, as its HELLO told explore-link."""
@@ -222,6 +235,26 @@ def restart_firmware_at(fw: subprocess.Popen, sim: subprocess.Popen, firmware: P
     return new
 
 
+def reset_controller_at(controller: "Controller", sim: subprocess.Popen, at_s: float, restarts: List[dict],
+                        period_s: float = 0.1) -> None:
+    """A reset of the emulated controller mid-run: once it has told (a TEXT, in link.log) of a
+    snapshot of at least ``at_s`` simulated seconds in its flash, reset it; it starts again, gets
+    its CONFIG again from explore-link (--reconfigure) and resumes from the snapshot."""
+    import re
+    pattern = re.compile(r"controller: snapshot at frame (\d+)")
+    frames = 0
+    while sim.poll() is None and frames * period_s < at_s:
+        found = pattern.findall(controller.link_log.read_text(errors="replace"))
+        frames = int(found[-1]) if found else 0
+        time.sleep(0.01)
+    if sim.poll() is not None:
+        return
+    controller.reset()
+    print(f"explore: restart: the emulated controller reset; its flash holds the snapshot of frame {frames}",
+          file=sys.stderr)
+    restarts.append({"snapshot_frames": frames, "log": "link.log"})
+
+
 def _wait_quiet(path: Path, quiet_s: float = 0.5, limit_s: float = 5.0) -> None:
     """Wait until the file at ``path`` has not grown for ``quiet_s`` (at most ``limit_s``)."""
     deadline = time.monotonic() + limit_s
@@ -284,8 +317,8 @@ def print_summary(out: Path, summary: dict, picture: Optional[Path]) -> None:
           f"({summary.get('real_time_factor', 0):.0f}x real time), {summary.get('lockstep_misses', 0)} lockstep misses")
     print(f"planning           {_planning_line(summary.get('travel'))}")
     for r in summary.get("restarts") or []:
-        print(f"restart            explore-firmware killed and resumed from its snapshot of frame "
-              f"{r['snapshot_frames']} ({r['log']})")
+        who = "explore-firmware killed" if summary.get("target", "host") == "host" else "the controller reset"
+        print(f"restart            {who} and resumed from its snapshot of frame {r['snapshot_frames']} ({r['log']})")
     ctl, home = summary.get("control") or {}, summary.get("home") or {}
     if ctl.get("sent") or ctl.get("accepted") or ctl.get("refused"):
         print(f"control            {ctl.get('sent', 0)} scripted commands sent, {ctl.get('accepted', 0)} accepted, "
@@ -350,8 +383,10 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
     out.mkdir(parents=True, exist_ok=False)
     controller: Optional[Controller] = None
     snapshot = out / "snapshot.bin"
-    if restart_at is not None:  # the core's state kept on disk, for the restart
+    if restart_at is not None and target == "host":  # the core's state kept on disk, for the restart
         fw_args += ["--snapshot", str(snapshot), "--snapshot-every", "20"]
+    if restart_at is not None and target != "host":  # the controller keeps its own, in flash
+        fw_args += ["--reconfigure"]
     if target == "host":
         fw = start_firmware(firmware, url, out / "firmware.log", fw_args)
     else:
@@ -376,7 +411,10 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
             sim = subprocess.run(cmd)
         else:
             proc = subprocess.Popen(cmd)
-            fw = restart_firmware_at(fw, proc, firmware, url, out, fw_args, snapshot, restart_at, restarts)
+            if controller is None:
+                fw = restart_firmware_at(fw, proc, firmware, url, out, fw_args, snapshot, restart_at, restarts)
+            else:
+                reset_controller_at(controller, proc, restart_at, restarts)
             proc.wait()
             sim = subprocess.CompletedProcess(cmd, proc.returncode)
     except KeyboardInterrupt:  # hostsim got the SIGINT too and wrote its summary
@@ -560,8 +598,6 @@ def main(argv: Optional[List[str]] = None) -> int:
     args = ap.parse_args(argv)
     if args.target != "host" and args.frame_source is not None:
         ap.error("--frame-source runs on the host firmware only")
-    if args.target != "host" and args.restart_at is not None:
-        ap.error("--restart-at restarts the host firmware only")
     if args.restart_at is not None and args.restart_at <= 0:
         ap.error("--restart-at must be positive")
     if args.target == "host" and not args.firmware.is_file():

@@ -136,3 +136,19 @@ def test_control_in_the_loop_gives_the_host_command_stream(tmp_path):
         assert s["control"]["sent"] == 7 and s["control"]["accepted"] == 6 and s["control"]["refused"] == 1, s
     assert fil["commands_sha256"] == host["commands_sha256"]
     assert fil["home"] == host["home"]
+
+
+def test_reset_controller_resumes_from_its_flash_snapshot(tmp_path):
+    """The emulated controller reset mid-run (its reset line, through QEMU's monitor): RAM and the
+    core's state gone, the SNAPSHOT flash region kept; explore-link sends the CONFIG again, the
+    controller resumes from the snapshot it stored, and the exploration completes."""
+    out = tmp_path / "reset"
+    res = _launch(out, "--target", "qemu-m4f", "--restart-at", "300")
+    assert res.returncode == 0, f"{res.stdout[-3000:]}\n{res.stderr[-2000:]}"
+    s = json.loads((out / "summary.json").read_text())
+    assert s["outcome"] == "complete", s["outcome"]
+    assert len(s["restarts"]) == 1 and s["restarts"][0]["snapshot_frames"] >= 3000, s["restarts"]
+    log = (out / "link.log").read_text(errors="replace")
+    assert "the controller started again: CONFIG sent again" in log
+    assert f"resumed from the stored snapshot of frame {s['restarts'][0]['snapshot_frames']}" in log
+    assert all(l["state"] == "visited" and l["classification_correct"] for l in s["landmarks"]), s["landmarks"]

@@ -36,6 +36,7 @@ app_def_t app_default_def(void)
     d.watchdog_ms = 2000u;
     d.status_every_frames = 10u;
     d.cpu = LINK_CPU_HOST;
+    d.snapshot_every_frames = 300u;
     return d;
 }
 
@@ -152,6 +153,8 @@ static void app_send_stop(app_t *a, uint32_t seq, int64_t utime, link_step_resul
 
 /* ---- receiving --------------------------------------------------------------------------- */
 
+static void app_resume(app_t *a, const explorer_def_t *d);
+
 static void app_on_config(app_t *a)
 {
     explorer_def_t d;
@@ -182,8 +185,60 @@ static void app_on_config(app_t *a)
     a->have_frame = false;
     a->stepped_seq = -1;
     a->stepped_utime = 0;
+    a->frames_since_snapshot = 0;
     a->stats.configs_accepted++;
+    app_resume(a, &d);
     app_send_status(a);
+}
+
+/* ---- the snapshot store ------------------------------------------------------------------ */
+
+/* The explorer into the platform's store, in the layout of explorer_snapshot_save: header, state,
+ * CRC-32 of both (written in that order: a reset part way leaves a CRC that does not match, and
+ * the snapshot is then refused whole at the next CONFIG). */
+static void app_store_snapshot(app_t *a)
+{
+    uint32_t cap = 0;
+    if (port_snapshot_area(&cap) == NULL || cap < EXPLORER_SNAPSHOT_BYTES) {
+        return; /* the platform keeps none */
+    }
+    uint8_t head[EXPLORER_SNAPSHOT_HEADER_BYTES];
+    explorer_snapshot_header(&a->explorer, head);
+    const uint8_t *state = (const uint8_t *)&a->explorer;
+    const uint32_t crc = explorer_crc32(explorer_crc32(0u, head, sizeof head), state, (uint32_t)sizeof a->explorer);
+    const uint8_t tail[4] = {(uint8_t)crc, (uint8_t)(crc >> 8), (uint8_t)(crc >> 16), (uint8_t)(crc >> 24)};
+    if (port_snapshot_write(0u, head, sizeof head) != 0 ||
+        port_snapshot_write(sizeof head, state, (uint32_t)sizeof a->explorer) != 0 ||
+        port_snapshot_write(sizeof head + (uint32_t)sizeof a->explorer, tail, sizeof tail) != 0) {
+        a->stats.snapshot_failures++;
+        return;
+    }
+    a->stats.snapshots++;
+    char num[24];
+    app_send_text(a, "snapshot at frame ", app_decimal(explorer_counters(&a->explorer)->frames, num), "");
+}
+
+/* At a CONFIG: go on from the stored snapshot when there is one, checked whole first (another
+ * version, layout or settings, a corrupt or cut-off one is refused and said so, and the explorer
+ * starts afresh). */
+static void app_resume(app_t *a, const explorer_def_t *d)
+{
+    uint32_t cap = 0;
+    const uint8_t *area = port_snapshot_area(&cap);
+    if (area == NULL || cap < EXPLORER_SNAPSHOT_BYTES || area[0] != 'E' || area[1] != 'X' || area[2] != 'S' ||
+        area[3] != 'N') {
+        return; /* nothing stored */
+    }
+    explorer_snapshot_error_t why = EXPLORER_SNAPSHOT_OK;
+    if (explorer_snapshot_load(&a->explorer, d, area, EXPLORER_SNAPSHOT_BYTES, &why) != EXPLORE_OK) {
+        app_send_text(a, "the stored snapshot was refused (", explorer_snapshot_error_name(why),
+                      "): starting afresh");
+        return;
+    }
+    a->stats.resumes++;
+    char num[24];
+    app_send_text(a, "resumed from the stored snapshot of frame ",
+                  app_decimal(explorer_counters(&a->explorer)->frames, num), "");
 }
 
 static void app_arm_watchdog(app_t *a, uint32_t seq, int64_t utime)
@@ -232,6 +287,11 @@ static void app_on_frame(app_t *a)
     }
     app_send_cmd(a, &out, f->utime, result, ticks, explorer_step_work(&a->explorer));
     app_arm_watchdog(a, f->seq, f->utime);
+    if (st == EXPLORE_OK && a->def.snapshot_every_frames != 0u &&
+        ++a->frames_since_snapshot >= a->def.snapshot_every_frames) {
+        a->frames_since_snapshot = 0;
+        app_store_snapshot(a);
+    }
 }
 
 /* An operator's command: to the core, answered by a STATUS at once. */

@@ -340,16 +340,38 @@ nav_cmd_t explorer_home_step(explorer_impl_t *ex, const sensor_frame_t *f)
 
 /* ---- snapshots ------------------------------------------------------------------------- */
 
+static const uint8_t snapshot_magic[4] = {'E', 'X', 'S', 'N'};
+static void put_u16(uint8_t *p, uint32_t v);
+static void put_u32(uint8_t *p, uint32_t v);
+static uint32_t layout_id(void);
+
+/* CRC-32 four bits at a time: crc_nibble[k] is the remainder of k (a 64-byte table, about four
+ * times the speed of bit by bit: a whole snapshot is some 10^6 instructions on a Cortex-M4). */
+static const uint32_t crc_nibble[16] = {
+    0x00000000u, 0x1DB71064u, 0x3B6E20C8u, 0x26D930ACu, 0x76DC4190u, 0x6B6B51F4u, 0x4DB26158u, 0x5005713Cu,
+    0xEDB88320u, 0xF00F9344u, 0xD6D6A3E8u, 0xCB61B38Cu, 0x9B64C2B0u, 0x86D3D2D4u, 0xA00AE278u, 0xBDBDF21Cu};
+
 uint32_t explorer_crc32(uint32_t crc, const uint8_t *p, uint32_t n)
 {
     crc = ~crc;
     for (uint32_t i = 0; i < n; ++i) {
         crc ^= p[i];
-        for (uint32_t b = 0; b < 8u; ++b) {
-            crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
-        }
+        crc = (crc >> 4) ^ crc_nibble[crc & 15u];
+        crc = (crc >> 4) ^ crc_nibble[crc & 15u];
     }
     return ~crc;
+}
+
+void explorer_snapshot_header(const explorer_t *handle, uint8_t *out)
+{
+    const explorer_impl_t *ex = explorer_impl_const(handle);
+    memcpy(out, snapshot_magic, 4);
+    put_u16(out + 4, EXPLORER_SNAPSHOT_VERSION);
+    put_u16(out + 6, EXPLORER_SNAPSHOT_HEADER_BYTES);
+    put_u32(out + 8, layout_id());
+    put_u32(out + 12, (uint32_t)sizeof(explorer_t));
+    put_u32(out + 16, ex != NULL ? ex->counters.frames : 0u);
+    put_u32(out + 20, 0u);
 }
 
 static void put_u16(uint8_t *p, uint32_t v)
@@ -388,21 +410,13 @@ static uint32_t layout_id(void)
     return explorer_crc32(0u, b, (uint32_t)sizeof b);
 }
 
-static const uint8_t snapshot_magic[4] = {'E', 'X', 'S', 'N'};
-
 explore_status_t explorer_snapshot_save(const explorer_t *handle, uint8_t *buf, uint32_t cap)
 {
     const explorer_impl_t *ex = explorer_impl_const(handle);
     if (ex == NULL || buf == NULL || cap < EXPLORER_SNAPSHOT_BYTES) {
         return EXPLORE_ERR_ARG;
     }
-    memcpy(buf, snapshot_magic, 4);
-    put_u16(buf + 4, EXPLORER_SNAPSHOT_VERSION);
-    put_u16(buf + 6, EXPLORER_SNAPSHOT_HEADER_BYTES);
-    put_u32(buf + 8, layout_id());
-    put_u32(buf + 12, (uint32_t)sizeof(explorer_t));
-    put_u32(buf + 16, ex->counters.frames);
-    put_u32(buf + 20, 0u);
+    explorer_snapshot_header(handle, buf);
     memcpy(buf + EXPLORER_SNAPSHOT_HEADER_BYTES, handle, sizeof(explorer_t));
     const uint32_t body = EXPLORER_SNAPSHOT_HEADER_BYTES + (uint32_t)sizeof(explorer_t);
     put_u32(buf + body, explorer_crc32(0u, buf, body));

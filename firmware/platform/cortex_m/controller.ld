@@ -10,7 +10,11 @@
  *           overwriting data (cortex_m.h)
  *   .data   initialised data, loaded from flash by the reset handler
  *   .bss    zeroed data: the explorer's 128 KiB state, the application's buffers
- * and no heap: nothing may be allocated on the controller. The assertions below stop the link
+ * and no heap: nothing may be allocated on the controller.
+ *
+ * FLASH's last 256 KiB (sectors 10 and 11 of the part, 128 KiB each) are SNAPSHOT: no code or data
+ * goes there; it keeps the explorer's snapshot across a reset (port_snapshot_area, port.h). Under
+ * QEMU it is plain memory that a system reset leaves as it was, as flash would. The assertions below stop the link
  * when a heap section appears or the C library's allocator (malloc, _sbrk) is pulled in; `end`
  * and `_end`, which newlib's _sbrk takes as the heap's start, are deliberately not defined.
  */
@@ -18,7 +22,8 @@ ENTRY(Reset_Handler)
 
 MEMORY
 {
-    FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 1024K
+    FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 768K
+    SNAPSHOT (r): ORIGIN = 0x000C0000, LENGTH = 256K
     RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 192K
 }
 
@@ -62,6 +67,12 @@ SECTIONS
     } > RAM
 
     .heap (NOLOAD) : { *(.heap*) } > RAM
+
+    .snapshot (NOLOAD) : {
+        _snapshot_start = .;
+        . = . + LENGTH(SNAPSHOT);
+        _snapshot_end = .;
+    } > SNAPSHOT
 }
 
 ASSERT(SIZEOF(.heap) == 0, "controller.ld: a .heap section: the controller has no heap")

@@ -24,6 +24,38 @@
 /// twice as fast as when every gap between two bytes is a sleep and a wake-up.
 #define PORT_RX_SPIN_POLLS 1000u
 
+extern uint8_t _snapshot_start[];
+extern uint8_t _snapshot_end[];
+
+const uint8_t *port_snapshot_area(uint32_t *cap)
+{
+    *cap = (uint32_t)(_snapshot_end - _snapshot_start);
+    return _snapshot_start;
+}
+
+int port_snapshot_write(uint32_t offset, const uint8_t *buf, uint32_t n)
+{
+    const uint32_t cap = (uint32_t)(_snapshot_end - _snapshot_start);
+    if (offset > cap || n > cap - offset) {
+        return -1;
+    }
+    /* Under QEMU the region is memory a reset leaves alone; on the STM32F405 this is where its
+     * flash controller erases sectors 10 and 11 (at offset 0) and programs the words. */
+    uint32_t k = 0;
+    if (((offset | (uint32_t)(uintptr_t)buf) & 3u) == 0u) { /* aligned: by words, as flash is programmed */
+        volatile uint32_t *to = (volatile uint32_t *)(void *)(_snapshot_start + offset);
+        const uint32_t *from = (const uint32_t *)(const void *)buf;
+        for (; k + 4u <= n; k += 4u) {
+            to[k / 4u] = from[k / 4u];
+        }
+    }
+    volatile uint8_t *rest = _snapshot_start + offset;
+    for (; k < n; ++k) {
+        rest[k] = buf[k];
+    }
+    return 0;
+}
+
 int port_init(void)
 {
     cortex_m_clock_init();

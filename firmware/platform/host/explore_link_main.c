@@ -88,6 +88,7 @@ typedef struct options {
     unsigned long long max_frames;
     double exit_after_idle_s;
     bool quiet;
+    bool reconfigure;            ///< --reconfigure: a controller that starts again gets its CONFIG again
     explorer_def_t explorer;
 } options_t;
 
@@ -145,6 +146,9 @@ static void usage(FILE *out)
         "                          frames, all commands identical' or the first difference\n"
         "  --max-frames N          exit after answering N frames (default 0: no limit)\n"
         "  --exit-after-idle S     exit when no packet arrived for S seconds (default 0: never)\n"
+        "  --reconfigure           when the controller starts again (a HELLO after its CONFIG was\n"
+        "                          accepted: a reset), send the CONFIG again and go on (it resumes\n"
+        "                          from its stored snapshot); without it, that ends the run\n"
         "  --quiet                 no reports of refused packets (the hello, ready and exit lines\n"
         "                          are still printed)\n"
         "  -h, --help              this text\n"
@@ -178,6 +182,8 @@ static options_t parse_options(int argc, char **argv)
         if (strcmp(argv[p.i], "-h") == 0 || strcmp(argv[p.i], "--help") == 0) {
             usage(stdout);
             exit(0);
+        } else if (strcmp(argv[p.i], "--reconfigure") == 0) {
+            o.reconfigure = true;
         } else if (strcmp(argv[p.i], "--quiet") == 0) {
             o.quiet = true;
         } else if (options_explorer_arg(&p, &ex) || link_device_tty_arg(&p, &o.tty)) {
@@ -399,6 +405,13 @@ static void on_event(link_main_t *a, link_bridge_event_t ev)
         fprintf(stderr, "explore-link: controller: %s\n", b->text);
         break;
     case LINK_BRIDGE_HELLO:
+        if (a->configured && a->opt.reconfigure) {
+            fprintf(stderr, "explore-link: the controller started again: CONFIG sent again\n");
+            if (link_bridge_send_config(b) != 0) {
+                fail(a, 1, "link-closed");
+            }
+            break;
+        }
         if (a->configured) {
             fprintf(stderr, "explore-link: the controller started again (a HELLO after it "
                             "accepted its CONFIG): its explorer has lost its state\n");

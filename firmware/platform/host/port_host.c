@@ -54,6 +54,22 @@ void port_host_request_stop(void)
     stop_requested = 1;
 }
 
+/* The host build of the controller keeps no snapshot: explore-firmware's --snapshot FILE is the
+ * host's store. */
+const uint8_t *port_snapshot_area(uint32_t *cap)
+{
+    *cap = 0;
+    return NULL;
+}
+
+int port_snapshot_write(uint32_t offset, const uint8_t *buf, uint32_t n)
+{
+    (void)offset;
+    (void)buf;
+    (void)n;
+    return -1;
+}
+
 int port_init(void)
 {
     if (link_in < 0 || link_out < 0) {

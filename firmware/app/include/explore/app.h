@@ -31,6 +31,7 @@ typedef struct app_def {
     uint32_t watchdog_ms;         ///< a stop after this long without a frame, ms (default 2000; 0: none; at most APP_WATCHDOG_MS_MAX)
     uint32_t status_every_frames; ///< a STATUS before every this many frames' commands, frames (default 10; 0: on state changes only)
     uint8_t cpu;                  ///< LINK_CPU_* announced in the HELLO (default LINK_CPU_HOST)
+    uint32_t snapshot_every_frames; ///< the explorer's snapshot into the platform's store every this many frames stepped (default 300: 30 s at 10 Hz, some 2·10^6 instructions each; 0: never)
 } app_def_t;
 
 /// Largest watchdog period, ms (one hour).
@@ -50,6 +51,9 @@ typedef struct app_stats {
     uint32_t texts;               ///< TEXT packets sent
     uint32_t controls;            ///< CONTROL packets passed to the core (each answered by a STATUS)
     uint32_t controls_refused;    ///< CONTROL packets refused (payload, or before a CONFIG), each answered by a TEXT
+    uint32_t snapshots;           ///< snapshots stored (each announced by a TEXT "snapshot at frame N")
+    uint32_t snapshot_failures;   ///< snapshots the store refused
+    uint32_t resumes;             ///< CONFIGs that resumed the explorer from the stored snapshot
 } app_stats_t;
 
 /// The application's whole state (caller-owned; see app_run).
@@ -78,6 +82,7 @@ typedef struct app {
     int64_t stepped_seq;          ///< seq of the last frame the explorer took, -1 before any
     int64_t stepped_utime;        ///< its utime, µs; 0 before any
     uint32_t frames_since_status; ///< frames stepped since the last STATUS
+    uint32_t frames_since_snapshot; ///< frames stepped since the last snapshot
 } app_t;
 
 /// Defaults: watchdog 2000 ms, a status every 10 frames, cpu LINK_CPU_HOST.

@@ -4,7 +4,8 @@
  * TinyUSB's portable/ layer.
  *
  * Four hooks: read and write bytes on the link to the computer beside the controller (the
- * serial line of docs/LINK.md), a monotonic clock, and the fault hook. Each platform implements
+ * serial line of docs/LINK.md), a monotonic clock, and the fault hook; and two for the snapshot
+ * store, a region kept across a reset (flash), which a platform may leave out (none). Each platform implements
  * all of them once:
  *   firmware/platform/cortex_m/port_cortex_m.c  CMSDK UART, SysTick, semihosting report + exit
  *   firmware/platform/host/port_host.c          a file descriptor (tty, pty, socket), CLOCK_MONOTONIC,
@@ -37,6 +38,15 @@ uint64_t port_clock_ticks(void);
 
 /// Ticks per second of port_clock_ticks().
 uint32_t port_clock_hz(void);
+
+/// The snapshot store: a region kept across a reset, read as memory (flash is memory-mapped for
+/// reads), of *cap bytes; NULL (and *cap 0) when the platform keeps none.
+const uint8_t *port_snapshot_area(uint32_t *cap);
+
+/// Write n bytes of buf at `offset` of the snapshot store (programming it as the medium needs:
+/// on the part, sector erase before the first write at offset 0, then word programming). 0, or -1
+/// when it does not fit or the medium failed.
+int port_snapshot_write(uint32_t offset, const uint8_t *buf, uint32_t n);
 
 /// Why the firmware stops: the fault classes and the exit status each gives (distinct, so that
 /// a test can tell them apart; 0 is a clean stop).

@@ -401,6 +401,11 @@ explore_status_t explorer_snapshot_save(const explorer_t *ex, uint8_t *buf, uint
 explore_status_t explorer_snapshot_load(explorer_t *ex, const explorer_def_t *def, const uint8_t *buf, uint32_t len,
                                         explorer_snapshot_error_t *why);
 
+/// The header of a snapshot of `ex` into out (EXPLORER_SNAPSHOT_HEADER_BYTES bytes): for a
+/// platform that writes a snapshot in pieces (a flash region), header, then the explorer_t's
+/// bytes, then explorer_crc32 of both, as explorer_snapshot_save lays them out.
+void explorer_snapshot_header(const explorer_t *ex, uint8_t *out);
+
 /// A short name of a snapshot error ("truncated", "crc", ...).
 const char *explorer_snapshot_error_name(explorer_snapshot_error_t e);
 
