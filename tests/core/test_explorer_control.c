@@ -216,6 +216,68 @@ static void test_search_takes_a_valid_id(void **state)
     assert_int_equal(explorer_impl(ex)->def.mode, EXPLORER_MODE_EXPLORE);
 }
 
+/* The state an explorer is put in for the table below. */
+typedef enum ctl_state {
+    CS_RUNNING, CS_CIRCUIT, CS_PAUSED, CS_ESTOP, CS_STOPPED, CS_HOMING, CS_COUNT
+} ctl_state_t;
+
+static explorer_t *in_state(ctl_state_t s)
+{
+    explorer_t *ex = running(&ex_a, 3);
+    switch (s) {
+    case CS_CIRCUIT:
+        explorer_impl(ex)->target = 0;
+        explorer_begin_circuit(explorer_impl(ex));
+        break;
+    case CS_PAUSED: assert_int_equal(send(ex, EXPLORER_CTL_PAUSE, 0), EXPLORER_CTL_ACCEPTED); break;
+    case CS_ESTOP: assert_int_equal(send(ex, EXPLORER_CTL_ESTOP, 0), EXPLORER_CTL_ACCEPTED); break;
+    case CS_STOPPED: assert_int_equal(send(ex, EXPLORER_CTL_STOP, 0), EXPLORER_CTL_ACCEPTED); break;
+    case CS_HOMING: assert_int_equal(send(ex, EXPLORER_CTL_RETURN_HOME, 0), EXPLORER_CTL_ACCEPTED); break;
+    default: break;
+    }
+    return ex;
+}
+
+/* Every command in every state: the answer, and then a step of what it leaves. */
+static void test_every_command_in_every_state(void **state)
+{
+    (void)state;
+    enum { A = EXPLORER_CTL_ACCEPTED, E = EXPLORER_CTL_REFUSED_ESTOP, S = EXPLORER_CTL_REFUSED_STATE };
+    /* rows: explore, search 5, pause, resume, stop, return home, estop, reset */
+    static const int want[CS_COUNT][8] = {
+        [CS_RUNNING] = {A, A, A, S, A, A, A, S},
+        [CS_CIRCUIT] = {A, A, A, S, A, A, A, S},
+        [CS_PAUSED] = {A, A, A, A, A, A, A, S},
+        [CS_ESTOP] = {E, E, E, E, E, E, E, A},
+        [CS_STOPPED] = {A, A, A, S, A, A, A, S},
+        [CS_HOMING] = {A, A, A, S, A, A, A, S},
+    };
+    for (int s = 0; s < CS_COUNT; ++s) {
+        for (uint32_t c = EXPLORER_CTL_EXPLORE; c <= EXPLORER_CTL_RESET; ++c) {
+            explorer_t *ex = in_state((ctl_state_t)s);
+            const explorer_control_status_t before = *explorer_control_status(ex);
+            const explorer_control_result_t r = send(ex, c, 5);
+            if ((int)r != want[s][c - 1u]) {
+                print_error("state %d, command %u: answer %d, wanted %d\n", s, c, (int)r, want[s][c - 1u]);
+            }
+            assert_int_equal(r, want[s][c - 1u]);
+            const explorer_control_status_t *after = explorer_control_status(ex);
+            assert_int_equal(after->accepted + after->refused, before.accepted + before.refused + 1u);
+            /* the step after: a held robot is still; an estop holds whatever came after it */
+            sensor_frame_t f = seeing(10);
+            const motion_cmd_t m = script_step(ex, &f);
+            if (after->estop || after->paused) {
+                assert_int_equal(m.v_mm_s, 0);
+                assert_int_equal(m.omega_bam_s, 0);
+                assert_int_equal(m.state, EXPLORER_STATE_STOPPED);
+            }
+            if (r == EXPLORER_CTL_ACCEPTED && c == EXPLORER_CTL_STOP) {
+                assert_int_equal(m.state, EXPLORER_STATE_DONE);
+            }
+        }
+    }
+}
+
 static void test_home_is_placed_from_the_start(void **state)
 {
     (void)state;
@@ -366,6 +428,7 @@ int main(void)
         cmocka_unit_test(test_estop_during_a_circuit),
         cmocka_unit_test(test_stop_finishes_and_explore_goes_on),
         cmocka_unit_test(test_search_takes_a_valid_id),
+        cmocka_unit_test(test_every_command_in_every_state),
         cmocka_unit_test(test_home_is_placed_from_the_start),
         cmocka_unit_test(test_return_home_travels_and_arrives),
         cmocka_unit_test(test_snapshot_restores_exactly),
