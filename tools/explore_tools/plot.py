@@ -190,6 +190,34 @@ def _segments(seqs: List[int], pos: Dict[int, Tuple[float, float, float]], state
     return runs
 
 
+CONTROL_NAMES = {1: "explore", 2: "search", 3: "pause", 4: "resume", 5: "stop", 6: "return home", 7: "estop",
+                 8: "reset"}
+
+
+def control_events(run_dir: Path) -> List[Tuple[float, str]]:
+    """(t s, what) of every operator command of the run's log (EXPLORE_CONTROL), in order."""
+    out: List[Tuple[float, str]] = []
+    for ev in lcm.EventLog(str(Path(run_dir) / "log.lcm"), "r"):
+        if ev.channel != lcmtypes.channels.CONTROL:
+            continue
+        try:
+            c = lcmtypes.explore.control_t.decode(ev.data)
+        except Exception:
+            continue
+        name = CONTROL_NAMES.get(c.cmd, f"command {c.cmd}")
+        out.append((ev.timestamp / 1e6, name + (f" {c.arg}" if c.cmd == 2 else "")))
+    return out
+
+
+def _at_time(pos: Dict[int, Tuple[float, float, float]], t_s: float, period_s: float = 0.1):
+    """The true position nearest simulated time t_s (frame k is at (k - 1) periods)."""
+    k = int(round(t_s / period_s)) + 1
+    if not pos:
+        return None
+    near = min(pos, key=lambda s: abs(s - k))
+    return pos[near]
+
+
 def draw_run(run_dir: Path, world_file: Optional[Path] = None, png: Optional[Path] = None) -> Path:
     """Draw the run in ``run_dir`` over its world like the paper's Figure 5; writes the PNG and
     an SVG of the same basename, and returns the PNG written."""
@@ -226,6 +254,25 @@ def draw_run(run_dir: Path, world_file: Optional[Path] = None, png: Optional[Pat
     if seqs:
         ax.plot(*pos[seqs[0]][:2], "o", color="k", ms=7, zorder=6)
         ax.plot(*pos[seqs[-1]][:2], "s", color="k", ms=6, zorder=6)
+    # where the operator's commands and the restarts came: a marker and a label at the true position
+    marks = list(control_events(run_dir))
+    for r in summary.get("restarts") or []:
+        marks.append(((r.get("snapshot_frames") or 0) * 0.1, "restart"))
+    spots: List[Tuple[float, float, List[str]]] = []  # marks at one place (a pause and its resume) share a label
+    for t_s, what in sorted(marks):
+        p = _at_time(pos, t_s)
+        if p is None:
+            continue
+        near = next((sp for sp in spots if math.dist(sp[:2], p[:2]) < 0.3), None)
+        if near is None:
+            spots.append((p[0], p[1], [f"{what} ({t_s:.0f} s)"]))
+        else:
+            near[2].append(f"{what} ({t_s:.0f} s)")
+    for x, y, texts in spots:
+        ax.plot(x, y, marker="D", color="darkorange", mec="k", ms=7, zorder=7)
+        ax.annotate(", ".join(texts), (x, y), xytext=(6, -12), textcoords="offset points",
+                    fontsize=8, color="k", zorder=8,
+                    bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="darkorange", alpha=0.85))
 
     handles = [Line2D([], [], label=f"landmark: {s}", marker="x", ls="", color=STATE_COLOURS[s], ms=8, mew=2)
                for s in STATE_ORDER if s in set(states.values()) or s in ("visited", "seen")]
@@ -235,6 +282,9 @@ def draw_run(run_dir: Path, world_file: Optional[Path] = None, png: Optional[Pat
                 Line2D([], [], label="believed position (from landmark)", marker="o", ls="", color="tab:red", ms=3),
                 Line2D([], [], label="start", marker="o", ls="", color="k"),
                 Line2D([], [], label="end", marker="s", ls="", color="k")]
+    if marks:
+        handles.append(Line2D([], [], label="operator command / restart", marker="D", ls="", color="darkorange",
+                              mec="k", ms=7))
     import matplotlib.patches as mp
     handles += [mp.Patch(facecolor="0.35", edgecolor="0.2", label="opaque obstacle"),
                 mp.Patch(facecolor="none", edgecolor="0.2", hatch="///", label="transparent obstacle")]
