@@ -508,6 +508,43 @@ static void test_result_names_are_distinct(void **state)
     assert_string_equal(frame_codec_result_name(FRAME_CODEC_RESULT_COUNT), "unknown");
 }
 
+static void test_control_packets(void **state)
+{
+    (void)state;
+    uint8_t buf[256];
+    explore_control_t c;
+    memset(&c, 0, sizeof c);
+    c.utime = 5;
+    c.seq = 4000000000LL;
+    c.source = (char *)"explore-ctl";
+    c.cmd = EXPLORE_CONTROL_T_CMD_SEARCH;
+    c.arg = 42;
+    const int n = explore_control_t_encode(buf, 0, (int)sizeof buf, &c);
+    assert_true(n > 0);
+    explore_control_t got;
+    assert_null(frame_codec_control(buf, (size_t)n, &got));
+    assert_int_equal(got.seq, 4000000000LL);
+    assert_int_equal(got.cmd, EXPLORE_CONTROL_T_CMD_SEARCH);
+    assert_int_equal(got.arg, 42);
+    assert_true(frame_codec_control_from(&got, "explore-ctl"));
+    assert_false(frame_codec_control_from(&got, "hostsim"));
+    assert_false(frame_codec_control_from(&got, NULL));
+    explore_control_t_decode_cleanup(&got);
+    /* one byte more, one less, garbage, a seq beyond 32 bits or below 0 */
+    assert_string_equal(frame_codec_control(buf, (size_t)n + 1u, &got), "bytes after the control_t");
+    assert_null(got.source);
+    assert_string_equal(frame_codec_control(buf, (size_t)n - 1u, &got), "not a control_t");
+    memset(buf, 0x5A, sizeof buf);
+    assert_string_equal(frame_codec_control(buf, 40, &got), "not a control_t");
+    const int64_t bad_seq[] = {-1, 4294967296LL};
+    for (size_t k = 0; k < 2; ++k) {
+        c.seq = bad_seq[k];
+        const int m = explore_control_t_encode(buf, 0, (int)sizeof buf, &c);
+        assert_string_equal(frame_codec_control(buf, (size_t)m, &got), "seq outside 0..2^32-1");
+        assert_null(got.source);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -527,6 +564,7 @@ int main(void)
         cmocka_unit_test(test_decode_refuses_trailing_bytes),
         cmocka_unit_test(test_commands_convert_back_to_si),
         cmocka_unit_test(test_result_names_are_distinct),
+        cmocka_unit_test(test_control_packets),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -244,23 +244,8 @@ static bool home_goal(explorer_impl_t *ex, uint8_t *goal)
 
 static bool plan_home(explorer_impl_t *ex, uint16_t from)
 {
-    explorer_route_t *r = &ex->route;
-    r->have_path = 0;
-    if (!home_goal(ex, r->goal)) {
-        return false;
-    }
-    grid_plan_def_t def = grid_plan_default_def();
-    def.clearance_mm = ex->def.robot_radius_mm;
-    const explore_status_t st = grid_plan_shortest(&ex->maps.scratch.local, &def, &ex->maps.geom,
-                                                   &ex->maps.grid[ex->home_slot], from, r->goal, 0u, &r->path);
-    ex->travel_counters.local_plans++;
-    ex->work |= EXPLORER_WORK_GRID_PLAN;
-    if (st != EXPLORE_OK && st != EXPLORE_ERR_FULL) {
-        return false;
-    }
-    r->have_path = 1;
-    r->waypoint = 1;
-    return true;
+    ex->route.have_path = 0;
+    return home_goal(ex, ex->route.goal) && ex_local_plan(ex, ex->home_slot, from, ex->route.goal);
 }
 
 nav_cmd_t explorer_home_step(explorer_impl_t *ex, const sensor_frame_t *f)

@@ -122,18 +122,7 @@ static bool plan_to_frontier(explorer_impl_t *ex, uint8_t k)
     if (!ex_robot_cell(ex, k, &pt, &cell) || frontier_cells(ex, k, pt, r->goal) == 0u) {
         return false;
     }
-    grid_plan_def_t def = grid_plan_default_def();
-    def.clearance_mm = ex->def.robot_radius_mm;
-    const explore_status_t st = grid_plan_shortest(&ex->maps.scratch.local, &def, &ex->maps.geom, &ex->maps.grid[k],
-                                                   cell, r->goal, 0u, &r->path);
-    ex->travel_counters.local_plans++;
-    ex->work |= EXPLORER_WORK_GRID_PLAN;
-    if (st != EXPLORE_OK && st != EXPLORE_ERR_FULL) {
-        return false;
-    }
-    r->have_path = 1;
-    r->waypoint = 1;
-    return true;
+    return ex_local_plan(ex, k, cell, r->goal);
 }
 
 /* Enter TRAVEL on a frontier trip planned in slot k's grid, or a wander trip (k MAPS_NO_SLOT). */

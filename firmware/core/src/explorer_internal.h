@@ -102,6 +102,11 @@ bool ex_waypoint_blocked(const explorer_impl_t *ex, const sensor_frame_t *f, uin
 /// Head for point `p` (slot k's frame, mm) from the middle of the robot's pose box there.
 nav_cmd_t ex_go_to_point(const explorer_impl_t *ex, uint8_t k, geom_point_t p);
 
+/// A local plan through slot k's grid from cell `from` to the goal cells into ex->route.path
+/// (counted, and marked as this step's grid-plan work): true when there is a path (also one cut
+/// short at EXPLORE_MAX_WAYPOINTS), and then route.have_path set and its first waypoint next.
+bool ex_local_plan(explorer_impl_t *ex, uint8_t k, uint16_t from, const uint8_t *goal);
+
 /* ---- explorer_circuit.c (§3: approach, circumnavigation, Figure 2) ----------------------- */
 
 /// APPROACH with a target whose track is valid: head for it until its obstacle is ahead

@@ -268,6 +268,23 @@ bool ex_waypoint_blocked(const explorer_impl_t *ex, const sensor_frame_t *f, uin
     return f->bumper || (clear < ex->def.robot_radius_mm + tu->blocked_gap_mm && clear < dist);
 }
 
+bool ex_local_plan(explorer_impl_t *ex, uint8_t k, uint16_t from, const uint8_t *goal)
+{
+    explorer_route_t *r = &ex->route;
+    grid_plan_def_t def = grid_plan_default_def();
+    def.clearance_mm = ex->def.robot_radius_mm;
+    const explore_status_t st = grid_plan_shortest(&ex->maps.scratch.local, &def, &ex->maps.geom, &ex->maps.grid[k],
+                                                   from, goal, 0u, &r->path);
+    ex->travel_counters.local_plans++;
+    ex->work |= EXPLORER_WORK_GRID_PLAN;
+    if (st != EXPLORE_OK && st != EXPLORE_ERR_FULL) {
+        return false;
+    }
+    r->have_path = 1;
+    r->waypoint = 1;
+    return true;
+}
+
 /* Head for point `p` (slot k's frame, mm) from the robot's pose there. */
 nav_cmd_t ex_go_to_point(const explorer_impl_t *ex, uint8_t k, geom_point_t p)
 {
@@ -297,7 +314,6 @@ bool explorer_follow_route(explorer_impl_t *ex, const sensor_frame_t *f, nav_cmd
 {
     const explorer_tuning_t *tu = &ex->def.tuning;
     const nav_cmd_t hold = {0, 0};
-    explore_maps_t *m = &ex->maps;
     explorer_route_t *r = &ex->route;
     while (r->mode == EXPLORER_TRAVEL_PLANNED) {
         if (ex->lm[ex->target].in_view) {
@@ -372,18 +388,10 @@ bool explorer_follow_route(explorer_impl_t *ex, const sensor_frame_t *f, nav_cmd
             return true;
         }
         r->local_tries++;
-        grid_plan_def_t def = grid_plan_default_def();
-        def.clearance_mm = ex->def.robot_radius_mm;
-        const explore_status_t st = grid_plan_shortest(&m->scratch.local, &def, &m->geom, &m->grid[k], cell,
-                                                       r->goal, 0u, &r->path);
-        ex->travel_counters.local_plans++;
-        ex->work |= EXPLORER_WORK_GRID_PLAN;
-        if (st != EXPLORE_OK && st != EXPLORE_ERR_FULL) {
+        if (!ex_local_plan(ex, k, cell, r->goal)) {
             r->replan_due = 1; /* no way through this grid to the hand-over */
             continue;
         }
-        r->have_path = 1;
-        r->waypoint = 1;
     }
     return false;
 }

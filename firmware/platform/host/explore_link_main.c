@@ -642,18 +642,13 @@ static void on_control_packet(const lcm_recv_buf_t *rbuf, const char *channel, v
     link_main_t *a = user;
     (void)channel;
     explore_control_t c;
-    memset(&c, 0, sizeof c);
-    const int n = explore_control_t_decode(rbuf->data, 0, (int)rbuf->data_size, &c);
-    if (n < 0 || (uint32_t)n != rbuf->data_size || c.seq < 0 || c.seq > (int64_t)UINT32_MAX) {
-        if (n >= 0) {
-            explore_control_t_decode_cleanup(&c);
-        }
+    const char *why = frame_codec_control(rbuf->data, rbuf->data_size, &c);
+    if (why != NULL) {
         a->control_malformed++;
-        fprintf(stderr, "explore-link: control packet refused: malformed\n");
+        fprintf(stderr, "explore-link: control packet refused: %s\n", why);
         return;
     }
-    const bool ours = c.source != NULL && strcmp(c.source, a->opt.control_source) == 0;
-    if (!ours) {
+    if (!frame_codec_control_from(&c, a->opt.control_source)) {
         a->control_foreign++;
         fprintf(stderr, "explore-link: control from '%s' refused (taken only from '%s')\n",
                 c.source != NULL ? c.source : "", a->opt.control_source);

@@ -301,3 +301,28 @@ const char *frame_codec_result_name(frame_codec_result_t result)
     }
     return "unknown";
 }
+
+const char *frame_codec_control(const void *data, size_t size, explore_control_t *out)
+{
+    memset(out, 0, sizeof *out);
+    if (size > (size_t)INT32_MAX) {
+        return "not a control_t";
+    }
+    const int n = explore_control_t_decode(data, 0, (int)size, out);
+    if (n < 0) {
+        memset(out, 0, sizeof *out);
+        return "not a control_t";
+    }
+    const char *why = (size_t)n != size ? "bytes after the control_t"
+                      : (out->seq < 0 || out->seq > (int64_t)UINT32_MAX) ? "seq outside 0..2^32-1" : NULL;
+    if (why != NULL) {
+        explore_control_t_decode_cleanup(out);
+        memset(out, 0, sizeof *out);
+    }
+    return why;
+}
+
+bool frame_codec_control_from(const explore_control_t *c, const char *source)
+{
+    return c->source != NULL && source != NULL && strcmp(c->source, source) == 0;
+}

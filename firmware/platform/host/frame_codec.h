@@ -24,6 +24,7 @@
 #include <stdint.h>
 
 #include "explore/frame.h"
+#include "explore_control_t.h"
 #include "explore_motion_cmd_t.h"
 #include "explore_sensor_frame_t.h"
 
@@ -88,6 +89,14 @@ void frame_codec_stop_cmd(int64_t seq, int64_t utime, uint8_t state, frame_codec
 
 /// Short lower-case name of a result ("not_finite"), for logs and the exit line; never NULL.
 const char *frame_codec_result_name(frame_codec_result_t result);
+
+/// Decode one control packet (explore.control_t) of `size` bytes into *out, for explorer_control:
+/// NULL when it is whole and its seq within 0..2^32-1 (then the caller owns out->source and frees
+/// it with explore_control_t_decode_cleanup), or why it was refused (nothing to free).
+const char *frame_codec_control(const void *data, size_t size, explore_control_t *out);
+
+/// True when control packet *c is from `source` (the one source whose commands are taken).
+bool frame_codec_control_from(const explore_control_t *c, const char *source);
 
 /// Length in metres → mm, rounded to nearest (half away from zero). `m` must be finite and
 /// within ±FRAME_CODEC_MAX_LENGTH_M.

@@ -192,20 +192,14 @@ static void on_control_packet(const lcm_recv_buf_t *rbuf, const char *channel, v
     lcm_bridge_t *b = (lcm_bridge_t *)user;
     (void)channel;
     explore_control_t c;
-    memset(&c, 0, sizeof c);
-    const int n = explore_control_t_decode(rbuf->data, 0, (int)rbuf->data_size, &c);
-    if (n < 0 || (uint32_t)n != rbuf->data_size || c.seq < 0 || c.seq > (int64_t)UINT32_MAX) {
-        if (n >= 0) {
-            explore_control_t_decode_cleanup(&c);
-        }
+    const char *why = frame_codec_control(rbuf->data, rbuf->data_size, &c);
+    if (why != NULL) {
         b->stats.control_malformed++;
-        fprintf(stderr, "explore-firmware: control packet refused: %s\n",
-                n < 0 ? "not a control_t" : (uint32_t)n != rbuf->data_size ? "bytes after the control_t"
-                                                                            : "seq outside 0..2^32-1");
+        fprintf(stderr, "explore-firmware: control packet refused: %s\n", why);
         (void)publish_status(b);
         return;
     }
-    if (c.source == NULL || b->def.control_source == NULL || strcmp(c.source, b->def.control_source) != 0) {
+    if (!frame_codec_control_from(&c, b->def.control_source)) {
         b->stats.control_foreign++;
         fprintf(stderr, "explore-firmware: control from '%s' refused (taken only from '%s')\n",
                 c.source != NULL ? c.source : "", b->def.control_source != NULL ? b->def.control_source : "");
