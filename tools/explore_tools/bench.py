@@ -293,48 +293,58 @@ def _main(argv: Optional[Sequence[str]] = None) -> int:
     k = 0
 
     # --- 1. speed ---------------------------------------------------------------------------
-    say("LCM round trip (lcm_rtt)")
-    rtt = lcm_round_trip(2000 if args.quick else 20000)
-    ceiling = 100_000.0 / rtt["p50_us"]  # real-time factor if a 100 ms period cost one round trip
     worlds = ["fig5_room", "fig3_corridor"] if args.quick else sorted(p.stem for p in WORLDS.glob("*.json"))
     runs: Dict[str, dict] = {}
+    batches: Dict[str, Dict[str, float]] = {}  # the round trip measured just before each world's run
     for name in worlds:
-        say(f"exploring {name}")
+        say(f"LCM round trip (lcm_rtt), then exploring {name}")
+        batches[name] = lcm_round_trip(1000 if args.quick else 4000)
         runs[name] = run(WORLDS / f"{name}.json", out / "runs" / name, k)
         k += 1
+    rtt = {key: statistics.median(b[key] for b in batches.values()) for key in ("p50_us", "p99_us", "p999_us")}
+    rtt["bytes"] = next(iter(batches.values()))["bytes"]
+    rtt["count"] = sum(b["count"] for b in batches.values())
+    p50s = [b["p50_us"] for b in batches.values()]
+    ceiling = 100_000.0 / rtt["p50_us"]  # real-time factor if a 100 ms period cost one round trip
     phys = physics_us(WORLDS / "fig5_room.json", 2000 if args.quick else 20000)
     speed_rows = []
     for name, s in runs.items():
         rtf = float(s.get("real_time_factor") or 0.0)
         step_us = 1e5 / rtf if rtf > 0 else float("nan")
-        speed_rows.append([name, s.get("outcome"), rtf, round(step_us, 1), round(ceiling, 0), round(rtf / ceiling, 3)])
+        ceil_here = 100_000.0 / batches[name]["p50_us"]  # the ceiling of the moment, as the machine was then
+        speed_rows.append([name, s.get("outcome"), rtf, round(step_us, 1), round(batches[name]["p50_us"], 1),
+                           round(ceil_here, 0), round(rtf / ceil_here, 3)])
     fig5_rtf = float(runs["fig5_room"].get("real_time_factor") or 0.0)
     step_us = 1e5 / fig5_rtf
     fw = firmware_costs(runs["fig5_room"])
     core_us, fw_io_us = fw["core_us"], fw["handler_us"] - fw["core_us"]
-    rest = max(0.0, step_us - phys - rtt["p50_us"] - fw["handler_us"])
+    rt5 = batches["fig5_room"]["p50_us"]  # the round trip of the moment of the Figure 5 run
+    rest = max(0.0, step_us - phys - rt5 - fw["handler_us"])
     md += ["## 1. Speed against the ceiling of LCM", "",
            f"Baseline: the raw LCM round trip of a sensor-frame-sized message ({int(rtt['bytes'])} bytes) between "
-           f"two processes over udpm (tests/bench/lcm_rtt.c, {int(rtt['count'])} round trips): p50 "
-           f"{rtt['p50_us']:.1f} µs, p99 {rtt['p99_us']:.1f} µs, p99.9 {rtt['p999_us']:.1f} µs. A lockstep period "
-           f"costs at least one round trip, so the ceiling is 100 ms / p50 = **{ceiling:.0f}× real time**.", "",
-           table(["world", "outcome", "real-time factor", "µs per period", "ceiling", "ratio (goal ≥ 0.8)"],
-                 speed_rows), "",
+           f"two processes over udpm (tests/bench/lcm_rtt.c), measured just before each world's run, "
+           f"{int(rtt['count'])} round trips in {len(batches)} batches: p50 {rtt['p50_us']:.1f} µs (the median of "
+           f"the batches; {min(p50s):.1f} to {max(p50s):.1f}), p99 {rtt['p99_us']:.1f} µs, p99.9 "
+           f"{rtt['p999_us']:.1f} µs. A lockstep period costs at least one round trip, so the ceiling is "
+           f"100 ms / p50 = **{ceiling:.0f}× real time**; each world's ratio is to the ceiling of its own batch, "
+           f"measured under the same load.", "",
+           table(["world", "outcome", "real-time factor", "µs per period", "round trip p50 µs", "ceiling",
+                  "ratio (goal ≥ 0.8)"], speed_rows), "",
            f"Where a period's {step_us:.0f} µs go (Figure 5 world; hostsim --bench-physics for physics and sensing "
            f"alone; explore-firmware's own clock, in the same run, for the core (explorer_step) and for the rest of "
-           f"its handling of a frame; the round trip above for the transport; what is left is hostsim's encoding, "
+           f"its handling of a frame; the round trip just before the run for the transport; what is left is hostsim's encoding, "
            f"decoding and log and the lockstep's bookkeeping):", "",
            table(["part", "µs", "share"],
                  [["physics + sensing (hostsim)", round(phys, 1), f"{100 * phys / step_us:.0f} %"],
                   ["core (explorer_step)", round(core_us, 1), f"{100 * core_us / step_us:.0f} %"],
                   ["firmware decode + encode + publish + telemetry", round(fw_io_us, 1),
                    f"{100 * fw_io_us / step_us:.0f} %"],
-                  ["transport (LCM round trip, p50)", rtt["p50_us"], f"{100 * rtt['p50_us'] / step_us:.0f} %"],
+                  ["transport (LCM round trip, p50, its batch)", round(rt5, 1), f"{100 * rt5 / step_us:.0f} %"],
                   ["hostsim encode/decode + log + bookkeeping", round(rest, 1), f"{100 * rest / step_us:.0f} %"]]), ""]
-    floor_us = rtt["p50_us"] + phys + core_us
+    floor_us = rt5 + phys + core_us
     md += [f"A lockstep period cannot cost less than the round trip, the physics and the core one after "
            f"another: {floor_us:.1f} µs, at best {1e5 / floor_us:.0f}× real time, a ratio of "
-           f"{rtt['p50_us'] / floor_us:.2f} to the ceiling, with every encoding, decoding and log for free. "
+           f"{rt5 / floor_us:.2f} to the ceiling, with every encoding, decoding and log for free. "
            f"This run's period is {step_us / floor_us:.2f}× that floor.", ""]
     say("frame → command latency (the firmware alone)")
     lat = loop_latency(out / "runs" / "loop", 2000 if args.quick else 10000)
