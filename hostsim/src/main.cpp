@@ -31,7 +31,10 @@ void usage(FILE *to)
         "                        run already (log.lcm or summary.json) is refused, never overwritten\n"
         "  --seed N              seed of all noise (default 1)\n"
         "  --max-sim-time S      end the run after S simulated seconds (default 3600)\n"
-        "  --realtime            free-running at wall-clock speed, for watching live\n"
+        "  --realtime            free-running at wall-clock speed, for watching live (the truth\n"
+        "                        goes on the bus too)\n"
+        "  --publish-truth       publish the truth on the bus (always in the log; off in lockstep,\n"
+        "                        where nothing in the loop reads it)\n"
         "  --lcm-url URL         LCM URL (default: LCM's default, LCM_DEFAULT_URL)\n"
         "  --timeout-ms N        lockstep: wait this long for a command, then stop the robot\n"
         "                        for the period and count a miss (default 1000)\n"
@@ -151,7 +154,8 @@ int main(int argc, char **argv)
         else if (a == "--out") opt.out_dir = value();
         else if (a == "--seed") opt.seed = static_cast<uint64_t>(parse_int("--seed", value(), 0, INT64_MAX));
         else if (a == "--max-sim-time") opt.max_sim_time_s = parse_double("--max-sim-time", value(), 0.0, 1e7);
-        else if (a == "--realtime") opt.realtime = true;
+        else if (a == "--realtime") opt.realtime = opt.publish_truth = true;
+        else if (a == "--publish-truth") opt.publish_truth = true;
         else if (a == "--lcm-url") opt.lcm_url = value();
         else if (a == "--timeout-ms") opt.timeout_ms = static_cast<int>(parse_int("--timeout-ms", value(), 1, 600000));
         else if (a == "--wait-firmware") opt.wait_firmware_s = parse_double("--wait-firmware", value(), 0.0, 3600.0);

@@ -655,7 +655,9 @@ int run_simulation(const World &world, const RunOptions &opt)
         buf.resize(static_cast<size_t>(msg.getEncodedSize()));
         msg.encode(buf.data(), 0, static_cast<int>(buf.size()));
         rec.write(now_utime, channel, buf.data(), static_cast<int32_t>(buf.size()));
-        lcm.publish(channel, buf.data(), static_cast<unsigned int>(buf.size()));
+        if (channel != opt.truth_channel || opt.publish_truth) {
+            lcm.publish(channel, buf.data(), static_cast<unsigned int>(buf.size()));
+        }
     };
     // Wait for the command of frame `seq` until `deadline`; true when it came.
     auto await_cmd = [&](int64_t seq, Clock::time_point deadline) {

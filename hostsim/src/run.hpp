@@ -33,6 +33,10 @@ struct RunOptions {
     std::string out_dir;
     double max_sim_time_s = 3600.0;   ///< the run ends with outcome time_limit here
     bool realtime = false;            ///< free-running at wall-clock speed instead of lockstep
+    /// Publish the truth on the bus too (live viewers: explore-live, lcm-spy); it is always in
+    /// the log. Off by default in lockstep: nothing in the loop reads it, and every process on
+    /// the group would receive it each period. main() turns it on with --realtime.
+    bool publish_truth = false;
     std::string lcm_url;              ///< "" = LCM's default
     int timeout_ms = 1000;            ///< lockstep: longest wait for the command of a frame
     double wait_firmware_s = 10.0;    ///< resend frame 1 until answered, at most this long

@@ -52,6 +52,7 @@ TYPE_NAMES: Tuple[str, ...] = (
     "relation_t",
     "relation_set_t",
     "truth_t",
+    "control_t",
 )
 
 

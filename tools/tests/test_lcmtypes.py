@@ -170,9 +170,24 @@ def test_state_mode_and_travel_constants_match_the_core():
     for name, value in modes.items():
         assert getattr(lcmtypes.explorer_status_t, f"MODE_{name}") == value
     travel = _c_enum(CORE_INCLUDE / "explorer.h", "EXPLORER_TRAVEL_")
-    assert set(travel) == {"NONE", "PLANNED", "DIRECT", "REACTIVE", "FRONTIER"}
+    assert set(travel) == {"NONE", "PLANNED", "DIRECT", "REACTIVE", "FRONTIER", "HOME"}
     for name, value in travel.items():
         assert getattr(lcmtypes.explorer_status_t, f"TRAVEL_{name}") == value
+
+
+def test_control_constants_match_the_core():
+    cmds = _c_enum(CORE_INCLUDE / "explorer.h", "EXPLORER_CTL_")
+    results = {k: v for k, v in cmds.items() if k in ("NONE", "ACCEPTED") or k.startswith("REFUSED_")}
+    commands = {k: v for k, v in cmds.items() if k not in results}
+    assert set(commands) == {"EXPLORE", "SEARCH", "PAUSE", "RESUME", "STOP", "RETURN_HOME", "ESTOP", "RESET"}
+    for name, value in commands.items():
+        assert getattr(lcmtypes.explore.control_t, f"CMD_{name}") == value
+    for name, value in results.items():
+        assert getattr(lcmtypes.explorer_status_t, f"CTL_{name}") == value
+    for name, value in _c_enum(CORE_INCLUDE / "explorer.h", "EXPLORER_HOME_").items():
+        assert getattr(lcmtypes.explorer_status_t, f"HOME_{name}") == value
+    reasons = _c_enum(CORE_INCLUDE / "explorer.h", "EXPLORER_REASON_")
+    assert reasons["STOPPED"] == lcmtypes.landmark_report_t.REASON_STOPPED
 
 
 def test_reject_reasons_match_the_codec():
