@@ -429,7 +429,7 @@ bool write_summary(const std::string &path, const World &w, const RunOptions &op
     s["pool_full"] = in.have_status ? json(in.status.pool_full) : json(nullptr);
     if (in.have_status) {
         static const char *const home_names[] = {"none", "going", "arrived", "failed"};
-        const int hs = in.status.home_state;
+        const int hs = static_cast<unsigned char>(in.status.home_state);
         const auto &start = w.robot.start;
         const auto &p = sim.pose();
         s["control"] = {{"scripted", opt.control.size()}, {"sent", end.control_steps}, {"accepted", in.status.control_accepted},

@@ -424,24 +424,30 @@ static bool same_def(const explorer_def_t *a, const explorer_def_t *b)
 explore_status_t explorer_snapshot_load(explorer_t *handle, const explorer_def_t *def, const uint8_t *buf, uint32_t len,
                                         explorer_snapshot_error_t *why)
 {
-    explorer_snapshot_error_t e = EXPLORER_SNAPSHOT_OK;
+    explorer_snapshot_error_t e;
     if (handle == NULL || def == NULL || buf == NULL) {
         return EXPLORE_ERR_ARG;
     }
     const uint32_t body = EXPLORER_SNAPSHOT_HEADER_BYTES + (uint32_t)sizeof(explorer_t);
-    if (len < EXPLORER_SNAPSHOT_HEADER_BYTES) {
-        e = EXPLORER_SNAPSHOT_TRUNCATED;
-    } else if (memcmp(buf, snapshot_magic, 4) != 0) {
+    /* the first failure, in this order: what the header says before what the bytes hold */
+    e = len < EXPLORER_SNAPSHOT_HEADER_BYTES ? EXPLORER_SNAPSHOT_TRUNCATED : EXPLORER_SNAPSHOT_OK;
+    if (e == EXPLORER_SNAPSHOT_OK && memcmp(buf, snapshot_magic, 4) != 0) {
         e = EXPLORER_SNAPSHOT_MAGIC;
-    } else if (get_u16(buf + 4) != EXPLORER_SNAPSHOT_VERSION || get_u16(buf + 6) != EXPLORER_SNAPSHOT_HEADER_BYTES) {
+    }
+    if (e == EXPLORER_SNAPSHOT_OK &&
+        (get_u16(buf + 4) != EXPLORER_SNAPSHOT_VERSION || get_u16(buf + 6) != EXPLORER_SNAPSHOT_HEADER_BYTES)) {
         e = EXPLORER_SNAPSHOT_VERSION_MISMATCH;
-    } else if (get_u32(buf + 8) != layout_id() || get_u32(buf + 12) != (uint32_t)sizeof(explorer_t)) {
+    }
+    if (e == EXPLORER_SNAPSHOT_OK && (get_u32(buf + 8) != layout_id() || get_u32(buf + 12) != (uint32_t)sizeof(explorer_t))) {
         e = EXPLORER_SNAPSHOT_LAYOUT;
-    } else if (len != EXPLORER_SNAPSHOT_BYTES) {
+    }
+    if (e == EXPLORER_SNAPSHOT_OK && len != EXPLORER_SNAPSHOT_BYTES) {
         e = EXPLORER_SNAPSHOT_TRUNCATED;
-    } else if (explorer_crc32(0u, buf, body) != get_u32(buf + body)) {
+    }
+    if (e == EXPLORER_SNAPSHOT_OK && explorer_crc32(0u, buf, body) != get_u32(buf + body)) {
         e = EXPLORER_SNAPSHOT_CRC;
-    } else {
+    }
+    if (e == EXPLORER_SNAPSHOT_OK) {
         /* the state's own settings, read where they lie in it (the state is this build's) */
         explorer_def_t stored;
         memcpy(&stored, buf + EXPLORER_SNAPSHOT_HEADER_BYTES + offsetof(explorer_impl_t, def), sizeof stored);

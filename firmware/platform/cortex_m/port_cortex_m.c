@@ -27,15 +27,21 @@
 extern uint8_t _snapshot_start[];
 extern uint8_t _snapshot_end[];
 
+static uint32_t snapshot_cap(void)
+{
+    /* cppcheck-suppress comparePointers ; the linker's two ends of one region, one array to it */
+    return (uint32_t)(_snapshot_end - _snapshot_start);
+}
+
 const uint8_t *port_snapshot_area(uint32_t *cap)
 {
-    *cap = (uint32_t)(_snapshot_end - _snapshot_start);
+    *cap = snapshot_cap();
     return _snapshot_start;
 }
 
 int port_snapshot_write(uint32_t offset, const uint8_t *buf, uint32_t n)
 {
-    const uint32_t cap = (uint32_t)(_snapshot_end - _snapshot_start);
+    const uint32_t cap = snapshot_cap();
     if (offset > cap || n > cap - offset) {
         return -1;
     }
