@@ -45,8 +45,11 @@ from pathlib import Path
 from typing import Callable, List, NoReturn, Optional, Sequence, Tuple
 
 URL = "udpm://239.255.76.67:7667?ttl=0"
-LINK_VERSION = 2
-FRAME, CMD, STATUS, HELLO, TEXT, CONFIG = 1, 2, 3, 4, 5, 6
+#: The protocol version, as link.h defines it (the one place it is written).
+LINK_VERSION = int(re.search(r"#define LINK_VERSION (\d+)u",
+                             (Path(__file__).resolve().parents[2] / "firmware" / "link" / "include" / "explore" /
+                              "link.h").read_text()).group(1))
+FRAME, CMD, STATUS, HELLO, TEXT, CONFIG, CONTROL = 1, 2, 3, 4, 5, 6, 7
 #: The explorer's options, shared by explore-firmware and explore-link (options.c).
 EXPLORER_OPTIONS = ("--mode", "--search", "--robot-radius-mm", "--standoff-mm", "--cruise-mm-s",
                     "--odom-trans-permille", "--odom-trans-mm", "--odom-rot-permille",
@@ -376,10 +379,11 @@ class Scripted:
         self.send(HELLO, struct.pack("<BBIII", version, 0, 1000000, 131072, 2000), version)
 
     def status(self) -> None:
-        st = bytearray(207)  # the fixed part of a STATUS (docs/LINK.md), no plan, no landmarks
+        st = bytearray(233)  # the fixed part of a STATUS (docs/LINK.md), no plan, no landmarks
         struct.pack_into("<qq", st, 0, 0, -1)
         struct.pack_into("<i", st, 20, -1)
         struct.pack_into("<i", st, 171, -1)
+        struct.pack_into("<i", st, 225, -1)  # control.home_dist_mm: not known
         self.send(STATUS, bytes(st))
 
     def expect(self, ptype: int) -> bytes:

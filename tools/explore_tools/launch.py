@@ -537,11 +537,18 @@ def run_loop(firmware: Path, out: Path, frames: int, seed: int, url: str, bad_pa
         "lcm_url": url,
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    ok = source.returncode == 0 and fw_rc == 0 and not rep.unanswered
+    # The verdict is the frame source's own count (it saw every answer, or not); the log is
+    # lcm-logger's recording, which can miss datagrams on a loaded machine (UDP): that is said,
+    # not taken for a lost answer.
+    answered_all = (src.get("misses") == 0 and src.get("frames_sent") is not None
+                    and src.get("answered") == src.get("frames_sent"))
+    ok = source.returncode == 0 and fw_rc == 0 and answered_all
     print()
     print(f"run directory     {out}")
-    print(f"frames            {rep.frames} sent, {rep.answered} answered in the log, "
-          f"{len(rep.unanswered)} unanswered")
+    print(f"frames            {src.get('frames_sent')} sent, {src.get('answered')} answered, {src.get('misses')} missed "
+          f"(the frame source's count)")
+    print(f"log               {rep.frames} frames and {rep.answered} answers recorded by lcm-logger"
+          + (f" ({len(rep.unanswered)} answers it did not record: datagrams it missed)" if rep.unanswered else ""))
     if rep.rtt_us:
         print(f"round trip        p50 {rep.rtt_us_p50:.0f} µs, p99 {rep.rtt_us_p99:.0f} µs, "
               f"max {rep.rtt_us_max:.0f} µs")

@@ -70,9 +70,18 @@ def test_launcher_runs_the_loop_end_to_end(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["format"] == "explore-loop/1"
     assert summary["firmware_exit_status"] == 0
-    # 400 good frames and the 2 bad packets that still decode as frames, all answered
-    assert summary["log"]["frames"] == 402, info
-    assert summary["log"]["unanswered"] == []
+    # the frame source's own count: the 400 good frames all answered, and 3 of the 4 bad packets
+    # (the one without a readable seq cannot be)
+    src = summary["source"]
+    assert src["frames_sent"] == 400 and src["answered"] == 400 and src["misses"] == 0, src
+    assert src["bad_answered"] == 3, src
+    # the log, lcm-logger's recording: the 400 frames and the 2 bad packets that still decode as
+    # frames, less what a loaded machine made it miss (said on the log line when it misses any)
+    log = summary["log"]
+    assert 300 <= log["frames"] <= 402, info
+    assert log["answered"] <= log["frames"]
+    if log["unanswered"]:
+        assert "answers it did not record" in res.stdout, info
     assert "rejected=4" in summary["firmware_last_line"]
     assert (out / "log.lcm").stat().st_size > 0
     assert (out / "loop.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

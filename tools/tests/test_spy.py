@@ -4,7 +4,7 @@ project's types and lists every channel of a run, decoded, while messages are on
 Signals checked: lcm-spy's own "Found N LCM types" line (N >= the project's type count, and
 every type's class in the jar); lcm-spy's channel table as its window shows it, read inside
 lcm-spy's JVM by a small Java agent (SpyTableProbe.java beside this file, loaded through the
-launcher's LCM_JVM_OPT): each of the seven channels of a run is listed with the short name of
+launcher's LCM_JVM_OPT): each of the eight channels of a run is listed with the short name of
 its decoded type (an undecoded channel shows "?? <fingerprint>"); no decode exception printed;
 and a non-blank screenshot (xwd -root → PNG, kept in the test's tmp dir and copied to
 /tmp/explore-test-spy.png).
@@ -102,9 +102,10 @@ def _messages(i: int):
     g.edge_region_cells = [3]; g.plan_count = 2; g.plan_nodes = [0, 1]
     tr = t.truth_t(); tr.seq = i; tr.utime = utime; tr.x_m = 0.05 * i; tr.y_m = 1.0
     tr.visible_count = 1; tr.visible_ids = [3]
+    k = t.control_t(); k.utime = utime; k.seq = i; k.source = "explore-ctl"; k.cmd = t.control_t.CMD_PAUSE
     ch = lcmtypes.channels
     return [(ch.SENSOR, f), (ch.CMD, c), (ch.STATUS, s), (ch.RELATIONS, rs), (ch.MAP, m),
-            (ch.GRAPH, g), (ch.TRUTH, tr)]
+            (ch.GRAPH, g), (ch.TRUTH, tr), (ch.CONTROL, k)]
 
 
 def _publish(seconds: float) -> None:

@@ -310,6 +310,7 @@ const char *frame_codec_control(const void *data, size_t size, explore_control_t
     }
     const int n = explore_control_t_decode(data, 0, (int)size, out);
     if (n < 0) {
+        explore_control_t_decode_cleanup(out); /* what it decoded before it failed (the rest is zero) */
         memset(out, 0, sizeof *out);
         return "not a control_t";
     }
