@@ -112,7 +112,7 @@ static int ref_packet(ref_rx_t *r)
     if (dec[0] != (uint8_t)LINK_VERSION) { /* the protocol version of the build */
         return ref_refuse(r, LINK_ERR_VERSION);
     }
-    if (dec[1] < 1u || dec[1] > 6u) {
+    if (dec[1] < 1u || dec[1] > 7u) { /* FRAME .. CONTROL */
         return ref_refuse(r, LINK_ERR_TYPE);
     }
     const uint32_t length = (uint32_t)dec[6] | ((uint32_t)dec[7] << 8);
@@ -239,7 +239,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             const bool boundary = g_rx.len == 0u && !g_rx.overrun;
             const uint32_t before = g_rx.stats.packets;
             const uint32_t delivered = feed(wire, n, &got);
-            if (boundary && hdr[0] >= LINK_TYPE_FRAME && hdr[0] <= LINK_TYPE_CONFIG) {
+            if (boundary && hdr[0] >= LINK_TYPE_FRAME && hdr[0] <= LINK_TYPE_CONTROL) {
                 FUZZ_CHECK(delivered == 1u && g_rx.stats.packets == before + 1u);
                 FUZZ_CHECK(got.type == hdr[0] && got.seq == seq && got.length == payload);
                 FUZZ_CHECK(payload == 0u || memcmp(got.payload, body + 5, payload) == 0);

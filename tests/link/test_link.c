@@ -1390,11 +1390,12 @@ static void test_status_largest_and_refusals(void **state)
     buf[166] = EXPLORE_MAX_PLAN_STEPS;
     assert_int_equal(link_status_get(buf, n, &g), LINK_OK);
     /* codes outside their enums */
-    const size_t code_at[] = {16, 17, 18, 164, 211, 212, 214, 233u + 2u * EXPLORE_MAX_PLAN_STEPS + 2u,
+    const size_t code_at[] = {16, 17, 18, 164, 211, 212, 213, 214, 233u + 2u * EXPLORE_MAX_PLAN_STEPS + 2u,
                               233u + 2u * EXPLORE_MAX_PLAN_STEPS + 3u};
     const uint8_t bad[] = {EXPLORER_STATE_FAULT + 1, EXPLORER_MODE_HOLD + 1, EXPLORER_SEARCH_ABSENT + 1,
                            EXPLORER_TRAVEL_HOME + 1, EXPLORER_CTL_RESET + 1, EXPLORER_CTL_REFUSED_NO_HOME + 1,
-                           EXPLORER_HOME_FAILED + 1, EXPLORER_LANDMARK_LOST + 1, EXPLORER_REASON_STOPPED + 1};
+                           0x10 /* a fifth control flag */, EXPLORER_HOME_FAILED + 1, EXPLORER_LANDMARK_LOST + 1,
+                           EXPLORER_REASON_STOPPED + 1};
     for (size_t k = 0; k < sizeof bad; ++k) {
         const uint8_t keep = buf[code_at[k]];
         buf[code_at[k]] = bad[k];

@@ -137,7 +137,8 @@ static void put_control(link_writer_t *w, const explorer_control_status_t *c)
     link_put_i32(w, c->home_bound_mm);
 }
 
-static void get_control(link_reader_t *r, explorer_control_status_t *c)
+/* False when the flags byte holds a bit beyond the four flags (a value outside its set). */
+static bool get_control(link_reader_t *r, explorer_control_status_t *c)
 {
     c->last_seq = link_get_u32(r);
     c->last_cmd = link_get_u8(r);
@@ -153,6 +154,7 @@ static void get_control(link_reader_t *r, explorer_control_status_t *c)
     c->refused = link_get_u32(r);
     c->home_dist_mm = link_get_i32(r);
     c->home_bound_mm = link_get_i32(r);
+    return (flags & ~0x0Fu) == 0u;
 }
 
 static void put_counters(link_writer_t *w, const explorer_counters_t *c)
@@ -365,7 +367,7 @@ link_error_t link_status_get(const uint8_t *in, size_t n, link_status_t *out)
     t->target_id = link_get_i32(&r);
     t->plan_cost_mm = link_get_u32(&r);
     get_rule_counters(&r, &out->counters);
-    get_control(&r, &out->control);
+    const bool control_ok = get_control(&r, &out->control);
     for (uint32_t k = 0; k < stages; ++k) {
         t->landmark_id[k] = link_get_u16(&r);
     }
@@ -382,7 +384,7 @@ link_error_t link_status_get(const uint8_t *in, size_t n, link_status_t *out)
         l->circuits = link_get_u8(&r);
         l->travel_frames = link_get_u32(&r);
     }
-    if (!link_reader_done(&r) || !status_codes_ok(out)) {
+    if (!link_reader_done(&r) || !control_ok || !status_codes_ok(out)) {
         memset(out, 0, sizeof *out);
         return LINK_ERR_PAYLOAD;
     }
