@@ -211,3 +211,37 @@ def test_return_home_from_the_far_room(tmp_path, family, gen_seed):
           for t, x, y in _truth(out) if 499.5 <= t <= 500.5]
     assert at and at[0] > 4.0, at
     assert worldgen  # the generator the test used is the project's
+
+
+def _states(run: Path):
+    """(t s, state name) of every command of the run's log."""
+    import lcm
+    from explore_tools import lcmtypes as L
+    names = {v: k for k, v in vars(L.motion_cmd_t).items() if k.startswith("STATE_")}
+    out = []
+    for ev in lcm.EventLog(str(run / "log.lcm"), "r"):
+        if ev.channel == L.channels.CMD:
+            m = L.motion_cmd_t.decode(ev.data)
+            out.append((m.utime / 1e6, names.get(m.state)))
+    return out
+
+
+def test_estop_during_a_circuit(tmp_path):
+    """The Figure 5 world's first circuit (round the room's walls) runs from about 197 s to 362 s:
+    an estop at 250 s halts it where it is, the robot held through a reset until resume, and
+    the circuit goes on from there."""
+    out = tmp_path / "run"
+    res = _launch(out, "--control", "t=250 estop; t=280 reset; t=290 resume; t=330 stop", port=7738)
+    info = _info(res)
+    assert res.returncode == 0, info
+    s = json.loads((out / "summary.json").read_text())
+    assert s["outcome"] == "stopped" and s["control"]["accepted"] == 4, s["control"]
+    st = dict(_states(out))
+    assert st[249.9] == "STATE_CIRCUMNAVIGATE", st[249.9]
+    assert all(st[round(250.0 + 0.1 * k, 1)] == "STATE_STOPPED" for k in range(400)), "not held until resume"
+    assert st[290.1] == "STATE_CIRCUMNAVIGATE", st[290.1]  # the same circuit, on
+    tr = _truth(out)
+    held = [(x, y) for t, x, y in tr if 250.5 <= t <= 289.5]
+    assert max(math.dist(held[0], p) for p in held) < 0.01, "the robot moved during the estop"
+    moved = [(x, y) for t, x, y in tr if 290.5 <= t <= 329.5]
+    assert math.dist(moved[0], moved[-1]) > 1.0, "the circuit did not go on"
