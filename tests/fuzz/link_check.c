@@ -86,7 +86,12 @@ static void check_status(const uint8_t *p, size_t n)
     FUZZ_CHECK(s.mode <= (uint8_t)EXPLORER_MODE_HOLD);
     FUZZ_CHECK(s.search_result <= (uint8_t)EXPLORER_SEARCH_ABSENT);
     FUZZ_CHECK(s.landmark_count <= EXPLORE_MAX_LANDMARKS);
-    FUZZ_CHECK(s.travel.mode <= (uint8_t)EXPLORER_TRAVEL_FRONTIER);
+    FUZZ_CHECK(s.travel.mode <= (uint8_t)EXPLORER_TRAVEL_HOME);
+    FUZZ_CHECK(s.control.last_cmd <= (uint8_t)EXPLORER_CTL_RESET);
+    FUZZ_CHECK(s.control.last_result <= (uint8_t)EXPLORER_CTL_REFUSED_NO_HOME);
+    FUZZ_CHECK(s.control.home <= (uint8_t)EXPLORER_HOME_FAILED);
+    FUZZ_CHECK(s.control.paused <= 1u && s.control.estop <= 1u && s.control.stopped <= 1u &&
+               s.control.home_known <= 1u);
     FUZZ_CHECK(s.travel.stage_count <= EXPLORE_MAX_PLAN_STEPS);
     FUZZ_CHECK(s.controller.rx.refused_by[0] == 0u);
     for (uint32_t k = 0; k < EXPLORE_MAX_LANDMARKS; ++k) {
@@ -96,7 +101,7 @@ static void check_status(const uint8_t *p, size_t n)
             continue;
         }
         FUZZ_CHECK(l->state <= (uint8_t)EXPLORER_LANDMARK_LOST);
-        FUZZ_CHECK(l->reason <= (uint8_t)EXPLORER_REASON_GAVE_UP);
+        FUZZ_CHECK(l->reason <= (uint8_t)EXPLORER_REASON_STOPPED);
     }
     for (uint32_t k = s.travel.stage_count; k < EXPLORE_MAX_PLAN_STEPS; ++k) {
         FUZZ_CHECK(s.travel.landmark_id[k] == 0u);
@@ -131,6 +136,9 @@ static void check_control(const uint8_t *p, size_t n, explorer_t *core)
         return;
     }
     check_again(p, n, again, link_control_put(&c, again, sizeof again));
+    if (core == NULL) {
+        return; /* the receiver's target decodes only */
+    }
     const explorer_def_t d = explorer_default_def();
     FUZZ_CHECK(explorer_init(core, &d) == EXPLORE_OK);
     explorer_control_result_t r = EXPLORER_CTL_NONE;
