@@ -527,10 +527,23 @@ void print_progress(const Simulator &sim, const World &world, const Inbox &in, d
                  static_cast<unsigned long long>(misses), end);
 }
 
+/// The scripted control's command words and their control_t codes (the one table of them).
+const std::map<std::string, int8_t> &control_commands()
+{
+    using C = explore::control_t;
+    static const std::map<std::string, int8_t> cmds = {
+        {"explore", int8_t{C::CMD_EXPLORE}}, {"search", int8_t{C::CMD_SEARCH}}, {"pause", int8_t{C::CMD_PAUSE}},
+        {"resume", int8_t{C::CMD_RESUME}}, {"stop", int8_t{C::CMD_STOP}}, {"return_home", int8_t{C::CMD_RETURN_HOME}},
+        {"estop", int8_t{C::CMD_ESTOP}}, {"reset", int8_t{C::CMD_RESET}}};
+    return cmds;
+}
+
 const char *control_name(int cmd)
 {
-    static const char *const names[] = {"?", "explore", "search", "pause", "resume", "stop", "return_home", "estop", "reset"};
-    return cmd >= 1 && cmd <= 8 ? names[cmd] : "?";
+    for (const auto &[word, code] : control_commands()) {
+        if (code == cmd) return word.c_str();
+    }
+    return "?";
 }
 
 std::string outcome_of(const Inbox &in, const RunOptions &opt)
@@ -552,11 +565,7 @@ void request_stop() { g_stop = true; }
 
 bool parse_control_script(const std::string &text, std::vector<ControlStep> *out, std::string *error)
 {
-    using C = explore::control_t;
-    static const std::map<std::string, int8_t> cmds = {
-        {"explore", int8_t{C::CMD_EXPLORE}}, {"search", int8_t{C::CMD_SEARCH}}, {"pause", int8_t{C::CMD_PAUSE}},
-        {"resume", int8_t{C::CMD_RESUME}}, {"stop", int8_t{C::CMD_STOP}}, {"return_home", int8_t{C::CMD_RETURN_HOME}},
-        {"estop", int8_t{C::CMD_ESTOP}}, {"reset", int8_t{C::CMD_RESET}}};
+    const std::map<std::string, int8_t> &cmds = control_commands();
     out->clear();
     std::stringstream all(text);
     std::string step;

@@ -35,7 +35,6 @@ RESULTS = {
     7: "refused: no home yet (the start is placed once a landmark has been seen)",
     8: "refused: malformed",
 }
-HOME = {0: "none", 1: "going", 2: "arrived", 3: "failed"}
 
 
 def _types():
@@ -47,13 +46,14 @@ def status_dict(s) -> Dict[str, object]:
     """The fields of an explorer_status_t an operator reads."""
     L = _types()
     states = {v: k[len("STATE_"):].lower() for k, v in vars(L.motion_cmd_t).items() if k.startswith("STATE_")}
+    home = {v: k[len("HOME_"):].lower() for k, v in vars(L.explorer_status_t).items() if k.startswith("HOME_")}
     lms = s.landmarks[:s.landmark_count]
     return {
         "seq": s.seq, "state": states.get(s.state, s.state), "mode": {0: "explore", 1: "search", 2: "hold"}.get(s.mode),
         "search_target": s.search_target, "landmarks": s.landmark_count,
         "visited": sum(1 for l in lms if l.state == L.landmark_report_t.STATE_VISITED),
         "paused": bool(s.paused), "estop": bool(s.estop), "stopped": bool(s.stopped),
-        "home": HOME.get(s.home_state, s.home_state), "home_landmark": s.home_id,
+        "home": home.get(s.home_state, s.home_state), "home_landmark": s.home_id,
         "home_dist_m": None if s.home_dist_m < 0 else round(s.home_dist_m, 3),
         "home_bound_m": None if s.home_dist_m < 0 else round(s.home_bound_m, 3),
         "control_seq": s.control_seq, "control_result": RESULTS.get(s.control_result, s.control_result),

@@ -190,21 +190,19 @@ def _segments(seqs: List[int], pos: Dict[int, Tuple[float, float, float]], state
     return runs
 
 
-CONTROL_NAMES = {1: "explore", 2: "search", 3: "pause", 4: "resume", 5: "stop", 6: "return home", 7: "estop",
-                 8: "reset"}
-
-
 def control_events(run_dir: Path) -> List[Tuple[float, str]]:
     """(t s, what) of every operator command of the run's log (EXPLORE_CONTROL), in order."""
+    control_t = lcmtypes.explore.control_t
+    names = {v: k[len("CMD_"):].lower().replace("_", " ") for k, v in vars(control_t).items() if k.startswith("CMD_")}
     out: List[Tuple[float, str]] = []
     for ev in lcm.EventLog(str(Path(run_dir) / "log.lcm"), "r"):
         if ev.channel != lcmtypes.channels.CONTROL:
             continue
         try:
-            c = lcmtypes.explore.control_t.decode(ev.data)
+            c = control_t.decode(ev.data)
         except Exception:
             continue
-        name = CONTROL_NAMES.get(c.cmd, f"command {c.cmd}")
+        name = names.get(c.cmd, f"command {c.cmd}")
         out.append((ev.timestamp / 1e6, name + (f" {c.arg}" if c.cmd == 2 else "")))
     return out
 

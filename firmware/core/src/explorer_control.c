@@ -137,12 +137,12 @@ explore_status_t explorer_control(explorer_t *handle, uint32_t seq, uint32_t cmd
     }
     explorer_control_status_t *c = &ex->ctl;
     explorer_control_result_t r;
-    if (ex->ctl_any && !seq_after(seq, c->last_seq)) {
+    const bool answered_before = (uint64_t)c->accepted + c->refused != 0u; /* then last_seq holds one */
+    if (answered_before && !seq_after(seq, c->last_seq)) {
         r = EXPLORER_CTL_REFUSED_SEQ; /* a replay: answered, but it does not move the sequence on */
     } else {
         r = take(ex, cmd, arg);
         c->last_seq = seq;
-        ex->ctl_any = 1;
     }
     c->last_cmd = (uint8_t)(cmd <= 255u ? cmd : 0u);
     c->last_result = (uint8_t)r;

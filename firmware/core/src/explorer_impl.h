@@ -116,7 +116,6 @@ typedef struct explorer_impl {
     place_handle_t graph_goal[EXPLORE_MAX_LANDMARKS];  ///< ... its goal place (one of the landmark's)
     explorer_travel_counters_t travel_counters; ///< planning and replanning, counted
     explorer_control_status_t ctl; ///< the control channel (explorer_control.c)
-    uint8_t ctl_any;             ///< a command was answered (ctl.last_seq holds its seq)
     uint8_t home_slot;           ///< the landmark whose frame holds the start, MAPS_NO_SLOT before it is placed
     geom_point_t home_pt;        ///< the start in home_slot's frame, mm
     int32_t home_pt_bound_mm;    ///< ... how far off it may be (the half diagonal of the box it was placed from), mm
