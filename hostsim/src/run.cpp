@@ -1,11 +1,13 @@
 // run.cpp — the lockstep loop, the recorder and the summary (docs/DESIGN.md#lockstep-and-its-timeout,
 // docs/DESIGN.md#the-run-summary).
 //
-// Lockstep: publish frame k (and truth k), wait for the command that echoes k (timeout: the
-// robot stops for this period and the miss is counted), then step the physics. Every message
-// of the run goes into log.lcm with the simulated time as its timestamp, in the order the
-// simulator handled it, so the same world and seed give the same log, bit for bit (the firmware
-// publishes its telemetry for frame k before the command for k; see lcm_bridge.c).
+// Lockstep: publish frame k, log truth k and frame k while the firmware steps, wait for the
+// command that echoes k (timeout: the robot stops for this period and the miss is counted), then
+// step the physics. Every message of the run goes into log.lcm with the simulated time as its
+// timestamp, in the order the simulator handled it, so the same world and seed give the same
+// log, bit for bit: the firmware publishes what a change of state made it say about frame k
+// before the command for k, and its periodic telemetry of frame k after it, which one socket
+// read in order then hands over before the command for k+1 (see lcm_bridge.c).
 //
 // The summary holds raw facts only: per landmark what the explorer reported (state, reason,
 // inside_of: the landmark whose obstacle it circled when it put this one inside) next to what
@@ -668,6 +670,19 @@ int run_simulation(const World &world, const RunOptions &opt)
             lcm.publish(channel, buf.data(), static_cast<unsigned int>(buf.size()));
         }
     };
+    // A frame of the lockstep: out on the bus first, and only then its truth and itself into
+    // the log (in that order, as publish() would have written them), so that the truth and the
+    // log cost nothing on the loop's critical path: they are done while the firmware steps.
+    std::vector<uint8_t> frame_buf;
+    auto publish_frame = [&](const explore::sensor_frame_t &frame, int64_t k, bool log_truth) {
+        frame_buf.resize(static_cast<size_t>(frame.getEncodedSize()));
+        frame.encode(frame_buf.data(), 0, static_cast<int>(frame_buf.size()));
+        lcm.publish(opt.sensor_channel, frame_buf.data(), static_cast<unsigned int>(frame_buf.size()));
+        if (log_truth) {
+            publish(opt.truth_channel, sim.truth(k));
+        }
+        rec.write(now_utime, opt.sensor_channel, frame_buf.data(), static_cast<int32_t>(frame_buf.size()));
+    };
     // Wait for the command of frame `seq` until `deadline`; true when it came.
     auto await_cmd = [&](int64_t seq, Clock::time_point deadline) {
         in.want_seq = seq;
@@ -736,7 +751,6 @@ int run_simulation(const World &world, const RunOptions &opt)
                     end.control_unanswered++;
                 }
             }
-            publish(opt.truth_channel, sim.truth(k));
             in.published = k;
             const explore::sensor_frame_t frame = sim.sense(k);
             const FaultSpec &fs = faults.spec();
@@ -744,12 +758,13 @@ int run_simulation(const World &world, const RunOptions &opt)
             if (faults.happens(fs.frame_drop)) {
                 sent = false;  // lost on the bus: no command comes, the robot stops for the period
                 faults.counts().frames_dropped++;
+                publish(opt.truth_channel, sim.truth(k));
             } else {
                 if (faults.happens(fs.frame_delay)) {
                     std::this_thread::sleep_for(std::chrono::microseconds(static_cast<int64_t>(fs.frame_delay_ms * 1000.0)));
                     faults.counts().frames_delayed++;
                 }
-                publish(opt.sensor_channel, frame);
+                publish_frame(frame, k, true);
                 frames++;
                 auto expect_extra = [&](int64_t seq) {
                     const size_t at = static_cast<size_t>(seq);

@@ -66,14 +66,37 @@ def run(world: Path, out: Path, k: int, seed: int = 1, extra: Sequence[str] = ()
     return s
 
 
-def lcm_round_trip(count: int) -> Dict[str, float]:
-    """The raw LCM round trip of a sensor-frame-sized message between two processes (lcm_rtt)."""
+def placements() -> List[Tuple[str, Optional[Tuple[int, int]]]]:
+    """Where the two processes of a lockstep loop run: (name, (hostsim's CPU, the core's) or None
+    for the system's choice). Each is measured with the round trip between two processes placed
+    the same way: the ceiling of a placement is its own."""
+    from explore_tools import launch
+    cpus = sorted(os.sched_getaffinity(0))
+    out: List[Tuple[str, Optional[Tuple[int, int]]]] = []
+    if len(cpus) >= 2:
+        out.append(("a CPU each", (cpus[0], cpus[1])))
+    out.append(("one CPU for both", (cpus[0], cpus[0])))
+    out.append(("the system's choice", None))
+    assert all(p is None or launch.parse_cpus(f"{p[0]},{p[1]}") == p for _, p in out)
+    return out
+
+
+def _cpus_args(cpus: Optional[Tuple[int, int]]) -> List[str]:
+    return [] if cpus is None else ["--cpus", f"{cpus[0]},{cpus[1]}"]
+
+
+def lcm_round_trip(count: int, cpus: Optional[Tuple[int, int]] = None) -> Dict[str, float]:
+    """The raw LCM round trip of a sensor-frame-sized message between two processes (lcm_rtt),
+    ping on ``cpus[0]`` and pong on ``cpus[1]`` when given (as hostsim and the core)."""
+    from explore_tools.launch import pinned
     rtt = _bin(*LCM_RTT)
-    pong = subprocess.Popen([str(rtt), "pong", "--lcm-url", _url(99)], stdout=subprocess.PIPE, text=True)
+    pong = subprocess.Popen([str(rtt), "pong", "--lcm-url", _url(99)], stdout=subprocess.PIPE, text=True,
+                            preexec_fn=pinned(cpus[1] if cpus else None))
     try:
         pong.stdout.readline()  # "pong ready"
         res = subprocess.run([str(rtt), "ping", "--lcm-url", _url(99), "--count", str(count)],
-                             capture_output=True, text=True, timeout=300)
+                             capture_output=True, text=True, timeout=300,
+                             preexec_fn=pinned(cpus[0] if cpus else None))
     finally:
         pong.send_signal(signal.SIGTERM)
         try:
@@ -293,14 +316,30 @@ def _main(argv: Optional[Sequence[str]] = None) -> int:
     k = 0
 
     # --- 1. speed ---------------------------------------------------------------------------
+    # The suite's worlds with the loop's two processes placed as the first placement (a CPU each
+    # where there are two), then the Figure 5 world in every placement; each run just after the
+    # round trip between two processes placed the same way (its batch), and its ratio to that.
     worlds = ["fig5_room", "fig3_corridor"] if args.quick else sorted(p.stem for p in WORLDS.glob("*.json"))
+    places = placements()
+    main_place, main_cpus = places[0]
     runs: Dict[str, dict] = {}
-    batches: Dict[str, Dict[str, float]] = {}  # the round trip measured just before each world's run
+    batches: Dict[str, Dict[str, float]] = {}
     for name in worlds:
-        say(f"LCM round trip (lcm_rtt), then exploring {name}")
-        batches[name] = lcm_round_trip(1000 if args.quick else 4000)
-        runs[name] = run(WORLDS / f"{name}.json", out / "runs" / name, k)
+        say(f"LCM round trip (lcm_rtt, {main_place}), then exploring {name}")
+        batches[name] = lcm_round_trip(1000 if args.quick else 4000, main_cpus)
+        runs[name] = run(WORLDS / f"{name}.json", out / "runs" / name, k, extra=_cpus_args(main_cpus))
         k += 1
+    place_rows = []
+    for pname, pcpus in places:
+        say(f"LCM round trip and the Figure 5 world, {pname}")
+        b = lcm_round_trip(1000 if args.quick else 4000, pcpus)
+        s = run(WORLDS / "fig5_room.json", out / "runs" / f"fig5_room-{k}", k, extra=_cpus_args(pcpus))
+        k += 1
+        rtf = float(s.get("real_time_factor") or 0.0)
+        place_rows.append([pname, "-" if pcpus is None else f"{pcpus[0]}, {pcpus[1]}", round(b["p50_us"], 1),
+                           round(b["p99_us"], 1), round(100_000.0 / b["p50_us"]), rtf,
+                           round(1e5 / rtf, 1) if rtf > 0 else None,
+                           round(rtf / (100_000.0 / b["p50_us"]), 3)])
     rtt = {key: statistics.median(b[key] for b in batches.values()) for key in ("p50_us", "p99_us", "p999_us")}
     rtt["bytes"] = next(iter(batches.values()))["bytes"]
     rtt["count"] = sum(b["count"] for b in batches.values())
@@ -314,33 +353,48 @@ def _main(argv: Optional[Sequence[str]] = None) -> int:
         ceil_here = 100_000.0 / batches[name]["p50_us"]  # the ceiling of the moment, as the machine was then
         speed_rows.append([name, s.get("outcome"), rtf, round(step_us, 1), round(batches[name]["p50_us"], 1),
                            round(ceil_here, 0), round(rtf / ceil_here, 3)])
+    ratios_main = [r[6] for r in speed_rows]
     fig5_rtf = float(runs["fig5_room"].get("real_time_factor") or 0.0)
     step_us = 1e5 / fig5_rtf
     fw = firmware_costs(runs["fig5_room"])
     core_us, fw_io_us = fw["core_us"], fw["handler_us"] - fw["core_us"]
     rt5 = batches["fig5_room"]["p50_us"]  # the round trip of the moment of the Figure 5 run
-    rest = max(0.0, step_us - phys - rt5 - fw["handler_us"])
     md += ["## 1. Speed against the ceiling of LCM", "",
            f"Baseline: the raw LCM round trip of a sensor-frame-sized message ({int(rtt['bytes'])} bytes) between "
-           f"two processes over udpm (tests/bench/lcm_rtt.c), measured just before each world's run, "
+           f"two processes over udpm (tests/bench/lcm_rtt.c), placed on the CPUs as the loop's two processes "
+           f"are and measured just before each world's run. With {main_place} "
+           f"({'hostsim and the ping on CPU %d, the core and the pong on CPU %d' % main_cpus if main_cpus else 'unpinned'}), "
            f"{int(rtt['count'])} round trips in {len(batches)} batches: p50 {rtt['p50_us']:.1f} µs (the median of "
            f"the batches; {min(p50s):.1f} to {max(p50s):.1f}), p99 {rtt['p99_us']:.1f} µs, p99.9 "
            f"{rtt['p999_us']:.1f} µs. A lockstep period costs at least one round trip, so the ceiling is "
-           f"100 ms / p50 = **{ceiling:.0f}× real time**; each world's ratio is to the ceiling of its own batch, "
-           f"measured under the same load.", "",
+           f"100 ms / p50 = **{ceiling:.0f}× real time**; each world's ratio is to the ceiling of its own batch.", "",
            table(["world", "outcome", "real-time factor", "µs per period", "round trip p50 µs", "ceiling",
                   "ratio (goal ≥ 0.8)"], speed_rows), "",
-           f"Where a period's {step_us:.0f} µs go (Figure 5 world; hostsim --bench-physics for physics and sensing "
-           f"alone; explore-firmware's own clock, in the same run, for the core (explorer_step) and for the rest of "
-           f"its handling of a frame; the round trip just before the run for the transport; what is left is hostsim's encoding, "
-           f"decoding and log and the lockstep's bookkeeping):", "",
+           f"Ratio over the suite: median **{statistics.median(ratios_main):.3f}**, lowest {min(ratios_main):.3f}.", "",
+           "The placement of the two processes moves the round trip more than anything the loop does (on a "
+           "virtual machine, waking a process on another, idle CPU costs more than the switch to it on the same "
+           "one). The Figure 5 world in each placement, against the round trip placed the same way:", "",
+           table(["placement", "CPUs (hostsim, core)", "round trip p50 µs", "p99 µs", "ceiling", "real-time factor",
+                  "µs per period", "ratio"], place_rows), "",
+           "On one CPU the loop is fastest but its work cannot overlap the other process's: every µs of physics, "
+           "core and logging adds to the round trip, so its ratio is the lowest. With a CPU each, the simulator "
+           "logs the frame and its truth while the core steps, and the core publishes its periodic telemetry "
+           "while the simulator steps the physics: only the physics, the sensing, the core and the two "
+           "encodings are on the loop's critical path.", "",
+           f"Where a period's {step_us:.0f} µs go (Figure 5 world, {main_place}; hostsim --bench-physics for physics "
+           f"and sensing alone; explore-firmware's own clock, in the same run, for the core (explorer_step) and "
+           f"for the rest of its handling of a frame; the round trip just before the run for the transport; what "
+           f"is left is hostsim's encoding, decoding and log and the lockstep's bookkeeping, less what overlaps):", "",
            table(["part", "µs", "share"],
                  [["physics + sensing (hostsim)", round(phys, 1), f"{100 * phys / step_us:.0f} %"],
                   ["core (explorer_step)", round(core_us, 1), f"{100 * core_us / step_us:.0f} %"],
                   ["firmware decode + encode + publish + telemetry", round(fw_io_us, 1),
                    f"{100 * fw_io_us / step_us:.0f} %"],
                   ["transport (LCM round trip, p50, its batch)", round(rt5, 1), f"{100 * rt5 / step_us:.0f} %"],
-                  ["hostsim encode/decode + log + bookkeeping", round(rest, 1), f"{100 * rest / step_us:.0f} %"]]), ""]
+                  ["the rest", round(step_us - phys - rt5 - fw["handler_us"], 1),
+                   f"{100 * (step_us - phys - rt5 - fw['handler_us']) / step_us:.0f} %"]]), "",
+           "(The firmware's telemetry is off the critical path but in its handling time, so the rest can be "
+           "negative: that is the overlap.)", ""]
     floor_us = rt5 + phys + core_us
     md += [f"A lockstep period cannot cost less than the round trip, the physics and the core one after "
            f"another: {floor_us:.1f} µs, at best {1e5 / floor_us:.0f}× real time, a ratio of "

@@ -40,7 +40,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
-from typing import Dict, List, Optional
+from typing import Dict, List, Optional, Tuple
 
 from explore_tools import cmdlog, grade, odombounds, stepcost
 from explore_tools import world as worldmod
@@ -184,12 +184,36 @@ def _default_out(tag: str, seed: int) -> Path:
     return REPO / "runs" / f"{stamp}-{tag}-seed{seed}"
 
 
+def pinned(cpu: Optional[int]):
+    """A preexec_fn that keeps the child on CPU ``cpu`` (None: wherever the system puts it)."""
+    if cpu is None:
+        return None
+    return lambda: os.sched_setaffinity(0, {cpu})
+
+
+def parse_cpus(text: str) -> Tuple[int, int]:
+    """--cpus: "H,F" (hostsim on CPU H, the core on CPU F) or "C" (both on C); each CPU one this
+    process may run on."""
+    try:
+        cpus = [int(x) for x in text.split(",")]
+    except ValueError:
+        raise ValueError(f"--cpus wants CPU numbers, e.g. 0,1 or 0, not '{text}'") from None
+    if len(cpus) not in (1, 2):
+        raise ValueError(f"--cpus wants one or two CPU numbers, not '{text}'")
+    allowed = os.sched_getaffinity(0)
+    for c in cpus:
+        if c not in allowed:
+            raise ValueError(f"--cpus: CPU {c} is not one of this machine's ({', '.join(map(str, sorted(allowed)))})")
+    return (cpus[0], cpus[-1])
+
+
 def start_firmware(firmware: Path, url: str, log_path: Path, extra: List[str],
-                   wait_s: float = 10.0) -> subprocess.Popen:
-    """Start explore-firmware with its output into ``log_path``; return once it listens."""
+                   wait_s: float = 10.0, cpu: Optional[int] = None) -> subprocess.Popen:
+    """Start explore-firmware with its output into ``log_path`` (on CPU ``cpu`` when given);
+    return once it listens."""
     log = open(log_path, "w")
     proc = subprocess.Popen([str(firmware), "--lcm-url", url, *extra], stdout=log,
-                            stderr=subprocess.STDOUT)
+                            stderr=subprocess.STDOUT, preexec_fn=pinned(cpu))
     log.close()
     deadline = time.monotonic() + wait_s
     while time.monotonic() < deadline:
@@ -216,7 +240,7 @@ def snapshot_frames(path: Path) -> int:
 
 def restart_firmware_at(fw: subprocess.Popen, sim: subprocess.Popen, firmware: Path, url: str, out: Path,
                         fw_args: List[str], snapshot: Path, at_s: float, restarts: List[dict],
-                        period_s: float = 0.1) -> subprocess.Popen:
+                        period_s: float = 0.1, cpu: Optional[int] = None) -> subprocess.Popen:
     """A restart of the controller mid-run: once the core's snapshot holds ``at_s`` simulated
     seconds, kill explore-firmware (SIGKILL: nothing is saved at the end) and start a new one from
     the snapshot (--resume), which goes on from there; the frames since the snapshot are lost to
@@ -230,7 +254,8 @@ def restart_firmware_at(fw: subprocess.Popen, sim: subprocess.Popen, firmware: P
     frames = snapshot_frames(snapshot)
     print(f"explore: restart: explore-firmware killed; resuming from its snapshot of frame {frames}",
           file=sys.stderr)
-    new = start_firmware(firmware, url, out / "firmware-resumed.log", [*fw_args, "--resume", str(snapshot)])
+    new = start_firmware(firmware, url, out / "firmware-resumed.log", [*fw_args, "--resume", str(snapshot)],
+                         cpu=cpu)
     restarts.append({"snapshot_frames": frames, "log": "firmware-resumed.log"})
     return new
 
@@ -358,9 +383,10 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
             search: Optional[int], max_sim_time: Optional[float], realtime: bool,
             target: str = "host", image: Optional[Path] = None, link: Path = DEFAULT_LINK,
             faults: Optional[List[str]] = None, control: Optional[str] = None,
-            restart_at: Optional[float] = None) -> int:
+            restart_at: Optional[float] = None, cpus: Optional[Tuple[int, int]] = None) -> int:
     """One exploration run of ``world``, the core on ``target``; returns 0 when it ended
-    normally."""
+    normally. ``cpus``: (hostsim's CPU, explore-firmware's), or None for the system's choice."""
+    cpu_sim, cpu_fw = cpus if cpus is not None else (None, None)
     fw_args = ["--mode", "search", "--search", str(search)] if search is not None else ["--mode", "explore"]
     # odometry bounds that cover the world's noise, for the core and (so that it checks them) hostsim
     try:
@@ -388,7 +414,7 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
     if restart_at is not None and target != "host":  # the controller keeps its own, in flash
         fw_args += ["--reconfigure"]
     if target == "host":
-        fw = start_firmware(firmware, url, out / "firmware.log", fw_args)
+        fw = start_firmware(firmware, url, out / "firmware.log", fw_args, cpu=cpu_fw)
     else:
         controller = Controller(target, image or default_image(target), link, url, out, fw_args)
     peer = fw if controller is None else controller.link  # the process whose answers hostsim awaits
@@ -408,11 +434,12 @@ def run_sim(firmware: Path, hostsim: Path, world: Path, out: Path, seed: int, ur
     restarts: List[dict] = []
     try:
         if restart_at is None:
-            sim = subprocess.run(cmd)
+            sim = subprocess.run(cmd, preexec_fn=pinned(cpu_sim))
         else:
-            proc = subprocess.Popen(cmd)
+            proc = subprocess.Popen(cmd, preexec_fn=pinned(cpu_sim))
             if controller is None:
-                fw = restart_firmware_at(fw, proc, firmware, url, out, fw_args, snapshot, restart_at, restarts)
+                fw = restart_firmware_at(fw, proc, firmware, url, out, fw_args, snapshot, restart_at, restarts,
+                                         cpu=cpu_fw)
             else:
                 reset_controller_at(controller, proc, restart_at, restarts)
             proc.wait()
@@ -598,6 +625,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap.add_argument("--restart-at", type=float, metavar="S",
                     help="restart the controller mid-run: kill explore-firmware once its snapshot holds S "
                          "simulated seconds and start it again from the snapshot (--resume)")
+    ap.add_argument("--cpus", metavar="H,F",
+                    help="keep hostsim on CPU H and explore-firmware on CPU F (or both on one: --cpus C); "
+                         "the default leaves them to the system (tools/bench measures the placements)")
     ap.add_argument("--frame-source", type=int, metavar="N",
                     help="bring-up: N synthetic frames from explore_tools.framesource instead of the simulator")
     ap.add_argument("--bad-packets", type=int, default=4,
@@ -607,6 +637,14 @@ def main(argv: Optional[List[str]] = None) -> int:
         ap.error("--frame-source runs on the host firmware only")
     if args.restart_at is not None and args.restart_at <= 0:
         ap.error("--restart-at must be positive")
+    cpus = None
+    if args.cpus is not None:
+        if args.target != "host":
+            ap.error("--cpus places the host firmware; the emulated controller runs in QEMU")
+        try:
+            cpus = parse_cpus(args.cpus)
+        except ValueError as e:
+            ap.error(str(e))
     if args.target == "host" and not args.firmware.is_file():
         ap.error(f"no firmware binary at {args.firmware}; build it with "
                  "'cmake --preset host-release && cmake --build --preset host-release'")
@@ -627,7 +665,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     try:
         return run_sim(args.firmware, args.hostsim, args.world, out, args.seed, args.lcm_url,
                        args.search, args.max_sim_time, args.realtime, args.target, args.image, args.link,
-                       args.fault, args.control, args.restart_at)
+                       args.fault, args.control, args.restart_at, cpus)
     except RuntimeError as e:
         print(f"explore: {e}", file=sys.stderr)
         return 1

@@ -188,3 +188,43 @@ def test_a_killed_firmware_ends_the_run_at_once(tmp_path):
     assert s["outcome"] == "aborted" and s["peer"] == "died", s
     assert f"process {fw}" in s["aborted_reason"], s
     assert "problem            firmware:" in stdout, info
+
+
+def _launch(out: Path, *extra: str) -> subprocess.CompletedProcess:
+    assert FIRMWARE.is_file() and HOSTSIM.is_file()
+    return subprocess.run(
+        [str(REPO / "tools" / "netns-run"), "--", sys.executable, "-m", "explore_tools.launch",
+         "--world", str(REPO / "hostsim" / "worlds" / "fig5_room.json"), "--out", str(out),
+         "--firmware", str(FIRMWARE), "--hostsim", str(HOSTSIM), *extra],
+        capture_output=True, text=True, timeout=300)
+
+
+def test_the_log_is_the_same_bit_for_bit_wherever_the_processes_run(tmp_path):
+    """--cpus: the loop on a CPU each, on one CPU, and where the system puts it gives the same
+    log.lcm byte for byte (the periodic telemetry comes after the command, the truth is logged
+    after the frame is out, and the timing differs in each placement), and the processes run
+    where they were put."""
+    cpus = sorted(os.sched_getaffinity(0))
+    placements = [["--cpus", f"{cpus[0]},{cpus[-1]}"], ["--cpus", str(cpus[-1])], []]
+    logs = []
+    for i, extra in enumerate(placements):
+        out = tmp_path / f"run{i}"
+        res = _launch(out, "--max-sim-time", "300", *extra)
+        assert res.returncode == 0, res.stdout + res.stderr
+        s = json.loads((out / "summary.json").read_text())
+        assert s["outcome"] == "time_limit" and s["lockstep_misses"] == 0, s
+        logs.append((out / "log.lcm").read_bytes())
+    assert len(logs[0]) > 1_000_000
+    assert logs[0] == logs[1] == logs[2]
+
+
+def test_cpus_that_are_not_there_are_refused(tmp_path):
+    """A --cpus naming a CPU this machine does not give, or not a number: exit 2, one line that
+    says why, and no run directory."""
+    for bad, why in (("0,4096", "CPU 4096 is not one of this machine's"), ("one", "wants CPU numbers"),
+                     ("0,1,0", "one or two CPU numbers")):
+        out = tmp_path / bad.replace(",", "_")
+        res = _launch(out, "--cpus", bad)
+        assert res.returncode == 2, res.stdout + res.stderr
+        assert why in res.stderr, res.stderr
+        assert not out.exists()

@@ -10,10 +10,11 @@
  * the receiver (link_rx_stats_t, in every STATUS); its seq cannot be trusted, so it is not
  * answered.
  *
- * Telemetry before the command, as firmware/platform/host/lcm_bridge.c orders it: a STATUS
- * every status_every_frames frames stepped and whenever the step changed the explorer's state,
- * sent before the CMD of the frame that triggered it, so the last word before DONE always
- * reaches the computer with the command that ends the run.
+ * Telemetry before the command: a STATUS every status_every_frames frames stepped and whenever
+ * the step changed the explorer's state, sent before the CMD of the frame that triggered it, so
+ * the last word before DONE always reaches the computer with the command that ends the run
+ * (docs/LINK.md; explore-firmware on the host sends its periodic telemetry after the command
+ * instead, off its loop's critical path, which the link's one byte stream does not need).
  *
  * Cost: step_ticks measures explorer_step alone (port_clock_ticks just before and after), so the
  * instruction report counts the core, not the link.

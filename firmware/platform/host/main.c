@@ -115,10 +115,10 @@ static void usage(FILE *out)
         "                          one is refused with its reason and exit status 2\n");
     options_explorer_usage(out);
     fprintf(out,
-        "  --status-every N        publish status and relations every N frames stepped and on\n"
-        "                          every change of state, before that frame's command (default\n"
-        "                          10; 0: only on changes, once a second while no frame arrives,\n"
-        "                          and at exit)\n"
+        "  --status-every N        publish status and relations every N frames stepped (after\n"
+        "                          that frame's command) and on every change of state (before\n"
+        "                          it) (default 10; 0: only on changes, once a second while no\n"
+        "                          frame arrives, and at exit)\n"
         "  --map-every N           send a local map and the place graph with every Nth of those\n"
         "                          publications (default %" PRIu32 "; 0: only once a second while\n"
         "                          no frame arrives, and at exit)\n"
