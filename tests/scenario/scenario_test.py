@@ -2,13 +2,14 @@
 """Scenario tests: whole explorations, the real explore-firmware and hostsim over real LCM in a
 private network namespace (run through tools/netns-run).
 
-    scenario_test.py golden  --world W --seed N [--update]   pin the run by a hash of its commands
+    scenario_test.py golden  --world W --seed N [--update] [--planner]   pin the run by a hash of its commands
     scenario_test.py explore --world W --seed N              the run explores W completely
     scenario_test.py search  --world W --seed N --search ID --expect found|absent
 
 golden:  the SHA-256 of every EXPLORE_CMD payload of the run, in log order, must equal
          tests/scenario/golden/<world>-seed<N>.sha256 (--update rewrites it after an intended
-         change of behaviour). The same world and seed give the same run, bit for bit.
+         change of behaviour). The same world and seed give the same run, bit for bit. --planner:
+         the run must also make a place-graph plan, local plans, stages and a graph selection.
 explore: the run ends with outcome "complete" (not the time limit), with every landmark of the
          world visited and classified inside its own C-space obstacle (as the launcher grades
          it), and no lockstep miss.
@@ -68,6 +69,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap.add_argument("--hostsim", type=Path, required=True)
     ap.add_argument("--types-python", type=Path, required=True)
     ap.add_argument("--update", action="store_true", help="golden: rewrite the pinned hash")
+    ap.add_argument("--planner", action="store_true",
+                    help="golden: the run must also travel through the planners (a place-graph plan, "
+                         "local plans, stages completed, a selection by the graph)")
     args = ap.parse_args(argv)
     if os.environ.get("EXPLORE_IN_NETNS") != "1":
         fail("run me through tools/netns-run (a private network namespace)")
@@ -87,10 +91,11 @@ def main(argv: Optional[List[str]] = None) -> int:
                 fail(f"the command stream of {args.world.stem} seed {args.seed} changed: {digest} "
                      f"over {n} commands, pinned {want} (after an intended change: --update)")
             print(f"golden: {args.world.stem} seed {args.seed}: {n} commands, sha256 {digest[:16]}... as pinned")
-            # the pinned run travels through the planners: a place-graph plan, local plans, and
-            # stages completed (the whole stream is pinned; this names what it must contain)
+            # --planner: the pinned run travels through the planners: a place-graph plan, local
+            # plans, and stages completed (the whole stream is pinned; this names what it must
+            # contain)
             t = s.get("travel") or {}
-            for key in ("global_plans", "local_plans", "stages_done", "selected_by_graph"):
+            for key in ("global_plans", "local_plans", "stages_done", "selected_by_graph") if args.planner else ():
                 if not t.get(key, 0) >= 1:
                     fail(f"the pinned run made no {key.replace('_', ' ')}: travel {t}")
         elif args.case == "search":

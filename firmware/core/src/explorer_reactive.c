@@ -12,6 +12,7 @@
 #include "explore/explorer.h"
 #include "geom.h"
 #include "imath.h"
+#include "trig.h"
 #include "explorer_internal.h"
 
 bool ex_blocked_ahead(const explorer_impl_t *ex, const sensor_frame_t *f)
@@ -28,7 +29,12 @@ nav_cmd_t explorer_reactive_travel(explorer_impl_t *ex, const sensor_frame_t *f,
         ex->bug_path_mm = imath_add_sat_i32(ex->bug_path_mm, imath_hypot_mm(f->odom_dx_mm, f->odom_dy_mm));
     }
     if (!ex->bug_following && ex_blocked_ahead(ex, f) && d > ex->nav.follow_mm + tu->approach_extra_mm) {
-        ex->bug_following = 1; /* something in the way: round it, bug-style */
+        /* something in the way: round it, bug-style, on the side the target is on: past the
+         * obstacle's near end when the target lies to the right of its nearest point (the
+         * boundary then on the left), else to the left of it (the boundary on the right). On a
+         * wall that holds the target, this goes along the wall towards it, not round the room. */
+        ex->bug_following = trig_wrap_bam(b - nav_nearest_front_bearing(f)) < 0 ? EXPLORER_BUG_LEFT
+                                                                                  : EXPLORER_BUG_RIGHT;
         ex->bug_hit_dist_mm = d;
         ex->bug_path_mm = 0;
         if (ex->bug_hits < UINT8_MAX) {
@@ -47,7 +53,7 @@ nav_cmd_t explorer_reactive_travel(explorer_impl_t *ex, const sensor_frame_t *f,
         ex->bug_following = 0;
     }
     if (ex->bug_following) {
-        return nav_follow_right(&ex->nav, f);
+        return ex->bug_following == EXPLORER_BUG_LEFT ? nav_follow_left(&ex->nav, f) : nav_follow_right(&ex->nav, f);
     }
     return nav_go_toward(&ex->nav, d, b);
 }
@@ -55,7 +61,7 @@ nav_cmd_t explorer_reactive_travel(explorer_impl_t *ex, const sensor_frame_t *f,
 nav_cmd_t explorer_wander(explorer_impl_t *ex, const sensor_frame_t *f)
 {
     if (ex->bug_following || ex_blocked_ahead(ex, f)) {
-        ex->bug_following = 1;
+        ex->bug_following = EXPLORER_BUG_RIGHT;
         return nav_follow_right(&ex->nav, f);
     }
     return nav_go_to(&ex->nav, ex->def.tuning.wander_ahead_mm, 0);

@@ -13,6 +13,8 @@
  * transparent obstacles, which the range ring sees like any other (paper §2).
  */
 #include "nav.h"
+
+#include <string.h>
 #include "geom.h"
 #include "imath.h"
 #include "trig.h"
@@ -151,6 +153,38 @@ nav_cmd_t nav_follow_right(const nav_def_t *def, const sensor_frame_t *f)
                    : (aerr >= DEG(90) ? low : top - ((top - low) * (aerr - DEG(20))) / (DEG(90) - DEG(20)));
     }
     return c;
+}
+
+nav_cmd_t nav_follow_left(const nav_def_t *def, const sensor_frame_t *f)
+{
+    /* the ring mirrored about the heading: beam k of n (at k/n of a turn) is read as beam
+     * (n - k) mod n; only what nav_follow_right reads is set */
+    sensor_frame_t m;
+    memset(&m, 0, sizeof m);
+    const uint32_t n = f->range_count <= EXPLORE_MAX_RANGE_BEAMS ? f->range_count : EXPLORE_MAX_RANGE_BEAMS;
+    m.range_count = (uint8_t)n;
+    m.range_max_mm = f->range_max_mm;
+    m.bumper = f->bumper;
+    for (uint32_t k = 0; k < n; ++k) {
+        m.range_mm[k] = f->range_mm[(n - k) % n];
+    }
+    nav_cmd_t c = nav_follow_right(def, &m);
+    c.omega_bam_s = -c.omega_bam_s;
+    return c;
+}
+
+int32_t nav_nearest_front_bearing(const sensor_frame_t *f)
+{
+    int32_t best_a = 0;
+    int32_t best_r = INT32_MAX;
+    for (uint32_t k = 0; k < f->range_count && k < EXPLORE_MAX_RANGE_BEAMS; ++k) {
+        const int32_t a = beam_angle(k, f->range_count);
+        if (a >= -DEG(90) && a <= DEG(90) && (int32_t)f->range_mm[k] < best_r) {
+            best_r = (int32_t)f->range_mm[k];
+            best_a = a;
+        }
+    }
+    return best_a;
 }
 
 nav_cmd_t nav_go_to(const nav_def_t *def, int32_t dx_mm, int32_t dy_mm)

@@ -60,6 +60,14 @@ int32_t nav_range_toward(const sensor_frame_t *f, int32_t angle_bam);
 /// follow_mm on the right, and on a bump moves away from the nearest return.
 nav_cmd_t nav_follow_right(const nav_def_t *def, const sensor_frame_t *f);
 
+/// nav_follow_right's mirror image: the boundary held on the robot's left (the ring read with
+/// beam k as beam -k, the turn reversed). It turns right on the spot at a wall ahead.
+nav_cmd_t nav_follow_left(const nav_def_t *def, const sensor_frame_t *f);
+
+/// The bearing of the nearest return of the ring's front half (-90° to +90°, relative to the
+/// heading), BAM; 0 when the ring has no beams there.
+int32_t nav_nearest_front_bearing(const sensor_frame_t *f);
+
 /// Head for the point (dx, dy) mm in the robot's frame: turn on the spot when it lies more
 /// than 60° off the heading, slow down near it.
 nav_cmd_t nav_go_to(const nav_def_t *def, int32_t dx_mm, int32_t dy_mm);

@@ -86,7 +86,31 @@ int link_bridge_send_control(link_bridge_t *b, uint32_t seq, uint8_t cmd, int32_
     return send_packet(b, LINK_TYPE_CONTROL, payload, n);
 }
 
-/* The answer to a packet of the sensor channel. */
+/* b->status as an explorer_status_t, published (counted on failure). */
+static void publish_status(link_bridge_t *b)
+{
+    b->status_held = false;
+    if (b->io.publish_status == NULL) {
+        return;
+    }
+    telemetry_host_t host;
+    memset(&host, 0, sizeof host);
+    host.utime = b->status.utime;
+    host.seq = b->status.seq;
+    host.mode = b->def.explorer.mode;
+    host.search_target = b->status.search_target;
+    host.commands = b->stats.commands;
+    host.period_us = b->def.explorer.period_us;
+    intake_fill_host(&b->intake, &host);
+    explore_explorer_status_t msg;
+    telemetry_status_from_link(&b->status, &host, &msg);
+    if (b->io.publish_status(b->io.user, &msg) != 0) {
+        b->stats.publish_errors++;
+    }
+}
+
+/* The answer to a packet of the sensor channel; then the periodic STATUS of its frame, held
+ * until now, as explore-firmware publishes it (after the command). */
 static void publish_answer(link_bridge_t *b, explore_motion_cmd_t *cmd)
 {
     cmd->packets_rejected = intake_packets_rejected(&b->intake);
@@ -94,6 +118,9 @@ static void publish_answer(link_bridge_t *b, explore_motion_cmd_t *cmd)
         b->stats.commands++;
     } else {
         b->stats.publish_errors++;
+    }
+    if (b->status_held) {
+        publish_status(b);
     }
 }
 
@@ -228,27 +255,23 @@ static link_bridge_event_t on_cmd(link_bridge_t *b, const link_packet_t *pkt)
 
 static link_bridge_event_t on_status(link_bridge_t *b, const link_packet_t *pkt)
 {
+    if (b->status_held) {
+        publish_status(b); /* another STATUS before the CMD: the one held goes first */
+    }
     if (link_status_get(pkt->payload, pkt->length, &b->status) != LINK_OK) {
         return bad_payload(b, "STATUS");
     }
     b->stats.statuses++;
-    b->state = b->status.state;
-    if (b->io.publish_status != NULL) {
-        telemetry_host_t host;
-        memset(&host, 0, sizeof host);
-        host.utime = b->status.utime;
-        host.seq = b->status.seq;
-        host.mode = b->def.explorer.mode;
-        host.search_target = b->status.search_target;
-        host.commands = b->stats.commands;
-        host.period_us = b->def.explorer.period_us;
-        intake_fill_host(&b->intake, &host);
-        explore_explorer_status_t msg;
-        telemetry_status_from_link(&b->status, &host, &msg);
-        if (b->io.publish_status(b->io.user, &msg) != 0) {
-            b->stats.publish_errors++;
-        }
+    /* The controller sends a frame's STATUS before its CMD. explore-firmware publishes the
+     * STATUS of a step that changed the explorer's state before the command, and a periodic
+     * one (the state unchanged) after it, off its loop's critical path; the same order here,
+     * so that both give the same bytes in the same order. */
+    if (b->waiting && b->wait_seq == b->status.seq && b->status.state == b->state) {
+        b->status_held = true;
+        return LINK_BRIDGE_STATUS;
     }
+    b->state = b->status.state;
+    publish_status(b);
     return LINK_BRIDGE_STATUS;
 }
 

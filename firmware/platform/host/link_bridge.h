@@ -111,6 +111,7 @@ typedef struct link_bridge {
     int64_t wait_utime;          ///< its utime, µs
     uint8_t state;               ///< the explorer's state as last reported (CMD or STATUS)
     bool stepped;                ///< the controller has stepped a frame
+    bool status_held;            ///< `status` is the periodic STATUS of the frame waiting: published after its CMD
     /* Results of the last event: */
     link_hello_t hello;          ///< the last HELLO (valid once stats.hellos > 0)
     link_status_t status;        ///< the last STATUS (valid once stats.statuses > 0)
