@@ -107,6 +107,36 @@ static void test_reactive_rounds_an_obstacle_and_leaves_it(void **state)
     assert_true(c.v_mm_s > 0);
 }
 
+static void test_reactive_rounds_on_the_side_of_the_target(void **state)
+{
+    (void)state;
+    const explorer_def_t def = explorer_default_def();
+    /* a wall met at a slant, nearest ahead-left, the target straight ahead (on that wall,
+     * further along it to the right): round it to the right, the wall on the left */
+    explorer_t *ex = fresh(&def);
+    sensor_frame_t f = script_frame(1, 3500);
+    script_wall(&f, SCRIPT_DEG(10), SCRIPT_DEG(60), 420);
+    script_wall(&f, -SCRIPT_DEG(20), SCRIPT_DEG(10), 520);
+    nav_cmd_t c = explorer_reactive_travel(explorer_impl(ex), &f, 2000, 0);
+    assert_int_equal(explorer_impl(ex)->bug_following, EXPLORER_BUG_LEFT);
+    assert_true(c.omega_bam_s < 0); /* turning right */
+    /* the same wall mirrored: nearest ahead-right, round it to the left, the wall on the right */
+    ex = fresh(&def);
+    f = script_frame(1, 3500);
+    script_wall(&f, -SCRIPT_DEG(60), -SCRIPT_DEG(10), 420);
+    script_wall(&f, -SCRIPT_DEG(10), SCRIPT_DEG(20), 520);
+    c = explorer_reactive_travel(explorer_impl(ex), &f, 2000, 0);
+    assert_int_equal(explorer_impl(ex)->bug_following, EXPLORER_BUG_RIGHT);
+    assert_true(c.omega_bam_s > 0); /* turning left */
+    /* nearest ahead-left, but the target further left still: to the left, the wall on the right */
+    ex = fresh(&def);
+    f = script_frame(1, 3500);
+    script_wall(&f, SCRIPT_DEG(10), SCRIPT_DEG(60), 420);
+    script_wall(&f, -SCRIPT_DEG(20), SCRIPT_DEG(10), 520);
+    c = explorer_reactive_travel(explorer_impl(ex), &f, 2000, SCRIPT_DEG(70));
+    assert_int_equal(explorer_impl(ex)->bug_following, EXPLORER_BUG_RIGHT);
+}
+
 static void test_reactive_leaves_after_bug_leave_path(void **state)
 {
     (void)state;
@@ -151,6 +181,7 @@ int main(void)
         cmocka_unit_test(test_wander),
         cmocka_unit_test(test_reactive_straight_for_it),
         cmocka_unit_test(test_reactive_rounds_an_obstacle_and_leaves_it),
+        cmocka_unit_test(test_reactive_rounds_on_the_side_of_the_target),
         cmocka_unit_test(test_reactive_leaves_after_bug_leave_path),
         cmocka_unit_test(test_no_bug_near_the_target),
     };

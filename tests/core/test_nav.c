@@ -104,6 +104,68 @@ static void wall_on_right(sensor_frame_t *f, int32_t dist_mm, int32_t tilt_bam)
     }
 }
 
+/* The ring of `f` mirrored about the heading: beam k read as beam -k. */
+static sensor_frame_t mirrored(const sensor_frame_t *f)
+{
+    sensor_frame_t m = *f;
+    for (uint32_t k = 0; k < f->range_count; ++k) {
+        m.range_mm[k] = f->range_mm[(f->range_count - k) % f->range_count];
+    }
+    return m;
+}
+
+static void test_follow_left_is_the_mirror_of_follow_right(void **state)
+{
+    (void)state;
+    /* a wall ahead: turn right on the spot */
+    sensor_frame_t f = script_frame(1, 3000);
+    script_wall(&f, -SCRIPT_DEG(25), SCRIPT_DEG(25), 450);
+    nav_cmd_t c = nav_follow_left(&nav, &f);
+    assert_int_equal(c.v_mm_s, 0);
+    assert_int_equal(c.omega_bam_s, -NAV_BAM_PER_RAD);
+    /* nothing on the left: curve left round the corner */
+    f = script_frame(1, 3000);
+    c = nav_follow_left(&nav, &f);
+    assert_int_equal(c.v_mm_s, 210);
+    assert_int_equal(c.omega_bam_s, NAV_BAM_PER_RAD * 9 / 10);
+    /* a wall on the left (the right one mirrored) at the follow distance: straight on; too far
+     * from it: turn left towards it */
+    f = script_frame(1, 3000);
+    wall_on_right(&f, 350, 0);
+    sensor_frame_t m = mirrored(&f);
+    c = nav_follow_left(&nav, &m);
+    assert_int_equal(c.v_mm_s, 280);
+    assert_true(c.omega_bam_s >= -100 && c.omega_bam_s <= 100);
+    f = script_frame(1, 3000);
+    wall_on_right(&f, 500, SCRIPT_DEG(10));
+    m = mirrored(&f);
+    c = nav_follow_left(&nav, &m);
+    assert_true(c.omega_bam_s > NAV_BAM_PER_RAD / 4);
+    /* on every one of these rings, left is right mirrored: the same speed, the turn reversed */
+    const int32_t tilts[] = {-SCRIPT_DEG(30), 0, SCRIPT_DEG(20), SCRIPT_DEG(45)};
+    for (size_t i = 0; i < sizeof tilts / sizeof tilts[0]; ++i) {
+        for (int32_t d = 200; d <= 800; d += 150) {
+            f = script_frame(1, 3000);
+            wall_on_right(&f, d, tilts[i]);
+            m = mirrored(&f);
+            const nav_cmd_t r = nav_follow_right(&nav, &f);
+            const nav_cmd_t l = nav_follow_left(&nav, &m);
+            assert_int_equal(l.v_mm_s, r.v_mm_s);
+            assert_int_equal(l.omega_bam_s, -r.omega_bam_s);
+        }
+    }
+    /* the nearest return ahead */
+    f = script_frame(1, 3000);
+    script_wall(&f, SCRIPT_DEG(30), SCRIPT_DEG(50), 400);
+    const int32_t a = nav_nearest_front_bearing(&f);
+    assert_true(a >= SCRIPT_DEG(30) && a <= SCRIPT_DEG(50));
+    m = mirrored(&f);
+    const int32_t am = nav_nearest_front_bearing(&m);
+    assert_true(am >= -SCRIPT_DEG(50) && am <= -SCRIPT_DEG(30));
+    f = script_frame(1, 3000);
+    assert_int_equal(nav_nearest_front_bearing(&f), 0); /* nothing near: every beam reads the max */
+}
+
 static void test_follow_right(void **state)
 {
     (void)state;
@@ -357,6 +419,7 @@ int main(void)
         cmocka_unit_test(test_blocked_ahead),
         cmocka_unit_test(test_go_to_and_go_toward),
         cmocka_unit_test(test_follow_right),
+        cmocka_unit_test(test_follow_left_is_the_mirror_of_follow_right),
         cmocka_unit_test(test_track_odometry_grows_and_drops),
         cmocka_unit_test(test_track_odometry_default_bounds_exact),
         cmocka_unit_test(test_track_odometry_custom_bounds),

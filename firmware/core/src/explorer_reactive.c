@@ -2,7 +2,8 @@
  * explorer_reactive.c — travel without a plan, Taylor & Kriegman 1993 §3: "directs the robot
  * toward the obstacle containing the landmark". Used when the target is in sight (DIRECT) and
  * when no plan can be made or kept (REACTIVE): head straight for it and, when something is in
- * the way, follow that boundary on the right, bug-style, until the target is nearer than where
+ * the way, follow that boundary, bug-style, on the side the target is on (on the left when it
+ * lies to the right of the nearest return ahead, else on the right), until the target is nearer than where
  * the obstacle was met (or, at the first obstacle of a travel, enough boundary has been
  * followed: the travel may have begun beside it) and the way to it is clear. A target known by
  * its point estimate alone (its pose box grew too wide) is travelled to the same way, heading
