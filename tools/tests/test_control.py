@@ -44,7 +44,7 @@ def _info(res: subprocess.CompletedProcess) -> str:
 
 def test_paused_resumed_restarted_and_sent_home(tmp_path):
     out = tmp_path / "run"
-    res = _launch(out, "--control", "t=120 pause; t=150 resume; t=900 return_home", "--restart-at", "500")
+    res = _launch(out, "--control", "t=120 pause; t=150 resume; t=700 return_home", "--restart-at", "500")
     info = _info(res)
     assert res.returncode == 0, info
     s = json.loads((out / "summary.json").read_text())
@@ -190,15 +190,15 @@ ctl("status", "--timeout", "0.5") # nobody there
     assert "-> 2" in lines[8] and "no status" in lines[8], lines[8]
 
 
-@pytest.mark.parametrize("family,gen_seed", [("rooms", 1002), ("mixed", 1005)])
-def test_return_home_from_the_far_room(tmp_path, family, gen_seed):
+@pytest.mark.parametrize("family,gen_seed,at_s", [("rooms", 1002, 500), ("mixed", 1005, 750)])
+def test_return_home_from_the_far_room(tmp_path, family, gen_seed, at_s):
     from explore_tools import worldgen
     world = tmp_path / f"{family}-{gen_seed}.json"
     res = subprocess.run([sys.executable, "-m", "explore_tools.worldgen", "--family", family, "--seed",
                           str(gen_seed), "--out", str(world), "--no-validate"], capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
     out = tmp_path / "run"
-    res = _launch(out, "--control", "t=500 return_home", world=world, port=7732 + (gen_seed % 2) * 2)
+    res = _launch(out, "--control", f"t={at_s} return_home", world=world, port=7732 + (gen_seed % 2) * 2)
     info = _info(res)
     assert res.returncode == 0, info
     s = json.loads((out / "summary.json").read_text())
@@ -208,7 +208,7 @@ def test_return_home_from_the_far_room(tmp_path, family, gen_seed):
     assert h["true_dist_m"] <= h["dist_m"] + h["bound_m"], h
     # it was far from the start when sent home
     at = [math.dist((x, y), tuple(json.loads(world.read_text())["robot"]["start"][:2]))
-          for t, x, y in _truth(out) if 499.5 <= t <= 500.5]
+          for t, x, y in _truth(out) if at_s - 0.5 <= t <= at_s + 0.5]
     assert at and at[0] > 4.0, at
     assert worldgen  # the generator the test used is the project's
 
@@ -227,21 +227,21 @@ def _states(run: Path):
 
 
 def test_estop_during_a_circuit(tmp_path):
-    """The Figure 5 world's first circuit (round the room's walls) runs from about 197 s to 362 s:
-    an estop at 250 s halts it where it is, the robot held through a reset until resume, and
+    """The Figure 5 world's first circuit (round the room's walls) runs from about 9 s to 178 s:
+    an estop at 100 s halts it where it is, the robot held through a reset until resume, and
     the circuit goes on from there."""
     out = tmp_path / "run"
-    res = _launch(out, "--control", "t=250 estop; t=280 reset; t=290 resume; t=330 stop", port=7738)
+    res = _launch(out, "--control", "t=100 estop; t=130 reset; t=140 resume; t=180 stop", port=7738)
     info = _info(res)
     assert res.returncode == 0, info
     s = json.loads((out / "summary.json").read_text())
     assert s["outcome"] == "stopped" and s["control"]["accepted"] == 4, s["control"]
     st = dict(_states(out))
-    assert st[249.9] == "STATE_CIRCUMNAVIGATE", st[249.9]
-    assert all(st[round(250.0 + 0.1 * k, 1)] == "STATE_STOPPED" for k in range(400)), "not held until resume"
-    assert st[290.1] == "STATE_CIRCUMNAVIGATE", st[290.1]  # the same circuit, on
+    assert st[99.9] == "STATE_CIRCUMNAVIGATE", st[99.9]
+    assert all(st[round(100.0 + 0.1 * k, 1)] == "STATE_STOPPED" for k in range(400)), "not held until resume"
+    assert st[140.1] == "STATE_CIRCUMNAVIGATE", st[140.1]  # the same circuit, on
     tr = _truth(out)
-    held = [(x, y) for t, x, y in tr if 250.5 <= t <= 289.5]
+    held = [(x, y) for t, x, y in tr if 100.5 <= t <= 139.5]
     assert max(math.dist(held[0], p) for p in held) < 0.01, "the robot moved during the estop"
-    moved = [(x, y) for t, x, y in tr if 290.5 <= t <= 329.5]
+    moved = [(x, y) for t, x, y in tr if 140.5 <= t <= 179.5]
     assert math.dist(moved[0], moved[-1]) > 1.0, "the circuit did not go on"
