@@ -440,14 +440,21 @@ def _main(argv: Optional[Sequence[str]] = None) -> int:
     eff_rows = []
     for name, s in runs.items():
         e = efficiency.run_ratio(Path(s["run_dir"]))
-        eff_rows.append([name, s.get("outcome"), e["path_m"], e["bound_m"], e["ratio"]])
+        fs = efficiency.final_search(Path(s["run_dir"]))
+        eff_rows.append([name, s.get("outcome"), e["path_m"], e["bound_m"], e["ratio"], round(fs["final_search_m"], 1),
+                         round((e["path_m"] - fs["final_search_m"]) / e["bound_m"], 2) if e["bound_m"] else None])
     ratios = [r[4] for r in eff_rows if r[4] is not None]
+    ratios_before = [r[6] for r in eff_rows if r[6] is not None]
     plot_visited({n: visited_over_time(Path(s["run_dir"])) for n, s in runs.items()}, out / "visited.png")
     md += ["## 3. Exploration efficiency", "",
            "Baseline: a lower bound from the truth, the perimeters of the landmark-bearing C-space obstacles "
            "offset by the following distance plus the shortest path through them (explore_tools.efficiency).", "",
-           table(["world", "outcome", "path m", "lower bound m", "path / bound"], eff_rows), "",
-           f"Median ratio **{statistics.median(ratios):.2f}** (target ≤ 1.5).", "",
+           table(["world", "outcome", "path m", "lower bound m", "path / bound", "final search m",
+                  "path / bound before it"], eff_rows), "",
+           f"Median ratio **{statistics.median(ratios):.2f}** (target ≤ 1.5). The final search is the path after "
+           f"the last status that changed what the explorer knew (a landmark found or visited): the frontier trips "
+           f"that ended the run by finding nothing (explore_tools.efficiency.final_search); before it, the median "
+           f"is {statistics.median(ratios_before):.2f}.", "",
            "![Landmarks visited against simulated time](visited.png)", ""]
 
     # --- 4. noise sweep ---------------------------------------------------------------------
@@ -501,11 +508,22 @@ def _main(argv: Optional[Sequence[str]] = None) -> int:
         kind_rows.append([kind, len(g), round(statistics.mean(r["success"] for r in g), 3),
                           round(statistics.median(rs), 2) if rs else None])
     all_rs = [r["path_ratio"] for r in base if r["path_ratio"] is not None]
+    before_rs, searches = [], []
+    for r in base:
+        if r["path_ratio"] is None or not (Path(r["run_dir"]) / "log.lcm").is_file():
+            continue
+        fs = efficiency.final_search(Path(r["run_dir"]))
+        searches.append(fs["final_search_m"])
+        if fs["path_m"] > 0:
+            before_rs.append(r["path_ratio"] * (fs["path_m"] - fs["final_search_m"]) / fs["path_m"])
     md += ["By kind of world, at today's noise (the drift sweep's runs without wheel error; generated "
            "families by name):", "",
            table(["world or family", "runs", "success rate", "path / bound (median)"], kind_rows), "",
            f"Median path / bound over these {len(all_rs)} runs: "
-           f"**{statistics.median(all_rs) if all_rs else float('nan'):.2f}** (target ≤ 1.5).", ""]
+           f"**{statistics.median(all_rs) if all_rs else float('nan'):.2f}** (target ≤ 1.5); the final search "
+           f"that found nothing took a median {statistics.median(searches) if searches else float('nan'):.0f} m "
+           f"of each, and before it the median is "
+           f"{statistics.median(before_rs) if before_rs else float('nan'):.2f}.", ""]
     md += [f"Report made in {time.monotonic() - t_start:.0f} s.", ""]
     (out / "report.md").write_text("\n".join(md))
     print("\n".join(md))

@@ -101,6 +101,36 @@ def lower_bound(w: worldmod.World, standoff: float = DEFAULT_STANDOFF_M) -> Dict
             "tour_exact": len(geoms) <= 13}
 
 
+def final_search(run: Path) -> Dict[str, float]:
+    """Where a run's path went last: its true path length (the truth in log.lcm) and the part of
+    it after the last status that changed what the explorer knew (landmarks known or visited), the
+    final search that found nothing (its frontier trips until frontier_max_trips came up dry)."""
+    import lcm
+    from explore_tools import lcmtypes
+    visited = lcmtypes.explore.landmark_report_t.STATE_VISITED
+    path = mark = 0.0
+    last = known = None
+    for ev in lcm.EventLog(str(run / "log.lcm"), "r"):
+        if ev.channel == lcmtypes.channels.TRUTH:
+            try:
+                t = lcmtypes.truth_t.decode(ev.data)
+            except Exception:
+                continue
+            if last is not None:
+                path += math.dist(last, (t.x_m, t.y_m))
+            last = (t.x_m, t.y_m)
+        elif ev.channel == lcmtypes.channels.STATUS:
+            try:
+                st = lcmtypes.explorer_status_t.decode(ev.data)
+            except Exception:
+                continue
+            lms = list(st.landmarks)[:max(0, st.landmark_count)]
+            k = (st.landmark_count, sum(1 for l in lms if l.state == visited))
+            if k != known:
+                known, mark = k, path
+    return {"path_m": path, "final_search_m": path - mark}
+
+
 def run_ratio(run: Path, standoff: float = DEFAULT_STANDOFF_M) -> Dict[str, object]:
     """The run's path length over its world's bound."""
     s = json.loads((run / "summary.json").read_text())

@@ -78,3 +78,37 @@ def test_ratio_of_a_real_run(recorded_run, tmp_path):
     res = subprocess.run([sys.executable, "-m", "explore_tools.efficiency", str(tmp_path)],
                          capture_output=True, text=True, timeout=60, cwd=REPO / "tools")
     assert res.returncode == 2 and "no summary.json" in res.stderr
+
+
+def test_final_search_is_the_path_after_the_last_news(tmp_path):
+    """final_search: the true path from the truth messages, and the part of it after the last
+    status that changed the landmarks known or visited (a status that repeats them is no news)."""
+    import lcm
+    from explore_tools import lcmtypes
+    log = lcm.EventLog(str(tmp_path / "log.lcm"), "w", overwrite=True)
+    rep = lcmtypes.explore.landmark_report_t
+
+    def status(t, known, visited):
+        s = lcmtypes.explorer_status_t()
+        s.utime = t
+        s.landmark_count = known
+        for i in range(known):
+            s.landmarks[i].state = rep.STATE_VISITED if i < visited else rep.STATE_SEEN
+        log.write_event(t, lcmtypes.channels.STATUS, s.encode())
+
+    def truth(t, x, y):
+        m = lcmtypes.truth_t()
+        m.utime, m.x_m, m.y_m = t, x, y
+        log.write_event(t, lcmtypes.channels.TRUTH, m.encode())
+
+    truth(0, 0.0, 0.0)
+    status(1, 1, 0)            # a landmark seen: news
+    truth(2, 3.0, 4.0)         # 5 m
+    status(3, 1, 1)            # it visited: news (the last)
+    truth(4, 3.0, 6.0)         # 2 m
+    status(5, 1, 1)            # the same again: no news
+    truth(6, 3.0, 7.5)         # 1.5 m
+    log.close()
+    fs = efficiency.final_search(tmp_path)
+    assert math.isclose(fs["path_m"], 8.5)
+    assert math.isclose(fs["final_search_m"], 3.5)
