@@ -166,6 +166,41 @@ static void test_follow_left_is_the_mirror_of_follow_right(void **state)
     assert_int_equal(nav_nearest_front_bearing(&f), 0); /* nothing near: every beam reads the max */
 }
 
+static void test_estimate_dead_reckoning_has_no_drift_of_its_own(void **state)
+{
+    (void)state;
+    /* 4000 frames (400 s) of varied increments, out of sight: the point estimate against the
+     * same composition kept exactly (Q15). Rounded down to the mm at each increment, it lost
+     * half a mm along both axes on average: over 2 m off along each (the next room). */
+    nav_track_t t;
+    memset(&t, 0, sizeof t);
+    const ipose_t start = ipose_make(interval_point(1000), interval_point(-500), interval_point(3000));
+    nav_track_set_estimate(&t, &start);
+    int64_t xq = (int64_t)1000 * 32768 + 16384, yq = (int64_t)-500 * 32768 + 16384;
+    int32_t th = 3000;
+    uint32_t r = 12345u;
+    for (uint32_t k = 0; k < 4000u; ++k) {
+        r = r * 1103515245u + 12345u;
+        nav_odometry_t o;
+        memset(&o, 0, sizeof o);
+        o.dx_mm = 20 + (int32_t)((r >> 16) % 21u);       /* 20..40 mm */
+        o.dy_mm = (int32_t)((r >> 8) % 5u) - 2;          /* -2..2 mm */
+        o.dtheta_bam = (int32_t)((r >> 4) % 301u) - 150; /* about ±0.8° */
+        const int64_t c = trig_cos(th), sn = trig_sin(th);
+        xq += c * o.dx_mm - sn * o.dy_mm;
+        yq += sn * o.dx_mm + c * o.dy_mm;
+        th = trig_wrap_bam(th + o.dtheta_bam);
+        nav_track_odometry_by(&t, &o);
+    }
+    assert_true(t.est.valid);
+    assert_int_equal(t.est.theta_bam, th);
+    /* the estimate is the exact composition, to the mm, and it went far (over 100 m) */
+    assert_int_equal((int64_t)t.est.x_mm * 32768 + t.est.x_frac, xq);
+    assert_int_equal((int64_t)t.est.y_mm * 32768 + t.est.y_frac, yq);
+    assert_true(xq / 32768 - 1000 > 50000 || xq / 32768 - 1000 < -50000 || yq / 32768 + 500 > 50000 ||
+                yq / 32768 + 500 < -50000);
+}
+
 static void test_follow_right(void **state)
 {
     (void)state;
@@ -418,6 +453,7 @@ int main(void)
         cmocka_unit_test(test_min_range_and_range_toward),
         cmocka_unit_test(test_blocked_ahead),
         cmocka_unit_test(test_go_to_and_go_toward),
+        cmocka_unit_test(test_estimate_dead_reckoning_has_no_drift_of_its_own),
         cmocka_unit_test(test_follow_right),
         cmocka_unit_test(test_follow_left_is_the_mirror_of_follow_right),
         cmocka_unit_test(test_track_odometry_grows_and_drops),

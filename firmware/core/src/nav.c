@@ -213,14 +213,22 @@ nav_cmd_t nav_go_toward(const nav_def_t *def, int32_t dist_mm, int32_t bearing_b
                      (int32_t)imath_shr_floor(s * dist_mm, TRIG_SHIFT));
 }
 
-/* The point estimate composed with one increment, exactly (rounded down): it has no bound. One
- * that would leave ±NAV_ESTIMATE_LIMIT_MM of its landmark is dropped (valid = 0) rather than
- * wrapped: the landmark is then as unknown as one never seen. */
+/* The point estimate composed with one increment, exactly: the rotated increment in Q15 with
+ * the parts of a mm carried from the increments before (x_frac, y_frac), so that dead reckoning
+ * adds no drift of its own. (Rounded down to the mm at each increment, as a bound would be, it
+ * lost half a mm on average along both axes of the landmark's frame: metres after a few thousand
+ * frames out of sight, the estimate in the next room.) It has no bound. One that would leave
+ * ±NAV_ESTIMATE_LIMIT_MM of its landmark is dropped (valid = 0) rather than wrapped: the landmark
+ * is then as unknown as one never seen. */
 static void estimate_odometry(nav_estimate_t *e, int32_t dx_mm, int32_t dy_mm, int32_t dtheta_bam)
 {
     const int64_t c = trig_cos(e->theta_bam), s = trig_sin(e->theta_bam);
-    int64_t dx, dy;
-    imath_rotate_q15(c, s, dx_mm, dy_mm, &dx, &dy);
+    const int64_t ax = c * dx_mm - s * dy_mm + e->x_frac; /* Q15 */
+    const int64_t ay = s * dx_mm + c * dy_mm + e->y_frac;
+    const int64_t dx = imath_shr_floor(ax, 15u);
+    const int64_t dy = imath_shr_floor(ay, 15u);
+    e->x_frac = (int16_t)(ax - dx * 32768); /* 0..32767 */
+    e->y_frac = (int16_t)(ay - dy * 32768);
     const int64_t x = (int64_t)e->x_mm + dx, y = (int64_t)e->y_mm + dy;
     if (x > NAV_ESTIMATE_LIMIT_MM || x < -NAV_ESTIMATE_LIMIT_MM || y > NAV_ESTIMATE_LIMIT_MM ||
         y < -NAV_ESTIMATE_LIMIT_MM) {
@@ -336,6 +344,8 @@ void nav_track_set_estimate(nav_track_t *t, const ipose_t *pose)
     t->est.x_mm = interval_mid(pose->x);
     t->est.y_mm = interval_mid(pose->y);
     t->est.theta_bam = interval_mid(pose->theta);
+    t->est.x_frac = 16384; /* the middle of the mm */
+    t->est.y_frac = 16384;
     t->est.valid = 1;
 }
 

@@ -86,6 +86,8 @@ typedef struct nav_estimate {
     int32_t x_mm;                ///< robot in the landmark frame, mm
     int32_t y_mm;
     int32_t theta_bam;           ///< robot heading in the landmark frame, BAM
+    int16_t x_frac;              ///< the part of a mm dead reckoning has added beyond x_mm, Q15 (0..32767)
+    int16_t y_frac;              ///< ... beyond y_mm
     uint8_t valid;               ///< 1 once the landmark was seen or its pose carried
 } nav_estimate_t;
 
