@@ -73,7 +73,7 @@ typedef struct explorer_impl {
     uint8_t have_frame;
     uint8_t search_result;       ///< explorer_search_result_t
     uint8_t target;              ///< slot travelled to / circled for, MAPS_NO_SLOT when none
-    uint8_t bug_following;       ///< travel: following a boundary round an obstacle in the way (0: not; EXPLORER_BUG_RIGHT / _LEFT: the side it is held on)
+    uint8_t bug_following;       ///< travel: following a boundary round an obstacle in the way on EXPLORER_BUG_RIGHT / _LEFT (0: not)
     int32_t bug_hit_dist_mm;     ///< travel: distance to the target where the obstacle was met
     int32_t bug_path_mm;         ///< travel: distance followed along the boundary since then, mm
     uint8_t bug_hits;            ///< travel: obstacles met on the way to the current target

@@ -54,7 +54,8 @@ nav_cmd_t explorer_reactive_travel(explorer_impl_t *ex, const sensor_frame_t *f,
         ex->bug_following = 0;
     }
     if (ex->bug_following) {
-        return ex->bug_following == EXPLORER_BUG_LEFT ? nav_follow_left(&ex->nav, f) : nav_follow_right(&ex->nav, f);
+        return ex->bug_following == EXPLORER_BUG_LEFT ? nav_follow_left(&ex->nav, f)
+                                                      : nav_follow_right(&ex->nav, f);
     }
     return nav_go_toward(&ex->nav, d, b);
 }

@@ -173,11 +173,12 @@ static void handle_sensor_packet(lcm_bridge_t *b, const lcm_recv_buf_t *rbuf)
         cmd.frame_status = EXPLORE_MOTION_CMD_T_FRAME_REJECTED_CORE;
     }
     /* On a change of the explorer's state, and while it is DONE, the telemetry goes before the
-     * command: a lockstep simulator steps on the command, so the last word before DONE (the final
-     * landmark report, an operator's stop) has reached it with the command that ends the run. The telemetry due by the schedule
-     * (status_every_frames) goes after it, while the simulator steps its physics: it is off the
-     * loop's critical path, and a simulator that reads one socket in order still handles it
-     * before the command of the next frame (deterministic logs). */
+     * command: a lockstep simulator steps on the command, so the last word before DONE (the
+     * final landmark report, an operator's stop) has reached it with the command that ends the
+     * run. The telemetry due by the schedule (status_every_frames) goes after it, while the
+     * simulator steps its physics: it is off the loop's critical path, and a simulator that
+     * reads one socket in order still handles it before the command of the next frame
+     * (deterministic logs). */
     const explorer_state_t now = explorer_state(&b->explorer);
     const bool first = now != before || now == EXPLORER_STATE_DONE; /* a change, or the last word */
     const bool due = b->def.status_every_frames != 0 && b->frames_since_status >= b->def.status_every_frames;

@@ -263,9 +263,9 @@ static link_bridge_event_t on_status(link_bridge_t *b, const link_packet_t *pkt)
     }
     b->stats.statuses++;
     /* The controller sends a frame's STATUS before its CMD. explore-firmware publishes the
-     * STATUS of a step that changed the explorer's state, or of one in DONE, before the command,
-     * and a periodic one (the state unchanged) after it, off its loop's critical path; the same order here,
-     * so that both give the same bytes in the same order. */
+     * STATUS of a step that changed the explorer's state, or of one in DONE, before the
+     * command, and a periodic one (the state unchanged) after it, off its loop's critical path;
+     * the same order here, so that both give the same bytes in the same order. */
     if (b->waiting && b->wait_seq == b->status.seq && b->status.state == b->state &&
         b->status.state != EXPLORER_STATE_DONE) {
         b->status_held = true;
