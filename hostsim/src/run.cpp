@@ -662,9 +662,12 @@ int run_simulation(const World &world, const RunOptions &opt)
     int exit_code = 0;
     auto last_flush = t0;
 
+    auto encode = [](std::vector<uint8_t> &into, const auto &msg) {
+        into.resize(static_cast<size_t>(msg.getEncodedSize()));
+        msg.encode(into.data(), 0, static_cast<int>(into.size()));
+    };
     auto publish = [&](const std::string &channel, const auto &msg) {
-        buf.resize(static_cast<size_t>(msg.getEncodedSize()));
-        msg.encode(buf.data(), 0, static_cast<int>(buf.size()));
+        encode(buf, msg);
         rec.write(now_utime, channel, buf.data(), static_cast<int32_t>(buf.size()));
         if (channel != opt.truth_channel || opt.publish_truth) {
             lcm.publish(channel, buf.data(), static_cast<unsigned int>(buf.size()));
@@ -674,13 +677,10 @@ int run_simulation(const World &world, const RunOptions &opt)
     // the log (in that order, as publish() would have written them), so that the truth and the
     // log cost nothing on the loop's critical path: they are done while the firmware steps.
     std::vector<uint8_t> frame_buf;
-    auto publish_frame = [&](const explore::sensor_frame_t &frame, int64_t k, bool log_truth) {
-        frame_buf.resize(static_cast<size_t>(frame.getEncodedSize()));
-        frame.encode(frame_buf.data(), 0, static_cast<int>(frame_buf.size()));
+    auto publish_frame = [&](const explore::sensor_frame_t &frame, int64_t k) {
+        encode(frame_buf, frame);
         lcm.publish(opt.sensor_channel, frame_buf.data(), static_cast<unsigned int>(frame_buf.size()));
-        if (log_truth) {
-            publish(opt.truth_channel, sim.truth(k));
-        }
+        publish(opt.truth_channel, sim.truth(k));
         rec.write(now_utime, opt.sensor_channel, frame_buf.data(), static_cast<int32_t>(frame_buf.size()));
     };
     // Wait for the command of frame `seq` until `deadline`; true when it came.
@@ -764,7 +764,7 @@ int run_simulation(const World &world, const RunOptions &opt)
                     std::this_thread::sleep_for(std::chrono::microseconds(static_cast<int64_t>(fs.frame_delay_ms * 1000.0)));
                     faults.counts().frames_delayed++;
                 }
-                publish_frame(frame, k, true);
+                publish_frame(frame, k);
                 frames++;
                 auto expect_extra = [&](int64_t seq) {
                     const size_t at = static_cast<size_t>(seq);

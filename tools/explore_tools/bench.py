@@ -70,14 +70,12 @@ def placements() -> List[Tuple[str, Optional[Tuple[int, int]]]]:
     """Where the two processes of a lockstep loop run: (name, (hostsim's CPU, the core's) or None
     for the system's choice). Each is measured with the round trip between two processes placed
     the same way: the ceiling of a placement is its own."""
-    from explore_tools import launch
     cpus = sorted(os.sched_getaffinity(0))
     out: List[Tuple[str, Optional[Tuple[int, int]]]] = []
     if len(cpus) >= 2:
         out.append(("a CPU each", (cpus[0], cpus[1])))
     out.append(("one CPU for both", (cpus[0], cpus[0])))
     out.append(("the system's choice", None))
-    assert all(p is None or launch.parse_cpus(f"{p[0]},{p[1]}") == p for _, p in out)
     return out
 
 
@@ -331,10 +329,13 @@ def _main(argv: Optional[Sequence[str]] = None) -> int:
         k += 1
     place_rows = []
     for pname, pcpus in places:
-        say(f"LCM round trip and the Figure 5 world, {pname}")
-        b = lcm_round_trip(1000 if args.quick else 4000, pcpus)
-        s = run(WORLDS / "fig5_room.json", out / "runs" / f"fig5_room-{k}", k, extra=_cpus_args(pcpus))
-        k += 1
+        if pcpus == main_cpus:  # the suite's run of it, just made
+            b, s = batches["fig5_room"], runs["fig5_room"]
+        else:
+            say(f"LCM round trip and the Figure 5 world, {pname}")
+            b = lcm_round_trip(1000 if args.quick else 4000, pcpus)
+            s = run(WORLDS / "fig5_room.json", out / "runs" / f"fig5_room-{k}", k, extra=_cpus_args(pcpus))
+            k += 1
         rtf = float(s.get("real_time_factor") or 0.0)
         place_rows.append([pname, "-" if pcpus is None else f"{pcpus[0]}, {pcpus[1]}", round(b["p50_us"], 1),
                            round(b["p99_us"], 1), round(100_000.0 / b["p50_us"]), rtf,
