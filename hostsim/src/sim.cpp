@@ -691,3 +691,14 @@ std::vector<int> Simulator::visible_landmarks() const {
 const std::vector<int> &Simulator::seen_landmarks() const { return impl_->seen; }
 
 }  // namespace hostsim
+
+// Box2D's profiling timers. b2World::Step times each of its phases for b2World::GetProfile
+// with b2Timer, which reads gettimeofday: at four sub-steps a control period, about a quarter of
+// the simulator's physics time, on the lockstep's critical path. The simulator never reads the
+// profile (nothing may depend on wall-clock time, see Determinism above), so it defines the
+// timer's three members here, and the dynamic linker binds Box2D's own calls to them (the
+// library calls them through its PLT) instead of the library's: the profile then reads zero.
+// Nothing else of Box2D changes.
+b2Timer::b2Timer() : m_start_sec(0), m_start_usec(0) {}
+void b2Timer::Reset() {}
+float b2Timer::GetMilliseconds() const { return 0.0f; }

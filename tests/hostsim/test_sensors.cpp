@@ -19,6 +19,11 @@ extern "C" {
 #include <string>
 #include <vector>
 
+#include <box2d/box2d.h>
+
+#include <chrono>
+#include <thread>
+
 #include "rng.hpp"
 #include "sim.hpp"
 #include "world.hpp"
@@ -681,6 +686,31 @@ void test_same_seed_same_frames(void **state) {
     assert_true(same < a.size() / 10);
 }
 
+// The simulator's own b2Timer (end of sim.cpp) is the one Box2D's step calls: a world stepped
+// with a moving body, for longer than a millisecond of wall time, profiles zero in every phase,
+// and a timer reads zero after a wait. Box2D's own timer reads the wall clock, so with the
+// library's definitions bound instead this fails.
+void test_box2d_profile_timers_read_nothing(void **state) {
+    (void)state;
+    b2World w(b2Vec2(0.0f, 0.0f));
+    b2BodyDef def;
+    def.type = b2_dynamicBody;
+    def.linearVelocity.Set(1.0f, 0.0f);
+    b2Body *body = w.CreateBody(&def);
+    b2CircleShape c;
+    c.m_radius = 0.2f;
+    body->CreateFixture(&c, 1.0f);
+    b2Timer t;
+    for (int k = 0; k < 200; ++k) {
+        w.Step(0.025f, 8, 3);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    assert_true(body->GetPosition().x > 4.0f);  // it did step: 5 s at 1 m/s
+    const b2Profile &p = w.GetProfile();
+    assert_true(p.step == 0.0f && p.collide == 0.0f && p.solve == 0.0f && p.solveTOI == 0.0f);
+    assert_true(t.GetMilliseconds() == 0.0f);
+}
+
 }  // namespace
 
 int main(void) {
@@ -702,6 +732,7 @@ int main(void) {
         cmocka_unit_test(test_range_noise_within_bounds),
         cmocka_unit_test(test_odometry_and_control_noise_within_bounds),
         cmocka_unit_test(test_same_seed_same_frames),
+        cmocka_unit_test(test_box2d_profile_timers_read_nothing),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
