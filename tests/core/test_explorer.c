@@ -371,6 +371,59 @@ static void test_states_of_one_exploration(void **state)
     assert_int_equal(c.omega_bam_s, 0);
 }
 
+/* explorer_step_command then explorer_step_finish is explorer_step, bit for bit: three explorers
+ * take the same 1500 frames (the robot going round a square among three landmarks seen
+ * together, the ring reading walls), one by explorer_step, one by the two halves, one by
+ * explorer_step_command alone (each step finished at the start of the next); every command is
+ * the same, and so is every byte of the state at the end. The place-graph upkeep (the half
+ * that is put off) did run. */
+static explorer_t ex_split, ex_unfinished;
+
+static void test_step_in_two_halves_is_the_step(void **state)
+{
+    (void)state;
+    const explorer_def_t def = explorer_default_def();
+    explorer_t *all[3] = {&ex_static, &ex_split, &ex_unfinished};
+    for (int i = 0; i < 3; ++i) {
+        assert_int_equal(explorer_init(all[i], &def), EXPLORE_OK);
+    }
+    static const int32_t lm_x[3] = {-1500, 1800, 200}, lm_y[3] = {-1200, 300, 2200};
+    int32_t x = -800, y = -800, heading = 0; /* the robot, in a frame all three landmarks share */
+    uint32_t pairs = 0;
+    for (uint32_t seq = 1; seq <= 1500; ++seq) {
+        sensor_frame_t f = script_frame(seq, 3000 + (int32_t)(seq % 7) * 100);
+        script_wall(&f, SCRIPT_DEG(40), SCRIPT_DEG(80), 900 + (int32_t)(seq % 11) * 60);
+        const bool corner = seq % 16 == 0;
+        script_odom(&f, corner ? 0 : 100, 0, corner ? SCRIPT_DEG(90) : 0);
+        if (corner) {
+            heading = (heading + SCRIPT_DEG(90)) & 0xFFFF;
+        } else {
+            x += heading == 0 ? 100 : (heading == SCRIPT_DEG(180) ? -100 : 0);
+            y += heading == SCRIPT_DEG(90) ? 100 : (heading == SCRIPT_DEG(270) ? -100 : 0);
+        }
+        for (int k = 0; k < 3; ++k) {
+            if ((seq + (uint32_t)k) % 3 != 0) { /* two of the three in each frame */
+                script_see(&f, (uint16_t)(10 + k), x - lm_x[k], y - lm_y[k], heading > 32767 ? heading - 65536 : heading);
+            }
+        }
+        motion_cmd_t a, b, c;
+        assert_int_equal(explorer_step(&ex_static, &f, &a), EXPLORE_OK);
+        assert_int_equal(explorer_step_command(&ex_split, &f, &b), EXPLORE_OK);
+        explorer_step_finish(&ex_split);
+        assert_int_equal(explorer_step_command(&ex_unfinished, &f, &c), EXPLORE_OK);
+        assert_memory_equal(&a, &b, sizeof a);
+        assert_memory_equal(&a, &c, sizeof a);
+        assert_int_equal(explorer_step_work(&ex_static), explorer_step_work(&ex_split));
+        pairs += (explorer_step_work(&ex_static) & EXPLORER_WORK_PAIRS) != 0u ? 1u : 0u;
+    }
+    explorer_step_finish(&ex_unfinished);
+    explorer_step_finish(&ex_unfinished); /* nothing left: nothing done */
+    explorer_step_finish(NULL);
+    assert_true(pairs > 0u);
+    assert_memory_equal(&ex_static, &ex_split, sizeof ex_static);
+    assert_memory_equal(&ex_static, &ex_unfinished, sizeof ex_static);
+}
+
 /* The lost rule at SELECT: when SELECT finds no landmark it can travel to (none with a pose
  * box or a point estimate to act on), every one still SEEN becomes LOST (not reacquired) and
  * the explorer is DONE; a LOST landmark seen again is SEEN again, but DONE stays DONE. */
@@ -531,6 +584,7 @@ int main(void)
         cmocka_unit_test(test_init_refuses_every_tunable_out_of_range),
         cmocka_unit_test(test_init_refuses_tunables_out_of_order),
         cmocka_unit_test(test_states_of_one_exploration),
+        cmocka_unit_test(test_step_in_two_halves_is_the_step),
         cmocka_unit_test(test_lost_rule),
         cmocka_unit_test(test_search_confirm_and_absent),
         cmocka_unit_test(test_travel_and_approach_time_limits),

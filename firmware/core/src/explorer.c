@@ -16,10 +16,11 @@
  *      plan the way (explorer_travel.c, §4.3), TRAVEL along the plan or directly/reactively
  *      (explorer_reactive.c), APPROACH its obstacle and CIRCUMNAVIGATE it, classifying every
  *      landmark inside or not on closing the circuit (explorer_circuit.c, §3, Figure 2);
- *   4. upkeep (explorer_upkeep): a slice of the place-graph pair rebuild under way, unless the
+ *   4. answer with (v, ω) and the state;
+ *   5. upkeep (explorer_upkeep): a slice of the place-graph pair rebuild under way, unless the
  *      state machine has done a costly part of its own in this step (a plan, a selection, a
- *      frontier scan);
- *   5. answer with (v, ω) and the state.
+ *      frontier scan). Nothing of it goes into the step's command, so a caller may do it after
+ *      sending the command (explorer_step_command, then explorer_step_finish).
  * Every part's work is bounded per step (explorer.h, explorer_step: "Work"): what does not fit
  * one step is spread over several.
  * Every threshold of the behaviour is a field of explorer_def_t.tuning, checked by
@@ -528,12 +529,22 @@ static nav_cmd_t think(explorer_impl_t *ex, const sensor_frame_t *f)
     }
 }
 
-explore_status_t explorer_step(explorer_t *handle, const sensor_frame_t *frame, motion_cmd_t *out)
+/* The upkeep of the last step, when it is still to do. */
+static void finish_step(explorer_impl_t *ex)
+{
+    if (ex->upkeep_due) {
+        ex->upkeep_due = 0;
+        explorer_upkeep(ex);
+    }
+}
+
+explore_status_t explorer_step_command(explorer_t *handle, const sensor_frame_t *frame, motion_cmd_t *out)
 {
     explorer_impl_t *ex = explorer_impl(handle);
     if (ex == NULL || frame == NULL || out == NULL) {
         return EXPLORE_ERR_ARG;
     }
+    finish_step(ex); /* the last step's, when its caller did not finish it */
     out->seq = frame->seq;
     out->v_mm_s = 0;
     out->omega_bam_s = 0;
@@ -581,18 +592,33 @@ explore_status_t explorer_step(explorer_t *handle, const sensor_frame_t *frame, 
     ex_home_track(ex, frame);
     if (ex_control_holds(ex)) {
         /* paused or estopped: still, perception going on, the state as it was */
-        explorer_upkeep(ex);
+        ex->upkeep_due = 1;
         out->state = (uint8_t)EXPLORER_STATE_STOPPED;
         return EXPLORE_OK;
     }
     const nav_cmd_t c = think(ex, frame);
-    explorer_upkeep(ex);
+    ex->upkeep_due = 1; /* explorer_step_finish: nothing of it goes into this command */
     /* never faster than nav's largest speed and turn rate: the bound of what lost frames hide */
     const int32_t v_max = nav_max_speed_mm_s(&ex->nav);
     out->v_mm_s = imath_clamp_i32(c.v_mm_s, -v_max, v_max);
     out->omega_bam_s = imath_clamp_i32(c.omega_bam_s, -NAV_MAX_TURN_BAM_S, NAV_MAX_TURN_BAM_S);
     out->state = (uint8_t)ex->state;
     return EXPLORE_OK;
+}
+
+void explorer_step_finish(explorer_t *handle)
+{
+    explorer_impl_t *ex = explorer_impl(handle);
+    if (ex != NULL) {
+        finish_step(ex);
+    }
+}
+
+explore_status_t explorer_step(explorer_t *handle, const sensor_frame_t *frame, motion_cmd_t *out)
+{
+    const explore_status_t st = explorer_step_command(handle, frame, out);
+    explorer_step_finish(handle);
+    return st;
 }
 
 uint32_t explorer_step_work(const explorer_t *handle)

@@ -70,6 +70,7 @@ typedef struct explorer_impl {
     int64_t resync_utime;        ///< ... its utime, µs
     uint8_t resync_count;        ///< ... refused frames in a row that agree as one new sequence (0: none)
     uint32_t work;               ///< explorer_work_t bits of the current (last) step
+    uint8_t upkeep_due;          ///< the step's upkeep is still to do (explorer_step_finish)
     uint8_t have_frame;
     uint8_t search_result;       ///< explorer_search_result_t
     uint8_t target;              ///< slot travelled to / circled for, MAPS_NO_SLOT when none

@@ -130,6 +130,14 @@ static uint64_t now_ns(void)
 
 static void handle_sensor_packet(lcm_bridge_t *b, const lcm_recv_buf_t *rbuf);
 
+/* The rest of the step explorer_step_command began, timed with it. */
+static void finish_step(lcm_bridge_t *b)
+{
+    const uint64_t t0 = now_ns();
+    explorer_step_finish(&b->explorer);
+    b->stats.step_ns += now_ns() - t0;
+}
+
 static void on_sensor_packet(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
     lcm_bridge_t *b = (lcm_bridge_t *)user;
@@ -158,7 +166,7 @@ static void handle_sensor_packet(lcm_bridge_t *b, const lcm_recv_buf_t *rbuf)
     motion_cmd_t out;
     const explorer_state_t before = explorer_state(&b->explorer);
     const uint64_t t0 = now_ns();
-    explore_status_t st = explorer_step(&b->explorer, &frame, &out);
+    explore_status_t st = explorer_step_command(&b->explorer, &frame, &out);
     b->stats.step_ns += now_ns() - t0;
     EXPLORE_ASSERT(st == EXPLORE_OK || st == EXPLORE_ERR_BAD_INPUT);
 
@@ -183,9 +191,13 @@ static void handle_sensor_packet(lcm_bridge_t *b, const lcm_recv_buf_t *rbuf)
     const bool first = now != before || now == EXPLORER_STATE_DONE; /* a change, or the last word */
     const bool due = b->def.status_every_frames != 0 && b->frames_since_status >= b->def.status_every_frames;
     if (first) {
+        finish_step(b);
         (void)publish_telemetry(b, true);
     }
     publish_cmd(b, &cmd);
+    /* the step's upkeep (explorer_step_finish) after the command too, while the simulator steps,
+     * and before the telemetry, which reports the state of the whole step */
+    finish_step(b);
     if (!first && due) {
         (void)publish_telemetry(b, true);
     }

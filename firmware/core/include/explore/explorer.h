@@ -6,6 +6,10 @@
  *     explorer_init(&ex, &def);
  *     for (;;) { read frame; explorer_step(&ex, &frame, &cmd); send cmd; }
  *
+ * or, with the step's upkeep after the command is on its way (explorer_step_command):
+ *
+ *     for (;;) { read frame; explorer_step_command(&ex, &frame, &cmd); send cmd; explorer_step_finish(&ex); }
+ *
  * The core is pure: no I/O, no heap, no clock. Everything it remembers lives in explorer_t,
  * which the caller owns (usually one static object) and reads only through these functions and
  * the read-only views of explorer_views.h.
@@ -288,6 +292,17 @@ explore_status_t explorer_init(explorer_t *ex, const explorer_def_t *def);
 /// per step"): at most 648 000 instructions a step on the host (x86-64), 737 000 on a Cortex-M4
 /// (Thumb-2, -Os); the median step 75 000 and 86 000.
 explore_status_t explorer_step(explorer_t *ex, const sensor_frame_t *frame, motion_cmd_t *out);
+
+/// explorer_step in two halves, for a caller that sends the command before the step's upkeep:
+/// explorer_step_command does all of the step up to its command (same arguments, same answer),
+/// explorer_step_finish the upkeep, which nothing of that command depends on (the next step
+/// uses it). Call it after sending the command and before anything else reads `ex`: then
+/// explorer_step_command followed by explorer_step_finish is explorer_step, bit for bit. A step
+/// not finished is finished at the start of the next explorer_step_command (its work bits then
+/// lost from explorer_step_work); explorer_step_finish with nothing to finish, or `ex` NULL, does
+/// nothing.
+explore_status_t explorer_step_command(explorer_t *ex, const sensor_frame_t *frame, motion_cmd_t *out);
+void explorer_step_finish(explorer_t *ex);
 
 /// The counters of `ex`.
 const explorer_counters_t *explorer_counters(const explorer_t *ex);
