@@ -27,6 +27,7 @@ static explorer_t *two_seen(const explorer_def_t *def, int32_t d5_mm, int32_t d6
     script_see(&f, 6, d6_mm, 0, SCRIPT_DEG(180));
     explorer_impl(ex)->counters.frames = 1;
     explorer_perceive(explorer_impl(ex), &f);
+    ex_ring_due(explorer_impl(ex)); /* the ring, as explorer_step puts it in after the command */
     assert_int_equal(explorer_impl(ex)->maps.landmark_count, 2);
     return ex;
 }
@@ -108,6 +109,7 @@ static void test_blind_goal_is_a_lookout_in_front_and_looks_make_it_lost(void **
     sensor_frame_t f = script_frame(7, 3500);
     script_see(&f, 5, 3000, 0, SCRIPT_DEG(180));
     explorer_perceive(explorer_impl(ex), &f);
+    ex_ring_due(explorer_impl(ex)); /* the ring, as explorer_step puts it in after the command */
     assert_int_equal(t->state, EXPLORER_LANDMARK_SEEN);
     assert_int_equal(t->looks, 0);
 }

@@ -31,6 +31,7 @@ static explorer_t *mapped_scene(const explorer_def_t *def, int32_t range_mm)
         script_see(&f, 5, 3000, 0, SCRIPT_DEG(180));
         explorer_impl(ex)->counters.frames = seq;
         explorer_perceive(explorer_impl(ex), &f);
+        ex_ring_due(explorer_impl(ex)); /* the ring, as explorer_step puts it in after the command */
     }
     assert_int_equal(explorer_impl(ex)->maps.landmark_count, 1);
     explorer_impl(ex)->lm[0].state = EXPLORER_LANDMARK_VISITED;
@@ -159,6 +160,7 @@ static void test_dry_spell_ends_exploration_and_a_new_landmark_restarts_it(void 
     script_see(&f, 6, 2000, 500, SCRIPT_DEG(180));
     explorer_impl(ex)->counters.frames = 9;
     explorer_perceive(explorer_impl(ex), &f);
+    ex_ring_due(explorer_impl(ex)); /* the ring, as explorer_step puts it in after the command */
     assert_int_equal(explorer_impl(ex)->maps.landmark_count, 2);
     assert_true(choose_trip(explorer_impl(ex), NULL));
     assert_int_equal(explorer_impl(ex)->travel_counters.frontier_trips, 3);

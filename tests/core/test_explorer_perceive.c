@@ -27,6 +27,7 @@ static void perceive(explorer_t *ex, const sensor_frame_t *f)
 {
     explorer_impl(ex)->counters.frames++;
     explorer_perceive(explorer_impl(ex), f);
+    ex_ring_due(explorer_impl(ex)); /* the ring, as explorer_step puts it in after the command */
 }
 
 static void test_sightings_make_tracks(void **state)

@@ -27,6 +27,7 @@ static explorer_t *two_seen(const explorer_def_t *def)
     script_see(&f, 6, 2000, 0, SCRIPT_DEG(180));
     explorer_impl(ex)->counters.frames = 1; /* as explorer_step counts it: not a places frame */
     explorer_perceive(explorer_impl(ex), &f);
+    ex_ring_due(explorer_impl(ex)); /* the ring, as explorer_step puts it in after the command */
     assert_int_equal(explorer_impl(ex)->maps.landmark_count, 2);
     return ex;
 }
@@ -116,6 +117,7 @@ static void test_selection_carries_over_several_steps(void **state)
     }
     next_step(im);
     explorer_perceive(im, &f);
+    ex_ring_due(im); /* the ring, as explorer_step puts it in after the command */
     assert_int_equal(im->maps.landmark_count, 10);
     /* only 0 keeps its box: each of 1..9 is carried from 0, two compositions each */
     for (uint32_t k = 1; k < 10; ++k) {

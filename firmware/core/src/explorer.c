@@ -235,6 +235,7 @@ explore_status_t explorer_init(explorer_t *handle, const explorer_def_t *def)
     ex->state = EXPLORER_STATE_IDLE;
     ex->target = MAPS_NO_SLOT;
     ex->anchor = MAPS_NO_SLOT;
+    ex->ring_slot = MAPS_NO_SLOT;
     ex->edges_slot = MAPS_NO_SLOT;
     ex->frontier_slot = MAPS_NO_SLOT;
     ex->home_slot = MAPS_NO_SLOT;
@@ -529,9 +530,11 @@ static nav_cmd_t think(explorer_impl_t *ex, const sensor_frame_t *f)
     }
 }
 
-/* The upkeep of the last step, when it is still to do. */
+/* The rest of the last step, when it is still to do: its range ring into the grid chosen for
+ * it, and its upkeep. */
 static void finish_step(explorer_impl_t *ex)
 {
+    ex_ring_due(ex);
     if (ex->upkeep_due) {
         ex->upkeep_due = 0;
         explorer_upkeep(ex);

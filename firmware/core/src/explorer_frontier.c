@@ -271,8 +271,9 @@ nav_cmd_t explorer_frontier_step(explorer_impl_t *ex, const sensor_frame_t *f)
     }
     const geom_point_t w = r->path.points[wp];
     if (ex_waypoint_blocked(ex, f, k, pt, w)) {
-        /* something in the way that the grid did not know: perception put this frame's ring
-         * into this grid already; plan again */
+        /* something in the way that the grid did not know: this frame's ring into this grid
+         * now (it was to go in after the command), and plan again */
+        ex_ring_due_for(ex, k);
         ex->travel_counters.local_replans++;
         if ((int32_t)++r->local_tries > tu->local_tries_max || !plan_to_frontier(ex, k)) {
             return end_trip(ex);

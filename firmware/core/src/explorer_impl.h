@@ -71,6 +71,11 @@ typedef struct explorer_impl {
     uint8_t resync_count;        ///< ... refused frames in a row that agree as one new sequence (0: none)
     uint32_t work;               ///< explorer_work_t bits of the current (last) step
     uint8_t upkeep_due;          ///< the step's upkeep is still to do (explorer_step_finish)
+    uint8_t ring_slot;           ///< the step's range ring is still to go into this slot's grid, MAPS_NO_SLOT when none
+    uint8_t ring_count;          ///< ... its beams
+    uint16_t ring_max_mm;        ///< ... its range_max_mm
+    uint16_t ring_mm[EXPLORE_MAX_RANGE_BEAMS]; ///< ... its ranges
+    ipose_t ring_pose;           ///< ... the robot's pose in that slot's frame when it was read
     uint8_t have_frame;
     uint8_t search_result;       ///< explorer_search_result_t
     uint8_t target;              ///< slot travelled to / circled for, MAPS_NO_SLOT when none

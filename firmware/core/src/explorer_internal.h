@@ -34,7 +34,8 @@ bool ex_obs_ok(const landmark_obs_t *o);
 
 /// One frame's perception: carry every track over the odometry, take every sighting (an
 /// UNSEEN or LOST landmark becomes SEEN), fuse every pair seen together into the relational
-/// map, put the range ring into one local map in view, mark visibility, and every
+/// map, choose the local map the range ring goes into (the frontier trip's grid, else one in
+/// view; the ring goes in after the command, ex_ring_due), mark visibility, and every
 /// places_every_frames frames recompute one changed landmark's places (else every
 /// pairs_every_frames frames, when none is under way, begin the rebuild of one pair's
 /// place-graph edges: explorer_upkeep does it in slices).
@@ -48,6 +49,17 @@ void explorer_upkeep(explorer_impl_t *ex);
 /// Apply the frame's range ring to slot k's grid from the robot's pose there (k's track must
 /// be valid); marks the grid dirty when any cell changed.
 void ex_map_ring(explorer_impl_t *ex, const sensor_frame_t *f, uint8_t k);
+
+/// The step's range ring for slot k's grid, put off until after the command (explorer_perceive):
+/// the ring and the robot's pose in k's frame now, which ex_ring_due applies.
+void ex_ring_later(explorer_impl_t *ex, const sensor_frame_t *f, uint8_t k);
+
+/// The ring put off by ex_ring_later into its grid, now (nothing when none is due).
+void ex_ring_due(explorer_impl_t *ex);
+
+/// The same, when it is due for slot k only: for a plan in k's grid that must see this frame's
+/// ring.
+void ex_ring_due_for(explorer_impl_t *ex, uint8_t k);
 
 /// When slot k has no valid track, give it one carried through the relational map from the
 /// first slot with a valid track whose carried box is narrower than NAV_TRACK_MAX_WIDTH_MM (the

@@ -85,6 +85,41 @@ void ex_map_ring(explorer_impl_t *ex, const sensor_frame_t *f, uint8_t k)
     }
 }
 
+void ex_ring_later(explorer_impl_t *ex, const sensor_frame_t *f, uint8_t k)
+{
+    const uint32_t n = f->range_count <= (uint32_t)EXPLORE_MAX_RANGE_BEAMS ? f->range_count : 0u;
+    ex->ring_slot = k;
+    ex->ring_count = (uint8_t)n;
+    ex->ring_max_mm = f->range_max_mm;
+    memcpy(ex->ring_mm, f->range_mm, sizeof ex->ring_mm[0] * n);
+    ex->ring_pose = ex->lm[k].track.pose;
+    if (n > 0u) {
+        ex->work |= EXPLORER_WORK_GRID;
+    }
+}
+
+void ex_ring_due(explorer_impl_t *ex)
+{
+    const uint8_t k = ex->ring_slot;
+    if (k == MAPS_NO_SLOT) {
+        return;
+    }
+    ex->ring_slot = MAPS_NO_SLOT;
+    polar_update_result_t res = {0u, 0u, 0u, 0u}; /* left as is when the update is refused */
+    (void)polar_grid_update_ring(&ex->maps.grid[k], &ex->maps.geom, &ex->ring_pose, ex->ring_mm, ex->ring_count,
+                                 ex->ring_max_mm, &res);
+    if (res.full + res.half > 0u) {
+        ex->grid_dirty[k] = 1;
+    }
+}
+
+void ex_ring_due_for(explorer_impl_t *ex, uint8_t k)
+{
+    if (ex->ring_slot == k) {
+        ex_ring_due(ex);
+    }
+}
+
 void explorer_perceive(explorer_impl_t *ex, const sensor_frame_t *f)
 {
     explore_maps_t *m = &ex->maps;
@@ -130,19 +165,21 @@ void explorer_perceive(explorer_impl_t *ex, const sensor_frame_t *f)
         return;
     }
     /* one local map a step gets the range ring: the grid a frontier trip is planned in, else
-     * round robin over the landmarks in view */
+     * round robin over the landmarks in view; it goes in after the command (explorer_step_finish):
+     * the step's decisions read this frame's ring itself, and the grid as of the last frame, but
+     * for a plan that must see this frame's obstacle (ex_ring_due_for) */
     const uint32_t n = m->landmark_count;
     const bool frontier = ex->state == EXPLORER_STATE_TRAVEL && ex->route.mode == EXPLORER_TRAVEL_FRONTIER &&
                           ex->frontier_slot != MAPS_NO_SLOT && ex->lm[ex->frontier_slot].track.valid;
     if (frontier) {
-        ex_map_ring(ex, f, ex->frontier_slot);
+        ex_ring_later(ex, f, ex->frontier_slot);
     }
     for (uint32_t step = 0; step < n && !frontier; ++step) {
         const uint32_t k = (ex->place_cursor + step) % n;
         if (!ex->lm[k].in_view) {
             continue;
         }
-        ex_map_ring(ex, f, (uint8_t)k);
+        ex_ring_later(ex, f, (uint8_t)k);
         break;
     }
     /* visibility: recognised here, or not recognised where the pose is known (§4.1) */
