@@ -115,13 +115,15 @@ def physics_us(world: Path, periods: int) -> float:
 
 def firmware_costs(summary: dict) -> Dict[str, float]:
     """explore-firmware's own wall-clock costs per stepped frame, µs, from its exit line in the
-    run's summary: the core (step_ns) and the whole handling of a sensor packet (handler_ns)."""
+    run's summary: the core up to the command (step_ns), the core after it (finish_ns), and the
+    whole handling of a sensor packet (handler_ns), which includes both."""
     line = summary.get("firmware_last_line") or ""
     fields = dict(f.split("=", 1) for f in line.split() if "=" in f)
     frames = int(fields.get("frames", 0) or 0)
-    if frames <= 0 or "step_ns" not in fields or "handler_ns" not in fields:
-        return {"core_us": float("nan"), "handler_us": float("nan")}
+    if frames <= 0 or any(k not in fields for k in ("step_ns", "finish_ns", "handler_ns")):
+        return {"core_us": float("nan"), "finish_us": float("nan"), "handler_us": float("nan")}
     return {"core_us": int(fields["step_ns"]) / frames / 1000.0,
+            "finish_us": int(fields["finish_ns"]) / frames / 1000.0,
             "handler_us": int(fields["handler_ns"]) / frames / 1000.0}
 
 
@@ -358,7 +360,8 @@ def _main(argv: Optional[Sequence[str]] = None) -> int:
     fig5_rtf = float(runs["fig5_room"].get("real_time_factor") or 0.0)
     step_us = 1e5 / fig5_rtf
     fw = firmware_costs(runs["fig5_room"])
-    core_us, fw_io_us = fw["core_us"], fw["handler_us"] - fw["core_us"]
+    core_us, finish_us = fw["core_us"], fw["finish_us"]
+    fw_io_us = fw["handler_us"] - core_us - finish_us
     rt5 = batches["fig5_room"]["p50_us"]  # the round trip of the moment of the Figure 5 run
     md += ["## 1. Speed against the ceiling of LCM", "",
            f"Baseline: the raw LCM round trip of a sensor-frame-sized message ({int(rtt['bytes'])} bytes) between "
@@ -379,26 +382,31 @@ def _main(argv: Optional[Sequence[str]] = None) -> int:
                   "µs per period", "ratio"], place_rows), "",
            "On one CPU the loop is fastest but its work cannot overlap the other process's: every µs of physics, "
            "core and logging adds to the round trip, so its ratio is the lowest. With a CPU each, the simulator "
-           "logs the frame and its truth while the core steps, and the core publishes its periodic telemetry "
-           "while the simulator steps the physics: only the physics, the sensing, the core and the two "
-           "encodings are on the loop's critical path.", "",
+           "logs the frame and its truth while the core steps, and the core finishes its step (the range ring "
+           "into its local map, the place-graph upkeep) and publishes its periodic telemetry while the "
+           "simulator steps the physics: only the physics, the sensing, the core's step up to the command and "
+           "the two encodings are on the loop's critical path.", "",
            f"Where a period's {step_us:.0f} µs go (Figure 5 world, {main_place}; hostsim --bench-physics for physics "
-           f"and sensing alone; explore-firmware's own clock, in the same run, for the core (explorer_step) and "
-           f"for the rest of its handling of a frame; the round trip just before the run for the transport; what "
-           f"is left is hostsim's encoding, decoding and log and the lockstep's bookkeeping, less what overlaps):", "",
+           f"and sensing alone; explore-firmware's own clock, in the same run, for the core before and after the "
+           f"command and for the rest of its handling of a frame; the round trip just before the run for the "
+           f"transport; what is left is hostsim's encoding, decoding and log and the lockstep's bookkeeping, less "
+           f"what overlaps):", "",
            table(["part", "µs", "share"],
                  [["physics + sensing (hostsim)", round(phys, 1), f"{100 * phys / step_us:.0f} %"],
-                  ["core (explorer_step)", round(core_us, 1), f"{100 * core_us / step_us:.0f} %"],
+                  ["core up to the command (explorer_step_command)", round(core_us, 1),
+                   f"{100 * core_us / step_us:.0f} %"],
+                  ["core after the command (explorer_step_finish: the range ring into its map, the "
+                   "place-graph upkeep)", round(finish_us, 1), f"{100 * finish_us / step_us:.0f} %"],
                   ["firmware decode + encode + publish + telemetry", round(fw_io_us, 1),
                    f"{100 * fw_io_us / step_us:.0f} %"],
                   ["transport (LCM round trip, p50, its batch)", round(rt5, 1), f"{100 * rt5 / step_us:.0f} %"],
                   ["the rest", round(step_us - phys - rt5 - fw["handler_us"], 1),
                    f"{100 * (step_us - phys - rt5 - fw['handler_us']) / step_us:.0f} %"]]), "",
-           "(The firmware's telemetry is off the critical path but in its handling time, so the rest can be "
-           "negative: that is the overlap.)", ""]
+           "(The core's work after the command and the firmware's telemetry are off the critical path but in its "
+           "handling time, so the rest can be negative: that is the overlap.)", ""]
     floor_us = rt5 + phys + core_us
-    md += [f"A lockstep period cannot cost less than the round trip, the physics and the core one after "
-           f"another: {floor_us:.1f} µs, at best {1e5 / floor_us:.0f}× real time, a ratio of "
+    md += [f"A lockstep period cannot cost less than the round trip, the physics and the core's step up to the "
+           f"command one after another: {floor_us:.1f} µs, at best {1e5 / floor_us:.0f}× real time, a ratio of "
            f"{rt5 / floor_us:.2f} to the ceiling, with every encoding, decoding and log for free. "
            f"This run's period is {step_us / floor_us:.2f}× that floor.", ""]
     say("frame → command latency (the firmware alone)")

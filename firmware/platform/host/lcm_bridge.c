@@ -130,12 +130,12 @@ static uint64_t now_ns(void)
 
 static void handle_sensor_packet(lcm_bridge_t *b, const lcm_recv_buf_t *rbuf);
 
-/* The rest of the step explorer_step_command began, timed with it. */
+/* The rest of the step explorer_step_command began, timed on its own. */
 static void finish_step(lcm_bridge_t *b)
 {
     const uint64_t t0 = now_ns();
     explorer_step_finish(&b->explorer);
-    b->stats.step_ns += now_ns() - t0;
+    b->stats.finish_ns += now_ns() - t0;
 }
 
 static void on_sensor_packet(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
@@ -432,11 +432,12 @@ void lcm_bridge_format_stats(const lcm_bridge_t *b, char *buf, size_t size)
                        c->frames_repeated, c->frames_out_of_sequence, c->frames_time_backwards,
                        c->seq_gaps, c->frames_missed, c->seq_resyncs, c->obs_rejected, c->obs_repeated);
     }
-    /* what the steps cost in wall time: the core alone, and all of a sensor packet's handling */
+    /* what the steps cost in wall time: the core up to the command and after it, and all of a
+     * sensor packet's handling */
     const size_t used2 = strlen(buf);
     if (used2 < size) {
-        (void)snprintf(buf + used2, size - used2, " step_ns=%" PRIu64 " handler_ns=%" PRIu64, st->step_ns,
-                       st->handler_ns);
+        (void)snprintf(buf + used2, size - used2, " step_ns=%" PRIu64 " finish_ns=%" PRIu64 " handler_ns=%" PRIu64,
+                       st->step_ns, st->finish_ns, st->handler_ns);
     }
 }
 

@@ -61,7 +61,8 @@ typedef struct lcm_bridge_stats {
     uint64_t commands;           ///< commands published in answer to packets (watchdog stops not included)
     uint64_t watchdog_stops;     ///< stops published by lcm_bridge_publish_watchdog_stop
     uint64_t publish_errors;     ///< lcm_publish failures (commands or telemetry)
-    uint64_t step_ns;            ///< wall time inside explorer_step, summed over every frame, ns
+    uint64_t step_ns;            ///< wall time inside explorer_step_command (the step up to its command), summed, ns
+    uint64_t finish_ns;          ///< wall time inside explorer_step_finish (the rest, after the command), summed, ns
     uint64_t handler_ns;         ///< wall time handling sensor packets (decode, step, encode, publish), ns
     uint64_t control_malformed;  ///< control packets refused: not a control_t, or seq out of range
     uint64_t control_foreign;    ///< control_t from a source other than def.control_source, refused

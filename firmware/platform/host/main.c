@@ -142,8 +142,10 @@ static void usage(FILE *out)
         "goes to stdout:\n"
         "  explore-firmware: exit reason=R packets=N frames=N commands=N watchdog=N rejected=N ...\n"
         "(R: signal, max-frames, idle, peer-timeout, lcm-error; commands: answers to packets;\n"
-        "watchdog: stops sent by the watchdog and at a peer timeout; it ends with step_ns and\n"
-        "handler_ns, the wall time spent in explorer_step and in handling sensor packets).\n"
+        "watchdog: stops sent by the watchdog and at a peer timeout; it ends with step_ns,\n"
+        "finish_ns and handler_ns, the wall time spent in the core's step up to its command\n"
+        "(explorer_step_command), in the rest of it after the command (explorer_step_finish)\n"
+        "and in handling sensor packets).\n"
         "Exit status: 0 on a clean end, 1 if LCM fails, 2 on bad usage (also a setting the core\n"
         "refuses), 3 when the simulator fell silent (--peer-timeout-ms).\n",
         b.map_every);
