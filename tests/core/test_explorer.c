@@ -185,7 +185,7 @@ static const tunable_t tunables[] = {
     T(circuit_min_path_mm, 0, 100000, 1500),
     T(circuit_max_path_mm, 1000, 1000000, 200000),
     T(circuit_close_mm, 1, 10000, 700),
-    T(circuit_min_turn_bam, 32768, 196608, 60074),
+    T(circuit_min_turn_bam, 32768, 196608, 49152),
     T(circuit_sure_turn_bam, 32768, 327680, 125610),
     T(circuit_wall_from_bam, -32768, 32767, -24576),
     T(circuit_wall_to_bam, -32768, 32767, 5461),

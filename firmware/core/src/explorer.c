@@ -106,7 +106,7 @@ explorer_def_t explorer_default_def(void)
     t->circuit_min_path_mm = 1500;
     t->circuit_max_path_mm = 200000;
     t->circuit_close_mm = 700;
-    t->circuit_min_turn_bam = DEG(330);
+    t->circuit_min_turn_bam = DEG(270);
     t->circuit_sure_turn_bam = DEG(690);
     t->circuit_wall_from_bam = -DEG(135);
     t->circuit_wall_to_bam = DEG(30);
