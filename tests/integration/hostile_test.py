@@ -174,6 +174,7 @@ def case_wedge_seq(args: argparse.Namespace, work: Path) -> None:
     # of frame 400 with seq 2^31 (far from both sides: another sequence)
     plan = {200: 2**32 - 2, 400: 2**31}
     injected: List[int] = []
+    listening = threading.Event()
 
     def inject() -> None:
         lc = lcm.LCM(URL)
@@ -186,12 +187,14 @@ def case_wedge_seq(args: argparse.Namespace, work: Path) -> None:
                 injected.append(f.seq)
 
         lc.subscribe(ch.SENSOR, on_frame)
+        listening.set()
         while len(injected) < len(plan):
             lc.handle_timeout(50)
 
     t = threading.Thread(target=inject, daemon=True)
     t.start()
-    time.sleep(0.5)
+    # the run reaches frame 200 within milliseconds: it starts only once the injector listens
+    check(listening.wait(30), "the injector did not subscribe within 30 s")
     try:
         rc, _, err, took, _ = run_measured(hostsim_cmd(args, args.worlds / "fig5_room.json", work / "run",
                                                        "--max-sim-time", "600"), timeout=240)
