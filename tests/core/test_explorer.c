@@ -174,7 +174,7 @@ static const tunable_t tunables[] = {
     T(lookout_reach_mm, 100, 5000, 600),
     T(looks_max, 1, 255, 4),
     T(frontier_max_trips, 0, 255, 12),
-    T(frontier_trip_max_frames, 1, 60000, 900),
+    T(frontier_trip_max_frames, 1, 60000, 600),
     T(frontier_range_mm, 500, 20000, 8000),
     T(frontier_tried_mm, 0, 10000, 1000),
     T(frontier_min_mm, 0, 10000, 3000),
@@ -375,9 +375,40 @@ static void test_states_of_one_exploration(void **state)
  * take the same 1500 frames (the robot going round a square among three landmarks seen
  * together, the ring reading walls), one by explorer_step, one by the two halves, one by
  * explorer_step_command alone (each step finished at the start of the next); every command is
- * the same, and so is every byte of the state at the end. The place-graph upkeep (the half
+ * the same, and so is the state at the end (maps, places, edges, landmarks). The place-graph upkeep (the half
  * that is put off) did run. */
 static explorer_t ex_split, ex_unfinished;
+
+/* The state two explorers hold, compared by what it means (no padding bytes): every local map,
+ * the places, the place-graph edges, the landmark list, the step's bookkeeping. */
+static void assert_same_state(explorer_t *x, explorer_t *y)
+{
+    const explore_maps_t *a = &explorer_impl(x)->maps, *b = &explorer_impl(y)->maps;
+    assert_memory_equal(a->grid, b->grid, sizeof a->grid);
+    for (uint32_t k = 0; k < EXPLORE_MAX_PLACES; ++k) {
+        assert_int_equal(a->places.place[k].landmark, b->places.place[k].landmark);
+        assert_int_equal(a->places.place[k].cell_count, b->places.place[k].cell_count);
+        assert_memory_equal(a->places.place[k].cells, b->places.place[k].cells, sizeof a->places.place[k].cells);
+    }
+    for (uint32_t k = 0; k < EXPLORE_MAX_EDGES; ++k) {
+        assert_int_equal(a->graph.edge[k].used, b->graph.edge[k].used);
+        if (a->graph.edge[k].used) {
+            assert_int_equal(a->graph.edge[k].cost_mm, b->graph.edge[k].cost_mm);
+            assert_memory_equal(a->graph.edge[k].region, b->graph.edge[k].region, sizeof a->graph.edge[k].region);
+        }
+    }
+    assert_int_equal(explorer_landmark_count(x), explorer_landmark_count(y));
+    for (uint32_t k = 0; k < explorer_landmark_count(x); ++k) {
+        explorer_landmark_report_t p, q;
+        assert_int_equal(explorer_landmark(x, k, &p), EXPLORE_OK);
+        assert_int_equal(explorer_landmark(y, k, &q), EXPLORE_OK);
+        assert_true(p.id == q.id && p.state == q.state && p.reason == q.reason && p.inside_of == q.inside_of &&
+                    p.closest_mm == q.closest_mm && p.travel_frames == q.travel_frames);
+    }
+    assert_int_equal(explorer_impl(x)->ring_slot, explorer_impl(y)->ring_slot);
+    assert_int_equal(explorer_impl(x)->upkeep_due, explorer_impl(y)->upkeep_due);
+    assert_int_equal(explorer_counters(x)->frames, explorer_counters(y)->frames);
+}
 
 static void test_step_in_two_halves_is_the_step(void **state)
 {
@@ -407,6 +438,9 @@ static void test_step_in_two_halves_is_the_step(void **state)
             }
         }
         motion_cmd_t a, b, c;
+        memset(&a, 0, sizeof a); /* the padding too: compared whole below */
+        memset(&b, 0, sizeof b);
+        memset(&c, 0, sizeof c);
         assert_int_equal(explorer_step(&ex_static, &f, &a), EXPLORE_OK);
         assert_int_equal(explorer_step_command(&ex_split, &f, &b), EXPLORE_OK);
         explorer_step_finish(&ex_split);
@@ -420,8 +454,8 @@ static void test_step_in_two_halves_is_the_step(void **state)
     explorer_step_finish(&ex_unfinished); /* nothing left: nothing done */
     explorer_step_finish(NULL);
     assert_true(pairs > 0u);
-    assert_memory_equal(&ex_static, &ex_split, sizeof ex_static);
-    assert_memory_equal(&ex_static, &ex_unfinished, sizeof ex_static);
+    assert_same_state(&ex_static, &ex_split);
+    assert_same_state(&ex_static, &ex_unfinished);
 }
 
 /* The lost rule at SELECT: when SELECT finds no landmark it can travel to (none with a pose

@@ -172,6 +172,46 @@ static void test_ring_and_visibility_dirty_the_grid(void **state)
     assert_int_equal(explorer_impl(ex)->grid_dirty[0], 1);
 }
 
+/* The range ring of a step waits for the step's finish (ex_ring_due), with the pose it was read
+ * from: the grid is unchanged until then; a plan or scan in another grid leaves it waiting
+ * (ex_ring_due_for); one in its own grid puts it in, once, and the same cells as the finish. */
+static void test_ring_waits_for_the_finish_or_a_plan_in_its_grid(void **state)
+{
+    (void)state;
+    const explorer_def_t def = explorer_default_def();
+    explorer_t *ex = fresh(&def);
+    explorer_impl_t *im = explorer_impl(ex);
+    sensor_frame_t f = script_frame(1, 1500);
+    script_see(&f, 5, 2000, 0, SCRIPT_DEG(180));
+    script_see(&f, 6, 2500, 500, SCRIPT_DEG(180));
+    im->counters.frames++;
+    explorer_perceive(im, &f);
+    const uint8_t k = im->ring_slot;
+    assert_true(k < 2u);
+    int8_t before[EXPLORE_GRID_CELLS];
+    memcpy(before, im->maps.grid[k].occ, sizeof before);
+    ex_ring_due_for(im, (uint8_t)(1u - k)); /* the other grid: nothing */
+    assert_int_equal(im->ring_slot, k);
+    assert_memory_equal(before, im->maps.grid[k].occ, sizeof before);
+    im->lm[k].track.pose.x = interval_around(9000, 10); /* moved since: the ring keeps its pose */
+    ex_ring_due_for(im, k);
+    assert_int_equal(im->ring_slot, MAPS_NO_SLOT);
+    int8_t after[EXPLORE_GRID_CELLS];
+    memcpy(after, im->maps.grid[k].occ, sizeof after);
+    assert_true(memcmp(before, after, sizeof before) != 0);
+    ex_ring_due(im); /* nothing left */
+    ex_ring_due_for(im, k);
+    assert_memory_equal(after, im->maps.grid[k].occ, sizeof after);
+    /* the same frame on a fresh explorer, put in by the finish: the same cells */
+    ex = fresh(&def);
+    im = explorer_impl(ex);
+    im->counters.frames++;
+    explorer_perceive(im, &f);
+    assert_memory_equal(before, im->maps.grid[k].occ, sizeof before);
+    ex_ring_due(im);
+    assert_memory_equal(after, im->maps.grid[k].occ, sizeof after);
+}
+
 static void test_places_budget(void **state)
 {
     (void)state;
@@ -217,6 +257,7 @@ int main(void)
         cmocka_unit_test(test_pairs_seen_together_are_related_and_carry),
         cmocka_unit_test(test_carry_in_slot_order_within_the_step_work),
         cmocka_unit_test(test_ring_and_visibility_dirty_the_grid),
+        cmocka_unit_test(test_ring_waits_for_the_finish_or_a_plan_in_its_grid),
         cmocka_unit_test(test_places_budget),
         cmocka_unit_test(test_robot_cell_and_place),
     };

@@ -21,9 +21,6 @@ extern "C" {
 
 #include <box2d/box2d.h>
 
-#include <chrono>
-#include <thread>
-
 #include "rng.hpp"
 #include "sim.hpp"
 #include "world.hpp"
@@ -686,29 +683,37 @@ void test_same_seed_same_frames(void **state) {
     assert_true(same < a.size() / 10);
 }
 
-// The simulator's own b2Timer (end of sim.cpp) is the one Box2D's step calls: a world stepped
-// with a moving body, for longer than a millisecond of wall time, profiles zero in every phase,
-// and a timer reads zero after a wait. Box2D's own timer reads the wall clock, so with the
-// library's definitions bound instead this fails.
+// The simulator's own b2Timer (end of sim.cpp) is the one Box2D's step calls: a pile of 400
+// circles in contact under gravity, stepped 100 times (each step well over the microsecond the
+// wall clock resolves), profiles zero in every phase of every step. With the library's own
+// timer bound instead, the profile adds up to milliseconds.
 void test_box2d_profile_timers_read_nothing(void **state) {
     (void)state;
-    b2World w(b2Vec2(0.0f, 0.0f));
-    b2BodyDef def;
-    def.type = b2_dynamicBody;
-    def.linearVelocity.Set(1.0f, 0.0f);
-    b2Body *body = w.CreateBody(&def);
+    b2World w(b2Vec2(0.0f, -10.0f));
+    b2BodyDef ground_def;
+    b2Body *ground = w.CreateBody(&ground_def);
+    b2PolygonShape floor;
+    floor.SetAsBox(20.0f, 0.5f);
+    ground->CreateFixture(&floor, 0.0f);
     b2CircleShape c;
     c.m_radius = 0.2f;
-    body->CreateFixture(&c, 1.0f);
-    b2Timer t;
-    for (int k = 0; k < 200; ++k) {
-        w.Step(0.025f, 8, 3);
+    for (int k = 0; k < 400; ++k) {
+        b2BodyDef def;
+        def.type = b2_dynamicBody;
+        def.position.Set(-8.0f + 0.41f * static_cast<float>(k % 40), 0.8f + 0.41f * static_cast<float>(k / 40));
+        w.CreateBody(&def)->CreateFixture(&c, 1.0f);
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    assert_true(body->GetPosition().x > 4.0f);  // it did step: 5 s at 1 m/s
-    const b2Profile &p = w.GetProfile();
-    assert_true(p.step == 0.0f && p.collide == 0.0f && p.solve == 0.0f && p.solveTOI == 0.0f);
-    assert_true(t.GetMilliseconds() == 0.0f);
+    double total_ms = 0.0;
+    for (int k = 0; k < 100; ++k) {
+        w.Step(0.025f, 8, 3);
+        const b2Profile &p = w.GetProfile();
+        total_ms += static_cast<double>(p.step) + p.collide + p.solve + p.solveInit + p.solveVelocity +
+                    p.solvePosition + p.broadphase + p.solveTOI;
+    }
+    assert_true(w.GetContactCount() > 400);  // they did collide
+    if (total_ms != 0.0) {
+        fail_msg("Box2D's profile adds up to %.3f ms: its own timers are bound, not the simulator's", total_ms);
+    }
 }
 
 }  // namespace

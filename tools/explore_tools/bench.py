@@ -120,10 +120,11 @@ def firmware_costs(summary: dict) -> Dict[str, float]:
     line = summary.get("firmware_last_line") or ""
     fields = dict(f.split("=", 1) for f in line.split() if "=" in f)
     frames = int(fields.get("frames", 0) or 0)
-    if frames <= 0 or any(k not in fields for k in ("step_ns", "finish_ns", "handler_ns")):
+    if frames <= 0 or "step_ns" not in fields or "handler_ns" not in fields:
         return {"core_us": float("nan"), "finish_us": float("nan"), "handler_us": float("nan")}
+    # an explore-firmware without finish_ns steps whole before its command: nothing after it
     return {"core_us": int(fields["step_ns"]) / frames / 1000.0,
-            "finish_us": int(fields["finish_ns"]) / frames / 1000.0,
+            "finish_us": int(fields.get("finish_ns", 0)) / frames / 1000.0,
             "handler_us": int(fields["handler_ns"]) / frames / 1000.0}
 
 

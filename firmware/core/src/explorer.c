@@ -10,16 +10,19 @@
  *      widens every pose box, a refused frame changes nothing, a run of refused frames that agree
  *      starts a new sequence);
  *   2. perceive (explorer_perceive.c, §4.1–§4.2): carry every pose track over the odometry,
- *      take every sighting, fuse every pair seen together into the relational map, update one
- *      local map and the visibility, and the budgeted upkeep of places and place-graph edges;
+ *      take every sighting, fuse every pair seen together into the relational map, choose the
+ *      local map the range ring goes into (it goes in at step 5, or at once for a plan or a
+ *      frontier scan in that grid or a places recompute), update the visibility, and the
+ *      budgeted upkeep of places and place-graph edges;
  *   3. run the state machine (think, below): SELECT the nearest landmark still to visit and
  *      plan the way (explorer_travel.c, §4.3), TRAVEL along the plan or directly/reactively
  *      (explorer_reactive.c), APPROACH its obstacle and CIRCUMNAVIGATE it, classifying every
  *      landmark inside or not on closing the circuit (explorer_circuit.c, §3, Figure 2);
  *   4. answer with (v, ω) and the state;
- *   5. upkeep (explorer_upkeep): a slice of the place-graph pair rebuild under way, unless the
- *      state machine has done a costly part of its own in this step (a plan, a selection, a
- *      frontier scan). Nothing of it goes into the step's command, so a caller may do it after
+ *   5. finish: the range ring into the local map chosen for it (unless it went in already), and
+ *      the upkeep (explorer_upkeep): a slice of the place-graph pair rebuild under way, unless
+ *      the state machine has done a costly part of its own in this step (a plan, a selection,
+ *      a frontier scan). Nothing of it goes into the step's command, so a caller may do it after
  *      sending the command (explorer_step_command, then explorer_step_finish).
  * Every part's work is bounded per step (explorer.h, explorer_step: "Work"): what does not fit
  * one step is spread over several.
@@ -92,7 +95,7 @@ explorer_def_t explorer_default_def(void)
     t->blind_charge_mm = 2000;
     t->carry_every_frames = 10;
     t->frontier_max_trips = 12;
-    t->frontier_trip_max_frames = 900;
+    t->frontier_trip_max_frames = 600;
     t->frontier_range_mm = 8000;
     t->frontier_tried_mm = 1000;
     t->frontier_min_mm = 3000;

@@ -119,6 +119,7 @@ static bool plan_to_frontier(explorer_impl_t *ex, uint8_t k)
     explorer_route_t *r = &ex->route;
     geom_point_t pt;
     uint16_t cell;
+    ex_ring_due_for(ex, k); /* the frontier as this frame's ring leaves it */
     if (!ex_robot_cell(ex, k, &pt, &cell) || frontier_cells(ex, k, pt, r->goal) == 0u) {
         return false;
     }
@@ -154,6 +155,7 @@ static void scan_candidates(explorer_impl_t *ex)
     for (uint32_t i = 0; i < nc; ++i) {
         geom_point_t pt;
         uint16_t cell;
+        ex_ring_due_for(ex, ex->frontier_cand[i]);
         ex->frontier_cand_cells[i] = (uint16_t)(ex_robot_cell(ex, ex->frontier_cand[i], &pt, &cell)
                                                     ? frontier_cells(ex, ex->frontier_cand[i], pt, scratch_goal)
                                                     : 0u);
@@ -271,9 +273,8 @@ nav_cmd_t explorer_frontier_step(explorer_impl_t *ex, const sensor_frame_t *f)
     }
     const geom_point_t w = r->path.points[wp];
     if (ex_waypoint_blocked(ex, f, k, pt, w)) {
-        /* something in the way that the grid did not know: this frame's ring into this grid
-         * now (it was to go in after the command), and plan again */
-        ex_ring_due_for(ex, k);
+        /* something in the way that the grid did not know: plan again, with this frame's ring
+         * in the grid (plan_to_frontier) */
         ex->travel_counters.local_replans++;
         if ((int32_t)++r->local_tries > tu->local_tries_max || !plan_to_frontier(ex, k)) {
             return end_trip(ex);

@@ -165,9 +165,10 @@ void explorer_perceive(explorer_impl_t *ex, const sensor_frame_t *f)
         return;
     }
     /* one local map a step gets the range ring: the grid a frontier trip is planned in, else
-     * round robin over the landmarks in view; it goes in after the command (explorer_step_finish):
-     * the step's decisions read this frame's ring itself, and the grid as of the last frame, but
-     * for a plan that must see this frame's obstacle (ex_ring_due_for) */
+     * round robin over the landmarks in view. It goes in after the command (explorer_step_finish)
+     * unless the step reads that grid for more than a glance: a local plan or a frontier scan
+     * in it (ex_ring_due_for), or a places recompute (below), put it in first; the rest of the
+     * step reads this frame's ring itself */
     const uint32_t n = m->landmark_count;
     const bool frontier = ex->state == EXPLORER_STATE_TRAVEL && ex->route.mode == EXPLORER_TRAVEL_FRONTIER &&
                           ex->frontier_slot != MAPS_NO_SLOT && ex->lm[ex->frontier_slot].track.valid;
@@ -201,6 +202,7 @@ void explorer_perceive(explorer_impl_t *ex, const sensor_frame_t *f)
      * edges begins (§4.2): first the pairs of landmarks whose places changed (their old edges
      * were pruned), else round robin over the relations */
     if (frame % (uint32_t)ex->def.tuning.places_every_frames == 0u) {
+        ex_ring_due(ex); /* places from the grid with this frame's ring in it */
         for (uint32_t step = 0; step < n; ++step) {
             const uint8_t k = (uint8_t)((ex->places_next + step) % n);
             if (ex->grid_dirty[k]) {

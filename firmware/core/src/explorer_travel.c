@@ -270,6 +270,7 @@ bool ex_waypoint_blocked(const explorer_impl_t *ex, const sensor_frame_t *f, uin
 
 bool ex_local_plan(explorer_impl_t *ex, uint8_t k, uint16_t from, const uint8_t *goal)
 {
+    ex_ring_due_for(ex, k); /* a plan sees this frame's ring */
     explorer_route_t *r = &ex->route;
     grid_plan_def_t def = grid_plan_default_def();
     def.clearance_mm = ex->def.robot_radius_mm;

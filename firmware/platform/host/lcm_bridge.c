@@ -195,8 +195,8 @@ static void handle_sensor_packet(lcm_bridge_t *b, const lcm_recv_buf_t *rbuf)
         (void)publish_telemetry(b, true);
     }
     publish_cmd(b, &cmd);
-    /* the step's upkeep (explorer_step_finish) after the command too, while the simulator steps,
-     * and before the telemetry, which reports the state of the whole step */
+    /* the rest of the step (explorer_step_finish) after the command, while the simulator steps,
+     * and before the telemetry, which reports the whole step (done already when `first`) */
     finish_step(b);
     if (!first && due) {
         (void)publish_telemetry(b, true);

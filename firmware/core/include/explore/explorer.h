@@ -70,7 +70,7 @@ typedef struct explorer_tuning {
     int32_t looks_max;               ///< lookouts reached without seeing it before it is lost, count (default 4, 1..255)
     /* frontier trips: looking for landmarks not yet seen, once none is left to visit */
     int32_t frontier_max_trips;      ///< trips in a row that find no new landmark before exploration ends, count (default 12, 0..255; 0: none)
-    int32_t frontier_trip_max_frames; ///< frames of one trip before it is given up, frames (default 900, 1..60000)
+    int32_t frontier_trip_max_frames; ///< frames of one trip before it is given up, frames (default 600: 60 s at 10 Hz, 1..60000)
     int32_t frontier_range_mm;       ///< frontier cells lie at most this far from their landmark, mm (default 8000, 500..20000)
     int32_t frontier_tried_mm;       ///< a cell this near a goal already tried is not a frontier any more, mm (default 1000, 0..10000)
     int32_t frontier_min_mm;         ///< frontier cells lie at least this far from the robot, mm (default 3000, 0..10000)
@@ -293,10 +293,12 @@ explore_status_t explorer_init(explorer_t *ex, const explorer_def_t *def);
 /// (Thumb-2, -Os); the median step 75 000 and 86 000.
 explore_status_t explorer_step(explorer_t *ex, const sensor_frame_t *frame, motion_cmd_t *out);
 
-/// explorer_step in two halves, for a caller that sends the command before the step's upkeep:
+/// explorer_step in two halves, for a caller that sends the command before the rest of the step:
 /// explorer_step_command does all of the step up to its command (same arguments, same answer),
-/// explorer_step_finish the upkeep, which nothing of that command depends on (the next step
-/// uses it). Call it after sending the command and before anything else reads `ex`: then
+/// explorer_step_finish the rest, which nothing of that command depends on (the next step uses
+/// it): the frame's range ring into the local map chosen for it, when no plan, frontier scan or
+/// places recompute of the step put it in already, and the place-graph upkeep. Call it after
+/// sending the command and before the next step or anything that reads the maps: then
 /// explorer_step_command followed by explorer_step_finish is explorer_step, bit for bit. A step
 /// not finished is finished at the start of the next explorer_step_command (its work bits then
 /// lost from explorer_step_work); explorer_step_finish with nothing to finish, or `ex` NULL, does
@@ -432,7 +434,7 @@ uint32_t explorer_crc32(uint32_t crc, const uint8_t *p, uint32_t n);
 /// instruction-count report (tools: explore-stepcost), which names the work of the costliest
 /// steps.
 typedef enum explorer_work {
-    EXPLORER_WORK_GRID = 1u << 0,       ///< the range ring went into the local maps in view
+    EXPLORER_WORK_GRID = 1u << 0,       ///< the range ring went into a local map in view (in the step or its finish)
     EXPLORER_WORK_RELATIONS = 1u << 1,  ///< a pair of landmarks seen together was fused into the relational map
     EXPLORER_WORK_PLACES = 1u << 2,     ///< a landmark's places were recomputed (and the graph pruned)
     EXPLORER_WORK_PAIRS = 1u << 3,      ///< the place-graph edges of a related pair were updated
