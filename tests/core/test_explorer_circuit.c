@@ -51,13 +51,13 @@ static void test_closure_needs_a_full_turn(void **state)
     (void)state;
     const explorer_def_t def = explorer_default_def();
     explorer_t *ex = circling(&def);
-    set_circuit(ex, SCRIPT_DEG(260), 0, 0);
+    set_circuit(ex, SCRIPT_DEG(320), 0, 0);
     assert_false(explorer_circuit_closed(explorer_impl(ex))); /* at its start, but not round yet */
-    set_circuit(ex, SCRIPT_DEG(269), 0, 0);
+    set_circuit(ex, SCRIPT_DEG(329), 0, 0);
     assert_false(explorer_circuit_closed(explorer_impl(ex)));
-    set_circuit(ex, SCRIPT_DEG(271), 0, 0);
+    set_circuit(ex, SCRIPT_DEG(331), 0, 0);
     assert_true(explorer_circuit_closed(explorer_impl(ex)));
-    set_circuit(ex, -SCRIPT_DEG(271), 0, 0); /* either way round */
+    set_circuit(ex, -SCRIPT_DEG(331), 0, 0); /* either way round */
     assert_true(explorer_circuit_closed(explorer_impl(ex)));
     /* round, but not back: the odometry tolerance is circuit_close_mm */
     set_circuit(ex, SCRIPT_DEG(360), 690, 0);

@@ -9,8 +9,8 @@ set(_worlds ${PROJECT_SOURCE_DIR}/hostsim/worlds)
 
 add_test(NAME scenario_golden_fig5_room_seed1
   COMMAND ${_scenario} golden --world ${_worlds}/fig5_room.json --seed 1 ${_bins})
-add_test(NAME scenario_golden_cluttered_seed4
-  COMMAND ${_scenario} golden --world ${_worlds}/cluttered.json --seed 4 --planner ${_bins})
+add_test(NAME scenario_golden_cluttered_seed1
+  COMMAND ${_scenario} golden --world ${_worlds}/cluttered.json --seed 1 --planner ${_bins})
 foreach(run fig5_room:2 fig3_corridor:1 concave:1)
   string(REPLACE ":" ";" _p ${run})
   list(GET _p 0 _w)

@@ -190,7 +190,7 @@ ctl("status", "--timeout", "0.5") # nobody there
     assert "-> 2" in lines[8] and "no status" in lines[8], lines[8]
 
 
-@pytest.mark.parametrize("family,gen_seed,at_s", [("rooms", 1002, 140), ("mixed", 1005, 750)])
+@pytest.mark.parametrize("family,gen_seed,at_s", [("rooms", 1002, 500), ("mixed", 1005, 750)])
 def test_return_home_from_the_far_room(tmp_path, family, gen_seed, at_s):
     from explore_tools import worldgen
     world = tmp_path / f"{family}-{gen_seed}.json"

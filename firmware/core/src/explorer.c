@@ -95,7 +95,7 @@ explorer_def_t explorer_default_def(void)
     t->blind_charge_mm = 2000;
     t->carry_every_frames = 10;
     t->frontier_max_trips = 12;
-    t->frontier_trip_max_frames = 600;
+    t->frontier_trip_max_frames = 900;
     t->frontier_range_mm = 8000;
     t->frontier_tried_mm = 1000;
     t->frontier_min_mm = 3000;
@@ -109,7 +109,7 @@ explorer_def_t explorer_default_def(void)
     t->circuit_min_path_mm = 1500;
     t->circuit_max_path_mm = 200000;
     t->circuit_close_mm = 700;
-    t->circuit_min_turn_bam = DEG(270);
+    t->circuit_min_turn_bam = DEG(330);
     t->circuit_sure_turn_bam = DEG(690);
     t->circuit_wall_from_bam = -DEG(135);
     t->circuit_wall_to_bam = DEG(30);

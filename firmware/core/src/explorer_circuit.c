@@ -8,9 +8,8 @@
  * obstacle across a gap), and the landmark lay not far beyond where the beam met it (not on
  * another obstacle seen through a transparent one). Closure is decided in the frame of the landmark seen at the circuit's
  * start (its track, corrected by every sighting), with odometry alone as the fallback when that
- * landmark is out of view; 270° of heading turned is required either way (a lap round an
- * obstacle less the quarter turn in place that begins it), and two full turns close a circuit
- * whatever the position estimates say.
+ * landmark is out of view; a full turn of heading is required either way, and two full turns
+ * close a circuit whatever the position estimates say.
  */
 #include "explore/explorer.h"
 #include "geom.h"

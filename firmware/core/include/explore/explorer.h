@@ -70,7 +70,7 @@ typedef struct explorer_tuning {
     int32_t looks_max;               ///< lookouts reached without seeing it before it is lost, count (default 4, 1..255)
     /* frontier trips: looking for landmarks not yet seen, once none is left to visit */
     int32_t frontier_max_trips;      ///< trips in a row that find no new landmark before exploration ends, count (default 12, 0..255; 0: none)
-    int32_t frontier_trip_max_frames; ///< frames of one trip before it is given up, frames (default 600: 60 s at 10 Hz, 1..60000)
+    int32_t frontier_trip_max_frames; ///< frames of one trip before it is given up, frames (default 900, 1..60000)
     int32_t frontier_range_mm;       ///< frontier cells lie at most this far from their landmark, mm (default 8000, 500..20000)
     int32_t frontier_tried_mm;       ///< a cell this near a goal already tried is not a frontier any more, mm (default 1000, 0..10000)
     int32_t frontier_min_mm;         ///< frontier cells lie at least this far from the robot, mm (default 3000, 0..10000)
@@ -81,7 +81,7 @@ typedef struct explorer_tuning {
     int32_t circuit_min_path_mm;     ///< a circuit is at least this long, mm (default 1500, 0..100000)
     int32_t circuit_max_path_mm;     ///< a circuit is given up (unreachable, blocked) after this much travel, mm (default 200000, 1000..1000000)
     int32_t circuit_close_mm;        ///< back within this of its start closes a circuit (plus the pose boxes' widths / 4), mm (default 700, 1..10000)
-    int32_t circuit_min_turn_bam;    ///< heading turned, either way, before a circuit can close, BAM (default 49152 = 270°: a lap round an obstacle less the quarter turn in place that begins it; 32768..196608)
+    int32_t circuit_min_turn_bam;    ///< heading turned, either way, before a circuit can close, BAM (default 60074 = 330°, 32768..196608)
     int32_t circuit_sure_turn_bam;   ///< heading turned that closes a circuit whatever the positions say, BAM (default 125610 = 690°, circuit_min_turn_bam..327680)
     int32_t circuit_wall_from_bam;   ///< a boundary counts as beside the robot when a beam from here ... BAM (default -24576 = -135°, -32768..circuit_wall_to_bam)
     int32_t circuit_wall_to_bam;     ///< ... to here (relative to the heading), BAM (default 5461 = 30°, circuit_wall_from_bam..32767)
