@@ -69,17 +69,21 @@ void explorer_upkeep(explorer_impl_t *ex)
     ex->work |= EXPLORER_WORK_PAIRS;
 }
 
-/* Apply the frame's range ring to slot k's grid from the robot's pose there; the grid counts
- * as changed when any cell was updated. */
-void ex_map_ring(explorer_impl_t *ex, const sensor_frame_t *f, uint8_t k)
+/* A range ring into slot k's grid from the robot's pose `pose` there; the grid counts as changed
+ * when any cell was updated. */
+static void ring_into(explorer_impl_t *ex, uint8_t k, const ipose_t *pose, const uint16_t *range_mm,
+                      uint32_t count, uint16_t range_max_mm)
 {
-    explore_maps_t *m = &ex->maps;
     polar_update_result_t res = {0u, 0u, 0u, 0u}; /* left as is when the update is refused */
-    (void)polar_grid_update_ring(&m->grid[k], &m->geom, &ex->lm[k].track.pose, f->range_mm, f->range_count,
-                                 f->range_max_mm, &res);
+    (void)polar_grid_update_ring(&ex->maps.grid[k], &ex->maps.geom, pose, range_mm, count, range_max_mm, &res);
     if (res.full + res.half > 0u) {
         ex->grid_dirty[k] = 1;
     }
+}
+
+void ex_map_ring(explorer_impl_t *ex, const sensor_frame_t *f, uint8_t k)
+{
+    ring_into(ex, k, &ex->lm[k].track.pose, f->range_mm, f->range_count, f->range_max_mm);
     if (f->range_count > 0u) {
         ex->work |= EXPLORER_WORK_GRID;
     }
@@ -105,12 +109,7 @@ void ex_ring_due(explorer_impl_t *ex)
         return;
     }
     ex->ring_slot = MAPS_NO_SLOT;
-    polar_update_result_t res = {0u, 0u, 0u, 0u}; /* left as is when the update is refused */
-    (void)polar_grid_update_ring(&ex->maps.grid[k], &ex->maps.geom, &ex->ring_pose, ex->ring_mm, ex->ring_count,
-                                 ex->ring_max_mm, &res);
-    if (res.full + res.half > 0u) {
-        ex->grid_dirty[k] = 1;
-    }
+    ring_into(ex, k, &ex->ring_pose, ex->ring_mm, ex->ring_count, ex->ring_max_mm);
 }
 
 void ex_ring_due_for(explorer_impl_t *ex, uint8_t k)

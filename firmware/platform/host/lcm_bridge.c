@@ -190,15 +190,17 @@ static void handle_sensor_packet(lcm_bridge_t *b, const lcm_recv_buf_t *rbuf)
     const explorer_state_t now = explorer_state(&b->explorer);
     const bool first = now != before || now == EXPLORER_STATE_DONE; /* a change, or the last word */
     const bool due = b->def.status_every_frames != 0 && b->frames_since_status >= b->def.status_every_frames;
+    /* The rest of the step (explorer_step_finish) goes before the telemetry, which reports the
+     * whole step: after the command, while the simulator steps, unless the telemetry goes first. */
     if (first) {
         finish_step(b);
         (void)publish_telemetry(b, true);
+        publish_cmd(b, &cmd);
+        return;
     }
     publish_cmd(b, &cmd);
-    /* the rest of the step (explorer_step_finish) after the command, while the simulator steps,
-     * and before the telemetry, which reports the whole step (done already when `first`) */
     finish_step(b);
-    if (!first && due) {
+    if (due) {
         (void)publish_telemetry(b, true);
     }
 }
